@@ -1,0 +1,198 @@
+"""The plugin host: loads the ``aurora`` entry points and keeps one typed registry.
+
+Built-in components are declared through this project's own entry points, so they
+travel exactly the path a third-party package does. Only this module talks to
+pluggy; the rest of the code asks a :class:`Registry` for components by name.
+"""
+
+from __future__ import annotations
+
+import importlib
+import traceback
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field
+from importlib import metadata
+from types import ModuleType
+from typing import Any
+
+import pluggy
+
+from aurora_core import hookspecs
+from aurora_core.errors import DuplicateComponentError, UnknownComponentError
+
+ENTRY_POINT_GROUP = "aurora"
+Factory = Callable[..., Any]
+
+
+@dataclass(frozen=True)
+class Provider:
+    """Who registered a component: the plugin and the distribution that ships it."""
+
+    plugin: str
+    distribution: str | None = None
+    version: str | None = None
+
+    def __str__(self) -> str:
+        if self.distribution is None:
+            return f"plugin {self.plugin!r}"
+        return f"plugin {self.plugin!r} ({self.distribution} {self.version})"
+
+
+@dataclass(frozen=True)
+class ComponentEntry:
+    """One named component of one kind, and the factory that builds it."""
+
+    kind: str
+    name: str
+    factory: Factory | str
+    summary: str
+    provider: Provider
+
+    def resolve_factory(self) -> Factory:
+        if callable(self.factory):
+            return self.factory
+        module_name, _, attribute = self.factory.partition(":")
+        return getattr(importlib.import_module(module_name), attribute)
+
+
+@dataclass(frozen=True)
+class BrokenPlugin:
+    """A plugin that failed to import or to register, with the error it raised."""
+
+    provider: Provider
+    error: str
+    details: str
+
+
+class ComponentRegistrar:
+    """What a ``register_<kind>`` hook receives: ``add`` components of that kind."""
+
+    def __init__(self, kind: str, provider: Provider):
+        self.kind, self._provider = kind, provider
+        self.added: list[ComponentEntry] = []
+
+    def add(self, name: str, factory: Factory | str, *, summary: str) -> None:
+        """Register ``factory`` under ``name``; ``summary`` is one line for listings."""
+        self.added.append(ComponentEntry(self.kind, name, factory, summary, self._provider))
+
+
+@dataclass
+class Registry:
+    """Every installed component by kind and name, and the plugins that broke."""
+
+    _entries: dict[str, dict[str, ComponentEntry]] = field(
+        default_factory=lambda: {kind: {} for kind in hookspecs.KINDS}
+    )
+    broken: list[BrokenPlugin] = field(default_factory=list)
+
+    def _add(self, entry: ComponentEntry) -> None:
+        existing = self._entries[entry.kind].get(entry.name)
+        if existing is not None:
+            raise DuplicateComponentError(
+                entry.kind, entry.name, str(existing.provider), str(entry.provider)
+            )
+        self._entries[entry.kind][entry.name] = entry
+
+    def names(self, kind: str) -> list[str]:
+        """The sorted names of the installed components of ``kind``."""
+        return sorted(self._kind(kind))
+
+    def get(self, kind: str, name: str) -> ComponentEntry:
+        """The entry of ``kind`` called ``name``; the error lists the installed names."""
+        entries = self._kind(kind)
+        if name not in entries:
+            raise UnknownComponentError(kind, name, entries)
+        return entries[name]
+
+    def create(self, kind: str, name: str, **options: Any) -> Any:
+        """Build the component ``name`` of ``kind`` with its options."""
+        return self.get(kind, name).resolve_factory()(**options)
+
+    def entries(self) -> Iterator[ComponentEntry]:
+        """Every entry, ordered by kind then name."""
+        for kind in hookspecs.KINDS:
+            for name in sorted(self._entries[kind]):
+                yield self._entries[kind][name]
+
+    def _kind(self, kind: str) -> dict[str, ComponentEntry]:
+        if kind not in self._entries:
+            raise UnknownComponentError("component kind", kind, self._entries)
+        return self._entries[kind]
+
+
+def _describe_failure(error: BaseException) -> tuple[str, str]:
+    summary = f"{type(error).__name__}: {error}"
+    return summary, "".join(traceback.format_exception(error))
+
+
+def _new_plugin_manager() -> pluggy.PluginManager:
+    manager = pluggy.PluginManager(hookspecs.PROJECT)
+    manager.add_hookspecs(hookspecs)
+    return manager
+
+
+def _provider_of(entry_point: metadata.EntryPoint) -> Provider:
+    dist = entry_point.dist
+    if dist is None:
+        return Provider(entry_point.name)
+    return Provider(entry_point.name, dist.name, dist.version)
+
+
+def load_registry(
+    plugins: Iterable[tuple[str, ModuleType | object]] = (),
+    *,
+    entry_point_group: str | None = ENTRY_POINT_GROUP,
+) -> Registry:
+    """Build a fresh registry from the entry points of ``entry_point_group``.
+
+    ``plugins`` adds (name, module-or-object) pairs registered directly, which is how
+    tests add throwaway plugins; pass ``entry_point_group=None`` to load only those.
+    A plugin that fails to import, fails validation or raises while registering is
+    recorded in ``Registry.broken`` and leaves the others working.
+    """
+    registry = Registry()
+    manager = _new_plugin_manager()
+    providers: dict[str, Provider] = {}
+    candidates: list[tuple[Provider, Callable[[], object]]] = []
+    if entry_point_group is not None:
+        for entry_point in metadata.entry_points(group=entry_point_group):
+            candidates.append((_provider_of(entry_point), entry_point.load))
+    for name, plugin in plugins:
+        candidates.append((Provider(name), lambda plugin=plugin: plugin))
+
+    for provider, load in candidates:
+        try:
+            manager.register(load(), name=provider.plugin)
+            _check_pending(manager, provider.plugin)
+        except Exception as error:
+            if manager.has_plugin(provider.plugin):
+                manager.unregister(name=provider.plugin)
+            registry.broken.append(BrokenPlugin(provider, *_describe_failure(error)))
+            continue
+        providers[provider.plugin] = provider
+
+    for kind in hookspecs.KINDS:
+        hook = getattr(manager.hook, f"register_{kind}")
+        for implementation in hook.get_hookimpls():
+            provider = providers[implementation.plugin_name]
+            registrar = ComponentRegistrar(kind, provider)
+            try:
+                implementation.function(registry=registrar)
+            except Exception as error:
+                registry.broken.append(BrokenPlugin(provider, *_describe_failure(error)))
+                continue
+            for entry in registrar.added:
+                registry._add(entry)
+    return registry
+
+
+def _check_pending(manager: pluggy.PluginManager, plugin_name: str) -> None:
+    """Reject a plugin whose hook implementations name hooks that do not exist."""
+    try:
+        manager.check_pending()
+    except pluggy.PluginValidationError as error:
+        raise pluggy.PluginValidationError(
+            error.plugin,
+            f"plugin {plugin_name!r} implements an unknown hook: {error}. "
+            f"Known hooks: {', '.join('register_' + k for k in hookspecs.KINDS)}",
+        ) from None

@@ -1,0 +1,1 @@
+"""The ``aurora`` command line (installed as the ``aurora_cli`` package)."""

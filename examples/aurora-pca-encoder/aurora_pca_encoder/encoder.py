@@ -1,0 +1,40 @@
+"""A PCA encoder that satisfies aurora's Encoder protocol."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import jax
+import jax.numpy as jnp
+
+
+class PCAState(NamedTuple):
+    mean: jax.Array  # [T * S]
+    scale: jax.Array  # [T * S]
+    components: jax.Array  # [T * S, latent_dim]
+
+
+@dataclass(frozen=True)
+class PCAEncoder:
+    latent_dim: int = 10
+
+    def init(self, key: jax.Array, observation_shape: tuple[int, int]) -> PCAState:
+        features = observation_shape[0] * observation_shape[1]
+        eye = jnp.eye(features, self.latent_dim)
+        return PCAState(jnp.zeros(features), jnp.ones(features), eye)
+
+    def train(self, state: PCAState, observations: jax.Array, key: jax.Array) -> tuple[PCAState, float]:
+        flat = observations.reshape(observations.shape[0], -1)
+        mean = flat.mean(axis=0)
+        scale = flat.std(axis=0) + 1e-3
+        standardised = (flat - mean) / scale
+        _, _, vt = jnp.linalg.svd(standardised, full_matrices=False)
+        components = vt[: self.latent_dim].T
+        reconstruction = standardised @ components @ components.T
+        loss = float(jnp.mean((standardised - reconstruction) ** 2))
+        return PCAState(mean, scale, components), loss
+
+    def encode(self, state: PCAState, observations: jax.Array) -> jax.Array:
+        flat = observations.reshape(observations.shape[0], -1)
+        return ((flat - state.mean) / state.scale) @ state.components

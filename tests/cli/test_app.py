@@ -1,0 +1,87 @@
+"""The aurora CLI: listing, clean errors, and lazy heavy imports."""
+
+import json
+import subprocess
+import sys
+
+from typer.testing import CliRunner
+
+from aurora_cli.app import app
+
+runner = CliRunner()
+
+HEAVY_IMPORT_PROBE = """
+import sys
+from aurora_cli.app import main
+sys.argv = ["aurora", *{args!r}]
+try:
+    main()
+except SystemExit:
+    pass
+print("HEAVY:" + ",".join(m for m in ("jax", "jaxlib", "brax", "flax", "mujoco") if m in sys.modules))
+"""
+
+
+def heavy_modules_imported_by(*args):
+    result = subprocess.run(
+        [sys.executable, "-c", HEAVY_IMPORT_PROBE.format(args=list(args))],
+        capture_output=True, text=True, timeout=120,
+    )
+    line = [l for l in result.stdout.splitlines() if l.startswith("HEAVY:")][-1]
+    return [m for m in line[len("HEAVY:"):].split(",") if m]
+
+
+def test_help_imports_no_jax_brax_or_flax():
+    assert heavy_modules_imported_by("--help") == []
+
+
+def test_plugins_list_imports_no_jax_brax_or_flax():
+    assert heavy_modules_imported_by("plugins", "list") == []
+    assert heavy_modules_imported_by("plugins", "list", "--json") == []
+
+
+def test_plugins_list_json_shows_every_builtin_with_its_provider():
+    result = runner.invoke(app, ["plugins", "list", "--json"])
+    assert result.exit_code == 0, result.output
+    listing = json.loads(result.output)
+    builtins = {(c["kind"], c["name"]) for c in listing["components"] if c["distribution"] == "aurora-qd"}
+    for kind in ("simulator", "controller", "task", "descriptor", "encoder", "container",
+                 "selector", "variation"):
+        assert any(k == kind for k, _ in builtins), kind
+    assert ("task", "roll") in builtins and ("descriptor", "ae") in builtins
+
+
+def test_plugins_list_table_shows_components():
+    result = runner.invoke(app, ["plugins", "list"])
+    assert result.exit_code == 0
+    assert "unstructured" in result.output and "aurora-qd" in result.output
+
+
+def test_run_with_unknown_task_exits_2_and_lists_tasks():
+    result = runner.invoke(app, ["run", "--task", "nope"])
+    assert result.exit_code == 2
+    assert "unknown task 'nope'" in result.output
+    assert "forw, nav, roll" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_run_with_bad_preset_exits_2_and_lists_presets():
+    result = runner.invoke(app, ["run", "--preset", "huge"])
+    assert result.exit_code == 2
+    assert "valid presets: quick, paper" in result.output
+
+
+def test_run_with_missing_config_file_exits_2(tmp_path):
+    result = runner.invoke(app, ["run", "--config", str(tmp_path / "absent.toml")])
+    assert result.exit_code == 2
+    assert "absent.toml" in result.output
+
+
+def test_console_script_reports_unknown_name_without_traceback():
+    result = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "run", "--sim", "bullet"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode == 2
+    assert "unknown simulator 'bullet'; installed simulators: brax" in result.stderr
+    assert "Traceback" not in result.stderr

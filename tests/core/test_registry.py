@@ -1,0 +1,99 @@
+"""The plugin host, exercised with throwaway plugins on fresh plugin managers."""
+
+from types import SimpleNamespace
+
+import pytest
+
+from aurora_core import hookimpl
+from aurora_core.errors import DuplicateComponentError, UnknownComponentError
+from aurora_core.registry import load_registry
+
+
+def make_plugin(**hooks):
+    return SimpleNamespace(**{name: hookimpl(function) for name, function in hooks.items()})
+
+
+def selector_plugin(name="toy", factory=lambda **options: ("built", options)):
+    def register_selector(registry):
+        registry.add(name, factory, summary="a toy selector")
+
+    return make_plugin(register_selector=register_selector)
+
+
+def test_registered_component_is_built_by_name_with_options():
+    registry = load_registry([("toy-plugin", selector_plugin())], entry_point_group=None)
+    assert registry.names("selector") == ["toy"]
+    assert registry.create("selector", "toy", size=3) == ("built", {"size": 3})
+    assert registry.get("selector", "toy").provider.plugin == "toy-plugin"
+
+
+def test_string_factory_is_imported_only_when_built():
+    registry = load_registry(
+        [("lazy", selector_plugin(factory="collections:OrderedDict"))], entry_point_group=None
+    )
+    assert registry.create("selector", "toy", a=1) == {"a": 1}
+
+
+def test_unknown_name_lists_installed_names():
+    registry = load_registry(
+        [("a", selector_plugin("alpha")), ("b", selector_plugin("beta"))], entry_point_group=None
+    )
+    with pytest.raises(UnknownComponentError) as caught:
+        registry.get("selector", "gamma")
+    message = str(caught.value)
+    assert "'gamma'" in message and "alpha, beta" in message
+
+
+def test_unknown_kind_lists_kinds():
+    registry = load_registry(entry_point_group=None)
+    with pytest.raises(UnknownComponentError, match="simulator"):
+        registry.names("robot")
+
+
+def test_duplicate_name_names_both_providers():
+    with pytest.raises(DuplicateComponentError) as caught:
+        load_registry([("first", selector_plugin()), ("second", selector_plugin())], entry_point_group=None)
+    message = str(caught.value)
+    assert "'first'" in message and "'second'" in message and "'toy'" in message
+
+
+def test_plugin_raising_while_registering_is_recorded_and_others_survive():
+    def register_selector(registry):
+        registry.add("half", lambda: None, summary="registered before the failure")
+        raise RuntimeError("registration exploded")
+
+    registry = load_registry(
+        [("bad", make_plugin(register_selector=register_selector)), ("good", selector_plugin())],
+        entry_point_group=None,
+    )
+    assert registry.names("selector") == ["toy"]
+    assert [b.provider.plugin for b in registry.broken] == ["bad"]
+    assert "registration exploded" in registry.broken[0].error
+
+
+def test_hook_with_unknown_name_is_rejected_by_check_pending():
+    plugin = make_plugin(register_robot=lambda registry: None)
+    registry = load_registry([("typo", plugin), ("good", selector_plugin())], entry_point_group=None)
+    assert registry.names("selector") == ["toy"]
+    assert registry.broken[0].provider.plugin == "typo"
+    assert "register_robot" in registry.broken[0].error
+
+
+def test_each_load_uses_a_fresh_plugin_manager():
+    first = load_registry([("one", selector_plugin("one"))], entry_point_group=None)
+    second = load_registry(entry_point_group=None)
+    assert first.names("selector") == ["one"]
+    assert second.names("selector") == []
+
+
+def test_builtins_come_from_the_projects_own_entry_points():
+    registry = load_registry()
+    expected = {
+        "simulator": {"brax"}, "controller": {"mlp"}, "task": {"nav", "forw", "roll"},
+        "descriptor": {"hc", "mes", "ae"}, "encoder": {"conv-ae"}, "container": {"unstructured"},
+        "selector": {"uniform"}, "variation": {"polynomial"},
+    }
+    for kind, names in expected.items():
+        assert names <= set(registry.names(kind)), kind
+        for name in names:
+            assert registry.get(kind, name).provider.distribution == "aurora-qd"

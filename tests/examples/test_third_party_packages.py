@@ -1,0 +1,50 @@
+"""Entry-point loading, tested with real installed packages."""
+
+import json
+import subprocess
+import sys
+
+from aurora_core.registry import load_registry
+
+from .conftest import ROOT, uninstall
+
+
+def plugins_list_json():
+    result = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "plugins", "list", "--json"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def encoders(listing):
+    return {(c["name"], c["distribution"]) for c in listing["components"] if c["kind"] == "encoder"}
+
+
+def test_pca_example_appears_after_install_and_disappears_after_uninstall(install_package):
+    assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
+    install_package(ROOT / "examples" / "aurora-pca-encoder", "aurora-pca-encoder")
+    assert ("pca", "aurora-pca-encoder") in encoders(plugins_list_json())
+    entry = load_registry().get("encoder", "pca")
+    assert entry.provider.distribution == "aurora-pca-encoder"
+    assert type(load_registry().create("encoder", "pca", latent_dim=3)).__name__ == "PCAEncoder"
+    uninstall("aurora-pca-encoder")
+    assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
+
+
+def test_plugin_whose_import_raises_is_listed_as_broken(install_package):
+    install_package(ROOT / "tests" / "data" / "broken-plugin", "aurora-broken-plugin")
+    listing = plugins_list_json()
+    broken = {b["plugin"]: b for b in listing["broken"]}
+    assert "this plugin is broken on purpose" in broken["broken"]["error"]
+    assert broken["broken"]["distribution"] == "aurora-broken-plugin"
+    assert ("unstructured", "aurora-qd") in {
+        (c["name"], c["distribution"]) for c in listing["components"]
+    }
+    table = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "plugins", "list"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert table.returncode == 0
+    assert "broken" in table.stdout and "ImportError" in table.stdout
