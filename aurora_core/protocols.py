@@ -23,7 +23,7 @@ PyTree = Any
 
 @runtime_checkable
 class Controller(Protocol):
-    """Maps genotypes in [0, 1]^G to policy parameters, and controller inputs to actions."""
+    """Maps genotypes in [0, 1]^G to policy parameters, and (inputs, time in s) to actions."""
 
     genotype_size: int
     input_size: int
@@ -31,7 +31,7 @@ class Controller(Protocol):
 
     def decode(self, genotypes: Array) -> PyTree: ...
 
-    def act(self, params: PyTree, inputs: Array) -> Array: ...
+    def act(self, params: PyTree, inputs: Array, time: Array) -> Array: ...
 
 
 @runtime_checkable

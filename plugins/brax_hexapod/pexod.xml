@@ -93,23 +93,23 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
     </body>
   </worldbody>
   <actuator>
-    <position name="front_right_hip_servo" joint="front_right_hip" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="front_right_knee_servo" joint="front_right_knee" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="front_right_ankle_servo" joint="front_right_ankle" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="middle_right_hip_servo" joint="middle_right_hip" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="middle_right_knee_servo" joint="middle_right_knee" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="middle_right_ankle_servo" joint="middle_right_ankle" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="rear_right_hip_servo" joint="rear_right_hip" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="rear_right_knee_servo" joint="rear_right_knee" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="rear_right_ankle_servo" joint="rear_right_ankle" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="rear_left_hip_servo" joint="rear_left_hip" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="rear_left_knee_servo" joint="rear_left_knee" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="rear_left_ankle_servo" joint="rear_left_ankle" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="middle_left_hip_servo" joint="middle_left_hip" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="middle_left_knee_servo" joint="middle_left_knee" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="middle_left_ankle_servo" joint="middle_left_ankle" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="front_left_hip_servo" joint="front_left_hip" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="front_left_knee_servo" joint="front_left_knee" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
-    <position name="front_left_ankle_servo" joint="front_left_ankle" kp="10" forcerange="-4 4" forcelimited="true" ctrlrange="-1.5708 1.5708"/>
+    <velocity name="front_right_hip_servo" joint="front_right_hip" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="front_right_knee_servo" joint="front_right_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="front_right_ankle_servo" joint="front_right_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="middle_right_hip_servo" joint="middle_right_hip" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="middle_right_knee_servo" joint="middle_right_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="middle_right_ankle_servo" joint="middle_right_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="rear_right_hip_servo" joint="rear_right_hip" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="rear_right_knee_servo" joint="rear_right_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="rear_right_ankle_servo" joint="rear_right_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="rear_left_hip_servo" joint="rear_left_hip" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="rear_left_knee_servo" joint="rear_left_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="rear_left_ankle_servo" joint="rear_left_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="middle_left_hip_servo" joint="middle_left_hip" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="middle_left_knee_servo" joint="middle_left_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="middle_left_ankle_servo" joint="middle_left_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="front_left_hip_servo" joint="front_left_hip" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="front_left_knee_servo" joint="front_left_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
+    <velocity name="front_left_ankle_servo" joint="front_left_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
   </actuator>
 </mujoco>

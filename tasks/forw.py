@@ -1,0 +1,36 @@
+"""Moving forward: many gaits, judged by how far forward they get."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import jax
+
+from aurora_core.records import Rollout
+
+
+@dataclass(frozen=True)
+class ForwardTask:
+    """b_T = duty factor of each foot (6-D, [0, 1]); f = final x displacement (m)."""
+
+    name: str = "forw"
+    bins_per_leg: int = 5  # the duty-factor grid of Cully et al. (2014)
+    legs: int = 6
+    default_target_size: int = 5000
+
+    @property
+    def descriptor_low(self) -> tuple[float, ...]:
+        return (0.0,) * self.legs
+
+    @property
+    def descriptor_high(self) -> tuple[float, ...]:
+        return (1.0,) * self.legs
+
+    @property
+    def grid_shape(self) -> tuple[int, ...]:
+        return (self.bins_per_leg,) * self.legs
+
+    def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
+        duty_factor = rollout.foot_contact.mean(axis=1)
+        forward = rollout.torso_position[:, -1, 0] - rollout.torso_position[:, 0, 0]
+        return forward, duty_factor

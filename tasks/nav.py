@@ -1,0 +1,56 @@
+"""Navigation: reach diverse final positions along circular arcs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+
+from aurora_core.records import Rollout
+from aurora_core.rotations import wrap_angle
+
+
+def final_position_in_initial_frame(rollout: Rollout) -> jax.Array:
+    """[B, 2] final (x, y), in the frame of the first recorded torso pose."""
+    offset = rollout.torso_position[:, -1, :2] - rollout.torso_position[:, 0, :2]
+    yaw0 = rollout.torso_euler[:, 0, 0]
+    cos, sin = jnp.cos(yaw0), jnp.sin(yaw0)
+    return jnp.stack([cos * offset[:, 0] + sin * offset[:, 1], -sin * offset[:, 0] + cos * offset[:, 1]], -1)
+
+
+def desired_heading(position: jax.Array) -> jax.Array:
+    """Heading at the end of the circular arc tangent to +x at the origin through (x, y)."""
+    return wrap_angle(2 * jnp.arctan2(position[..., 1], position[..., 0]))
+
+
+def orientation_error(position: jax.Array, yaw: jax.Array) -> jax.Array:
+    """Minus the absolute angle between the final heading and the arc's heading."""
+    return -jnp.abs(wrap_angle(yaw - desired_heading(position)))
+
+
+@dataclass(frozen=True)
+class NavigationTask:
+    """b_T = final (x, y) in the initial body frame; f = orientation error (<= 0)."""
+
+    name: str = "nav"
+    extent: float = 1.5
+    cells_per_axis: int = 50
+    default_target_size: int = 1500
+
+    @property
+    def descriptor_low(self) -> tuple[float, ...]:
+        return (-self.extent, -self.extent)
+
+    @property
+    def descriptor_high(self) -> tuple[float, ...]:
+        return (self.extent, self.extent)
+
+    @property
+    def grid_shape(self) -> tuple[int, ...]:
+        return (self.cells_per_axis, self.cells_per_axis)
+
+    def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
+        position = final_position_in_initial_frame(rollout)
+        yaw = rollout.torso_euler[:, -1, 0] - rollout.torso_euler[:, 0, 0]
+        return orientation_error(position, yaw), position

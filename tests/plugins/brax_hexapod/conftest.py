@@ -1,0 +1,57 @@
+"""Session-scoped rollouts: each distinct rollout function compiles once per session."""
+
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+import pytest
+
+from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+from aurora_plugins.mlp.controller import MLPController
+
+from .gaits import StandStill, TripodGait
+
+SCRIPTS = ("stand", "tripod", "nan")
+
+
+@dataclass(frozen=True)
+class ScriptedController:
+    """Picks a hand-written behaviour per policy, so one compile serves them all."""
+
+    input_size: int = 24
+    output_size: int = 12
+
+    def act(self, params, inputs, time):
+        behaviours = [
+            lambda: StandStill().act(None, inputs, time),
+            lambda: TripodGait().act(None, inputs, time),
+            lambda: jnp.full(12, jnp.nan),
+        ]
+        return jax.lax.switch(params, behaviours)
+
+
+@pytest.fixture(scope="session")
+def scripted_rollouts():
+    """Full 3 s episodes of every script, by name."""
+    rollout = jax.jit(lambda p: BraxHexapod().rollout(ScriptedController(), p))(
+        jnp.arange(len(SCRIPTS))
+    )
+    return {name: jax.tree.map(lambda x, i=i: x[i : i + 1], rollout) for i, name in enumerate(SCRIPTS)}
+
+
+@pytest.fixture(scope="session")
+def upside_down_rollout():
+    simulator = BraxHexapod(start_upside_down=True, episode_steps=25)
+    return jax.jit(lambda p: simulator.rollout(StandStill(), p))(jnp.zeros(1))
+
+
+@pytest.fixture(scope="session")
+def short_mlp_simulator():
+    return BraxHexapod(episode_steps=10, observation_every=5)
+
+
+@pytest.fixture(scope="session")
+def batched_mlp_rollout(short_mlp_simulator):
+    """A jitted batch-128 MLP rollout: the size that deadlocked jaxlib 0.10 (docs/hang.md)."""
+    controller = MLPController()
+    return jax.jit(lambda g: short_mlp_simulator.rollout(controller, controller.decode(g)))

@@ -1,0 +1,54 @@
+"""The rollout record: shapes, validity, determinism, and the jaxlib 0.10 deadlock guard."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from aurora_core.errors import ConfigError
+from aurora_plugins.brax_hexapod.simulator import BraxHexapod, is_valid
+from aurora_plugins.mlp.controller import MLPController
+
+
+def test_full_episode_observation_is_30_by_18():
+    assert BraxHexapod().observation_shape == (30, 18)
+    assert BraxHexapod().control_dt == pytest.approx(0.02)
+
+
+def test_record_shapes(scripted_rollouts):
+    rollout = scripted_rollouts["stand"]
+    assert rollout.joint_angles.shape == (1, 150, 18)
+    assert rollout.torso_quaternion.shape == (1, 150, 4)
+    assert rollout.foot_contact.shape == (1, 600, 6)
+    assert rollout.observation.shape == (1, 30, 18)
+
+
+def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(batched_mlp_rollout):
+    # pytest-timeout fails this test if the XLA CPU deadlock of docs/hang.md returns.
+    genotypes = jax.random.uniform(jax.random.PRNGKey(0), (128, MLPController().genotype_size))
+    first = jax.block_until_ready(batched_mlp_rollout(genotypes))
+    second = jax.block_until_ready(batched_mlp_rollout(genotypes))
+    for a, b in zip(jax.tree.leaves(first), jax.tree.leaves(second)):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    assert first.observation.shape == (128, 2, 18)
+    assert not np.allclose(np.asarray(first.joint_angles[0]), np.asarray(first.joint_angles[1]))
+
+
+def test_exploded_state_is_invalid():
+    calm = dict(q=jnp.zeros((5, 18)), position=jnp.zeros((5, 3)),
+                quaternion=jnp.ones((5, 4)), root_velocity=jnp.zeros((5, 6)))
+    assert bool(is_valid(**calm))
+    assert not bool(is_valid(**{**calm, "root_velocity": calm["root_velocity"].at[3, 0].set(1e3)}))
+    assert not bool(is_valid(**{**calm, "position": calm["position"].at[2, 2].set(50.0)}))
+    assert not bool(is_valid(**{**calm, "q": calm["q"].at[1, 4].set(jnp.inf)}))
+
+
+@pytest.mark.parametrize(
+    ("options", "fragment"),
+    [({"pipeline": "bullet"}, "valid pipelines: mjx, generalized, positional, spring"),
+     ({"episode_steps": 0}, "episode_steps must be a positive integer"),
+     ({"episode_steps": 151}, "must be a multiple of observation_every")],
+)
+def test_bad_options_are_named(options, fragment):
+    with pytest.raises(ConfigError, match=fragment):
+        BraxHexapod(**options)
