@@ -66,7 +66,8 @@ class RunConfig:
 
 
 PRESETS: dict[str, dict[str, Any]] = {
-    "quick": {"iterations": 100, "batch_size": 64, "log_every": 5},
+    # quick: about 6,600 evaluations in under 10 minutes on a 2-core CPU (docs/presets.md).
+    "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
 POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every")

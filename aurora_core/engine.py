@@ -1,16 +1,346 @@
-"""The AURORA run loop (not yet implemented: see issue 4)."""
+"""The AURORA loop: jitted chunks of iterations between host events.
+
+The jitted step owns the maths: select, vary, roll out, score with every task,
+describe, add, control the size, and every ``container_update_every`` iterations
+re-describe and re-add the whole container. The host loop owns time: logging,
+encoder training on its schedule (then re-encoding and rebuilding), and writing the
+run directory. All run state is one pytree, :class:`RunState`, PRNG key included.
+"""
 
 from __future__ import annotations
 
-from aurora_core.config import RunConfig
+import dataclasses
+import functools
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from flax import struct
+
+from aurora_core import metrics, rundir
+from aurora_core.assembly import Assembly, assemble
+from aurora_core.config import COMPONENT_KINDS, RunConfig
+from aurora_core.records import Evaluation
 from aurora_core.registry import Registry
+from aurora_core.schedule import encoder_update_iterations
+from aurora_core.watchdog import Watchdog
+
+CONTAINER_UPDATE_EVERY = 10  # T_C of the paper
+
+
+class RunState(struct.PyTreeNode):
+    archive: Any
+    encoder: Any
+    key: jax.Array
+    iteration: jax.Array  # int32: iterations completed
+    evaluations: jax.Array  # int32: policies evaluated, the initial population included
+
+
+@dataclass(frozen=True)
+class Engine:
+    """One configured AURORA (or HC / MeS) run; hashable, so its methods jit with it static."""
+
+    assembly: Assembly
+    batch_size: int
+    chunk_length: int
+    container_update_every: int = CONTAINER_UPDATE_EVERY
+
+    @property
+    def uses_encoder(self) -> bool:
+        return self.assembly.encoder is not None
+
+    # -- the maths (jit-safe) -------------------------------------------------
+    def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array, jax.Array]:
+        """Roll out genotypes [B, G]; score them with every task; describe them."""
+        a = self.assembly
+        rollout = a.simulator.rollout(a.controller, a.controller.decode(genotypes))
+        fitness, descriptors = {}, {}
+        for task in a.tasks:
+            fitness[task.name], descriptors[task.name] = task.evaluate(rollout)
+        evaluation = Evaluation(rollout.observation, fitness, descriptors, rollout.valid)
+        return evaluation, a.descriptor.describe(evaluation, encoder_state), fitness[a.task.name]
+
+    def describe_archive(self, archive, encoder_state) -> jax.Array:
+        return self.assembly.descriptor.describe(archive.evaluation, encoder_state)
+
+    def rebuild(self, archive, encoder_state):
+        return self.assembly.container.rebuild(archive, self.describe_archive(archive, encoder_state))
+
+    def step(self, state: RunState) -> RunState:
+        a = self.assembly
+        key, select_key, vary_key = jax.random.split(state.key, 3)
+        parents = a.selector.select(select_key, state.archive, self.batch_size)
+        offspring = a.variation.vary(vary_key, parents)
+        evaluation, descriptors, fitness = self.evaluate(offspring, state.encoder)
+        archive = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
+        archive = a.container.control_size(archive)
+        iteration = state.iteration + 1
+        archive = jax.lax.cond(
+            iteration % self.container_update_every == 0,
+            lambda arc: self.rebuild(arc, state.encoder),
+            lambda arc: arc,
+            archive,
+        )
+        return state.replace(
+            archive=archive, key=key, iteration=iteration,
+            evaluations=state.evaluations + self.batch_size,
+        )
+
+    @functools.partial(jax.jit, static_argnums=(0, 2))
+    def run_chunk(self, state: RunState, length: int) -> RunState:
+        return jax.lax.scan(lambda s, _: (self.step(s), None), state, None, length=length)[0]
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _evaluate_jit(self, genotypes, encoder_state):
+        return self.evaluate(genotypes, encoder_state)
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _describe_jit(self, archive, encoder_state):
+        return self.describe_archive(archive, encoder_state)
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _rebuild_jit(self, archive, encoder_state):
+        return self.rebuild(archive, encoder_state)
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _add_jit(self, archive, genotypes, descriptors, fitness, evaluation):
+        return self.assembly.container.add(archive, genotypes, descriptors, fitness, evaluation)
+
+    # -- host-side events ---------------------------------------------------------
+    def init(self, seed: int) -> RunState:
+        """Evaluate 2 x batch random genotypes, set l from their spread, and add them."""
+        a = self.assembly
+        key = jax.random.PRNGKey(seed)
+        key, encoder_key = jax.random.split(key)
+        encoder_state = (
+            a.encoder.init(encoder_key, a.simulator.observation_shape) if self.uses_encoder else None
+        )
+        batches = []
+        for _ in range(2):
+            key, genotype_key = jax.random.split(key)
+            genotypes = jax.random.uniform(
+                genotype_key, (self.batch_size, a.controller.genotype_size)
+            )
+            batches.append((genotypes, *self._evaluate_jit(genotypes, encoder_state)))
+        # Room for a full chunk of accepted offspring beyond the default capacity, so
+        # that ensure_room (and the recompilation a larger archive costs) stays rare.
+        capacity = a.container.initial_capacity + 2 * self.chunk_length * self.batch_size
+        archive = a.container.init(
+            a.controller.genotype_size, a.descriptor.dimension, batches[0][1], capacity
+        )
+        all_descriptors = jnp.concatenate([b[2] for b in batches])
+        all_valid = jnp.concatenate([b[1].valid for b in batches])
+        archive = a.container.calibrate(archive, all_descriptors, all_valid)
+        for genotypes, evaluation, descriptors, fitness in batches:
+            archive = self._add_jit(archive, genotypes, descriptors, fitness, evaluation)
+        return RunState(
+            archive=archive, encoder=encoder_state, key=key,
+            iteration=jnp.int32(0), evaluations=jnp.int32(2 * self.batch_size),
+        )
+
+    def update_encoder(self, state: RunState, first: bool) -> tuple[RunState, float]:
+        """Retrain on the stored observations, re-encode everything, rebuild the container."""
+        a = self.assembly
+        key, train_key = jax.random.split(state.key)
+        archive = state.archive
+        encoder_state, loss = a.encoder.train(
+            state.encoder, archive.evaluation.observation, archive.occupied, train_key
+        )
+        if first:
+            descriptors = self._describe_jit(archive, encoder_state)
+            archive = a.container.calibrate(archive, descriptors, archive.occupied)
+        archive = self._rebuild_jit(archive, encoder_state)
+        return state.replace(archive=archive, encoder=encoder_state, key=key), loss
+
+    def ensure_room(self, state: RunState, iterations: int) -> RunState:
+        """Grow the container before a chunk could fill it: no valid individual is dropped."""
+        archive = state.archive
+        needed = int(archive.size) + iterations * self.batch_size
+        if needed <= archive.capacity:
+            return state
+        return state.replace(archive=self.assembly.container.grow(archive, max(needed, 2 * archive.capacity)))
+
+
+def archive_arrays(state: RunState) -> dict[str, np.ndarray]:
+    """The archive.npz arrays of the run-directory contract, occupied slots only."""
+    archive = state.archive
+    size = int(archive.size)
+    arrays = {
+        "genotype": np.asarray(archive.genotypes[:size]),
+        "fitness": np.asarray(archive.fitness[:size]),
+        "descriptor": np.asarray(archive.descriptors[:size]),
+        "observation": np.asarray(archive.evaluation.observation[:size]),
+    }
+    for name, values in archive.evaluation.task_descriptor.items():
+        arrays[f"task_bd/{name}"] = np.asarray(values[:size])
+    for name, values in archive.evaluation.task_fitness.items():
+        arrays[f"task_fitness/{name}"] = np.asarray(values[:size])
+    return arrays
+
+
+def iteration_metrics(engine: Engine, state: RunState, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
+    record = {
+        "iteration": int(state.iteration),
+        "evaluations": int(state.evaluations),
+        "archive_size": int(state.archive.size),
+        "l": float(state.archive.threshold),
+        "max_fitness": float(arrays["fitness"].max()) if len(arrays["fitness"]) else None,
+    }
+    for task in engine.assembly.tasks:
+        record[f"coverage/{task.name}"] = metrics.coverage(
+            arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
+            task.descriptor_low, task.descriptor_high, task.grid_shape,
+        )
+    return record
+
+
+@dataclass
+class RunReport:
+    run_dir: Path
+    state: RunState
+    wall_s: float
+    records: list[dict[str, Any]]
+
+
+def chunk_length(log_every: int, container_update_every: int = CONTAINER_UPDATE_EVERY) -> int:
+    """Iterations per jitted chunk: every host event falls on a chunk boundary."""
+    return math.gcd(log_every, container_update_every)
+
+
+def run(
+    config: RunConfig,
+    assembly: Assembly,
+    run_dir: Path,
+    component_versions: dict[str, Any],
+    on_progress: Callable[[dict[str, Any]], None] | None = None,
+    watchdog: Watchdog | None = None,
+) -> RunReport:
+    """Run to ``config.iterations``, writing the run directory as it goes."""
+    from tensorboardX import SummaryWriter
+
+    length = chunk_length(config.log_every)
+    engine = Engine(assembly, config.batch_size, length)
+    rundir.write_config(run_dir, {
+        **config.to_dict(),
+        "target_size_resolved": assembly.container.target_size,
+        "components": component_versions,
+        "jax": jax.__version__,
+        "seed": config.seed,
+    })
+    writer = SummaryWriter(str(run_dir / rundir.TENSORBOARD))
+    watchdog = watchdog or Watchdog()
+    schedule = set(encoder_update_iterations(config.iterations)) if engine.uses_encoder else set()
+    started = time.monotonic()
+    records: list[dict[str, Any]] = []
+    encoder_loss = None
+
+    def wait(what, function, *args):
+        with watchdog.waiting(what):
+            return jax.block_until_ready(function(*args))
+
+    def images(state, arrays):
+        for task in assembly.tasks:
+            picture = metrics.grid_image(
+                arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
+                task.descriptor_low, task.descriptor_high, task.grid_shape,
+            )
+            writer.add_image(f"archive/{task.name}", picture, int(state.iteration), dataformats="HWC")
+
+    state = wait("the initial population (compiles the rollout)", engine.init, config.seed)
+    arrays = archive_arrays(state)
+    rundir.write_archive(run_dir, arrays)
+    try:
+        while int(state.iteration) < config.iterations:
+            steps = min(length, config.iterations - int(state.iteration))
+            state = engine.ensure_room(state, steps)
+            first, last = int(state.iteration) + 1, int(state.iteration) + steps
+            state = wait(f"iterations {first}-{last}", engine.run_chunk, state, steps)
+            iteration = int(state.iteration)
+            trained = iteration in schedule
+            if trained:
+                state, encoder_loss = wait(
+                    f"encoder training at iteration {iteration}", engine.update_encoder,
+                    state, iteration == min(schedule),
+                )
+            if iteration % config.log_every == 0 or trained or iteration == config.iterations:
+                arrays = archive_arrays(state)
+                record = iteration_metrics(engine, state, arrays)
+                if trained:
+                    record["encoder_loss"] = encoder_loss
+                elapsed = time.monotonic() - started
+                record["elapsed_s"] = round(elapsed, 3)
+                record["evals_per_s"] = round(record["evaluations"] / elapsed, 2)
+                rundir.append_metrics(run_dir, record)
+                for name, value in record.items():
+                    if name != "iteration" and isinstance(value, (int, float)):
+                        writer.add_scalar(name, value, iteration)
+                if trained:
+                    images(state, arrays)
+                rundir.write_archive(run_dir, arrays)
+                records.append(record)
+                if on_progress:
+                    on_progress({**record, "encoder_loss": encoder_loss})
+            if int(state.archive.dropped):
+                raise RuntimeError("the container dropped accepted individuals; this is a bug")
+    finally:
+        arrays = archive_arrays(state)
+        rundir.write_archive(run_dir, arrays)
+        images(state, arrays)
+        writer.close()
+    return RunReport(run_dir, state, time.monotonic() - started, records)
+
+
+def component_versions(config: RunConfig, registry: Registry) -> dict[str, Any]:
+    versions = {}
+    for key, name in dataclasses.asdict(config.components).items():
+        provider = registry.get(COMPONENT_KINDS[key], name).provider
+        versions[key] = {"name": name, "plugin": provider.plugin,
+                         "distribution": provider.distribution, "version": provider.version}
+    return versions
+
+
+def default_run_dir(config: RunConfig) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return Path("runs") / f"{stamp}-{config.components.task}-{config.components.descriptor}"
 
 
 def run_from_cli(config: RunConfig, registry: Registry) -> None:
-    """Report the validated, assembled components; the engine itself comes next."""
+    """Assemble, run with a progress bar, and print where the results are."""
     from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-    console = Console()
-    for key, name in vars(config.components).items():
-        console.print(f"{key:>11}: {name}")
-    console.print("components validated; the QD engine is not implemented yet, so nothing ran")
+    run_dir = rundir.prepare_run_directory(Path(config.out) if config.out else default_run_dir(config))
+    assembly = assemble(config, registry)
+    console = Console(stderr=True)
+    columns = (
+        TextColumn("[bold]AURORA[/bold] {task.completed}/{task.total} it"), BarColumn(),
+        TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(),
+        TextColumn("archive {task.fields[size]}  l {task.fields[l]}  loss {task.fields[loss]}"),
+    )
+    with Progress(*columns, console=console) as progress:
+        bar = progress.add_task("run", total=config.iterations, size=0, l="-", loss="-")
+
+        def on_progress(record):
+            loss = record.get("encoder_loss")
+            progress.update(
+                bar, completed=record["iteration"], size=record["archive_size"],
+                l=f"{record['l']:.3g}", loss="-" if loss is None else f"{loss:.4f}",
+            )
+
+        try:
+            report = run(config, assembly, run_dir, component_versions(config, registry), on_progress)
+        except KeyboardInterrupt:
+            console.print(f"interrupted: the archive so far is saved in {run_dir}")
+            raise SystemExit(130) from None
+    last = report.records[-1] if report.records else {}
+    console.print(
+        f"done in {report.wall_s:.0f} s: archive of {int(report.state.archive.size)} policies, "
+        + ", ".join(f"{k} {v}" for k, v in last.items() if k.startswith("coverage/"))
+        + f"; results in {run_dir}"
+    )

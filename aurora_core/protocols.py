@@ -59,13 +59,15 @@ class Task(Protocol):
 
 @runtime_checkable
 class Encoder(Protocol):
-    """Learns a latent code [B, latent_dim] of observations [B, T, S]."""
+    """Learns a latent code [B, latent_dim] of observations [B, T, S]; trains on the host."""
 
     latent_dim: int
 
     def init(self, key: PRNGKey, observation_shape: tuple[int, int]) -> PyTree: ...
 
-    def train(self, state: PyTree, observations: Array, key: PRNGKey) -> tuple[PyTree, float]: ...
+    def train(
+        self, state: PyTree, observations: Array, valid: Array, key: PRNGKey
+    ) -> tuple[PyTree, float]: ...
 
     def encode(self, state: PyTree, observations: Array) -> Array: ...
 
@@ -84,9 +86,14 @@ class Descriptor(Protocol):
 class Container(Protocol):
     """Holds the population and decides, novelty-first, which offspring enter it."""
 
+    target_size: int
+    initial_capacity: int
+
     def init(
-        self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, target_size: int
+        self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
     ) -> PyTree: ...
+
+    def calibrate(self, state: PyTree, descriptors: Array, valid: Array) -> PyTree: ...
 
     def add(
         self,
@@ -100,6 +107,8 @@ class Container(Protocol):
     def rebuild(self, state: PyTree, descriptors: Array) -> PyTree: ...
 
     def control_size(self, state: PyTree) -> PyTree: ...
+
+    def grow(self, state: PyTree, capacity: int) -> PyTree: ...
 
 
 @runtime_checkable

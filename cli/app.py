@@ -102,6 +102,30 @@ def run(
         fail(str(error))
 
 
+@app.command()
+def show(
+    source: Annotated[Path, typer.Argument(help="A run directory, or a genotype .npy file.")],
+    out: Annotated[Path, typer.Option(help="HTML file to write.")],
+    index: Annotated[Optional[int], typer.Option(help="Which policy of the archive.")] = None,
+    best: Annotated[bool, typer.Option("--best", help="The fittest policy for --task.")] = False,
+    task: Annotated[Name, typer.Option(help="Task whose fitness --best uses (default: the run's).")] = None,
+) -> None:
+    """Render one policy's episode to an interactive HTML viewer (brax.io.html)."""
+    from aurora_core.show import choose_genotype, render_policy
+
+    try:
+        if out.exists():
+            raise AuroraError(f"{str(out)!r} already exists; choose another --out")
+        if best and index is not None:
+            raise AuroraError("give either --index or --best, not both")
+        genotype, stored = choose_genotype(source, index, best, task)
+        page = render_policy(genotype, stored, _load_registry())
+    except AuroraError as error:
+        fail(str(error))
+    out.write_text(page)
+    typer.echo(f"wrote {out}")
+
+
 def main() -> None:
     """Console-script entry point."""
     app()

@@ -89,7 +89,23 @@ class BraxHexapod:
         return float(load_system(self.pipeline).opt.timestep) * self.substeps
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout:
-        return jax.vmap(functools.partial(self._rollout_one, controller))(params)
+        simulate = functools.partial(self._simulate, controller, record_links=False)
+        return jax.vmap(lambda p: simulate(p)[0])(params)
+
+    def render_html(self, controller: Controller, params: PyTree) -> str:
+        """An interactive brax.io.html page of one policy's episode (unbatched params)."""
+        from types import SimpleNamespace
+
+        from brax.base import Transform
+        from brax.io import html
+
+        simulate = jax.jit(functools.partial(self._simulate, controller, record_links=True))
+        _, (positions, rotations) = simulate(params)
+        frames = [
+            SimpleNamespace(x=Transform(pos=positions[t], rot=rotations[t]))
+            for t in range(positions.shape[0])
+        ]
+        return html.render(load_system(self.pipeline), frames, colab=False)
 
     def initial_state(self):
         system = load_system(self.pipeline)
@@ -99,7 +115,8 @@ class BraxHexapod:
             q = q.at[3:7].set(jnp.array([0.0, 1.0, 0.0, 0.0]))  # half a turn about x
         return pipeline.init(system, q, jnp.zeros(system.qd_size()))
 
-    def _rollout_one(self, controller: Controller, params: PyTree) -> Rollout:
+    def _simulate(self, controller: Controller, params: PyTree, record_links: bool):
+        """One episode: its Rollout record, and every link's pose per control step if asked."""
         system = load_system(self.pipeline)
         pipeline = importlib.import_module(f"brax.{self.pipeline}.pipeline")
         tibia_links = jnp.array([system.link_names.index(f"{leg}_tibia") for leg in LEGS])
@@ -131,9 +148,10 @@ class BraxHexapod:
                 lambda s, _: physics_step(s, targets), state, None, length=self.substeps
             )
             record = (state.q[7:], state.qd[6:], state.q[:3], state.q[3:7], state.qd[:6], contacts)
-            return state, record
+            links = (state.x.pos, state.x.rot) if record_links else None
+            return state, (record, links)
 
-        _, (q, qd, position, quaternion, root_velocity, contacts) = jax.lax.scan(
+        _, ((q, qd, position, quaternion, root_velocity, contacts), links) = jax.lax.scan(
             control_step, self.initial_state(), jnp.arange(self.episode_steps)
         )
         euler = quaternion_to_euler_zyx(quaternion)
@@ -141,7 +159,7 @@ class BraxHexapod:
         observation = jnp.concatenate(
             [q[sampled][:, controlled], position[sampled], euler[sampled]], axis=1
         )
-        return Rollout(
+        rollout = Rollout(
             joint_angles=q,
             joint_velocities=qd,
             torso_position=position,
@@ -151,3 +169,4 @@ class BraxHexapod:
             observation=jnp.nan_to_num(observation),
             valid=is_valid(q, position, quaternion, root_velocity),
         )
+        return rollout, links

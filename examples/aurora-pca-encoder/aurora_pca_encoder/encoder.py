@@ -24,15 +24,20 @@ class PCAEncoder:
         eye = jnp.eye(features, self.latent_dim)
         return PCAState(jnp.zeros(features), jnp.ones(features), eye)
 
-    def train(self, state: PCAState, observations: jax.Array, key: jax.Array) -> tuple[PCAState, float]:
+    def train(
+        self, state: PCAState, observations: jax.Array, valid: jax.Array, key: jax.Array
+    ) -> tuple[PCAState, float]:
+        """Principal axes of the valid rows of [C, T, S]; returns the reconstruction MSE."""
         flat = observations.reshape(observations.shape[0], -1)
-        mean = flat.mean(axis=0)
-        scale = flat.std(axis=0) + 1e-3
-        standardised = (flat - mean) / scale
+        weights = valid.astype(flat.dtype)[:, None]
+        count = jnp.maximum(weights.sum(), 1.0)
+        mean = (flat * weights).sum(0) / count
+        scale = jnp.sqrt((((flat - mean) * weights) ** 2).sum(0) / count) + 1e-3
+        standardised = (flat - mean) / scale * weights
         _, _, vt = jnp.linalg.svd(standardised, full_matrices=False)
         components = vt[: self.latent_dim].T
-        reconstruction = standardised @ components @ components.T
-        loss = float(jnp.mean((standardised - reconstruction) ** 2))
+        residual = standardised - standardised @ components @ components.T
+        loss = float(jnp.sum(residual**2) / (count * flat.shape[1]))
         return PCAState(mean, scale, components), loss
 
     def encode(self, state: PCAState, observations: jax.Array) -> jax.Array:

@@ -7,7 +7,6 @@ import jax.numpy as jnp
 import pytest
 
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
-from aurora_plugins.mlp.controller import MLPController
 
 from .gaits import StandStill, TripodGait
 
@@ -43,15 +42,3 @@ def scripted_rollouts():
 def upside_down_rollout():
     simulator = BraxHexapod(start_upside_down=True, episode_steps=25)
     return jax.jit(lambda p: simulator.rollout(StandStill(), p))(jnp.zeros(1))
-
-
-@pytest.fixture(scope="session")
-def short_mlp_simulator():
-    return BraxHexapod(episode_steps=10, observation_every=5)
-
-
-@pytest.fixture(scope="session")
-def batched_mlp_rollout(short_mlp_simulator):
-    """A jitted batch-128 MLP rollout: the size that deadlocked jaxlib 0.10 (docs/hang.md)."""
-    controller = MLPController()
-    return jax.jit(lambda g: short_mlp_simulator.rollout(controller, controller.decode(g)))

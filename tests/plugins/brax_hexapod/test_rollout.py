@@ -7,7 +7,6 @@ import pytest
 
 from aurora_core.errors import ConfigError
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod, is_valid
-from aurora_plugins.mlp.controller import MLPController
 
 
 def test_full_episode_observation_is_30_by_18():
@@ -23,14 +22,15 @@ def test_record_shapes(scripted_rollouts):
     assert rollout.observation.shape == (1, 30, 18)
 
 
-def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(batched_mlp_rollout):
+def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(
+    batched_mlp_rollout, random_genotypes, random_policy_rollout
+):
     # pytest-timeout fails this test if the XLA CPU deadlock of docs/hang.md returns.
-    genotypes = jax.random.uniform(jax.random.PRNGKey(0), (128, MLPController().genotype_size))
-    first = jax.block_until_ready(batched_mlp_rollout(genotypes))
-    second = jax.block_until_ready(batched_mlp_rollout(genotypes))
+    first = random_policy_rollout
+    second = jax.block_until_ready(batched_mlp_rollout(random_genotypes))
     for a, b in zip(jax.tree.leaves(first), jax.tree.leaves(second)):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
-    assert first.observation.shape == (128, 2, 18)
+    assert first.observation.shape == (128, 30, 18)
     assert not np.allclose(np.asarray(first.joint_angles[0]), np.asarray(first.joint_angles[1]))
 
 

@@ -1,0 +1,69 @@
+"""QD metrics on the host: coverage given minimum performance, and archive pictures."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[float],
+               grid_shape: Sequence[int]) -> np.ndarray:
+    """[N, k] descriptors to [N, k] integer cell indices, clipped into the grid."""
+    low, high, shape = np.asarray(low), np.asarray(high), np.asarray(grid_shape)
+    scaled = (np.asarray(descriptors) - low) / (high - low) * shape
+    return np.clip(np.floor(scaled), 0, shape - 1).astype(np.int64)
+
+
+def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape,
+             min_fitness: float = -np.inf) -> int:
+    """Number of grid cells holding at least one policy with fitness > ``min_fitness``."""
+    keep = np.asarray(fitness) > min_fitness
+    if not keep.any():
+        return 0
+    cells = grid_cells(np.asarray(descriptors)[keep], low, high, grid_shape)
+    return int(np.unique(np.ravel_multi_index(cells.T, tuple(grid_shape))).size)
+
+
+def coverage_curve(descriptors, fitness, low, high, grid_shape, thresholds) -> list[int]:
+    """Coverage for each minimum performance in ``thresholds`` (the paper's figure 2)."""
+    return [coverage(descriptors, fitness, low, high, grid_shape, t) for t in thresholds]
+
+
+def grid_image(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape,
+               pixels_per_cell: int = 4) -> np.ndarray:
+    """An HWC uint8 picture of the archive in a task's grid, each cell coloured by best fitness.
+
+    Grids of more than two axes are nested as in Cully et al. (2015): even axes across,
+    odd axes down, so the 6-D duty-factor grid of 5 bins becomes 125 x 125 cells.
+    """
+    shape = tuple(grid_shape)
+    cells = grid_cells(descriptors, low, high, shape)
+    across, down = list(range(0, len(shape), 2)), list(range(1, len(shape), 2))
+    width = int(np.prod([shape[a] for a in across]))
+    height = int(np.prod([shape[a] for a in down])) if down else 1
+    x = np.ravel_multi_index(cells[:, across].T, [shape[a] for a in across]) if len(cells) else []
+    y = np.ravel_multi_index(cells[:, down].T, [shape[a] for a in down]) if down and len(cells) else np.zeros(len(cells), int)
+    best = np.full((height, width), -np.inf)
+    np.maximum.at(best, (np.asarray(y, int), np.asarray(x, int)), np.asarray(fitness, float))
+    image = np.full((height, width, 3), 255, np.uint8)
+    filled = np.isfinite(best)
+    if filled.any():
+        values = best[filled]
+        span = values.max() - values.min()
+        image[filled] = _viridis((values - values.min()) / span if span > 0 else np.ones_like(values))
+    image = np.flipud(image)  # the second descriptor axis grows upwards
+    return image.repeat(pixels_per_cell, 0).repeat(pixels_per_cell, 1)
+
+
+_VIRIDIS_STOPS = np.array(
+    [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float
+)
+
+
+def _viridis(t: np.ndarray) -> np.ndarray:
+    position = np.clip(t, 0, 1) * (len(_VIRIDIS_STOPS) - 1)
+    lower = np.minimum(position.astype(int), len(_VIRIDIS_STOPS) - 2)
+    fraction = (position - lower)[:, None]
+    colours = _VIRIDIS_STOPS[lower] * (1 - fraction) + _VIRIDIS_STOPS[lower + 1] * fraction
+    return colours.astype(np.uint8)

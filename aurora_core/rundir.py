@@ -1,0 +1,72 @@
+"""The run directory contract (docs/run-directory.md): writing it and reading it back.
+
+    config.json     resolved configuration, component names and versions, seed
+    archive.npz     the container: genotype, fitness, descriptor, observation,
+                    task_bd/<t>, task_fitness/<t> for every installed task t
+    metrics.jsonl   one JSON object per logged iteration
+    tb/             TensorBoard event files
+
+Every file is written whole (to a temporary name, then renamed) or appended line by
+line, so a run killed at any moment leaves a readable directory behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aurora_core.errors import ConfigError
+
+CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.jsonl", "tb"
+
+
+def prepare_run_directory(path: Path) -> Path:
+    """Create ``path`` for a new run; refuse one that already holds anything."""
+    if path.exists() and (not path.is_dir() or any(path.iterdir())):
+        raise ConfigError(
+            f"run directory {str(path)!r} already exists and is not empty; "
+            "choose a new --out so that no earlier run is overwritten"
+        )
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def _replace_atomically(path: Path, write) -> None:
+    temporary = path.with_name(f".{path.name}.partial")
+    with open(temporary, "wb") as handle:
+        write(handle)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(temporary, path)
+
+
+def write_config(run_dir: Path, config: dict[str, Any]) -> None:
+    _replace_atomically(run_dir / CONFIG, lambda h: h.write(json.dumps(config, indent=2).encode()))
+
+
+def append_metrics(run_dir: Path, record: dict[str, Any]) -> None:
+    with open(run_dir / METRICS, "a") as handle:
+        handle.write(json.dumps(record) + "\n")
+        handle.flush()
+
+
+def write_archive(run_dir: Path, arrays: dict[str, np.ndarray]) -> None:
+    _replace_atomically(run_dir / ARCHIVE, lambda h: np.savez_compressed(h, **arrays))
+
+
+def read_archive(run_dir: Path) -> dict[str, np.ndarray]:
+    with np.load(Path(run_dir) / ARCHIVE) as data:
+        return {name: data[name] for name in data.files}
+
+
+def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
+    lines = (Path(run_dir) / METRICS).read_text().splitlines()
+    return [json.loads(line) for line in lines if line.strip()]
+
+
+def read_config(run_dir: Path) -> dict[str, Any]:
+    return json.loads((Path(run_dir) / CONFIG).read_text())

@@ -1,0 +1,80 @@
+"""Time one batched add into the unstructured container; JSON out.
+
+    python benchmarks/container_add.py --out benchmarks/results/container_add.json
+
+Goal (issue 4): adding 128 into a container of capacity 10,000 at d = 10 takes at most
+20 ms on the 2-core CPU. Memory stays O(B N d): peak RSS is reported per size.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import resource
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from aurora_core.records import Evaluation  # noqa: E402
+from aurora_plugins.containers.unstructured import UnstructuredContainer  # noqa: E402
+
+
+def evaluation(count: int) -> Evaluation:
+    return Evaluation(jnp.zeros((count, 30, 18)), {"t": jnp.zeros(count)},
+                      {"t": jnp.zeros((count, 2))}, jnp.ones(count, bool))
+
+
+def measure(capacity: int, batch: int, dimension: int, repeats: int) -> dict:
+    container = UnstructuredContainer(target_size=capacity // 2)
+    state = container.init(308, dimension, evaluation(1), capacity)
+    key = jax.random.PRNGKey(0)
+    fill = jax.random.normal(key, (capacity - batch, dimension))
+    state = state.replace(
+        descriptors=state.descriptors.at[: capacity - batch].set(fill),
+        fitness=state.fitness.at[: capacity - batch].set(0.0),
+        size=jnp.int32(capacity - batch), threshold=jnp.float32(0.5),
+    )
+    add = jax.jit(container.add)
+    batch_args = (jnp.zeros((batch, 308)), jax.random.normal(jax.random.PRNGKey(1), (batch, dimension)),
+                  jnp.zeros(batch), evaluation(batch))
+    start = time.perf_counter()
+    jax.block_until_ready(add(state, *batch_args))
+    compile_s = time.perf_counter() - start
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        jax.block_until_ready(add(state, *batch_args))
+        times.append(time.perf_counter() - start)
+    return {"capacity": capacity, "batch": batch, "d": dimension, "compile_s": round(compile_s, 2),
+            "add_ms_median": round(1000 * statistics.median(times), 2),
+            "add_ms_min": round(1000 * min(times), 2),
+            "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--capacities", nargs="+", type=int, default=[1024, 2048, 5000, 10000])
+    parser.add_argument("--batch", type=int, default=128)
+    parser.add_argument("--dimension", type=int, default=10)
+    parser.add_argument("--repeats", type=int, default=20)
+    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/container_add.json")
+    args = parser.parse_args()
+    results = {"machine": f"{platform.machine()}, {__import__('os').cpu_count()} CPUs",
+               "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__, "runs": []}
+    for capacity in args.capacities:
+        results["runs"].append(measure(capacity, args.batch, args.dimension, args.repeats))
+        print(json.dumps(results["runs"][-1]), flush=True)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(results, indent=2))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,199 @@
+"""The unstructured archive of AURORA with container-size control (REFERENCE.md rules).
+
+Storage is compact: slots [0, size) are occupied, in insertion order. Candidates are
+added one after another inside a ``lax.scan``, each compared with every stored
+descriptor, so memory is O(capacity * d) and time O(B * capacity * d).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from aurora_core.errors import ConfigError
+from aurora_core.records import Evaluation
+
+
+class ArchiveState(struct.PyTreeNode):
+    genotypes: jax.Array  # [C, G]
+    descriptors: jax.Array  # [C, d]
+    fitness: jax.Array  # [C]
+    evaluation: Evaluation  # leaves [C, ...]
+    size: jax.Array  # int32 scalar
+    threshold: jax.Array  # float32 scalar: the novelty threshold l
+    dropped: jax.Array  # int32 scalar: accepted candidates that found no free slot
+
+    @property
+    def capacity(self) -> int:
+        return self.fitness.shape[0]
+
+    @property
+    def occupied(self) -> jax.Array:
+        return jnp.arange(self.capacity) < self.size
+
+
+def _first_slots(tree, count: int):
+    return jax.tree.map(lambda x: jnp.zeros((count, *x.shape[1:]), x.dtype), tree)
+
+
+@dataclass(frozen=True)
+class UnstructuredContainer:
+    """Novelty threshold l, k-nearest novelty, eps-tolerant replacement, size control.
+
+    ``size_gain`` is K of l <- l (1 - K (N_target - |C|)); by default K = 0.025 / N_target,
+    which is the original's K = 5e-6 at N_target = 5,000 for every target.
+    """
+
+    target_size: int = 5000
+    capacity: int | None = None
+    k: int = 15
+    eps: float = 0.1
+    size_gain: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.target_size < 2:
+            raise ConfigError(f"target_size must be at least 2, got {self.target_size}")
+        if self.capacity is not None and self.capacity <= self.target_size:
+            raise ConfigError(
+                f"capacity ({self.capacity}) must be above target_size ({self.target_size}); "
+                "leave it unset to get twice the target"
+            )
+
+    @property
+    def initial_capacity(self) -> int:
+        return self.capacity if self.capacity is not None else 2 * self.target_size
+
+    @property
+    def gain(self) -> float:
+        return self.size_gain if self.size_gain is not None else 0.025 / self.target_size
+
+    def init(
+        self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
+    ) -> ArchiveState:
+        """An empty archive of ``capacity`` slots; ``evaluation`` gives leaf shapes and dtypes."""
+        return ArchiveState(
+            genotypes=jnp.zeros((capacity, genotype_size)),
+            descriptors=jnp.zeros((capacity, descriptor_size)),
+            fitness=jnp.full((capacity,), -jnp.inf),
+            evaluation=_first_slots(evaluation, capacity),
+            size=jnp.int32(0),
+            threshold=jnp.float32(1.0),
+            dropped=jnp.int32(0),
+        )
+
+    def grow(self, state: ArchiveState, capacity: int) -> ArchiveState:
+        """The same archive with room for ``capacity`` individuals (host side)."""
+        extra = capacity - state.capacity
+
+        def pad(x, fill=0):
+            return jnp.concatenate([x, jnp.full((extra, *x.shape[1:]), fill, x.dtype)])
+
+        return state.replace(
+            genotypes=pad(state.genotypes), descriptors=pad(state.descriptors),
+            fitness=pad(state.fitness, -jnp.inf), evaluation=jax.tree.map(pad, state.evaluation),
+        )
+
+    def calibrate(self, state: ArchiveState, descriptors: jax.Array, valid: jax.Array) -> ArchiveState:
+        """l = 0.5 (V / N_target)^(1/d), V the volume of the descriptors' principal extents."""
+        weights = valid.astype(jnp.float32)[:, None]
+        count = jnp.maximum(weights.sum(), 1.0)
+        centred = (descriptors - (descriptors * weights).sum(0) / count) * weights
+        _, _, axes = jnp.linalg.svd(centred, full_matrices=False)
+        projected = centred @ axes.T
+        high = jnp.where(weights > 0, projected, -jnp.inf).max(0)
+        low = jnp.where(weights > 0, projected, jnp.inf).min(0)
+        extents = jnp.clip(high - low, 1e-6, None)
+        dimension = descriptors.shape[1]
+        log_volume = jnp.sum(jnp.log(extents)) - jnp.log(float(self.target_size))
+        return state.replace(threshold=0.5 * jnp.exp(log_volume / dimension))
+
+    def add(
+        self,
+        state: ArchiveState,
+        genotypes: jax.Array,
+        descriptors: jax.Array,
+        fitness: jax.Array,
+        evaluation: Evaluation,
+    ) -> ArchiveState:
+        """Add a batch, one candidate after another; invalid ones never enter."""
+        candidates = (genotypes, descriptors, fitness, evaluation)
+        state, _ = jax.lax.scan(self._add_one, state, candidates)
+        return state
+
+    def _add_one(self, state: ArchiveState, candidate):
+        genotype, descriptor, fitness, evaluation = candidate
+        threshold = state.threshold
+        occupied = state.occupied
+        distances = jnp.where(occupied, jnp.linalg.norm(state.descriptors - descriptor, axis=1), jnp.inf)
+        k = min(self.k, state.capacity - 1)
+        nearest_negated, nearest_index = jax.lax.top_k(-distances, k + 1)
+        nearest = -nearest_negated
+        nn = nearest_index[0]
+
+        def mean_finite(values):
+            finite = jnp.isfinite(values)
+            return jnp.where(finite, values, 0.0).sum() / jnp.maximum(finite.sum(), 1)
+
+        novelty = mean_finite(nearest[:k])
+        nn_distances = jnp.where(
+            occupied, jnp.linalg.norm(state.descriptors - state.descriptors[nn], axis=1), jnp.inf
+        )
+        nn_neighbours = -jax.lax.top_k(-nn_distances, k + 1)[0][1:]  # [0] is nn itself
+        nn_novelty = mean_finite(nn_neighbours)
+        nn_fitness = state.fitness[nn]
+
+        valid = evaluation.valid & jnp.all(jnp.isfinite(descriptor)) & jnp.isfinite(fitness)
+        novel = (state.size == 0) | (nearest[0] > threshold)
+        crowded = nearest[1] < (1 - self.eps) * threshold
+        better = (
+            (fitness >= (1 - jnp.sign(nn_fitness) * self.eps) * nn_fitness)
+            & (novelty >= (1 - jnp.sign(nn_novelty) * self.eps) * nn_novelty)
+            & ((fitness - nn_fitness) * jnp.abs(nn_novelty) > -(novelty - nn_novelty) * jnp.abs(nn_fitness))
+        )
+        insert = valid & novel
+        replace = valid & ~novel & ~crowded & better
+        has_room = state.size < state.capacity
+        slot = jnp.where(insert, jnp.minimum(state.size, state.capacity - 1), nn)
+        write = replace | (insert & has_room)
+
+        def put(stored, value):
+            return stored.at[slot].set(jnp.where(write, value, stored[slot]))
+
+        state = state.replace(
+            genotypes=put(state.genotypes, genotype),
+            descriptors=put(state.descriptors, descriptor),
+            fitness=put(state.fitness, fitness),
+            evaluation=jax.tree.map(put, state.evaluation, evaluation),
+            size=state.size + (insert & has_room).astype(jnp.int32),
+            dropped=state.dropped + (insert & ~has_room).astype(jnp.int32),
+        )
+        return state, None
+
+    def rebuild(self, state: ArchiveState, descriptors: jax.Array) -> ArchiveState:
+        """Empty the archive and re-add every stored individual under new descriptors, l (1 - eps).
+
+        Only the ``size`` occupied slots are visited (a dynamic loop), so a rebuild costs
+        O(size * capacity * d), not O(capacity^2 * d).
+        """
+        empty = state.replace(
+            size=jnp.int32(0), threshold=state.threshold * (1 - self.eps),
+            fitness=jnp.full_like(state.fitness, -jnp.inf),
+        )
+
+        def re_add(i, archive):
+            candidate = jax.tree.map(
+                lambda x: x[i], (state.genotypes, descriptors, state.fitness, state.evaluation)
+            )
+            return self._add_one(archive, candidate)[0]
+
+        rebuilt = jax.lax.fori_loop(0, state.size, re_add, empty)
+        return rebuilt.replace(threshold=state.threshold)
+
+    def control_size(self, state: ArchiveState) -> ArchiveState:
+        """l <- l (1 - K (N_target - |C|)): a container below target lowers its threshold."""
+        factor = 1 - self.gain * (self.target_size - state.size.astype(jnp.float32))
+        # The floor only guards a user-set size_gain against a negative threshold.
+        return state.replace(threshold=state.threshold * jnp.maximum(factor, 0.5))

@@ -1,0 +1,75 @@
+"""HC-x, MeS and AURORA's latent descriptor.
+
+Every descriptor factory is called with the keywords ``task``, ``encoder`` and
+``observation_shape`` (plus its own options) and keeps what it needs. Context it does
+not need is an ``InitVar``, so ``descriptor.encoder`` is None for HC and MeS and the
+engine trains no encoder for them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import InitVar, dataclass
+
+import jax
+
+from aurora_core.errors import ConfigError
+from aurora_core.protocols import Encoder, Task
+from aurora_core.records import Evaluation
+
+
+@dataclass(frozen=True)
+class HandCodedDescriptor:
+    """HC-x: the task descriptor of task x (by default the run's task)."""
+
+    task: Task
+    encoder: InitVar[Encoder | None] = None
+    observation_shape: InitVar[tuple[int, int] | None] = None
+
+    def __post_init__(self, encoder, observation_shape) -> None:
+        pass
+
+    @property
+    def dimension(self) -> int:
+        return len(self.task.descriptor_low)
+
+    def describe(self, evaluation: Evaluation, encoder_state) -> jax.Array:
+        return evaluation.task_descriptor[self.task.name]
+
+
+@dataclass(frozen=True)
+class MeanStreamsDescriptor:
+    """MeS: the time average of each observation stream (18-D for the hexapod)."""
+
+    observation_shape: tuple[int, int]
+    task: InitVar[Task | None] = None
+    encoder: InitVar[Encoder | None] = None
+
+    def __post_init__(self, task, encoder) -> None:
+        pass
+
+    @property
+    def dimension(self) -> int:
+        return self.observation_shape[1]
+
+    def describe(self, evaluation: Evaluation, encoder_state) -> jax.Array:
+        return evaluation.observation.mean(axis=1)
+
+
+@dataclass(frozen=True)
+class LatentDescriptor:
+    """AURORA: the encoder's latent code of the observation."""
+
+    encoder: Encoder | None = None
+    task: InitVar[Task | None] = None
+    observation_shape: InitVar[tuple[int, int] | None] = None
+
+    def __post_init__(self, task, observation_shape) -> None:
+        if self.encoder is None:
+            raise ConfigError("descriptor 'ae' needs an encoder; choose one with --encoder")
+
+    @property
+    def dimension(self) -> int:
+        return self.encoder.latent_dim
+
+    def describe(self, evaluation: Evaluation, encoder_state) -> jax.Array:
+        return self.encoder.encode(encoder_state, evaluation.observation)

@@ -1,0 +1,186 @@
+"""The paper's auto-encoder: two Conv1d(128, k=3), dense 256, latent; mirrored decoder.
+
+Strides of 2 take the 30 time steps to 15 and 8 in the encoder; the decoder's three
+transposed convolutions (128, 128 and 18 filters) take 2 steps back to 4, 8 and 32,
+cropped to 30. Training follows the original: per-feature standardisation over the
+stored observations only, Adam (b1 0.9, b2 0.999, lr 1e-3), weights kept between
+trainings with a fresh optimiser, a 75/25 split above 500 samples, and early stopping
+once the validation loss has not improved for ``patience`` epochs.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import flax.linen as nn
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+from flax import struct
+
+from aurora_core.errors import ConfigError
+
+
+class AutoEncoderNetwork(nn.Module):
+    latent_dim: int
+    observation_shape: tuple[int, int]
+
+    def setup(self) -> None:
+        self.encoder_layers = [
+            nn.Conv(128, (3,), strides=(2,), padding="SAME"),
+            nn.Conv(128, (3,), strides=(2,), padding="SAME"),
+        ]
+        self.encoder_dense = nn.Dense(256)
+        self.latent = nn.Dense(self.latent_dim)
+        self.decoder_dense = nn.Dense(256)
+        self.decoder_layers = [
+            nn.ConvTranspose(128, (3,), strides=(2,), padding="SAME"),
+            nn.ConvTranspose(128, (3,), strides=(2,), padding="SAME"),
+            nn.ConvTranspose(self.observation_shape[1], (3,), strides=(4,), padding="SAME"),
+        ]
+
+    def encode(self, x: jax.Array) -> jax.Array:
+        for layer in self.encoder_layers:
+            x = nn.relu(layer(x))
+        x = nn.relu(self.encoder_dense(x.reshape(x.shape[0], -1)))
+        return self.latent(x)
+
+    def decode(self, z: jax.Array) -> jax.Array:
+        x = nn.relu(self.decoder_dense(z)).reshape(z.shape[0], 2, 128)
+        for layer in self.decoder_layers[:-1]:
+            x = nn.relu(layer(x))
+        return self.decoder_layers[-1](x)[:, : self.observation_shape[0]]
+
+    def __call__(self, x: jax.Array) -> jax.Array:
+        return self.decode(self.encode(x))
+
+
+class AutoEncoderState(struct.PyTreeNode):
+    params: dict
+    mean: jax.Array  # [T, S] feature means over the last training set
+    scale: jax.Array  # [T, S] feature std + 1e-3
+
+
+@dataclass(frozen=True)
+class ConvAutoEncoder:
+    latent_dim: int = 10
+    learning_rate: float = 1e-3
+    batch_size: int = 64
+    max_epochs: int = 100
+    patience: int = 5
+    split_above: int = 500
+    train_fraction: float = 0.75
+
+    def __post_init__(self) -> None:
+        for name in ("latent_dim", "batch_size", "max_epochs", "patience"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
+
+    def _network(self, observation_shape: tuple[int, int]) -> AutoEncoderNetwork:
+        return AutoEncoderNetwork(self.latent_dim, tuple(observation_shape))
+
+    def init(self, key: jax.Array, observation_shape: tuple[int, int]) -> AutoEncoderState:
+        if observation_shape[0] > 32:
+            raise ConfigError(
+                f"conv-ae decodes at most 32 samples per stream, got {observation_shape[0]}; "
+                "sample the observation less often (observation_every)"
+            )
+        params = self._network(observation_shape).init(key, jnp.zeros((1, *observation_shape)))
+        return AutoEncoderState(params, jnp.zeros(observation_shape), jnp.ones(observation_shape))
+
+    def encode(self, state: AutoEncoderState, observations: jax.Array) -> jax.Array:
+        network = self._network(observations.shape[1:])
+        standardised = (observations - state.mean) / state.scale
+        return network.apply(state.params, standardised, method=AutoEncoderNetwork.encode)
+
+    def reconstruction_loss(self, state: AutoEncoderState, observations: jax.Array, valid: jax.Array) -> float:
+        """Mean squared error over the valid observations, in standardised units."""
+        _, loss_of, _ = _training_functions(self, tuple(observations.shape[1:]))
+        return float(loss_of(state.params, (observations - state.mean) / state.scale, valid))
+
+    def train(
+        self, state: AutoEncoderState, observations: jax.Array, valid: jax.Array, key: jax.Array
+    ) -> tuple[AutoEncoderState, float]:
+        """Fit the stored observations [C, T, S] where ``valid``; returns the validation loss."""
+        observations, valid = _compact(observations, valid)
+        weights = valid.astype(jnp.float32)[:, None, None]
+        count = jnp.maximum(weights.sum(), 1.0)
+        mean = (observations * weights).sum(0) / count
+        std = jnp.sqrt((((observations - mean) * weights) ** 2).sum(0) / count)
+        state = state.replace(mean=mean, scale=std + 1e-3)
+        standardised = (observations - mean) / state.scale
+
+        split_key, key = jax.random.split(key)
+        n = int(valid.sum())
+        if n > self.split_above:
+            in_train = jax.random.uniform(split_key, valid.shape) < self.train_fraction
+            train_mask, validation_mask = valid & in_train, valid & ~in_train
+        else:
+            train_mask = validation_mask = valid
+        optimiser, loss_of, epoch = _training_functions(self, tuple(observations.shape[1:]))
+        opt_state = optimiser.init(state.params)
+        steps = max(1, -(-int(train_mask.sum()) // self.batch_size))
+
+        params, best_params = state.params, state.params
+        best = float(loss_of(params, standardised, validation_mask))
+        since_best = 0
+        for _ in range(self.max_epochs):
+            key, epoch_key = jax.random.split(key)
+            params, opt_state = epoch(params, opt_state, standardised, train_mask, epoch_key, steps)
+            loss = float(loss_of(params, standardised, validation_mask))
+            if loss < best:
+                best, best_params, since_best = loss, params, 0
+            else:
+                since_best += 1
+                if since_best >= self.patience:
+                    break
+        return state.replace(params=best_params), best
+
+
+def _compact(observations: jax.Array, valid: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """The valid rows first, padded to a power of two (>= 256) so that a container's
+    spare capacity costs no training time and each size bucket compiles once."""
+    rows = np.flatnonzero(np.asarray(valid))
+    size = max(256, 1 << max(0, int(len(rows) - 1).bit_length()))
+    padded = np.zeros((size, *observations.shape[1:]), np.float32)
+    padded[: len(rows)] = np.asarray(observations)[rows]
+    return jnp.asarray(padded), jnp.arange(size) < len(rows)
+
+
+def _masked_loss(network, params, standardised, mask):
+    errors = ((network.apply(params, standardised) - standardised) ** 2).mean(axis=(1, 2))
+    return jnp.sum(jnp.where(mask, errors, 0.0)) / jnp.maximum(mask.sum(), 1)
+
+
+@functools.lru_cache(maxsize=None)
+def _training_functions(encoder: ConvAutoEncoder, observation_shape: tuple[int, int]):
+    """The network, optimiser and jitted loss and epoch, built once per configuration."""
+    network = encoder._network(observation_shape)
+    optimiser = optax.adam(encoder.learning_rate, b1=0.9, b2=0.999)
+    batch_size = encoder.batch_size
+
+    @jax.jit
+    def loss(params, standardised, mask):
+        return _masked_loss(network, params, standardised, mask)
+
+    @jax.jit
+    def epoch(params, opt_state, data, mask, key, steps):
+        # Shuffle the masked-in rows to the front, then walk them in minibatches; the
+        # step count is dynamic so one compiled epoch serves any number of stored rows.
+        order = jnp.argsort(jnp.where(mask, jax.random.uniform(key, mask.shape), 2.0))
+        count = mask.sum()
+
+        def step(i, carry):
+            params, opt_state = carry
+            positions = i * batch_size + jnp.arange(batch_size)
+            rows = order[jnp.minimum(positions, data.shape[0] - 1)]
+            in_batch = positions < count
+            grads = jax.grad(_masked_loss, argnums=1)(network, params, data[rows], in_batch)
+            updates, opt_state = optimiser.update(grads, opt_state, params)
+            return optax.apply_updates(params, updates), opt_state
+
+        return jax.lax.fori_loop(0, steps, step, (params, opt_state))
+
+    return optimiser, loss, epoch

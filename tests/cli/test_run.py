@@ -1,0 +1,76 @@
+"""End to end through the console script: every descriptor and every task, tiny runs."""
+
+import struct
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from tensorboardX.proto import event_pb2
+
+from aurora_core import rundir
+
+TINY_TOML = """
+iterations = 10
+batch_size = 8
+log_every = 5
+target_size = 20
+[options.sim]
+episode_steps = 10
+[options.encoder]
+max_epochs = 2
+"""
+
+
+def read_events(tb_dir):
+    """Parse TensorBoard's TFRecord files: [length u64][crc u32][event][crc u32]."""
+    events = []
+    for path in tb_dir.glob("events.out.tfevents.*"):
+        data = path.read_bytes()
+        offset = 0
+        while offset < len(data):
+            (length,) = struct.unpack("<Q", data[offset : offset + 8])
+            events.append(event_pb2.Event.FromString(data[offset + 12 : offset + 12 + length]))
+            offset += 12 + length + 4
+    return events
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("descriptor", "task"), [("ae", "roll"), ("mes", "nav"), ("hc", "forw")])
+def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, descriptor, task):
+    config = tmp_path / "tiny.toml"
+    config.write_text(TINY_TOML)
+    out = tmp_path / "run"
+    result = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
+         "--descriptor", descriptor, "--task", task, "--out", str(out)],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "archive of" in result.stderr
+    archive = rundir.read_archive(out)
+    expected_dimension = {"ae": 10, "mes": 18, "hc": {"nav": 2, "forw": 6, "roll": 2}[task]}[descriptor]
+    assert archive["descriptor"].shape[1] == expected_dimension
+    np.testing.assert_array_equal(archive["fitness"], archive[f"task_fitness/{task}"])
+    assert rundir.read_metrics(out)[-1]["iteration"] == 10
+    assert rundir.read_config(out)["components"]["descriptor"]["name"] == descriptor
+
+    events = read_events(out / "tb")
+    tags = {value.tag for event in events for value in event.summary.value}
+    assert {"archive_size", "l", f"coverage/{task}", "evals_per_s"} <= tags
+    assert {"archive/nav", "archive/forw", "archive/roll"} <= tags
+    if descriptor == "ae":
+        assert "encoder_loss" in tags
+
+
+def test_run_refuses_an_existing_run_directory(tmp_path):
+    out = tmp_path / "taken"
+    out.mkdir()
+    (out / "archive.npz").write_text("precious")
+    result = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "run", "--out", str(out)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode == 2
+    assert "already exists" in result.stderr and "Traceback" not in result.stderr
+    assert (out / "archive.npz").read_text() == "precious"

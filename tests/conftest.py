@@ -1,0 +1,28 @@
+"""Fixtures shared across the suite. Each distinct jitted function compiles once per session."""
+
+import jax
+import pytest
+
+from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+from aurora_plugins.mlp.controller import MLPController
+
+
+@pytest.fixture(scope="session")
+def batched_mlp_rollout():
+    """A jitted batch-128, full-episode MLP rollout: what deadlocked jaxlib 0.10 (docs/hang.md).
+
+    Shorter episodes hang less often (10 steps did not, here), so keep the full 150.
+    """
+    controller, simulator = MLPController(), BraxHexapod()
+    return jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
+
+
+@pytest.fixture(scope="session")
+def random_genotypes():
+    return jax.random.uniform(jax.random.PRNGKey(0), (128, MLPController().genotype_size))
+
+
+@pytest.fixture(scope="session")
+def random_policy_rollout(batched_mlp_rollout, random_genotypes):
+    """Real hexapod rollouts of 128 random MLP policies."""
+    return jax.block_until_ready(batched_mlp_rollout(random_genotypes))

@@ -1,0 +1,33 @@
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from aurora_core.errors import ConfigError
+from aurora_core.records import Evaluation
+from aurora_plugins.descriptors.builtin import HandCodedDescriptor, LatentDescriptor, MeanStreamsDescriptor
+from aurora_tasks.roll import HalfRollTask
+
+
+def evaluation():
+    observation = jax.random.normal(jax.random.PRNGKey(0), (5, 30, 18))
+    return Evaluation(observation, {"roll": jnp.zeros(5)}, {"roll": jnp.ones((5, 2)) * 3}, jnp.ones(5, bool))
+
+
+def test_mes_is_the_mean_of_each_stream():
+    data = evaluation()
+    descriptor = MeanStreamsDescriptor(observation_shape=(30, 18), encoder="unused")
+    expected = np.asarray(data.observation).mean(axis=1)
+    np.testing.assert_allclose(np.asarray(descriptor.describe(data, None)), expected, rtol=1e-6)
+    assert descriptor.dimension == 18 and descriptor.encoder is None
+
+
+def test_hc_is_the_task_descriptor():
+    descriptor = HandCodedDescriptor(task=HalfRollTask(), encoder="unused")
+    assert descriptor.describe(evaluation(), None).tolist() == [[3.0, 3.0]] * 5
+    assert descriptor.dimension == 2 and descriptor.encoder is None
+
+
+def test_ae_requires_an_encoder():
+    with pytest.raises(ConfigError, match="needs an encoder"):
+        LatentDescriptor()
