@@ -24,7 +24,7 @@ import numpy as np
 from flax import struct
 
 from aurora_core import metrics, rundir
-from aurora_core.assembly import Assembly, assemble
+from aurora_core.assembly import Assembly
 from aurora_core.config import COMPONENT_KINDS, RunConfig
 from aurora_core.records import Evaluation
 from aurora_core.registry import Registry
@@ -303,44 +303,3 @@ def component_versions(config: RunConfig, registry: Registry) -> dict[str, Any]:
         versions[key] = {"name": name, "plugin": provider.plugin,
                          "distribution": provider.distribution, "version": provider.version}
     return versions
-
-
-def default_run_dir(config: RunConfig) -> Path:
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    return Path("runs") / f"{stamp}-{config.components.task}-{config.components.descriptor}"
-
-
-def run_from_cli(config: RunConfig, registry: Registry) -> None:
-    """Assemble, run with a progress bar, and print where the results are."""
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-
-    run_dir = rundir.prepare_run_directory(Path(config.out) if config.out else default_run_dir(config))
-    assembly = assemble(config, registry)
-    console = Console(stderr=True)
-    columns = (
-        TextColumn("[bold]AURORA[/bold] {task.completed}/{task.total} it"), BarColumn(),
-        TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(),
-        TextColumn("archive {task.fields[size]}  l {task.fields[l]}  loss {task.fields[loss]}"),
-    )
-    with Progress(*columns, console=console) as progress:
-        bar = progress.add_task("run", total=config.iterations, size=0, l="-", loss="-")
-
-        def on_progress(record):
-            loss = record.get("encoder_loss")
-            progress.update(
-                bar, completed=record["iteration"], size=record["archive_size"],
-                l=f"{record['l']:.3g}", loss="-" if loss is None else f"{loss:.4f}",
-            )
-
-        try:
-            report = run(config, assembly, run_dir, component_versions(config, registry), on_progress)
-        except KeyboardInterrupt:
-            console.print(f"interrupted: the archive so far is saved in {run_dir}")
-            raise SystemExit(130) from None
-    last = report.records[-1] if report.records else {}
-    console.print(
-        f"done in {report.wall_s:.0f} s: archive of {int(report.state.archive.size)} policies, "
-        + ", ".join(f"{k} {v}" for k, v in last.items() if k.startswith("coverage/"))
-        + f"; results in {run_dir}"
-    )

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +23,11 @@ import numpy as np
 from aurora_core.errors import ConfigError
 
 CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.jsonl", "tb"
+
+
+def default_run_dir(task: str, descriptor: str) -> Path:
+    """runs/<date>-<time>-<task>-<descriptor>, relative to the working directory."""
+    return Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{task}-{descriptor}"
 
 
 def prepare_run_directory(path: Path) -> Path:

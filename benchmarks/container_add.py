@@ -4,6 +4,8 @@
 
 Goal (issue 4): adding 128 into a container of capacity 10,000 at d = 10 takes at most
 20 ms on the 2-core CPU. Memory stays O(B N d): peak RSS is reported per size.
+Two scenarios: "novel" candidates (the common case: decided on nearest distances) and
+"compete" candidates (near-copies of stored points: each pays for two k-NN searches).
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ def evaluation(count: int) -> Evaluation:
                       {"t": jnp.zeros((count, 2))}, jnp.ones(count, bool))
 
 
-def measure(capacity: int, batch: int, dimension: int, repeats: int) -> dict:
+def measure(capacity: int, batch: int, dimension: int, repeats: int, scenario: str) -> dict:
     container = UnstructuredContainer(target_size=capacity // 2)
     state = container.init(308, dimension, evaluation(1), capacity)
     key = jax.random.PRNGKey(0)
@@ -40,11 +42,14 @@ def measure(capacity: int, batch: int, dimension: int, repeats: int) -> dict:
     state = state.replace(
         descriptors=state.descriptors.at[: capacity - batch].set(fill),
         fitness=state.fitness.at[: capacity - batch].set(0.0),
-        size=jnp.int32(capacity - batch), threshold=jnp.float32(0.5),
+        size=jnp.int32(capacity - batch), threshold=jnp.float32(0.3),
     )
     add = jax.jit(container.add)
-    batch_args = (jnp.zeros((batch, 308)), jax.random.normal(jax.random.PRNGKey(1), (batch, dimension)),
-                  jnp.zeros(batch), evaluation(batch))
+    if scenario == "novel":  # fresh points: most are accepted or rejected on distance alone
+        candidates = jax.random.normal(jax.random.PRNGKey(1), (batch, dimension))
+    else:  # "compete": near-copies of stored points, so every candidate runs the k-NN contest
+        candidates = fill[:batch] + 1e-3 * jax.random.normal(jax.random.PRNGKey(1), (batch, dimension))
+    batch_args = (jnp.zeros((batch, 308)), candidates, jnp.ones(batch), evaluation(batch))
     start = time.perf_counter()
     jax.block_until_ready(add(state, *batch_args))
     compile_s = time.perf_counter() - start
@@ -53,7 +58,7 @@ def measure(capacity: int, batch: int, dimension: int, repeats: int) -> dict:
         start = time.perf_counter()
         jax.block_until_ready(add(state, *batch_args))
         times.append(time.perf_counter() - start)
-    return {"capacity": capacity, "batch": batch, "d": dimension, "compile_s": round(compile_s, 2),
+    return {"scenario": scenario, "capacity": capacity, "batch": batch, "d": dimension, "compile_s": round(compile_s, 2),
             "add_ms_median": round(1000 * statistics.median(times), 2),
             "add_ms_min": round(1000 * min(times), 2),
             "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)}
@@ -69,9 +74,10 @@ def main() -> None:
     args = parser.parse_args()
     results = {"machine": f"{platform.machine()}, {__import__('os').cpu_count()} CPUs",
                "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__, "runs": []}
-    for capacity in args.capacities:
-        results["runs"].append(measure(capacity, args.batch, args.dimension, args.repeats))
-        print(json.dumps(results["runs"][-1]), flush=True)
+    for scenario in ("novel", "compete"):
+        for capacity in args.capacities:
+            results["runs"].append(measure(capacity, args.batch, args.dimension, args.repeats, scenario))
+            print(json.dumps(results["runs"][-1]), flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2))
 

@@ -95,9 +95,9 @@ def run(
         from aurora_core.assembly import check_component_names
 
         check_component_names(resolved, registry)
-        from aurora_core.engine import run_from_cli
+        from aurora_cli.running import run_with_progress
 
-        run_from_cli(resolved, registry)
+        run_with_progress(resolved, registry)
     except AuroraError as error:
         fail(str(error))
 

@@ -123,38 +123,44 @@ class UnstructuredContainer:
         state, _ = jax.lax.scan(self._add_one, state, candidates)
         return state
 
+    def _novelty(self, state: ArchiveState, distances: jax.Array, skip_nearest: bool) -> jax.Array:
+        """Mean distance to the k nearest stored individuals (skipping the point itself)."""
+        k = min(self.k, state.capacity - 1)
+        nearest = -jax.lax.top_k(-distances, k + 1)[0]
+        nearest = nearest[1:] if skip_nearest else nearest[:k]
+        finite = jnp.isfinite(nearest)
+        return jnp.where(finite, nearest, 0.0).sum() / jnp.maximum(finite.sum(), 1)
+
     def _add_one(self, state: ArchiveState, candidate):
         genotype, descriptor, fitness, evaluation = candidate
         threshold = state.threshold
         occupied = state.occupied
         distances = jnp.where(occupied, jnp.linalg.norm(state.descriptors - descriptor, axis=1), jnp.inf)
-        k = min(self.k, state.capacity - 1)
-        nearest_negated, nearest_index = jax.lax.top_k(-distances, k + 1)
-        nearest = -nearest_negated
-        nn = nearest_index[0]
-
-        def mean_finite(values):
-            finite = jnp.isfinite(values)
-            return jnp.where(finite, values, 0.0).sum() / jnp.maximum(finite.sum(), 1)
-
-        novelty = mean_finite(nearest[:k])
-        nn_distances = jnp.where(
-            occupied, jnp.linalg.norm(state.descriptors - state.descriptors[nn], axis=1), jnp.inf
-        )
-        nn_neighbours = -jax.lax.top_k(-nn_distances, k + 1)[0][1:]  # [0] is nn itself
-        nn_novelty = mean_finite(nn_neighbours)
-        nn_fitness = state.fitness[nn]
+        nn = jnp.argmin(distances)
+        second = jnp.min(distances.at[nn].set(jnp.inf))
 
         valid = evaluation.valid & jnp.all(jnp.isfinite(descriptor)) & jnp.isfinite(fitness)
-        novel = (state.size == 0) | (nearest[0] > threshold)
-        crowded = nearest[1] < (1 - self.eps) * threshold
-        better = (
-            (fitness >= (1 - jnp.sign(nn_fitness) * self.eps) * nn_fitness)
-            & (novelty >= (1 - jnp.sign(nn_novelty) * self.eps) * nn_novelty)
-            & ((fitness - nn_fitness) * jnp.abs(nn_novelty) > -(novelty - nn_novelty) * jnp.abs(nn_fitness))
-        )
+        novel = (state.size == 0) | (distances[nn] > threshold)
+        crowded = second < (1 - self.eps) * threshold
+        competes = valid & ~novel & ~crowded
+
+        def beats_nearest(_):
+            # Only candidates that compete pay for the two k-nearest searches.
+            novelty = self._novelty(state, distances, skip_nearest=False)
+            nn_distances = jnp.where(
+                occupied, jnp.linalg.norm(state.descriptors - state.descriptors[nn], axis=1), jnp.inf
+            )
+            nn_novelty = self._novelty(state, nn_distances, skip_nearest=True)
+            nn_fitness = state.fitness[nn]
+            return (
+                (fitness >= (1 - jnp.sign(nn_fitness) * self.eps) * nn_fitness)
+                & (novelty >= (1 - jnp.sign(nn_novelty) * self.eps) * nn_novelty)
+                & ((fitness - nn_fitness) * jnp.abs(nn_novelty)
+                   > -(novelty - nn_novelty) * jnp.abs(nn_fitness))
+            )
+
+        replace = jax.lax.cond(competes, beats_nearest, lambda _: jnp.bool_(False), None)
         insert = valid & novel
-        replace = valid & ~novel & ~crowded & better
         has_room = state.size < state.capacity
         slot = jnp.where(insert, jnp.minimum(state.size, state.capacity - 1), nn)
         write = replace | (insert & has_room)

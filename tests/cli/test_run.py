@@ -74,3 +74,32 @@ def test_run_refuses_an_existing_run_directory(tmp_path):
     assert result.returncode == 2
     assert "already exists" in result.stderr and "Traceback" not in result.stderr
     assert (out / "archive.npz").read_text() == "precious"
+
+
+@pytest.mark.slow
+def test_a_terminated_run_keeps_its_archive_and_metrics(tmp_path):
+    import signal
+    import time
+
+    config = tmp_path / "long.toml"
+    config.write_text(TINY_TOML.replace("iterations = 10", "iterations = 100000"))
+    out = tmp_path / "run"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
+         "--descriptor", "mes", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    deadline = time.monotonic() + 400
+    while time.monotonic() < deadline and not (
+        (out / "metrics.jsonl").exists() and (out / "metrics.jsonl").read_text().count("\n") >= 2
+    ):
+        time.sleep(0.5)
+    process.send_signal(signal.SIGTERM)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stderr[-2000:]
+    assert "archive so far is saved" in stderr
+    logged = rundir.read_metrics(out)
+    archive = rundir.read_archive(out)
+    assert len(archive["fitness"]) >= 1
+    assert len(archive["genotype"]) == len(archive["observation"])
+    assert logged[-1]["iteration"] >= 10

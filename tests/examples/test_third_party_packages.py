@@ -4,6 +4,9 @@ import json
 import subprocess
 import sys
 
+import pytest
+
+from aurora_core import rundir
 from aurora_core.registry import load_registry
 
 from .conftest import ROOT, uninstall
@@ -22,6 +25,7 @@ def encoders(listing):
     return {(c["name"], c["distribution"]) for c in listing["components"] if c["kind"] == "encoder"}
 
 
+@pytest.mark.slow
 def test_pca_example_appears_after_install_and_disappears_after_uninstall(install_package):
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
     install_package(ROOT / "examples" / "aurora-pca-encoder", "aurora-pca-encoder")
@@ -29,8 +33,28 @@ def test_pca_example_appears_after_install_and_disappears_after_uninstall(instal
     entry = load_registry().get("encoder", "pca")
     assert entry.provider.distribution == "aurora-pca-encoder"
     assert type(load_registry().create("encoder", "pca", latent_dim=3)).__name__ == "PCAEncoder"
+    run_with_pca(install_package.tmp_path)
     uninstall("aurora-pca-encoder")
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
+
+
+def run_with_pca(tmp_path):
+    """A tiny AURORA run whose descriptor is the third-party PCA encoder's latent code."""
+    config = tmp_path / "tiny.toml"
+    config.write_text(
+        "iterations = 10\nbatch_size = 8\nlog_every = 5\ntarget_size = 20\nlatent_dim = 4\n"
+        "[options.sim]\nepisode_steps = 10\n"
+    )
+    out = tmp_path / "pca-run"
+    result = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
+         "--descriptor", "ae", "--encoder", "pca", "--out", str(out)],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert rundir.read_archive(out)["descriptor"].shape[1] == 4
+    assert rundir.read_config(out)["components"]["encoder"]["distribution"] == "aurora-pca-encoder"
+    assert "encoder_loss" in rundir.read_metrics(out)[-1]
 
 
 def test_plugin_whose_import_raises_is_listed_as_broken(install_package):
