@@ -231,9 +231,9 @@ def run(
         "target_size_resolved": assembly.container.target_size,
         "components": component_versions,
         "jax": jax.__version__,
-        "seed": config.seed,
     })
     writer = SummaryWriter(str(run_dir / rundir.TENSORBOARD))
+    own_watchdog = watchdog is None
     watchdog = watchdog or Watchdog()
     schedule = set(encoder_update_iterations(config.iterations)) if engine.uses_encoder else set()
     started = time.monotonic()
@@ -293,6 +293,8 @@ def run(
         rundir.write_archive(run_dir, arrays)
         images(state, arrays)
         writer.close()
+        if own_watchdog:
+            watchdog.close()
     return RunReport(run_dir, state, time.monotonic() - started, records)
 
 
