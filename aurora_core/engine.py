@@ -152,9 +152,11 @@ class Engine:
         encoder_state, loss = a.encoder.train(
             state.encoder, archive.evaluation.observation, archive.occupied, train_key
         )
+        descriptors = self._describe_jit(archive, encoder_state)
         if first:
-            descriptors = self._describe_jit(archive, encoder_state)
             archive = a.container.calibrate(archive, descriptors, archive.occupied)
+        else:
+            archive = a.container.rescale(archive, archive.descriptors, descriptors, archive.occupied)
         archive = self._rebuild_jit(archive, encoder_state)
         return state.replace(archive=archive, encoder=encoder_state, key=key), loss
 

@@ -34,7 +34,9 @@ class NavigationTask:
     """b_T = final (x, y) in the initial body frame; f = orientation error (<= 0)."""
 
     name: str = "nav"
-    extent: float = 1.5
+    # Measured (docs/benchmarks.md): 2,048 random policies end within 0.64 m, evolved
+    # quick-preset archives within 0.78 m, the hand-written tripod gait at 1.02 m.
+    extent: float = 1.0
     cells_per_axis: int = 50
     default_target_size: int = 1500
 

@@ -35,8 +35,20 @@ class ArchiveState(struct.PyTreeNode):
         return jnp.arange(self.capacity) < self.size
 
 
-def _first_slots(tree, count: int):
+def _empty_slots(tree, count: int):
     return jax.tree.map(lambda x: jnp.zeros((count, *x.shape[1:]), x.dtype), tree)
+
+
+def principal_spread(descriptors: jax.Array, valid: jax.Array) -> jax.Array:
+    """V^(1/d): the geometric mean of the extents along the principal axes of the valid rows."""
+    weights = valid.astype(jnp.float32)[:, None]
+    count = jnp.maximum(weights.sum(), 1.0)
+    centred = (descriptors - (descriptors * weights).sum(0) / count) * weights
+    _, _, axes = jnp.linalg.svd(centred, full_matrices=False)
+    projected = centred @ axes.T
+    high = jnp.where(weights > 0, projected, -jnp.inf).max(0)
+    low = jnp.where(weights > 0, projected, jnp.inf).min(0)
+    return jnp.exp(jnp.mean(jnp.log(jnp.clip(high - low, 1e-6, None))))
 
 
 @dataclass(frozen=True)
@@ -78,7 +90,7 @@ class UnstructuredContainer:
             genotypes=jnp.zeros((capacity, genotype_size)),
             descriptors=jnp.zeros((capacity, descriptor_size)),
             fitness=jnp.full((capacity,), -jnp.inf),
-            evaluation=_first_slots(evaluation, capacity),
+            evaluation=_empty_slots(evaluation, capacity),
             size=jnp.int32(0),
             threshold=jnp.float32(1.0),
             dropped=jnp.int32(0),
@@ -98,17 +110,18 @@ class UnstructuredContainer:
 
     def calibrate(self, state: ArchiveState, descriptors: jax.Array, valid: jax.Array) -> ArchiveState:
         """l = 0.5 (V / N_target)^(1/d), V the volume of the descriptors' principal extents."""
-        weights = valid.astype(jnp.float32)[:, None]
-        count = jnp.maximum(weights.sum(), 1.0)
-        centred = (descriptors - (descriptors * weights).sum(0) / count) * weights
-        _, _, axes = jnp.linalg.svd(centred, full_matrices=False)
-        projected = centred @ axes.T
-        high = jnp.where(weights > 0, projected, -jnp.inf).max(0)
-        low = jnp.where(weights > 0, projected, jnp.inf).min(0)
-        extents = jnp.clip(high - low, 1e-6, None)
-        dimension = descriptors.shape[1]
-        log_volume = jnp.sum(jnp.log(extents)) - jnp.log(float(self.target_size))
-        return state.replace(threshold=0.5 * jnp.exp(log_volume / dimension))
+        spread = principal_spread(descriptors, valid)
+        return state.replace(threshold=0.5 * spread / self.target_size ** (1 / descriptors.shape[1]))
+
+    def rescale(self, state: ArchiveState, before: jax.Array, after: jax.Array, valid: jax.Array) -> ArchiveState:
+        """Scale l with the descriptors' spread when the descriptor space itself changes.
+
+        After an encoder update every distance changes scale; keeping l / spread fixed
+        keeps the expected container size (docs/deviations.md: without it the quick
+        preset lost a third to a half of its container at the update of iteration 100).
+        """
+        ratio = principal_spread(after, valid) / principal_spread(before, valid)
+        return state.replace(threshold=state.threshold * ratio)
 
     def add(
         self,
