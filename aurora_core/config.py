@@ -66,7 +66,7 @@ class RunConfig:
 
 
 PRESETS: dict[str, dict[str, Any]] = {
-    # quick: 6,528 evaluations in about 6.5 minutes on the 2-core CPU (docs/benchmarks.md).
+    # quick: 6,528 evaluations in about 6 minutes on the 2-core CPU (docs/benchmarks.md).
     "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }

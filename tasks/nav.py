@@ -34,9 +34,10 @@ class NavigationTask:
     """b_T = final (x, y) in the initial body frame; f = orientation error (<= 0)."""
 
     name: str = "nav"
-    # Measured (docs/benchmarks.md): 2,048 random policies end within 0.64 m, evolved
-    # quick-preset archives within 0.78 m, the hand-written tripod gait at 1.02 m.
-    extent: float = 1.0
+    # Measured (docs/benchmarks.md): 2,048 random policies end within 0.64 m, the
+    # policies of ten quick-preset archives within 1.02 m, as does the hand-written
+    # tripod gait; 1.25 m leaves room for longer runs. Cells are 5 cm.
+    extent: float = 1.25
     cells_per_axis: int = 50
     default_target_size: int = 1500
 
