@@ -128,12 +128,17 @@ def resolve_config(
     return config
 
 
-def validate(config: RunConfig) -> None:
-    """Raise ConfigError naming the first invalid value and what would be valid."""
-    for name in POSITIVE_INTEGERS:
-        value = getattr(config, name)
+def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
+    """Raise ConfigError for the first attribute of ``source`` that is not an integer >= 1."""
+    for name in names:
+        value = getattr(source, name)
         if not isinstance(value, int) or isinstance(value, bool) or value < 1:
             raise ConfigError(f"{name} must be a positive integer, got {value!r}")
+
+
+def validate(config: RunConfig) -> None:
+    """Raise ConfigError naming the first invalid value and what would be valid."""
+    require_positive_integers(config, POSITIVE_INTEGERS)
     if config.target_size is not None and (
         not isinstance(config.target_size, int) or config.target_size < 2
     ):

@@ -257,6 +257,7 @@ def run(
     state = wait("the initial population (compiles the rollout)", engine.init, config.seed)
     arrays = archive_arrays(state)
     rundir.write_archive(run_dir, arrays)
+    saved_at, pictured_at = 0, None  # iterations whose archive and images are written
     try:
         while int(state.iteration) < config.iterations:
             steps = min(length, config.iterations - int(state.iteration))
@@ -284,16 +285,21 @@ def run(
                         writer.add_scalar(name, value, iteration)
                 if trained:
                     images(state, arrays)
+                    pictured_at = iteration
                 rundir.write_archive(run_dir, arrays)
+                saved_at = iteration
                 records.append(record)
                 if on_progress:
                     on_progress({**record, "encoder_loss": encoder_loss})
             if int(state.archive.dropped):
                 raise RuntimeError("the container dropped accepted individuals; this is a bug")
     finally:
-        arrays = archive_arrays(state)
-        rundir.write_archive(run_dir, arrays)
-        images(state, arrays)
+        # At the end, or when interrupted: save whatever the last log line did not.
+        if int(state.iteration) != saved_at:
+            arrays = archive_arrays(state)
+            rundir.write_archive(run_dir, arrays)
+        if int(state.iteration) != pictured_at:
+            images(state, arrays)
         writer.close()
         if own_watchdog:
             watchdog.close()

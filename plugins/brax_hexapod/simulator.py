@@ -10,6 +10,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 
+from aurora_core.config import require_positive_integers
 from aurora_core.errors import ConfigError
 from aurora_core.protocols import Controller, PyTree
 from aurora_core.records import Rollout
@@ -71,9 +72,7 @@ class BraxHexapod:
             raise ConfigError(
                 f"unknown Brax pipeline {self.pipeline!r}; valid pipelines: {', '.join(PIPELINES)}"
             )
-        for name in ("episode_steps", "substeps", "observation_every"):
-            if getattr(self, name) < 1:
-                raise ConfigError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
+        require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))
         if self.episode_steps % self.observation_every:
             raise ConfigError(
                 f"episode_steps ({self.episode_steps}) must be a multiple of "
@@ -82,7 +81,8 @@ class BraxHexapod:
 
     @property
     def observation_shape(self) -> tuple[int, int]:
-        return (self.episode_steps // self.observation_every, 18)
+        # The controlled joint angles, then torso position (3) and Euler angles (3).
+        return (self.episode_steps // self.observation_every, len(CONTROLLED_JOINTS) + 6)
 
     @property
     def control_dt(self) -> float:
@@ -107,18 +107,20 @@ class BraxHexapod:
         ]
         return html.render(load_system(self.pipeline), frames, colab=False)
 
+    def _pipeline_module(self):
+        return importlib.import_module(f"brax.{self.pipeline}.pipeline")
+
     def initial_state(self):
         system = load_system(self.pipeline)
-        pipeline = importlib.import_module(f"brax.{self.pipeline}.pipeline")
         q = system.init_q.at[2].set(self.start_height)
         if self.start_upside_down:
             q = q.at[3:7].set(jnp.array([0.0, 1.0, 0.0, 0.0]))  # half a turn about x
-        return pipeline.init(system, q, jnp.zeros(system.qd_size()))
+        return self._pipeline_module().init(system, q, jnp.zeros(system.qd_size()))
 
     def _simulate(self, controller: Controller, params: PyTree, record_links: bool):
         """One episode: its Rollout record, and every link's pose per control step if asked."""
         system = load_system(self.pipeline)
-        pipeline = importlib.import_module(f"brax.{self.pipeline}.pipeline")
+        pipeline = self._pipeline_module()
         tibia_links = jnp.array([system.link_names.index(f"{leg}_tibia") for leg in LEGS])
         foot_offset = jnp.array(FOOT_OFFSET)
         controlled = jnp.array(CONTROLLED_JOINTS)

@@ -20,6 +20,7 @@ import numpy as np
 import optax
 from flax import struct
 
+from aurora_core.config import require_positive_integers
 from aurora_core.errors import ConfigError
 
 
@@ -74,9 +75,7 @@ class ConvAutoEncoder:
     train_fraction: float = 0.75
 
     def __post_init__(self) -> None:
-        for name in ("latent_dim", "batch_size", "max_epochs", "patience"):
-            if getattr(self, name) < 1:
-                raise ConfigError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
+        require_positive_integers(self, ("latent_dim", "batch_size", "max_epochs", "patience"))
 
     def _network(self, observation_shape: tuple[int, int]) -> AutoEncoderNetwork:
         return AutoEncoderNetwork(self.latent_dim, tuple(observation_shape))
