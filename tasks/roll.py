@@ -8,17 +8,44 @@ import jax
 import jax.numpy as jnp
 
 from aurora_core.records import Rollout
-from aurora_core.rotations import matrix_to_euler_zyx, quaternion_to_matrix
+from aurora_core.rotations import quaternion_to_matrix
 
-# The original's convention (docs/robot.md): Euler z-y'-x'' angles of the body frame
-# re-based on (-z, x, -y), so pitch is the elevation of the body's up axis: +pi/2
-# upright, -pi/2 on the back.
-REBASE = jnp.array([[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]])
+# Below this horizontal length the forward axis counts as vertical and has no heading.
+VERTICAL_FORWARD = 1e-6
+
+
+def _signed_acos(cosine: jax.Array, positive: jax.Array) -> jax.Array:
+    angle = jnp.arccos(jnp.clip(cosine, -1.0, 1.0))
+    return jnp.where(positive, angle, -angle)
 
 
 def half_roll_angles(quaternion: jax.Array) -> jax.Array:
-    """[..., 4] torso quaternions to the half-roll (yaw, pitch, roll)."""
-    return matrix_to_euler_zyx(quaternion_to_matrix(quaternion) @ REBASE)
+    """[..., 4] torso quaternions to the original's half-roll (yaw, pitch, roll).
+
+    The formulas of shared/REFERENCE.md ("Half-roll angles"), from the body's forward
+    (f), left (l) and up (u) axes in the world frame:
+    pitch = +-acos(f . z), positive while u . z > 0: +pi/2 upright, -pi/2 on the back;
+    yaw = the heading of f; roll = +-acos(u_theta . l), u_theta = z x heading, positive
+    while u_theta . u < 0: 0 upright, +-pi after a sideways roll onto the back.
+
+    When f is vertical it has no heading; the heading is then taken from the body's
+    up axis, pointing where f pointed just before it rose (or sank) from level, so the
+    angles are continuous from the upright side (docs/robot.md).
+    """
+    rotation = quaternion_to_matrix(quaternion)
+    forward, left, up = rotation[..., :, 0], rotation[..., :, 1], rotation[..., :, 2]
+    horizontal = jnp.linalg.norm(forward[..., :2], axis=-1, keepdims=True)
+    fallback = -jnp.sign(forward[..., 2:3]) * up[..., :2]
+    heading = jnp.where(horizontal > VERTICAL_FORWARD, forward[..., :2], fallback)
+    heading = heading / jnp.maximum(jnp.linalg.norm(heading, axis=-1, keepdims=True), 1e-12)
+    heading_x, heading_y = heading[..., 0], heading[..., 1]
+    # u_theta = z x (heading_x, heading_y, 0)
+    u_theta = jnp.stack([-heading_y, heading_x, jnp.zeros_like(heading_x)], -1)
+
+    pitch = _signed_acos(forward[..., 2], up[..., 2] > 0)
+    roll = _signed_acos((u_theta * left).sum(-1), (u_theta * up).sum(-1) < 0)
+    yaw = _signed_acos(heading_x, heading_y > 0)
+    return jnp.stack([yaw, pitch, roll], -1)
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,7 @@
 """Synthetic rollout records with a chosen final pose, for exact task checks."""
 
 import jax.numpy as jnp
+import numpy as np
 import pytest
 
 from aurora_core.records import Rollout
@@ -9,7 +10,23 @@ from aurora_core.rotations import quaternion_to_euler_zyx
 
 def quaternion_about(axis, angle):
     axis = jnp.asarray(axis, dtype=jnp.float32)
+    axis = axis / jnp.linalg.norm(axis)
     return jnp.concatenate([jnp.array([jnp.cos(angle / 2)]), jnp.sin(angle / 2) * axis])
+
+
+def compose(*quaternions):
+    """The Hamilton product q1 q2 ...: rotate by the last first, in the body frame of the ones before."""
+    result = jnp.array([1.0, 0.0, 0.0, 0.0])
+    for q in quaternions:
+        w1, x1, y1, z1 = result
+        w2, x2, y2, z2 = jnp.asarray(q, jnp.float32)
+        result = jnp.array([
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ])
+    return result
 
 
 @pytest.fixture
@@ -27,3 +44,25 @@ def make_rollout():
         )
 
     return make
+
+
+def reference_half_roll_angles(quaternions):
+    """REFERENCE.md's half-roll (yaw, pitch, roll) [N, 3], written independently in numpy
+    with atan2: yaw = atan2(f_y, f_x); pitch = sign(u_z) atan2(|f_xy|, f_z); and, since
+    u_theta lies in the plane of l and u, roll = atan2(-(u_theta . u), u_theta . l).
+
+    Also returns where the result is clear of the definitions' sign switches (a level up
+    axis, roll at +-pi, a near-vertical forward axis), where float32 rounding may pick
+    either side."""
+    w, x, y, z = np.asarray(quaternions, np.float64).T
+    forward = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], 1)
+    left = np.stack([2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)], 1)
+    up = np.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)], 1)
+    yaw = np.arctan2(forward[:, 1], forward[:, 0])
+    horizontal = np.hypot(forward[:, 0], forward[:, 1])
+    pitch = np.where(up[:, 2] > 0, 1.0, -1.0) * np.arctan2(horizontal, forward[:, 2])
+    u_theta = np.stack([-np.sin(yaw), np.cos(yaw), np.zeros_like(yaw)], 1)
+    along_up, along_left = (u_theta * up).sum(1), (u_theta * left).sum(1)
+    roll = np.arctan2(-along_up, along_left)
+    clear = (np.abs(up[:, 2]) > 1e-3) & (horizontal > 1e-2) & (np.abs(along_up) > 1e-3)
+    return np.stack([yaw, pitch, roll], 1), clear
