@@ -56,36 +56,55 @@ class Engine:
         return self.assembly.encoder is not None
 
     # -- the maths (jit-safe) -------------------------------------------------
-    def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array, jax.Array]:
-        """Roll out genotypes [B, G]; score them with every task; describe them."""
+    def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
+        """Roll out genotypes [B, G]; score them with every task; compute their features."""
         a = self.assembly
         rollout = a.simulator.rollout(a.controller, a.controller.decode(genotypes))
         fitness, descriptors = {}, {}
         for task in a.tasks:
             fitness[task.name], descriptors[task.name] = task.evaluate(rollout)
         evaluation = Evaluation(rollout.observation, fitness, descriptors, rollout.valid)
-        return evaluation, a.descriptor.describe(evaluation, encoder_state), fitness[a.task.name]
+        features = a.descriptor.describe(evaluation, encoder_state)
+        return evaluation.replace(features=features), fitness[a.task.name]
 
-    def describe_archive(self, archive, encoder_state) -> jax.Array:
-        return self.assembly.descriptor.describe(archive.evaluation, encoder_state)
+    def standardise(self, features: jax.Array, reference: jax.Array, mask: jax.Array) -> jax.Array:
+        """The BDs of ``features``: standardised with the statistics of ``reference[mask]``
+        when the descriptor asks for it (AURORA, as the original), else unchanged."""
+        if not self.assembly.descriptor.standardised:
+            return features
+        return standardised(features, *feature_statistics(reference, mask))
 
-    def rebuild(self, archive, encoder_state):
-        return self.assembly.container.rebuild(archive, self.describe_archive(archive, encoder_state))
+    def describe_offspring(self, evaluation: Evaluation, archive) -> jax.Array:
+        """Offspring BDs, standardised over the container's current members (over the
+        offspring themselves while the container holds fewer than two)."""
+        if not self.assembly.descriptor.standardised:
+            return evaluation.features
+        stored = archive.size >= 2
+        mean_c, std_c = feature_statistics(archive.evaluation.features, archive.occupied)
+        mean_o, std_o = feature_statistics(evaluation.features, evaluation.valid)
+        return standardised(
+            evaluation.features, jnp.where(stored, mean_c, mean_o), jnp.where(stored, std_c, std_o)
+        )
+
+    def describe_archive(self, archive) -> jax.Array:
+        """Every stored individual's BD, from its cached features."""
+        return self.standardise(archive.evaluation.features, archive.evaluation.features, archive.occupied)
+
+    def rebuild(self, archive):
+        return self.assembly.container.rebuild(archive, self.describe_archive(archive))
 
     def step(self, state: RunState) -> RunState:
         a = self.assembly
         key, select_key, vary_key = jax.random.split(state.key, 3)
         parents = a.selector.select(select_key, state.archive, self.batch_size)
         offspring = a.variation.vary(vary_key, parents)
-        evaluation, descriptors, fitness = self.evaluate(offspring, state.encoder)
+        evaluation, fitness = self.evaluate(offspring, state.encoder)
+        descriptors = self.describe_offspring(evaluation, state.archive)
         archive = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
         archive = a.container.control_size(archive)
         iteration = state.iteration + 1
         archive = jax.lax.cond(
-            iteration % self.container_update_every == 0,
-            lambda arc: self.rebuild(arc, state.encoder),
-            lambda arc: arc,
-            archive,
+            iteration % self.container_update_every == 0, self.rebuild, lambda arc: arc, archive,
         )
         return state.replace(
             archive=archive, key=key, iteration=iteration,
@@ -101,12 +120,15 @@ class Engine:
         return self.evaluate(genotypes, encoder_state)
 
     @functools.partial(jax.jit, static_argnums=0)
-    def _describe_jit(self, archive, encoder_state):
-        return self.describe_archive(archive, encoder_state)
+    def _reencode_jit(self, archive, encoder_state):
+        """The archive with every stored individual's features recomputed, and their BDs."""
+        features = self.assembly.descriptor.describe(archive.evaluation, encoder_state)
+        archive = archive.replace(evaluation=archive.evaluation.replace(features=features))
+        return archive, self.describe_archive(archive)
 
     @functools.partial(jax.jit, static_argnums=0)
-    def _rebuild_jit(self, archive, encoder_state):
-        return self.rebuild(archive, encoder_state)
+    def _rebuild_jit(self, archive):
+        return self.rebuild(archive)
 
     @functools.partial(jax.jit, static_argnums=0)
     def _add_jit(self, archive, genotypes, descriptors, fitness, evaluation):
@@ -134,10 +156,13 @@ class Engine:
         archive = a.container.init(
             a.controller.genotype_size, a.descriptor.dimension, batches[0][1], capacity
         )
-        all_descriptors = jnp.concatenate([b[2] for b in batches])
+        # The container is empty: the initial population is its own reference.
+        all_features = jnp.concatenate([b[1].features for b in batches])
         all_valid = jnp.concatenate([b[1].valid for b in batches])
+        all_descriptors = self.standardise(all_features, all_features, all_valid)
         archive = a.container.calibrate(archive, all_descriptors, all_valid)
-        for genotypes, evaluation, descriptors, fitness in batches:
+        for index, (genotypes, evaluation, fitness) in enumerate(batches):
+            descriptors = all_descriptors[index * self.batch_size : (index + 1) * self.batch_size]
             archive = self._add_jit(archive, genotypes, descriptors, fitness, evaluation)
         return RunState(
             archive=archive, encoder=encoder_state, key=key,
@@ -152,12 +177,13 @@ class Engine:
         encoder_state, loss = a.encoder.train(
             state.encoder, archive.evaluation.observation, archive.occupied, train_key
         )
-        descriptors = self._describe_jit(archive, encoder_state)
+        before = archive.descriptors
+        archive, descriptors = self._reencode_jit(archive, encoder_state)
         if first:
             archive = a.container.calibrate(archive, descriptors, archive.occupied)
         else:
-            archive = a.container.rescale(archive, archive.descriptors, descriptors, archive.occupied)
-        archive = self._rebuild_jit(archive, encoder_state)
+            archive = a.container.rescale(archive, before, descriptors, archive.occupied)
+        archive = self._rebuild_jit(archive)
         return state.replace(archive=archive, encoder=encoder_state, key=key), loss
 
     def ensure_room(self, state: RunState, iterations: int) -> RunState:
@@ -167,6 +193,23 @@ class Engine:
         if needed <= archive.capacity:
             return state
         return state.replace(archive=self.assembly.container.grow(archive, max(needed, 2 * archive.capacity)))
+
+
+def feature_statistics(features: jax.Array, mask: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """Per-dimension mean and standard deviation of ``features[mask]``.
+
+    No epsilon, as the original; a dimension with no spread at all (one member, or
+    identical codes) gets a deviation of 1, so it is centred and left unscaled.
+    """
+    weights = mask.astype(features.dtype)[:, None]
+    count = jnp.maximum(weights.sum(), 1.0)
+    mean = (features * weights).sum(0) / count
+    std = jnp.sqrt((((features - mean) * weights) ** 2).sum(0) / count)
+    return mean, jnp.where(std > 0, std, 1.0)
+
+
+def standardised(features: jax.Array, mean: jax.Array, std: jax.Array) -> jax.Array:
+    return (features - mean) / std
 
 
 def archive_arrays(state: RunState) -> dict[str, np.ndarray]:

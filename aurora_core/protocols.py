@@ -74,10 +74,13 @@ class Encoder(Protocol):
 
 @runtime_checkable
 class Descriptor(Protocol):
-    """Turns evaluations into the behavioural descriptor [B, dimension] the container uses."""
+    """Turns evaluations into features [B, dimension]; the BD, standardised if ``standardised``."""
 
     dimension: int
     encoder: Encoder | None
+    # True: the engine centres each feature and divides it by its standard deviation
+    # over the container before the container sees it (AURORA's latent codes).
+    standardised: bool
 
     def describe(self, evaluation: Evaluation, encoder_state: PyTree | None) -> Array: ...
 

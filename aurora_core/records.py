@@ -24,9 +24,15 @@ class Rollout(struct.PyTreeNode):
 
 
 class Evaluation(struct.PyTreeNode):
-    """What the container stores per individual so it can be re-described later."""
+    """What the container stores per individual so it can be re-described later.
+
+    ``features`` caches the descriptor's raw output (AURORA's latent codes) while the
+    encoder is fixed, so that the container-wide statistics that standardise them are
+    cheap; the engine fills it, and refreshes it after every encoder update.
+    """
 
     observation: jax.Array  # [B, samples, streams]
     task_fitness: dict[str, jax.Array]  # task name -> [B]
     task_descriptor: dict[str, jax.Array]  # task name -> [B, k_t]
     valid: jax.Array  # [B] bool
+    features: jax.Array | None = None  # [B, d] Descriptor.describe before standardisation

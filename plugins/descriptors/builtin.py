@@ -24,6 +24,7 @@ class HandCodedDescriptor:
     task: Task
     encoder: InitVar[Encoder | None] = None
     observation_shape: InitVar[tuple[int, int] | None] = None
+    standardised: bool = False
 
     def __post_init__(self, encoder, observation_shape) -> None:
         pass
@@ -43,6 +44,7 @@ class MeanStreamsDescriptor:
     observation_shape: tuple[int, int]
     task: InitVar[Task | None] = None
     encoder: InitVar[Encoder | None] = None
+    standardised: bool = False
 
     def __post_init__(self, task, encoder) -> None:
         pass
@@ -57,11 +59,17 @@ class MeanStreamsDescriptor:
 
 @dataclass(frozen=True)
 class LatentDescriptor:
-    """AURORA: the encoder's latent code of the observation."""
+    """AURORA: the encoder's latent code of the observation.
+
+    As in the original, the codes are standardised over the container before they are
+    used as BDs (``standardised``); setting it to false uses the raw codes, as the
+    original's special build flag did.
+    """
 
     encoder: Encoder | None = None
     task: InitVar[Task | None] = None
     observation_shape: InitVar[tuple[int, int] | None] = None
+    standardised: bool = True
 
     def __post_init__(self, task, observation_shape) -> None:
         if self.encoder is None:

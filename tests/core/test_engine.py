@@ -78,3 +78,56 @@ def test_run_refuses_to_overwrite_a_directory(tiny_ae_run):
     with pytest.raises(ConfigError, match="already exists"):
         rundir.prepare_run_directory(tiny_ae_run.run_dir)
     json.loads((tiny_ae_run.run_dir / "config.json").read_text())
+
+
+def test_feature_statistics_use_only_the_masked_rows_and_leave_flat_dimensions_unscaled():
+    import jax.numpy as jnp
+
+    from aurora_core.engine import feature_statistics, standardised
+
+    features = jnp.array([[1.0, 5.0], [3.0, 5.0], [100.0, -7.0]])
+    mean, std = feature_statistics(features, jnp.array([True, True, False]))
+    np.testing.assert_allclose(mean, [2.0, 5.0])
+    np.testing.assert_allclose(std, [1.0, 1.0])  # the second dimension has no spread
+    np.testing.assert_allclose(standardised(features, mean, std)[:2], [[-1.0, 0.0], [1.0, 0.0]])
+
+
+def test_ae_archive_descriptors_are_standardised_latent_codes(tiny_ae_run):
+    archive = rundir.read_archive(tiny_ae_run.run_dir)
+    descriptors = archive["descriptor"]
+    assert len(descriptors) >= 10
+    # The last iteration rebuilt the container from codes standardised over all its
+    # members; the rebuild may drop a few, so the moments are close to, not exactly, 0 and 1.
+    np.testing.assert_allclose(descriptors.mean(0), 0.0, atol=0.35)
+    np.testing.assert_allclose(descriptors.std(0), 1.0, atol=0.35)
+    # The raw codes are cached in the stored evaluations and are not standardised.
+    features = np.asarray(tiny_ae_run.state.archive.evaluation.features[: len(descriptors)])
+    expected = (features - features.mean(0)) / features.std(0)
+    assert not np.allclose(features.std(0), 1.0, atol=0.05)
+    assert np.corrcoef(expected[:, 0], descriptors[:, 0])[0, 1] > 0.95
+
+
+def test_offspring_are_standardised_with_the_statistics_of_the_container(registry, tiny_ae_run):
+    import jax.numpy as jnp
+
+    from aurora_core.engine import Engine
+
+    config = resolve_config(None, TINY, {})
+    engine = Engine(assemble(config, registry), config.batch_size, 5)
+    archive = tiny_ae_run.state.archive
+    evaluation = jax_tree_take(archive.evaluation, 4)
+    stored = np.asarray(archive.evaluation.features[: int(archive.size)])
+    described = engine.describe_offspring(evaluation.replace(features=jnp.asarray(stored[:4] + 1.0)), archive)
+    np.testing.assert_allclose(described, (stored[:4] + 1.0 - stored.mean(0)) / stored.std(0), rtol=1e-4, atol=1e-4)
+
+
+def jax_tree_take(tree, count):
+    import jax
+
+    return jax.tree.map(lambda x: x[:count], tree)
+
+
+def test_hand_coded_descriptors_reach_the_container_unstandardised(registry, tmp_path):
+    report = tiny_run(registry, tmp_path / "hc", components={"descriptor": "hc"})
+    archive = rundir.read_archive(report.run_dir)
+    np.testing.assert_array_equal(archive["descriptor"], archive["task_bd/roll"])
