@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 from aurora_plugins.brax_hexapod.simulator import PIPELINES, BraxHexapod  # noqa: E402
 from aurora_plugins.mlp.controller import MLPController  # noqa: E402
-from tests.plugins.brax_hexapod.gaits import StandStill, TripodGait  # noqa: E402
+from tests.plugins.hexapod.gaits import StandStill, TripodGait  # noqa: E402
 
 
 def speed(pipeline: str, batch: int, repeats: int) -> dict:

@@ -51,6 +51,9 @@ def principal_spread(descriptors: jax.Array, valid: jax.Array) -> jax.Array:
     return jnp.exp(jnp.mean(jnp.log(jnp.clip(high - low, 1e-6, None))))
 
 
+THRESHOLD_AFTER_UPDATE = ("keep", "rescale")
+
+
 @dataclass(frozen=True)
 class UnstructuredContainer:
     """Novelty threshold l, k-nearest novelty, eps-tolerant replacement, size control.
@@ -64,8 +67,16 @@ class UnstructuredContainer:
     k: int = 15
     eps: float = 0.1
     size_gain: float | None = None
+    # What an encoder update after the first does to l: "keep" it, as the original, or
+    # "rescale" it with the change of the descriptors' principal spread.
+    threshold_after_update: str = "keep"
 
     def __post_init__(self) -> None:
+        if self.threshold_after_update not in THRESHOLD_AFTER_UPDATE:
+            raise ConfigError(
+                f"unknown threshold_after_update {self.threshold_after_update!r}; valid choices: "
+                f"{', '.join(THRESHOLD_AFTER_UPDATE)}"
+            )
         if self.target_size < 2:
             raise ConfigError(f"target_size must be at least 2, got {self.target_size}")
         if self.capacity is not None and self.capacity <= self.target_size:
@@ -120,6 +131,8 @@ class UnstructuredContainer:
         keeps the expected container size (docs/deviations.md: without it the quick
         preset lost a third to a half of its container at the update of iteration 100).
         """
+        if self.threshold_after_update == "keep":
+            return state
         ratio = principal_spread(after, valid) / principal_spread(before, valid)
         return state.replace(threshold=state.threshold * ratio)
 

@@ -1,4 +1,4 @@
-"""The rollout record: shapes, validity, determinism, and the jaxlib 0.10 deadlock guard."""
+"""The brax rollout: validity, determinism, options, and the jaxlib 0.10 deadlock guard."""
 
 import jax
 import jax.numpy as jnp
@@ -6,20 +6,13 @@ import numpy as np
 import pytest
 
 from aurora_core.errors import ConfigError
-from aurora_plugins.brax_hexapod.simulator import BraxHexapod, is_valid
+from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+from aurora_plugins.hexapod.model import is_valid
 
 
 def test_full_episode_observation_is_30_by_18():
     assert BraxHexapod().observation_shape == (30, 18)
     assert BraxHexapod().control_dt == pytest.approx(0.02)
-
-
-def test_record_shapes(scripted_rollouts):
-    rollout = scripted_rollouts["stand"]
-    assert rollout.joint_angles.shape == (1, 150, 18)
-    assert rollout.torso_quaternion.shape == (1, 150, 4)
-    assert rollout.foot_contact.shape == (1, 600, 6)
-    assert rollout.observation.shape == (1, 30, 18)
 
 
 def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(

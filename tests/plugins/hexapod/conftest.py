@@ -1,4 +1,8 @@
-"""Session-scoped rollouts: each distinct rollout function compiles once per session."""
+"""Session-scoped rollouts of hand-written behaviours on every hexapod simulator.
+
+Each (simulator, behaviour set) compiles once per session; tests that take
+``scripted_rollouts`` run once per simulator.
+"""
 
 from dataclasses import dataclass
 
@@ -7,10 +11,12 @@ import jax.numpy as jnp
 import pytest
 
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
 from .gaits import StandStill, TripodGait
 
 SCRIPTS = ("stand", "tripod", "nan")
+SIMULATORS = {"brax": BraxHexapod, "mujoco": MujocoHexapod}
 
 
 @dataclass(frozen=True)
@@ -29,16 +35,20 @@ class ScriptedController:
         return jax.lax.switch(params, behaviours)
 
 
+@pytest.fixture(scope="session", params=sorted(SIMULATORS))
+def simulator_name(request):
+    return request.param
+
+
 @pytest.fixture(scope="session")
-def scripted_rollouts():
+def scripted_rollouts(simulator_name):
     """Full 3 s episodes of every script, by name."""
-    rollout = jax.jit(lambda p: BraxHexapod().rollout(ScriptedController(), p))(
-        jnp.arange(len(SCRIPTS))
-    )
+    simulator = SIMULATORS[simulator_name]()
+    rollout = jax.jit(lambda p: simulator.rollout(ScriptedController(), p))(jnp.arange(len(SCRIPTS)))
     return {name: jax.tree.map(lambda x, i=i: x[i : i + 1], rollout) for i, name in enumerate(SCRIPTS)}
 
 
 @pytest.fixture(scope="session")
-def upside_down_rollout():
-    simulator = BraxHexapod(start_upside_down=True, episode_steps=25)
+def upside_down_rollout(simulator_name):
+    simulator = SIMULATORS[simulator_name](start_upside_down=True, episode_steps=25)
     return jax.jit(lambda p: simulator.rollout(StandStill(), p))(jnp.zeros(1))

@@ -1,5 +1,6 @@
 <!-- The "pexod" hexapod of the AURORA experiments, rebuilt from the dimensions of its
-public URDF (see docs/robot.md). Generated once by hand; edit it here directly. -->
+public URDF (see docs/robot.md). Generated once by hand; edit it here directly.
+The foot sites and their position sensors are for the mujoco simulator; Brax ignores them. -->
 <mujoco model="pexod">
   <compiler angle="radian"/>
   <option timestep="0.005" iterations="4" ls_iterations="6"/>
@@ -22,6 +23,7 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
             <joint name="front_right_ankle" axis="0 -1 0" range="-1.5708 1.5708"/>
             <geom name="front_right_tibia_geom" type="capsule" fromto="0 0 0 0.05000 0 -0.14988" size="0.01" mass="0.066" contype="0" conaffinity="0"/>
             <geom name="front_right_foot" type="sphere" pos="0.05000 0 -0.14988" size="0.025" mass="0.025" contype="1" conaffinity="0"/>
+            <site name="front_right_foot_site" type="sphere" pos="0.05000 0 -0.14988" size="0.025"/>
           </body>
         </body>
       </body>
@@ -35,6 +37,7 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
             <joint name="middle_right_ankle" axis="0 -1 0" range="-1.5708 1.5708"/>
             <geom name="middle_right_tibia_geom" type="capsule" fromto="0 0 0 0.05000 0 -0.14988" size="0.01" mass="0.066" contype="0" conaffinity="0"/>
             <geom name="middle_right_foot" type="sphere" pos="0.05000 0 -0.14988" size="0.025" mass="0.025" contype="1" conaffinity="0"/>
+            <site name="middle_right_foot_site" type="sphere" pos="0.05000 0 -0.14988" size="0.025"/>
           </body>
         </body>
       </body>
@@ -48,6 +51,7 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
             <joint name="rear_right_ankle" axis="0 -1 0" range="-1.5708 1.5708"/>
             <geom name="rear_right_tibia_geom" type="capsule" fromto="0 0 0 0.05000 0 -0.14988" size="0.01" mass="0.066" contype="0" conaffinity="0"/>
             <geom name="rear_right_foot" type="sphere" pos="0.05000 0 -0.14988" size="0.025" mass="0.025" contype="1" conaffinity="0"/>
+            <site name="rear_right_foot_site" type="sphere" pos="0.05000 0 -0.14988" size="0.025"/>
           </body>
         </body>
       </body>
@@ -61,6 +65,7 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
             <joint name="rear_left_ankle" axis="0 -1 0" range="-1.5708 1.5708"/>
             <geom name="rear_left_tibia_geom" type="capsule" fromto="0 0 0 0.05000 0 -0.14988" size="0.01" mass="0.066" contype="0" conaffinity="0"/>
             <geom name="rear_left_foot" type="sphere" pos="0.05000 0 -0.14988" size="0.025" mass="0.025" contype="1" conaffinity="0"/>
+            <site name="rear_left_foot_site" type="sphere" pos="0.05000 0 -0.14988" size="0.025"/>
           </body>
         </body>
       </body>
@@ -74,6 +79,7 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
             <joint name="middle_left_ankle" axis="0 -1 0" range="-1.5708 1.5708"/>
             <geom name="middle_left_tibia_geom" type="capsule" fromto="0 0 0 0.05000 0 -0.14988" size="0.01" mass="0.066" contype="0" conaffinity="0"/>
             <geom name="middle_left_foot" type="sphere" pos="0.05000 0 -0.14988" size="0.025" mass="0.025" contype="1" conaffinity="0"/>
+            <site name="middle_left_foot_site" type="sphere" pos="0.05000 0 -0.14988" size="0.025"/>
           </body>
         </body>
       </body>
@@ -87,6 +93,7 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
             <joint name="front_left_ankle" axis="0 -1 0" range="-1.5708 1.5708"/>
             <geom name="front_left_tibia_geom" type="capsule" fromto="0 0 0 0.05000 0 -0.14988" size="0.01" mass="0.066" contype="0" conaffinity="0"/>
             <geom name="front_left_foot" type="sphere" pos="0.05000 0 -0.14988" size="0.025" mass="0.025" contype="1" conaffinity="0"/>
+            <site name="front_left_foot_site" type="sphere" pos="0.05000 0 -0.14988" size="0.025"/>
           </body>
         </body>
       </body>
@@ -112,4 +119,12 @@ public URDF (see docs/robot.md). Generated once by hand; edit it here directly. 
     <velocity name="front_left_knee_servo" joint="front_left_knee" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
     <velocity name="front_left_ankle_servo" joint="front_left_ankle" kv="0.5" forcerange="-4 4" forcelimited="true" ctrlrange="-5 5" ctrllimited="true"/>
   </actuator>
+  <sensor>
+    <framepos name="front_right_foot_position" objtype="site" objname="front_right_foot_site"/>
+    <framepos name="middle_right_foot_position" objtype="site" objname="middle_right_foot_site"/>
+    <framepos name="rear_right_foot_position" objtype="site" objname="rear_right_foot_site"/>
+    <framepos name="rear_left_foot_position" objtype="site" objname="rear_left_foot_site"/>
+    <framepos name="middle_left_foot_position" objtype="site" objname="middle_left_foot_site"/>
+    <framepos name="front_left_foot_position" objtype="site" objname="front_left_foot_site"/>
+  </sensor>
 </mujoco>

@@ -1,0 +1,155 @@
+"""The brax (mjx) and mujoco simulators side by side, in one run: speed and parity.
+
+    python benchmarks/simulators.py --out benchmarks/results/simulators.json
+
+Speed, per simulator and batch: rollouts/s of the raw rollout (controller, physics,
+record), of the full evaluation the engine runs (rollout, every task, the AE
+descriptor), and of raw stepping of the same MJCF with constant actions; the
+evaluation efficiency is full evaluation / raw stepping. Medians of --repeats after
+the first (compiling) call.
+
+Parity: one batch of random genotypes on both simulators; the distributions of final
+position, height and duty factor, and how far apart each policy ends.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from aurora_core.assembly import assemble  # noqa: E402
+from aurora_core.config import resolve_config  # noqa: E402
+from aurora_core.engine import Engine  # noqa: E402
+from aurora_core.registry import load_registry  # noqa: E402
+from aurora_plugins.brax_hexapod.simulator import BraxHexapod, load_system  # noqa: E402
+from aurora_plugins.mlp.controller import MLPController  # noqa: E402
+from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod, load_model, thread_pool  # noqa: E402
+
+SIMULATORS = {"brax": BraxHexapod, "mujoco": MujocoHexapod}
+
+
+def timed(function, *args, repeats: int) -> tuple[float, float, object]:
+    """(first call s, median later call s, result)."""
+    start = time.perf_counter()
+    result = jax.block_until_ready(function(*args))
+    first = time.perf_counter() - start
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        jax.block_until_ready(function(*args))
+        times.append(time.perf_counter() - start)
+    return first, statistics.median(times), result
+
+
+def raw_stepping(name: str, batch: int, repeats: int) -> float:
+    """Seconds for a batch of full episodes of physics steps with constant (zero) actions."""
+    simulator = SIMULATORS[name]()
+    steps = simulator.episode_steps * simulator.substeps
+    if name == "mujoco":
+        pool, datas = thread_pool(simulator.thread_count)
+        model = load_model()
+        state = np.tile(simulator.initial_state(), (batch, 1))
+        control = np.zeros((batch, steps, model.nu))
+
+        def run(_):
+            return pool.rollout([model] * batch, datas, state, control, nstep=steps)[0]
+        return timed(run, None, repeats=repeats)[1]
+    import importlib
+
+    pipeline = importlib.import_module("brax.mjx.pipeline")
+    system = load_system("mjx")
+    initial = simulator.initial_state()
+    zeros = jnp.zeros(system.act_size())
+
+    def episode(_):
+        return jax.lax.scan(lambda s, _: (pipeline.step(system, s, zeros), None), initial, None, length=steps)[0].q
+    run = jax.jit(jax.vmap(episode))
+    return timed(run, jnp.zeros(batch), repeats=repeats)[1]
+
+
+def speed(name: str, batch: int, repeats: int, registry) -> dict:
+    controller, simulator = MLPController(), SIMULATORS[name]()
+    genotypes = jax.random.uniform(jax.random.PRNGKey(batch), (batch, controller.genotype_size))
+    rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
+    compile_s, rollout_s, result = timed(rollout, genotypes, repeats=repeats)
+
+    config = resolve_config(None, {"components": {"sim": name, "descriptor": "ae"}}, {"batch_size": batch})
+    assembly = assemble(config, registry)
+    engine = Engine(assembly, batch, 5)
+    encoder_state = assembly.encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
+    _, evaluation_s, _ = timed(engine._evaluate_jit, genotypes, encoder_state, repeats=repeats)
+    stepping_s = raw_stepping(name, batch, repeats)
+    return {
+        "simulator": name, "batch": batch, "compile_s": round(compile_s, 2),
+        "rollouts_per_s": round(batch / rollout_s, 1),
+        "evaluations_per_s": round(batch / evaluation_s, 1),
+        "raw_stepping_rollouts_per_s": round(batch / stepping_s, 1),
+        "evaluation_efficiency": round(stepping_s / evaluation_s, 3),
+        "valid_fraction": float(np.asarray(result.valid).mean()),
+    }
+
+
+def percentiles(values) -> list[float]:
+    return [round(float(v), 4) for v in np.percentile(np.asarray(values), [10, 50, 90])]
+
+
+def parity(batch: int) -> dict:
+    controller = MLPController()
+    genotypes = jax.random.uniform(jax.random.PRNGKey(7), (batch, controller.genotype_size))
+    rollouts, summary = {}, {}
+    for name, simulator_class in SIMULATORS.items():
+        simulator = simulator_class()
+        rollout = jax.jit(lambda g, s=simulator: s.rollout(controller, controller.decode(g)))(genotypes)
+        rollouts[name] = rollout
+        final = np.asarray(rollout.torso_position[:, -1])
+        summary[name] = {
+            "final_x_p10_p50_p90": percentiles(final[:, 0]),
+            "final_y_p10_p50_p90": percentiles(final[:, 1]),
+            "distance_p10_p50_p90": percentiles(np.linalg.norm(final[:, :2], axis=1)),
+            "final_height_p10_p50_p90": percentiles(final[:, 2]),
+            "duty_factor_p10_p50_p90": percentiles(np.asarray(rollout.foot_contact).mean(1)),
+            "valid_fraction": float(np.asarray(rollouts[name].valid).mean()),
+        }
+    a, b = (np.asarray(rollouts[n].torso_position[:, -1]) for n in SIMULATORS)
+    summary["per_policy_final_xy_gap_p50_p90"] = percentiles(np.linalg.norm(a[:, :2] - b[:, :2], axis=1))
+    summary["per_policy_final_height_gap_p50_p90"] = percentiles(np.abs(a[:, 2] - b[:, 2]))
+    summary["batch"] = batch
+    return summary
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--batches", nargs="+", type=int, default=[128, 512])
+    parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/simulators.json")
+    args = parser.parse_args()
+    registry = load_registry()
+    results = {
+        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, {jax.devices()[0].platform}",
+        "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__, "speed": [],
+    }
+    for batch in args.batches:
+        for name in SIMULATORS:
+            results["speed"].append(speed(name, batch, args.repeats, registry))
+            print(json.dumps(results["speed"][-1]), flush=True)
+    results["parity"] = parity(128)
+    print(json.dumps(results["parity"]), flush=True)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(results, indent=2))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,119 @@
+"""The pexod hexapod, whatever engine simulates it: its model file, servo model,
+joint mapping, episode settings and how an episode becomes a Rollout record.
+
+Functions that both simulators call take ``xp`` (numpy or jax.numpy), because the
+mujoco simulator runs them on the host between physics steps and brax inside jit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+
+from aurora_core.config import require_positive_integers
+from aurora_core.errors import ConfigError
+from aurora_core.records import Rollout
+from aurora_core.rotations import quaternion_to_euler_zyx
+
+MODEL_PATH = Path(__file__).with_name("pexod.xml")
+LEGS = ("front_right", "middle_right", "rear_right", "rear_left", "middle_left", "front_left")
+JOINTS_PER_LEG = 3  # hip, knee, ankle; the ankle is always driven to minus the knee
+JOINT_COUNT = len(LEGS) * JOINTS_PER_LEG
+CONTROLLED_JOINTS = tuple(leg * JOINTS_PER_LEG + j for leg in range(len(LEGS)) for j in (0, 1))
+JOINT_LIMIT = 1.5708
+SERVO_GAIN = 21.0  # 1/s: velocity command per radian of position error, as the real servos
+SERVO_MAX_SPEED = 5.0  # rad/s, the servos' rated speed (the actuators' ctrlrange)
+EXPLOSION_SPEED = 50.0  # m/s or rad/s: no servo-driven hexapod gets near this
+ARENA_RADIUS = 10.0  # m: a torso farther than this from the start has been flung away
+FOOT_OFFSET = (0.05000, 0.0, -0.14988)  # foot centre in the tibia frame (pexod.xml)
+FOOT_RADIUS = 0.025
+CONTACT_TOLERANCE = 0.002  # m: a foot this close to the floor plane touches it
+
+
+def feet_touching(foot_centre_heights):
+    """Foot contact on the flat floor, from the heights of the foot spheres' centres.
+
+    Both simulators use this one geometric rule, so that the duty factor means the
+    same in each: MuJoCo's own contact list misses feet that skim the floor (the
+    tripod gait's front feet: 0.14 against 0.43 of the time), with the same motion.
+    """
+    return foot_centre_heights <= FOOT_RADIUS + CONTACT_TOLERANCE
+
+
+def joint_targets(action, xp=jnp):
+    """Actions [..., 12] (hip, knee per leg) to target angles [..., 18], ankle = -knee."""
+    pairs = action.reshape(*action.shape[:-1], len(LEGS), 2)
+    targets = xp.concatenate([pairs, -pairs[..., 1:2]], axis=-1)
+    return xp.clip(targets.reshape(*action.shape[:-1], JOINT_COUNT), -JOINT_LIMIT, JOINT_LIMIT)
+
+
+def servo_velocity(targets, angles, xp=jnp):
+    """The velocity command of a position servo: proportional to the error, capped at
+    the rated speed. The actuators then apply it, torque-limited to 4 N m."""
+    return xp.clip(SERVO_GAIN * (targets - angles), -SERVO_MAX_SPEED, SERVO_MAX_SPEED)
+
+
+def controller_inputs(angles, velocities, xp=jnp):
+    """The controlled joints' angles then velocities, [..., 24]."""
+    controlled = list(CONTROLLED_JOINTS)
+    return xp.concatenate([angles[..., controlled], velocities[..., controlled]], axis=-1)
+
+
+def is_valid(q, position, quaternion, root_velocity) -> jax.Array:
+    """False for an episode whose state went non-finite or exploded (one episode's arrays)."""
+    finite = jnp.all(jnp.isfinite(q)) & jnp.all(jnp.isfinite(position))
+    finite &= jnp.all(jnp.isfinite(quaternion)) & jnp.all(jnp.isfinite(root_velocity))
+    calm = jnp.all(jnp.abs(root_velocity) < EXPLOSION_SPEED)
+    calm &= jnp.all(jnp.abs(position) < ARENA_RADIUS)
+    return finite & calm
+
+
+@dataclass(frozen=True)
+class HexapodEpisode:
+    """The settings every hexapod simulator shares: 3 s at 50 Hz by default."""
+
+    episode_steps: int = 150
+    substeps: int = 4
+    observation_every: int = 5
+    start_height: float = 0.15
+    start_upside_down: bool = False
+
+    controller_input_size: int = 2 * len(CONTROLLED_JOINTS)
+    action_size: int = len(CONTROLLED_JOINTS)
+
+    def __post_init__(self) -> None:
+        require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))
+        if self.episode_steps % self.observation_every:
+            raise ConfigError(
+                f"episode_steps ({self.episode_steps}) must be a multiple of "
+                f"observation_every ({self.observation_every})"
+            )
+
+    @property
+    def observation_shape(self) -> tuple[int, int]:
+        # The controlled joint angles, then torso position (3) and Euler angles (3).
+        return (self.episode_steps // self.observation_every, len(CONTROLLED_JOINTS) + 6)
+
+    def episode_record(self, q, qd, position, quaternion, root_velocity, contacts, valid) -> Rollout:
+        """The Rollout of one episode ([T, ...] arrays per control step, contacts
+        [T * substeps, 6]) or of a batch (the same with a leading axis B)."""
+        euler = quaternion_to_euler_zyx(quaternion)
+        sampled = slice(self.observation_every - 1, None, self.observation_every)
+        observation = jnp.concatenate(
+            [q[..., sampled, :][..., list(CONTROLLED_JOINTS)], position[..., sampled, :],
+             euler[..., sampled, :]],
+            axis=-1,
+        )
+        return Rollout(
+            joint_angles=q,
+            joint_velocities=qd,
+            torso_position=position,
+            torso_quaternion=quaternion,
+            torso_euler=euler,
+            foot_contact=contacts,
+            observation=jnp.nan_to_num(observation),
+            valid=valid,
+        )
