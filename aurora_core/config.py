@@ -66,8 +66,12 @@ class RunConfig:
 
 
 PRESETS: dict[str, dict[str, Any]] = {
-    # quick: 6,528 evaluations in about 6 minutes on the 2-core CPU (docs/benchmarks.md).
-    "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000},
+    # quick: 6,528 evaluations, about 2 minutes on the 2-core CPU with --sim mujoco and
+    # 6 with brax (docs/benchmarks.md). Its size control is 4x the original's gain: at
+    # the original's, l moves by at most ~1 % an iteration and a 100-iteration run ends
+    # before the container settles (HC-roll: 38 % over target; docs/deviations.md).
+    "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000,
+              "options": {"container": {"size_gain": 0.1}}},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
 POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every")
@@ -107,10 +111,10 @@ def resolve_config(
     if chosen not in PRESETS:
         raise ConfigError(f"unknown preset {chosen!r}; valid presets: {', '.join(PRESETS)}")
 
-    merged: dict[str, Any] = {"preset": chosen, **PRESETS[chosen]}
+    merged: dict[str, Any] = {"preset": chosen}
     components = {}
     options: dict[str, dict[str, Any]] = {}
-    for layer in (file_values, flag_values):
+    for layer in (PRESETS[chosen], file_values, flag_values):
         layer = dict(layer)
         layer_components = layer.pop("components", {}) or {}
         _check_keys("components", layer_components, set(COMPONENT_KINDS))

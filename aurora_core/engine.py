@@ -177,12 +177,11 @@ class Engine:
         encoder_state, loss = a.encoder.train(
             state.encoder, archive.evaluation.observation, archive.occupied, train_key
         )
-        before = archive.descriptors
         archive, descriptors = self._reencode_jit(archive, encoder_state)
+        # l is recomputed at the first update only, as the original: the standardised
+        # codes keep the scale of the descriptor space from one encoder to the next.
         if first:
             archive = a.container.calibrate(archive, descriptors, archive.occupied)
-        else:
-            archive = a.container.rescale(archive, before, descriptors, archive.occupied)
         archive = self._rebuild_jit(archive)
         return state.replace(archive=archive, encoder=encoder_state, key=key), loss
 

@@ -98,8 +98,6 @@ class Container(Protocol):
 
     def calibrate(self, state: PyTree, descriptors: Array, valid: Array) -> PyTree: ...
 
-    def rescale(self, state: PyTree, before: Array, after: Array, valid: Array) -> PyTree: ...
-
     def add(
         self,
         state: PyTree,

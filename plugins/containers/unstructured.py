@@ -51,32 +51,24 @@ def principal_spread(descriptors: jax.Array, valid: jax.Array) -> jax.Array:
     return jnp.exp(jnp.mean(jnp.log(jnp.clip(high - low, 1e-6, None))))
 
 
-THRESHOLD_AFTER_UPDATE = ("keep", "rescale")
-
-
 @dataclass(frozen=True)
 class UnstructuredContainer:
     """Novelty threshold l, k-nearest novelty, eps-tolerant replacement, size control.
 
-    ``size_gain`` is K of l <- l (1 - K (N_target - |C|)); by default K = 0.025 / N_target,
-    which is the original's K = 5e-6 at N_target = 5,000 for every target.
+    Size control is l <- l (1 - K (N_target - |C|)) every iteration, with
+    K = size_gain / N_target: the default 0.025 is the original's K = 5e-6 at
+    N_target = 5,000, kept for every target.
     """
 
     target_size: int = 5000
     capacity: int | None = None
     k: int = 15
     eps: float = 0.1
-    size_gain: float | None = None
-    # What an encoder update after the first does to l: "keep" it, as the original, or
-    # "rescale" it with the change of the descriptors' principal spread.
-    threshold_after_update: str = "keep"
+    size_gain: float = 0.025
 
     def __post_init__(self) -> None:
-        if self.threshold_after_update not in THRESHOLD_AFTER_UPDATE:
-            raise ConfigError(
-                f"unknown threshold_after_update {self.threshold_after_update!r}; valid choices: "
-                f"{', '.join(THRESHOLD_AFTER_UPDATE)}"
-            )
+        if not self.size_gain > 0:
+            raise ConfigError(f"size_gain must be positive, got {self.size_gain!r}")
         if self.target_size < 2:
             raise ConfigError(f"target_size must be at least 2, got {self.target_size}")
         if self.capacity is not None and self.capacity <= self.target_size:
@@ -91,7 +83,7 @@ class UnstructuredContainer:
 
     @property
     def gain(self) -> float:
-        return self.size_gain if self.size_gain is not None else 0.025 / self.target_size
+        return self.size_gain / self.target_size
 
     def init(
         self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
@@ -123,18 +115,6 @@ class UnstructuredContainer:
         """l = 0.5 (V / N_target)^(1/d), V the volume of the descriptors' principal extents."""
         spread = principal_spread(descriptors, valid)
         return state.replace(threshold=0.5 * spread / self.target_size ** (1 / descriptors.shape[1]))
-
-    def rescale(self, state: ArchiveState, before: jax.Array, after: jax.Array, valid: jax.Array) -> ArchiveState:
-        """Scale l with the descriptors' spread when the descriptor space itself changes.
-
-        After an encoder update every distance changes scale; keeping l / spread fixed
-        keeps the expected container size (docs/deviations.md: without it the quick
-        preset lost a third to a half of its container at the update of iteration 100).
-        """
-        if self.threshold_after_update == "keep":
-            return state
-        ratio = principal_spread(after, valid) / principal_spread(before, valid)
-        return state.replace(threshold=state.threshold * ratio)
 
     def add(
         self,

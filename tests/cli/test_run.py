@@ -11,7 +11,7 @@ from tensorboardX.proto import event_pb2
 from aurora_core import rundir
 
 TINY_TOML = """
-iterations = 10
+iterations = 12
 batch_size = 8
 log_every = 5
 target_size = 20
@@ -52,7 +52,7 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, desc
     expected_dimension = {"ae": 10, "mes": 18, "hc": {"nav": 2, "forw": 6, "roll": 2}[task]}[descriptor]
     assert archive["descriptor"].shape[1] == expected_dimension
     np.testing.assert_array_equal(archive["fitness"], archive[f"task_fitness/{task}"])
-    assert rundir.read_metrics(out)[-1]["iteration"] == 10
+    assert rundir.read_metrics(out)[-1]["iteration"] == 12
     assert rundir.read_config(out)["components"]["descriptor"]["name"] == descriptor
 
     events = read_events(out / "tb")

@@ -56,3 +56,10 @@ def test_config_file_errors_name_the_file(tmp_path):
         read_config_file(bad)
     with pytest.raises(ConfigError, match="cannot read config file"):
         read_config_file(tmp_path / "missing.toml")
+
+
+def test_a_preset_sets_component_options_that_a_file_or_flag_overrides():
+    assert resolve_config().options["container"]["size_gain"] == 0.1
+    assert "container" not in resolve_config("paper").options
+    overridden = resolve_config(None, {"options": {"container": {"size_gain": 0.3, "k": 10}}})
+    assert overridden.options["container"] == {"size_gain": 0.3, "k": 10}

@@ -12,7 +12,7 @@ from aurora_core.engine import component_versions, run
 from aurora_core.registry import load_registry
 
 TINY = {
-    "iterations": 10, "batch_size": 8, "log_every": 5, "target_size": 20,
+    "iterations": 20, "batch_size": 8, "log_every": 5, "target_size": 20,
     "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
 }
 
@@ -64,12 +64,12 @@ def test_run_directory_holds_the_contract(tiny_ae_run):
     assert config["components"]["sim"]["distribution"] == "aurora-qd"
 
     records = rundir.read_metrics(tiny_ae_run.run_dir)
-    assert [r["iteration"] for r in records] == [5, 10]
+    assert [r["iteration"] for r in records] == [5, 10, 15, 20]
     for field in ("evaluations", "archive_size", "l", "max_fitness", "coverage/nav",
                   "coverage/forw", "coverage/roll", "elapsed_s", "evals_per_s"):
         assert field in records[-1], field
-    assert "encoder_loss" in records[-1] and "encoder_loss" not in records[0]
-    assert records[-1]["evaluations"] == 2 * 8 + 10 * 8
+    assert "encoder_loss" in records[1] and "encoder_loss" not in records[0]
+    assert records[-1]["evaluations"] == 2 * 8 + 20 * 8
 
 
 def test_run_refuses_to_overwrite_a_directory(tiny_ae_run):

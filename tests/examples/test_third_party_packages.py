@@ -42,7 +42,7 @@ def run_with_pca(tmp_path):
     """A tiny AURORA run whose descriptor is the third-party PCA encoder's latent code."""
     config = tmp_path / "tiny.toml"
     config.write_text(
-        "iterations = 10\nbatch_size = 8\nlog_every = 5\ntarget_size = 20\nlatent_dim = 4\n"
+        "iterations = 12\nbatch_size = 8\nlog_every = 5\ntarget_size = 20\nlatent_dim = 4\n"
         "[options.sim]\nepisode_steps = 10\n"
     )
     out = tmp_path / "pca-run"
@@ -54,7 +54,7 @@ def run_with_pca(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     assert rundir.read_archive(out)["descriptor"].shape[1] == 4
     assert rundir.read_config(out)["components"]["encoder"]["distribution"] == "aurora-pca-encoder"
-    assert "encoder_loss" in rundir.read_metrics(out)[-1]
+    assert any("encoder_loss" in record for record in rundir.read_metrics(out))
 
 
 def test_plugin_whose_import_raises_is_listed_as_broken(install_package):

@@ -136,12 +136,3 @@ def test_size_control_drives_the_container_to_the_target(start_threshold):
 def test_capacity_must_exceed_target():
     with pytest.raises(ConfigError, match="capacity"):
         UnstructuredContainer(target_size=100, capacity=100)
-
-
-def test_rescale_follows_a_change_of_descriptor_scale():
-    container = UnstructuredContainer(target_size=100)
-    state = container.init(1, 2, evaluations(1), 200).replace(threshold=jnp.float32(0.2))
-    before = jax.random.uniform(jax.random.PRNGKey(0), (300, 2))
-    valid = jnp.ones(300, bool)
-    rescaled = container.rescale(state, before, 3.0 * before + 7.0, valid)
-    assert float(rescaled.threshold) == pytest.approx(0.6, rel=1e-4)
