@@ -79,12 +79,10 @@ class Engine:
         offspring themselves while the container holds fewer than two)."""
         if not self.assembly.descriptor.standardised:
             return evaluation.features
-        stored = archive.size >= 2
-        mean_c, std_c = feature_statistics(archive.evaluation.features, archive.occupied)
-        mean_o, std_o = feature_statistics(evaluation.features, evaluation.valid)
-        return standardised(
-            evaluation.features, jnp.where(stored, mean_c, mean_o), jnp.where(stored, std_c, std_o)
-        )
+        of_container = feature_statistics(archive.evaluation.features, archive.occupied)
+        of_offspring = feature_statistics(evaluation.features, evaluation.valid)
+        mean, std = (jnp.where(archive.size >= 2, c, o) for c, o in zip(of_container, of_offspring))
+        return standardised(evaluation.features, mean, std)
 
     def describe_archive(self, archive) -> jax.Array:
         """Every stored individual's BD, from its cached features."""
@@ -309,6 +307,7 @@ def run(
             iteration = int(state.iteration)
             trained = iteration in schedule
             if trained:
+                size_before_update = int(state.archive.size)
                 state, encoder_loss = wait(
                     f"encoder training at iteration {iteration}", engine.update_encoder,
                     state, iteration == min(schedule),
@@ -318,6 +317,7 @@ def run(
                 record = iteration_metrics(engine, state, arrays)
                 if trained:
                     record["encoder_loss"] = encoder_loss
+                    record["archive_size_before_update"] = size_before_update
                 elapsed = time.monotonic() - started
                 record["elapsed_s"] = round(elapsed, 3)
                 record["evals_per_s"] = round(record["evaluations"] / elapsed, 2)

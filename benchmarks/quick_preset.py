@@ -31,6 +31,14 @@ from aurora_core.registry import load_registry  # noqa: E402
 HALF_ROLL_FITNESS = -0.5
 
 
+def finished(run_dir: Path) -> bool:
+    """A run whose metrics reached its configured iterations."""
+    if not (run_dir / "metrics.jsonl").exists():
+        return False
+    records = rundir.read_metrics(run_dir)
+    return bool(records) and records[-1]["iteration"] == rundir.read_config(run_dir)["iterations"]
+
+
 def summarise(run_dir: Path, tasks: dict) -> dict:
     config = rundir.read_config(run_dir)
     archive = rundir.read_archive(run_dir)
@@ -94,7 +102,12 @@ def main() -> None:
     args = parser.parse_args()
     registry = load_registry()
     tasks = {name: registry.create("task", name) for name in registry.names("task")}
-    runs = [summarise(path, tasks) for path in sorted(args.runs) if (path / "archive.npz").exists()]
+    runs = []
+    for path in sorted(p for p in args.runs if p.is_dir()):
+        if finished(path):
+            runs.append(summarise(path, tasks))
+        else:
+            print(f"skipped {path}: not a finished run", file=sys.stderr)
     print(markdown(runs))
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -69,6 +69,7 @@ def test_run_directory_holds_the_contract(tiny_ae_run):
                   "coverage/forw", "coverage/roll", "elapsed_s", "evals_per_s"):
         assert field in records[-1], field
     assert "encoder_loss" in records[1] and "encoder_loss" not in records[0]
+    assert records[1]["archive_size_before_update"] > 0
     assert records[-1]["evaluations"] == 2 * 8 + 20 * 8
 
 
