@@ -57,7 +57,11 @@ class Engine:
 
     # -- the maths (jit-safe) -------------------------------------------------
     def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
-        """Roll out genotypes [B, G]; score them with every task; compute their features."""
+        """Roll out genotypes [B, G]; score them with every task; compute their features.
+        Spread over the local devices, one shard of the batch each."""
+        return over_local_devices(self._evaluate_shard, genotypes.shape[0])(genotypes, encoder_state)
+
+    def _evaluate_shard(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         a = self.assembly
         rollout = a.simulator.rollout(a.controller, a.controller.decode(genotypes))
         fitness, descriptors = {}, {}
@@ -190,6 +194,24 @@ class Engine:
         if needed <= archive.capacity:
             return state
         return state.replace(archive=self.assembly.container.grow(archive, max(needed, 2 * archive.capacity)))
+
+
+def over_local_devices(function: Callable, batch_size: int) -> Callable:
+    """``function(batch, context)`` run as one shard of the batch per local device, so
+    that a machine with several GPUs evaluates on all of them; ``context`` (the
+    encoder state) is copied to each. The most devices that divide the batch are used;
+    on one device ``function`` is returned as it is."""
+    devices = jax.local_devices()
+    count = max(n for n in range(1, len(devices) + 1) if batch_size % n == 0)
+    if count == 1:
+        return function
+    from jax.sharding import Mesh, PartitionSpec
+
+    mesh = Mesh(np.array(devices[:count]), ("batch",))
+    return jax.shard_map(
+        function, mesh=mesh, in_specs=(PartitionSpec("batch"), PartitionSpec()),
+        out_specs=PartitionSpec("batch"), check_vma=False,
+    )
 
 
 def feature_statistics(features: jax.Array, mask: jax.Array) -> tuple[jax.Array, jax.Array]:

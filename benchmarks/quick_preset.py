@@ -29,6 +29,13 @@ from aurora_core import metrics, rundir  # noqa: E402
 from aurora_core.registry import load_registry  # noqa: E402
 
 HALF_ROLL_FITNESS = -0.5
+# Minimum performances at which the run's own task is read (the paper's figure 2):
+# nav and roll fitness lie in [-pi, 0], forw is the final x in metres.
+THRESHOLDS = {
+    "nav": [-np.inf, -1.0, -0.5, -0.2, -0.1, -0.05],
+    "forw": [-np.inf, 0.0, 0.1, 0.2, 0.3, 0.4],
+    "roll": [-np.inf, -2.0, -1.0, -0.5, -0.2, -0.1],
+}
 
 
 def finished(run_dir: Path) -> bool:
@@ -60,6 +67,12 @@ def summarise(run_dir: Path, tasks: dict) -> dict:
         summary["coverage"][name] = metrics.coverage(
             bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape)
         summary["best_fitness"][name] = round(float(fitness.max()), 4)
+    own = tasks[summary["task"]]
+    summary["own_task_curve"] = {
+        str(t): metrics.coverage(archive[f"task_bd/{own.name}"], archive[f"task_fitness/{own.name}"],
+                                 own.descriptor_low, own.descriptor_high, own.grid_shape, t)
+        for t in THRESHOLDS[own.name]
+    }
     roll = tasks["roll"]
     on_back = archive["task_fitness/roll"] > HALF_ROLL_FITNESS
     summary["half_rolls"] = int(on_back.sum())
@@ -92,6 +105,16 @@ def markdown(runs: list[dict]) -> str:
             + " | ".join(f"{med([m['coverage'][t] for m in members]):g}" for t in ("nav", "forw", "roll"))
             + f" | {med([m['half_rolls'] for m in members]):g} | {med([m['half_roll_cells'] for m in members]):g} |"
         )
+    for task in sorted({t for t, _ in groups}):
+        heads = ["none" if t == -np.inf else f"{t:g}" for t in THRESHOLDS[task]]
+        lines += ["", f"| {task}: variant | " + " | ".join(f"f > {h}" for h in heads) + " |",
+                  "|---|" + "---|" * len(heads)]
+        for (group_task, descriptor), members in sorted(groups.items()):
+            if group_task != task:
+                continue
+            variant = {"ae": "AURORA", "mes": "MeS", "hc": f"HC-{task}"}.get(descriptor, descriptor)
+            cells = [statistics.median([m["own_task_curve"][str(t)] for m in members]) for t in THRESHOLDS[task]]
+            lines.append(f"| {variant} | " + " | ".join(f"{c:g}" for c in cells) + " |")
     return "\n".join(lines)
 
 

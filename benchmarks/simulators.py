@@ -71,13 +71,16 @@ def raw_stepping(name: str, batch: int, repeats: int) -> float:
 
     pipeline = importlib.import_module("brax.mjx.pipeline")
     system = load_system("mjx")
-    initial = simulator.initial_state()
     zeros = jnp.zeros(system.act_size())
 
-    def episode(_):
+    def episode(offset):
+        # Each episode starts a micrometre higher than the last: a computation that
+        # ignored its batched input would run once and be broadcast by vmap.
+        start = system.init_q.at[2].set(simulator.start_height + offset)
+        initial = pipeline.init(system, start, jnp.zeros(system.qd_size()))
         return jax.lax.scan(lambda s, _: (pipeline.step(system, s, zeros), None), initial, None, length=steps)[0].q
     run = jax.jit(jax.vmap(episode))
-    return timed(run, jnp.zeros(batch), repeats=repeats)[1]
+    return timed(run, 1e-6 * jnp.arange(batch), repeats=repeats)[1]
 
 
 def speed(name: str, batch: int, repeats: int, registry) -> dict:

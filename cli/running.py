@@ -5,7 +5,7 @@ from __future__ import annotations
 import signal
 from pathlib import Path
 
-from aurora_core import rundir
+from aurora_core import compilation_cache, rundir
 from aurora_core.assembly import assemble
 from aurora_core.config import RunConfig
 from aurora_core.engine import component_versions, run
@@ -22,6 +22,7 @@ def run_with_progress(config: RunConfig, registry: Registry) -> None:
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
     assembly = assemble(config, registry)
+    compilation_cache.enable(compilation_cache.cache_directory())
     out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
     run_dir = rundir.prepare_run_directory(out)
     # SIGTERM (a scheduler's kill) unwinds like Ctrl-C, so the archive is saved first.

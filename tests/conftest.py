@@ -1,10 +1,21 @@
 """Fixtures shared across the suite. Each distinct jitted function compiles once per session."""
 
+import os
+
 import jax
 import pytest
 
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.mlp.controller import MLPController
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compilation_cache(tmp_path_factory):
+    """The suite's ``aurora run`` subprocesses cache compiled programs here, not in the
+    user's cache directory."""
+    directory = tmp_path_factory.mktemp("jax-compilation-cache")
+    os.environ["AURORA_COMPILATION_CACHE"] = str(directory)
+    return directory
 
 
 @pytest.fixture(scope="session")

@@ -23,6 +23,7 @@ from __future__ import annotations
 import atexit
 import functools
 import os
+import threading
 from dataclasses import dataclass
 
 import jax
@@ -49,6 +50,12 @@ from aurora_plugins.hexapod.model import (
 TIME = 0
 JOINT_ANGLES, JOINT_VELOCITIES = slice(8, 26), slice(32, 50)
 TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY = slice(1, 4), slice(4, 8), slice(26, 32)
+
+
+# Devices evaluating their shards of a batch call the physics at the same time, from
+# their own threads; they share one thread pool and its MjData, which already use
+# every core, so one physics step runs at a time (two at once corrupted the heap).
+PHYSICS_LOCK = threading.Lock()
 
 
 @functools.lru_cache(maxsize=None)
@@ -160,6 +167,20 @@ class MujocoHexapod(HexapodEpisode):
         state = np.ascontiguousarray(state_bits).view(np.float64).copy()
         batch = state.shape[0]
         targets = joint_targets(np.nan_to_num(np.asarray(action, np.float64)), xp=np)
+        contacts = np.zeros((batch, self.substeps, len(LEGS)), bool)
+        with PHYSICS_LOCK:
+            state = self._step_physics(model, pool, datas, state, targets, contacts)
+        parts = (JOINT_ANGLES, JOINT_VELOCITIES, TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY)
+        return (
+            state.view(np.uint32),
+            *(state[:, part].astype(np.float32) for part in parts),
+            contacts,
+            state[:, TIME].astype(np.float32),
+        )
+
+    def _step_physics(self, model, pool, datas, state, targets, contacts) -> np.ndarray:
+        """``substeps`` physics steps of the batch; fills ``contacts`` and returns the state."""
+        batch = state.shape[0]
         next_state = np.zeros((batch, 1, state.shape[1]))
         foot_positions = np.zeros((batch, 1, model.nsensordata))
         control = np.zeros((batch, 1, model.nu))
@@ -168,7 +189,6 @@ class MujocoHexapod(HexapodEpisode):
         warmstart = np.zeros((batch, model.nv))
         # A few chunks per thread balance the load (measured: docs/benchmarks.md).
         chunk_size = max(1, batch // (4 * self.thread_count))
-        contacts = np.zeros((batch, self.substeps, len(LEGS)), bool)
         for substep in range(self.substeps):
             # The actuators follow the joints in order: hip, knee, ankle per leg.
             control[:, 0] = servo_velocity(targets, state[:, JOINT_ANGLES], xp=np)
@@ -180,10 +200,4 @@ class MujocoHexapod(HexapodEpisode):
             state = next_state[:, 0].copy()
             heights = foot_positions[:, 0].reshape(batch, len(LEGS), 3)[..., 2]
             contacts[:, substep] = feet_touching(heights)
-        parts = (JOINT_ANGLES, JOINT_VELOCITIES, TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY)
-        return (
-            state.view(np.uint32),
-            *(state[:, part].astype(np.float32) for part in parts),
-            contacts,
-            state[:, TIME].astype(np.float32),
-        )
+        return state

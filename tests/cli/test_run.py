@@ -37,7 +37,7 @@ def read_events(tb_dir):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("descriptor", "task"), [("ae", "roll"), ("mes", "nav"), ("hc", "forw")])
-def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, descriptor, task):
+def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, descriptor, task, compilation_cache):
     config = tmp_path / "tiny.toml"
     config.write_text(TINY_TOML)
     out = tmp_path / "run"
@@ -61,6 +61,7 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, desc
     assert {"archive/nav", "archive/forw", "archive/roll"} <= tags
     if descriptor == "ae":
         assert "encoder_loss" in tags
+    assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
 
 
 def test_run_refuses_an_existing_run_directory(tmp_path):
@@ -82,7 +83,9 @@ def test_a_terminated_run_keeps_its_archive_and_metrics(tmp_path):
     import time
 
     config = tmp_path / "long.toml"
-    config.write_text(TINY_TOML.replace("iterations = 10", "iterations = 100000"))
+    long_run = TINY_TOML.replace("iterations = 12", "iterations = 100000")
+    assert long_run != TINY_TOML
+    config.write_text(long_run)
     out = tmp_path / "run"
     process = subprocess.Popen(
         [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),

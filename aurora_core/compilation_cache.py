@@ -1,0 +1,36 @@
+"""JAX's persistent compilation cache, on by default for ``aurora run``.
+
+A second run of the same configuration then loads its compiled programs from disk
+instead of compiling them again (docs/benchmarks.md has the measured saving).
+``AURORA_COMPILATION_CACHE`` names another directory, or turns the cache off with
+``off``. Programs that call back into the host (the mujoco simulator's physics) are
+not cached by JAX; everything else is.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+ENVIRONMENT_VARIABLE = "AURORA_COMPILATION_CACHE"
+OFF = ("", "0", "off", "false", "no", "none")
+
+
+def cache_directory(environ: Mapping[str, str] = os.environ) -> Path | None:
+    """Where compiled programs are kept, or None when the cache is off."""
+    value = environ.get(ENVIRONMENT_VARIABLE)
+    if value is not None:
+        return None if value.strip().lower() in OFF else Path(value).expanduser()
+    base = environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "aurora" / "jax-compilation"
+
+
+def enable(directory: Path | None) -> None:
+    """Point JAX's persistent cache at ``directory`` (a no-op for None)."""
+    if directory is None:
+        return
+    import jax
+
+    directory.mkdir(parents=True, exist_ok=True)
+    jax.config.update("jax_compilation_cache_dir", str(directory))

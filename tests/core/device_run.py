@@ -1,0 +1,24 @@
+"""A tiny HC run, for tests/core/test_devices.py: python device_run.py SIM OUT.
+
+Run in a subprocess, because the device count (XLA_FLAGS) is fixed when jax starts.
+"""
+
+import sys
+from pathlib import Path
+
+import jax
+
+from aurora_core import rundir
+from aurora_core.assembly import assemble
+from aurora_core.config import resolve_config
+from aurora_core.engine import component_versions, run
+from aurora_core.registry import load_registry
+
+simulator, out = sys.argv[1], Path(sys.argv[2])
+config = resolve_config(None, {
+    "iterations": 4, "batch_size": 8, "log_every": 2, "target_size": 20,
+    "components": {"sim": simulator, "descriptor": "hc"}, "options": {"sim": {"episode_steps": 10}},
+})
+registry = load_registry()
+run(config, assemble(config, registry), rundir.prepare_run_directory(out), component_versions(config, registry))
+print(f"devices {jax.local_device_count()}")
