@@ -88,6 +88,10 @@ def summarise(run_dir: Path, tasks: dict) -> dict:
     return summary
 
 
+def variant_name(task: str, descriptor: str) -> str:
+    return {"ae": "AURORA", "mes": "MeS", "hc": f"HC-{task}"}.get(descriptor, descriptor)
+
+
 def markdown(runs: list[dict]) -> str:
     """Medians over seeds per (task, descriptor), then every run."""
     groups = defaultdict(list)
@@ -95,10 +99,9 @@ def markdown(runs: list[dict]) -> str:
         groups[(run["task"], run["descriptor"])].append(run)
     lines = ["| run's task | variant | seeds | final size (target) | nav cells | forw cells | roll cells | half-rolls | half-roll cells |",
              "|---|---|---|---|---|---|---|---|---|"]
+    med = statistics.median
     for (task, descriptor), members in sorted(groups.items()):
-        def med(values):
-            return statistics.median(values)
-        variant = {"ae": "AURORA", "mes": "MeS", "hc": f"HC-{task}"}.get(descriptor, descriptor)
+        variant = variant_name(task, descriptor)
         sizes = ", ".join(str(m["size"]) for m in members)
         lines.append(
             f"| {task} | {variant} | {len(members)} | {sizes} ({members[0]['target']}) | "
@@ -112,8 +115,8 @@ def markdown(runs: list[dict]) -> str:
         for (group_task, descriptor), members in sorted(groups.items()):
             if group_task != task:
                 continue
-            variant = {"ae": "AURORA", "mes": "MeS", "hc": f"HC-{task}"}.get(descriptor, descriptor)
-            cells = [statistics.median([m["own_task_curve"][str(t)] for m in members]) for t in THRESHOLDS[task]]
+            variant = variant_name(task, descriptor)
+            cells = [med([m["own_task_curve"][str(t)] for m in members]) for t in THRESHOLDS[task]]
             lines.append(f"| {variant} | " + " | ".join(f"{c:g}" for c in cells) + " |")
     return "\n".join(lines)
 

@@ -120,7 +120,7 @@ class BraxHexapod(HexapodEpisode):
             control_step, self.initial_state(), jnp.arange(self.episode_steps)
         )
         rollout = self.episode_record(
-            q, qd, position, quaternion, root_velocity, contacts.reshape(-1, len(LEGS)),
+            q, qd, position, quaternion, contacts.reshape(-1, len(LEGS)),
             is_valid(q, position, quaternion, root_velocity),
         )
         return rollout, links

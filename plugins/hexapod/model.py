@@ -97,7 +97,7 @@ class HexapodEpisode:
         # The controlled joint angles, then torso position (3) and Euler angles (3).
         return (self.episode_steps // self.observation_every, len(CONTROLLED_JOINTS) + 6)
 
-    def episode_record(self, q, qd, position, quaternion, root_velocity, contacts, valid) -> Rollout:
+    def episode_record(self, q, qd, position, quaternion, contacts, valid) -> Rollout:
         """The Rollout of one episode ([T, ...] arrays per control step, contacts
         [T * substeps, 6]) or of a batch (the same with a leading axis B)."""
         euler = quaternion_to_euler_zyx(quaternion)

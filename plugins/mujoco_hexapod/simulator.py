@@ -158,7 +158,7 @@ class MujocoHexapod(HexapodEpisode):
         valid = jax.vmap(is_valid)(q, position, quaternion, root_velocity)
         valid &= finite_action.all(axis=1) & not_reset
         contacts = contacts.reshape(batch, self.episode_steps * self.substeps, len(LEGS))
-        return self.episode_record(q, qd, position, quaternion, root_velocity, contacts, valid)
+        return self.episode_record(q, qd, position, quaternion, contacts, valid)
 
     def _physics_step(self, state_bits: np.ndarray, action: np.ndarray):
         """One control step of every episode, on the host: ``substeps`` physics steps."""
