@@ -1,13 +1,23 @@
-"""Build a run's components by name and check that they fit together, before compiling."""
+"""Build a run's components by name and check that they fit together, before compiling.
+
+Every component is checked against its protocol's contract (aurora_core.contracts):
+its options against its factory's, its declared attributes, and the shapes of one
+traced iteration. An installed task the run does not use is skipped with a warning
+when it fails; anything the run uses is an error naming its plugin.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
-from aurora_core.config import COMPONENT_KINDS, RunConfig
-from aurora_core.errors import AuroraError, ConfigError
+from aurora_core import contracts
+from aurora_core.config import RunConfig
+from aurora_core.errors import AuroraError, ContractError
+from aurora_core.kinds import BY_NAME, KINDS
+from aurora_core.options import checked_options
 from aurora_core.protocols import (
     Container,
     Controller,
@@ -18,13 +28,18 @@ from aurora_core.protocols import (
     Task,
     Variation,
 )
-from aurora_core.registry import Registry
+from aurora_core.registry import ComponentEntry, Registry
 
 
-def check_component_names(config: RunConfig, registry: Registry) -> None:
-    """Raise UnknownComponentError for the first name no installed plugin provides."""
-    for key, name in dataclasses.asdict(config.components).items():
-        registry.get(COMPONENT_KINDS[key], name)
+def owner(entry: ComponentEntry) -> str:
+    """How errors name a component: ``task 'roll' from plugin 'tasks' (aurora-qd 0.1.0)``."""
+    return f"{entry.kind} {entry.name!r} from {entry.provider}"
+
+
+def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, ComponentEntry]:
+    """The registry entry of every component ``config`` names, by config key; raises for
+    an unknown name (listing the installed ones) or a contested one (naming both)."""
+    return {kind.key: registry.get(kind.name, getattr(config.components, kind.key)) for kind in KINDS}
 
 
 @dataclass(frozen=True)
@@ -34,66 +49,117 @@ class Assembly:
     simulator: Simulator
     controller: Controller
     task: Task
-    tasks: tuple[Task, ...]  # every installed task, the run's included
+    tasks: tuple[Task, ...]  # every installed task that passed its checks, the run's included
     descriptor: Descriptor
     encoder: Encoder | None
     container: Container
     selector: Selector
     variation: Variation
+    # Who provided each component (config.json), and the installed tasks left out, with
+    # why. Not part of the computation, so not part of the hash.
+    provenance: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    skipped: tuple[str, ...] = field(default=(), compare=False)
 
 
-def _create(registry: Registry, config: RunConfig, key: str, protocol: type, **context: Any) -> Any:
-    name = getattr(config.components, key)
-    options = {**config.component_options(key), **context}
-    try:
-        component = registry.create(COMPONENT_KINDS[key], name, **options)
-    except TypeError as error:
-        raise ConfigError(
-            f"{COMPONENT_KINDS[key]} {name!r} rejected its options {sorted(options)}: {error}"
-        ) from None
-    if not isinstance(component, protocol):
-        raise ConfigError(
-            f"{COMPONENT_KINDS[key]} {name!r} does not implement the {protocol.__name__} protocol "
-            f"(see docs/plugins.md); its provider is {registry.get(COMPONENT_KINDS[key], name).provider}"
-        )
+def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[str, Any] = {}) -> Any:
+    """``entry``'s component, built with checked options and checked against its protocol."""
+    kind = BY_NAME[entry.kind]
+    with contracts.blamed_on(owner(entry), "to import its factory"):
+        factory = entry.resolve_factory()
+    checked = checked_options(factory, kind, owner(entry), dict(options))
+    with contracts.blamed_on(owner(entry), "to build"):
+        component = factory(**checked, **context)
+    contracts.check_members(component, entry.kind, owner(entry))
     return component
 
 
+def _provenance(entry: ComponentEntry | None) -> dict[str, Any] | None:
+    if entry is None:
+        return None
+    provider = entry.provider
+    return {"name": entry.name, "plugin": provider.plugin,
+            "distribution": provider.distribution, "version": provider.version}
+
+
+def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentEntry):
+    """Every installed task that builds and declares itself soundly; the others, with why."""
+    tasks, owners, skipped = [], {}, []
+    for name in registry.names("task"):
+        providers = registry.providers("task", name)
+        if name == run_task.name:
+            entry = run_task
+            skipped += [
+                f"task {name!r} of {other.provider}: the run uses {run_task.provider.plugin}:{name}"
+                for other in providers if other is not run_task
+            ]
+        elif len(providers) > 1:
+            skipped.append(
+                f"task {name!r} is registered by {' and by '.join(str(e.provider) for e in providers)}, "
+                f"so neither is evaluated; a run picks one with --task PLUGIN:{name}"
+            )
+            continue
+        else:
+            entry = providers[0]
+        try:
+            task = build(entry, config.component_options("task") if entry is run_task else {})
+            contracts.check_task_declaration(task, name, owner(entry))
+        except AuroraError as error:
+            if entry is run_task:
+                raise
+            skipped.append(str(error))
+            continue
+        tasks.append(task)
+        owners[name] = owner(entry)
+    return tasks, owners, skipped
+
+
 def assemble(config: RunConfig, registry: Registry) -> Assembly:
-    """Create every component of ``config`` and check they are compatible."""
-    check_component_names(config, registry)
-    simulator = _create(registry, config, "sim", Simulator)
-    controller = _create(registry, config, "controller", Controller)
+    """Create every component of ``config``, check each one and how they fit together."""
+    entries = chosen_entries(config, registry)
+    owners = {key: owner(entry) for key, entry in entries.items()}
+
+    def create(key: str, **context: Any) -> Any:
+        return build(entries[key], config.component_options(key), context)
+
+    simulator, controller = create("sim"), create("controller")
     if (controller.input_size, controller.output_size) != (
         simulator.controller_input_size, simulator.action_size,
     ):
-        raise ConfigError(
-            f"controller {config.components.controller!r} maps {controller.input_size} inputs to "
-            f"{controller.output_size} actions, but simulator {config.components.sim!r} provides "
+        raise ContractError(
+            f"{owners['controller']} maps {controller.input_size} inputs to "
+            f"{controller.output_size} actions, but {owners['sim']} provides "
             f"{simulator.controller_input_size} inputs and takes {simulator.action_size} actions"
         )
-    tasks = []
-    for name in registry.names("task"):
-        try:
-            options = config.component_options("task") if name == config.components.task else {}
-            tasks.append(registry.create("task", name, **options))
-        except (AuroraError, TypeError) as error:
-            raise ConfigError(f"task {name!r} could not be built: {error}") from None
-    task = next(t for t in tasks if t.name == config.components.task)
-    target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
-    encoder = _create(registry, config, "encoder", Encoder, latent_dim=config.latent_dim)
-    descriptor = _create(
-        registry, config, "descriptor", Descriptor,
-        task=task, encoder=encoder, observation_shape=simulator.observation_shape,
+    tasks, task_owners, skipped = _installed_tasks(config, registry, entries["task"])
+    task = next(t for t in tasks if t.name == entries["task"].name)
+    encoder = create("encoder", latent_dim=config.latent_dim)
+    if encoder.latent_dim != config.latent_dim:
+        raise ContractError(
+            f"{owners['encoder']} was built with latent_dim={config.latent_dim} but reports "
+            f"latent_dim {encoder.latent_dim}"
+        )
+    descriptor = create(
+        "descriptor", task=task, encoder=encoder, observation_shape=simulator.observation_shape,
     )
-    return Assembly(
+    target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
+    assembly = Assembly(
         simulator=simulator,
         controller=controller,
         task=task,
         tasks=tuple(tasks),
         descriptor=descriptor,
         encoder=descriptor.encoder,
-        container=_create(registry, config, "container", Container, target_size=target_size),
-        selector=_create(registry, config, "selector", Selector),
-        variation=_create(registry, config, "variation", Variation),
+        container=create("container", target_size=target_size),
+        selector=create("selector"),
+        variation=create("variation"),
+    )
+    failures = contracts.trace_evaluation(assembly, owners, config.batch_size, task_owners)
+    provenance = {kind.key: _provenance(entries[kind.key]) for kind in KINDS}
+    if assembly.encoder is None:
+        provenance["encoder"] = None  # the descriptor uses no encoder
+    return dataclasses.replace(
+        assembly,
+        tasks=tuple(t for t in assembly.tasks if t.name not in failures),
+        provenance=provenance,
+        skipped=tuple(skipped) + tuple(str(error) for error in failures.values()),
     )

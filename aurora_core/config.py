@@ -12,32 +12,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, did_you_mean
+from aurora_core.kinds import BY_KEY, BY_NAME, KINDS
 
-COMPONENT_KINDS = {
-    "sim": "simulator",
-    "controller": "controller",
-    "task": "task",
-    "descriptor": "descriptor",
-    "encoder": "encoder",
-    "container": "container",
-    "selector": "selector",
-    "variation": "variation",
-}
+RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_settings}
 
-
-@dataclass(frozen=True)
-class Components:
-    """The component chosen for each kind, by registered name."""
-
-    sim: str = "brax"
-    controller: str = "mlp"
-    task: str = "roll"
-    descriptor: str = "ae"
-    encoder: str = "conv-ae"
-    container: str = "unstructured"
-    selector: str = "uniform"
-    variation: str = "polynomial"
+Components = dataclasses.make_dataclass(
+    "Components",
+    [(kind.key, str, field(default=kind.default)) for kind in KINDS],
+    frozen=True,
+    namespace={"__doc__": "The component chosen for each kind, by registered name "
+                          "(`plugin:name` picks one of two providers)."},
+)
+Components.__module__ = __name__
 
 
 @dataclass(frozen=True)
@@ -59,6 +46,7 @@ class RunConfig:
         return self.target_size if self.target_size is not None else task_default
 
     def component_options(self, key: str) -> dict[str, Any]:
+        """The ``[options.<key>]`` of a kind, its run settings (latent_dim, target_size) excluded."""
         return dict(self.options.get(key, {}))
 
     def to_dict(self) -> dict[str, Any]:
@@ -70,8 +58,10 @@ PRESETS: dict[str, dict[str, Any]] = {
     # 6 with brax (docs/benchmarks.md). Its size control is 4x the original's gain: at
     # the original's, l moves by at most ~1 % an iteration and a 100-iteration run ends
     # before the container settles (HC-roll: 38 % over target; docs/deviations.md).
+    # Its component options apply only while that component is the built-in one named,
+    # so that a third-party container is not handed an option it does not have.
     "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000,
-              "options": {"container": {"size_gain": 0.1}}},
+              "component_options": {("container", "unstructured"): {"size_gain": 0.1}}},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
 POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every")
@@ -81,7 +71,10 @@ TOP_LEVEL_KEYS = {f.name for f in dataclasses.fields(RunConfig)} - {"preset"}
 def _check_keys(where: str, given: Mapping[str, Any], valid: set[str]) -> None:
     for key in given:
         if key not in valid:
-            raise ConfigError(f"unknown key {key!r} in {where}; valid keys: {', '.join(sorted(valid))}")
+            raise ConfigError(
+                f"unknown key {key!r} in {where}{did_you_mean(key, valid)}; "
+                f"valid keys: {', '.join(sorted(valid))}"
+            )
 
 
 def read_config_file(path: Path) -> dict[str, Any]:
@@ -98,36 +91,97 @@ def read_config_file(path: Path) -> dict[str, Any]:
     return data
 
 
+def parse_option_assignments(assignments: list[str]) -> dict[str, dict[str, Any]]:
+    """``["encoder.latent_dim=7", ...]`` (``aurora run -o``) as options sections.
+
+    A value is read as a TOML value (7, 0.5, true, [1, 2], "text"); anything that is
+    not one is taken as a plain string.
+    """
+    options: dict[str, dict[str, Any]] = {}
+    for assignment in assignments:
+        target, equals, text = assignment.partition("=")
+        section, dot, option = target.strip().partition(".")
+        if not equals or not dot or not option:
+            raise ConfigError(
+                f"-o {assignment!r} must look like KIND.OPTION=VALUE, for example -o encoder.latent_dim=7"
+            )
+        section = BY_NAME[section].key if section in BY_NAME else section
+        try:
+            value = tomllib.loads(f"value = {text.strip()}")["value"]
+        except tomllib.TOMLDecodeError:
+            value = text.strip()
+        options.setdefault(section, {})[option.strip()] = value
+    return options
+
+
+def _options_sections(where: str, sections: Any) -> dict[str, dict[str, Any]]:
+    if not isinstance(sections, Mapping) or not all(isinstance(v, Mapping) for v in sections.values()):
+        raise ConfigError(f"options in {where} must be sections such as [options.encoder], got {sections!r}")
+    for key in sections:
+        if key not in BY_KEY:
+            raise ConfigError(
+                f"unknown options section {key!r} in {where}{did_you_mean(key, BY_KEY)}; "
+                f"valid sections: {', '.join(BY_KEY)}"
+            )
+    return {key: dict(values) for key, values in sections.items()}
+
+
+def _lift_run_settings(where: str, layer: dict[str, Any], options: dict[str, dict[str, Any]]) -> None:
+    """Move ``[options.encoder] latent_dim`` and ``[options.container] target_size`` to
+    their top-level setting: one value per layer, whichever way it was written."""
+    for setting, section in RUN_SETTINGS.items():
+        if setting not in options.get(section, {}):
+            continue
+        value = options[section].pop(setting)
+        if setting in layer and layer[setting] != value:
+            raise ConfigError(
+                f"{where} sets {setting} = {layer[setting]!r} and options.{section}.{setting} = "
+                f"{value!r}; they are the same setting, so give one of them"
+            )
+        layer[setting] = value
+
+
 def resolve_config(
     preset: str | None = None,
     file_values: Mapping[str, Any] | None = None,
     flag_values: Mapping[str, Any] | None = None,
 ) -> RunConfig:
-    """Layer flags over the config file over the preset, then validate the result."""
+    """Layer flags over the config file over the preset, then validate the result.
+
+    Each setting comes from the last layer that gives it. ``latent_dim`` and
+    ``target_size`` may be given as top-level settings or as options of the encoder
+    and the container; within one layer the two must agree.
+    """
     file_values = dict(file_values or {})
     flag_values = {k: v for k, v in (flag_values or {}).items() if v is not None}
     chosen = preset or file_values.pop("preset", None) or "quick"
     file_values.pop("preset", None)
     if chosen not in PRESETS:
-        raise ConfigError(f"unknown preset {chosen!r}; valid presets: {', '.join(PRESETS)}")
+        raise ConfigError(f"unknown preset {chosen!r}{did_you_mean(chosen, PRESETS)}; valid presets: {', '.join(PRESETS)}")
 
     merged: dict[str, Any] = {"preset": chosen}
-    components = {}
+    layers = ((f"preset {chosen!r}", PRESETS[chosen]), ("the config file", file_values),
+              ("the command line", flag_values))
+    components: dict[str, str] = {}
+    for _, layer in layers:
+        _check_keys("components", layer.get("components", {}) or {}, set(BY_KEY))
+        components.update(layer.get("components", {}) or {})
+    chosen_components = Components(**components)
     options: dict[str, dict[str, Any]] = {}
-    for layer in (PRESETS[chosen], file_values, flag_values):
+    for where, layer in layers:
         layer = dict(layer)
-        layer_components = layer.pop("components", {}) or {}
-        _check_keys("components", layer_components, set(COMPONENT_KINDS))
-        components.update(layer_components)
-        for key, values in (layer.pop("options", {}) or {}).items():
-            if key not in COMPONENT_KINDS:
-                raise ConfigError(
-                    f"unknown options section {key!r}; valid sections: {', '.join(COMPONENT_KINDS)}"
-                )
+        layer.pop("components", None)
+        layer_options = _options_sections(where, layer.pop("options", {}) or {})
+        for (key, component), values in layer.pop("component_options", {}).items():
+            if getattr(chosen_components, key).rpartition(":")[2] == component:
+                layer_options.setdefault(key, {}).update(values)
+        _lift_run_settings(where, layer, layer_options)
+        for key, values in layer_options.items():
             options.setdefault(key, {}).update(values)
         merged.update(layer)
     _check_keys("the configuration", {k: v for k, v in merged.items() if k != "preset"}, TOP_LEVEL_KEYS)
-    config = RunConfig(**{**merged, "components": Components(**components), "options": options})
+    options = {key: values for key, values in options.items() if values}
+    config = RunConfig(**{**merged, "components": chosen_components, "options": options})
     validate(config)
     return config
 
@@ -152,3 +206,7 @@ def validate(config: RunConfig) -> None:
     for key, name in dataclasses.asdict(config.components).items():
         if not isinstance(name, str) or not name:
             raise ConfigError(f"components.{key} must be a component name, got {name!r}")
+    for key, values in config.options.items():
+        for option, value in values.items():
+            if not isinstance(option, str) or isinstance(value, Mapping):
+                raise ConfigError(f"options.{key}.{option} must be a single value, got {value!r}")

@@ -9,7 +9,6 @@ run directory. All run state is one pytree, :class:`RunState`, PRNG key included
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 import time
@@ -25,9 +24,8 @@ from flax import struct
 
 from aurora_core import metrics, rundir
 from aurora_core.assembly import Assembly
-from aurora_core.config import COMPONENT_KINDS, RunConfig
+from aurora_core.config import RunConfig
 from aurora_core.records import Evaluation
-from aurora_core.registry import Registry
 from aurora_core.schedule import encoder_update_iterations
 from aurora_core.watchdog import Watchdog
 
@@ -281,7 +279,6 @@ def run(
     config: RunConfig,
     assembly: Assembly,
     run_dir: Path,
-    component_versions: dict[str, Any],
     on_progress: Callable[[dict[str, Any]], None] | None = None,
     watchdog: Watchdog | None = None,
 ) -> RunReport:
@@ -293,7 +290,8 @@ def run(
     rundir.write_config(run_dir, {
         **config.to_dict(),
         "target_size_resolved": assembly.container.target_size,
-        "components": component_versions,
+        "components": dict(assembly.provenance),
+        "skipped": list(assembly.skipped),
         "jax": jax.__version__,
     })
     writer = SummaryWriter(str(run_dir / rundir.TENSORBOARD))
@@ -368,12 +366,3 @@ def run(
         if own_watchdog:
             watchdog.close()
     return RunReport(run_dir, state, time.monotonic() - started, records)
-
-
-def component_versions(config: RunConfig, registry: Registry) -> dict[str, Any]:
-    versions = {}
-    for key, name in dataclasses.asdict(config.components).items():
-        provider = registry.get(COMPONENT_KINDS[key], name).provider
-        versions[key] = {"name": name, "plugin": provider.plugin,
-                         "distribution": provider.distribution, "version": provider.version}
-    return versions

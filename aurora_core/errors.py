@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 
 
@@ -13,21 +14,39 @@ class ConfigError(AuroraError):
     """A configuration value is invalid."""
 
 
+class ContractError(AuroraError):
+    """A component does not meet its protocol's contract; the message names its plugin."""
+
+
+def did_you_mean(given: str, choices: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing."""
+    close = difflib.get_close_matches(given, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 class UnknownComponentError(AuroraError):
     """No installed plugin provides a component of that kind and name."""
 
-    def __init__(self, kind: str, name: str, available: Iterable[str]):
+    def __init__(self, kind: str, name: str, available: Iterable[str], broken: Iterable[str] = ()):
         self.kind, self.name, self.available = kind, name, sorted(available)
         choices = ", ".join(self.available) or "none installed"
-        super().__init__(f"unknown {kind} {name!r}; installed {kind}s: {choices}")
+        message = f"unknown {kind} {name!r}{did_you_mean(name, self.available)}; installed {kind}s: {choices}"
+        broken = list(broken)
+        if broken:
+            message += (
+                f". {len(broken)} plugin(s) failed to load and may have provided it: "
+                + "; ".join(broken) + " (see `aurora plugins list`)"
+            )
+        super().__init__(message)
 
 
 class DuplicateComponentError(AuroraError):
     """Two plugins register a component of the same kind under the same name."""
 
-    def __init__(self, kind: str, name: str, first: str, second: str):
-        self.kind, self.name, self.first, self.second = kind, name, first, second
+    def __init__(self, kind: str, name: str, providers: list[str], plugins: list[str]):
+        self.kind, self.name, self.providers = kind, name, providers
+        choices = " or ".join(f"{plugin}:{name}" for plugin in plugins)
         super().__init__(
-            f"{kind} {name!r} is registered twice: by {first} and by {second}; "
-            "uninstall one of them or rename its component"
+            f"{kind} {name!r} is registered by {' and by '.join(providers)}; "
+            f"choose one with its qualified name ({choices}), or uninstall one of them"
         )

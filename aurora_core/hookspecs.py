@@ -1,4 +1,7 @@
-"""The hooks a plugin implements: one ``register_<kind>`` hook per component kind.
+"""The hooks a plugin implements: one ``register_<kind>`` hook per kind of
+:data:`aurora_core.kinds.KINDS` (``register_simulator``, ``register_controller``,
+``register_task``, ``register_descriptor``, ``register_encoder``,
+``register_container``, ``register_selector``, ``register_variation``).
 
 Each hook receives a :class:`~aurora_core.registry.ComponentRegistrar` and calls
 ``registry.add(name, factory, summary=...)`` once per component it provides. A
@@ -12,6 +15,8 @@ from typing import TYPE_CHECKING
 
 import pluggy
 
+from aurora_core.kinds import KINDS
+
 if TYPE_CHECKING:
     from aurora_core.registry import ComponentRegistrar
 
@@ -19,53 +24,15 @@ PROJECT = "aurora"
 hookspec = pluggy.HookspecMarker(PROJECT)
 hookimpl = pluggy.HookimplMarker(PROJECT)
 
-KINDS = (
-    "simulator",
-    "controller",
-    "task",
-    "descriptor",
-    "encoder",
-    "container",
-    "selector",
-    "variation",
-)
+
+def _register_hook(kind_name: str, role: str):
+    def register(registry: ComponentRegistrar) -> None: ...
+
+    register.__name__ = register.__qualname__ = f"register_{kind_name}"
+    register.__doc__ = f"Add {kind_name} factories: {role}."
+    return hookspec(register)
 
 
-@hookspec
-def register_simulator(registry: ComponentRegistrar) -> None:
-    """Add Simulator factories: physics that rolls policies out."""
-
-
-@hookspec
-def register_controller(registry: ComponentRegistrar) -> None:
-    """Add Controller factories: genotype to policy parameters to actions."""
-
-
-@hookspec
-def register_task(registry: ComponentRegistrar) -> None:
-    """Add Task factories: fitness and task descriptor of a rollout."""
-
-
-@hookspec
-def register_descriptor(registry: ComponentRegistrar) -> None:
-    """Add Descriptor factories: the behavioural descriptor the container uses."""
-
-
-@hookspec
-def register_encoder(registry: ComponentRegistrar) -> None:
-    """Add Encoder factories: learned maps from observations to latent codes."""
-
-
-@hookspec
-def register_container(registry: ComponentRegistrar) -> None:
-    """Add Container factories: where the population lives."""
-
-
-@hookspec
-def register_selector(registry: ComponentRegistrar) -> None:
-    """Add Selector factories: how parents are drawn from the container."""
-
-
-@hookspec
-def register_variation(registry: ComponentRegistrar) -> None:
-    """Add Variation factories: how offspring genotypes are made from parents."""
+for _kind in KINDS:
+    globals()[f"register_{_kind.name}"] = _register_hook(_kind.name, _kind.role)
+del _kind

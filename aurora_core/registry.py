@@ -18,6 +18,7 @@ from typing import Any
 import pluggy
 
 from aurora_core import hookspecs
+from aurora_core.kinds import KINDS
 from aurora_core.errors import DuplicateComponentError, UnknownComponentError
 
 ENTRY_POINT_GROUP = "aurora"
@@ -63,6 +64,9 @@ class BrokenPlugin:
     error: str
     details: str
 
+    def __str__(self) -> str:
+        return f"{self.provider} failed to load: {self.error}"
+
 
 class ComponentRegistrar:
     """What a ``register_<kind>`` hook receives: ``add`` components of that kind."""
@@ -78,43 +82,61 @@ class ComponentRegistrar:
 
 @dataclass
 class Registry:
-    """Every installed component by kind and name, and the plugins that broke."""
+    """Every installed component by kind and name, and the plugins that broke.
 
-    _entries: dict[str, dict[str, ComponentEntry]] = field(
-        default_factory=lambda: {kind: {} for kind in hookspecs.KINDS}
+    Two plugins may register the same kind and name: both are listed, and a run
+    picks one with the qualified name ``plugin:name``; the bare name is an error
+    that names both providers.
+    """
+
+    _entries: dict[str, dict[str, list[ComponentEntry]]] = field(
+        default_factory=lambda: {kind.name: {} for kind in KINDS}
     )
     broken: list[BrokenPlugin] = field(default_factory=list)
 
     def _add(self, entry: ComponentEntry) -> None:
-        existing = self._entries[entry.kind].get(entry.name)
-        if existing is not None:
-            raise DuplicateComponentError(
-                entry.kind, entry.name, str(existing.provider), str(entry.provider)
-            )
-        self._entries[entry.kind][entry.name] = entry
+        self._entries[entry.kind].setdefault(entry.name, []).append(entry)
 
     def names(self, kind: str) -> list[str]:
         """The sorted names of the installed components of ``kind``."""
         return sorted(self._kind(kind))
 
+    def providers(self, kind: str, name: str) -> list[ComponentEntry]:
+        """Every entry registered as ``kind`` ``name`` (more than one: a conflict)."""
+        return list(self._kind(kind).get(name, []))
+
     def get(self, kind: str, name: str) -> ComponentEntry:
-        """The entry of ``kind`` called ``name``; the error lists the installed names."""
-        entries = self._kind(kind)
-        if name not in entries:
-            raise UnknownComponentError(kind, name, entries)
-        return entries[name]
+        """The entry of ``kind`` called ``name``, or ``plugin:name`` to pick one provider.
+
+        The errors list the installed names and mention the plugins that failed to load,
+        or name both providers of a contested name.
+        """
+        plugin, _, bare = name.rpartition(":")
+        entries = self._kind(kind).get(bare, [])
+        if plugin:
+            entries = [e for e in entries if e.provider.plugin == plugin]
+        if not entries:
+            installed = [
+                n if len(e) == 1 else f"{n} (from {' or '.join(x.provider.plugin for x in e)})"
+                for n, e in sorted(self._kind(kind).items())
+            ]
+            raise UnknownComponentError(kind, name, installed, [str(b) for b in self.broken])
+        if len(entries) > 1:
+            raise DuplicateComponentError(kind, bare, [str(e.provider) for e in entries],
+                                          [e.provider.plugin for e in entries])
+        return entries[0]
 
     def create(self, kind: str, name: str, **options: Any) -> Any:
         """Build the component ``name`` of ``kind`` with its options."""
         return self.get(kind, name).resolve_factory()(**options)
 
     def entries(self) -> Iterator[ComponentEntry]:
-        """Every entry, ordered by kind then name."""
-        for kind in hookspecs.KINDS:
-            for name in sorted(self._entries[kind]):
-                yield self._entries[kind][name]
+        """Every entry, ordered by kind then name, then provider."""
+        for kind in KINDS:
+            for name in sorted(self._entries[kind.name]):
+                yield from self._entries[kind.name][name]
 
-    def _kind(self, kind: str) -> dict[str, ComponentEntry]:
+    def _kind(self, kind: str) -> dict[str, list[ComponentEntry]]:
         if kind not in self._entries:
             raise UnknownComponentError("component kind", kind, self._entries)
         return self._entries[kind]
@@ -171,11 +193,11 @@ def load_registry(
             continue
         providers[provider.plugin] = provider
 
-    for kind in hookspecs.KINDS:
-        hook = getattr(manager.hook, f"register_{kind}")
+    for kind in KINDS:
+        hook = getattr(manager.hook, f"register_{kind.name}")
         for implementation in hook.get_hookimpls():
             provider = providers[implementation.plugin_name]
-            registrar = ComponentRegistrar(kind, provider)
+            registrar = ComponentRegistrar(kind.name, provider)
             try:
                 implementation.function(registry=registrar)
             except Exception as error:
@@ -194,5 +216,5 @@ def _check_pending(manager: pluggy.PluginManager, plugin_name: str) -> None:
         raise pluggy.PluginValidationError(
             error.plugin,
             f"plugin {plugin_name!r} implements an unknown hook: {error}. "
-            f"Known hooks: {', '.join('register_' + k for k in hookspecs.KINDS)}",
+            f"Known hooks: {', '.join('register_' + k.name for k in KINDS)}",
         ) from None

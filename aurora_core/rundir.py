@@ -26,7 +26,9 @@ CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.j
 
 
 def default_run_dir(task: str, descriptor: str) -> Path:
-    """runs/<date>-<time>-<task>-<descriptor>, relative to the working directory."""
+    """runs/<date>-<time>-<task>-<descriptor>, relative to the working directory; a
+    qualified ``plugin:name`` contributes its name."""
+    task, descriptor = (name.rpartition(":")[2] for name in (task, descriptor))
     return Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{task}-{descriptor}"
 
 

@@ -6,6 +6,7 @@ Heavy modules (jax, brax, flax) are imported inside the commands that need them,
 
 from __future__ import annotations
 
+import inspect
 import json
 import sys
 from pathlib import Path
@@ -44,7 +45,8 @@ def _load_registry():
 def plugins_list(
     as_json: Annotated[bool, typer.Option("--json", help="Print the listing as JSON.")] = False,
 ) -> None:
-    """List every installed component by kind, with its provider and summary."""
+    """List every installed component by kind, with its provider and summary, and the
+    plugins that failed to load."""
     from aurora_cli.listing import plugin_listing, render_plugin_table
 
     listing = plugin_listing(_load_registry())
@@ -54,19 +56,52 @@ def plugins_list(
         render_plugin_table(listing)
 
 
+@plugins_app.command("show")
+def plugins_show(
+    kind: Annotated[str, typer.Argument(help="The kind: simulator, task, encoder, ...")],
+    name: Annotated[str, typer.Argument(help="The component's name (PLUGIN:NAME for one of two).")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print it as JSON.")] = False,
+) -> None:
+    """Show one component: its provider and its options, with their types and defaults."""
+    from aurora_cli.listing import component_details, render_component_details
+
+    try:
+        details = component_details(_load_registry(), kind, name)
+    except AuroraError as error:
+        fail(str(error))
+    if as_json:
+        typer.echo(json.dumps(details, indent=2, default=repr))
+    else:
+        render_component_details(details)
+
+
 Name = Optional[str]
 
 
+def _with_component_flags(command):
+    """Give ``command`` one ``--<key> NAME`` flag per kind of aurora_core.kinds.KINDS,
+    collected by its ``**components``."""
+    from aurora_core.kinds import KINDS
+
+    flags = [
+        inspect.Parameter(
+            kind.key, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None,
+            annotation=Annotated[Name, typer.Option(
+                f"--{kind.key}", help=f"The {kind.name}: {kind.role} (default {kind.default}).",
+                show_default=False,
+            )],
+        )
+        for kind in KINDS
+    ]
+    signature = inspect.signature(command, eval_str=True)
+    rest = [p for p in signature.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+    command.__signature__ = signature.replace(parameters=flags + rest)
+    return command
+
+
 @app.command()
+@_with_component_flags
 def run(
-    sim: Annotated[Name, typer.Option(help="Simulator name.")] = None,
-    controller: Annotated[Name, typer.Option(help="Controller name.")] = None,
-    task: Annotated[Name, typer.Option(help="Task whose fitness the container uses.")] = None,
-    descriptor: Annotated[Name, typer.Option(help="Descriptor name: ae, mes, hc, ...")] = None,
-    encoder: Annotated[Name, typer.Option(help="Encoder used by the ae descriptor.")] = None,
-    container: Annotated[Name, typer.Option(help="Container name.")] = None,
-    selector: Annotated[Name, typer.Option(help="Selector name.")] = None,
-    variation: Annotated[Name, typer.Option(help="Variation operator name.")] = None,
     iterations: Annotated[Optional[int], typer.Option(help="QD iterations.")] = None,
     batch_size: Annotated[Optional[int], typer.Option(help="Offspring per iteration.")] = None,
     target_size: Annotated[Optional[int], typer.Option(help="Target container size N_C.")] = None,
@@ -75,26 +110,30 @@ def run(
     out: Annotated[Optional[Path], typer.Option(help="Run directory to write.")] = None,
     config: Annotated[Optional[Path], typer.Option(help="TOML file of run settings.")] = None,
     preset: Annotated[Name, typer.Option(help="quick (default) or paper.")] = None,
+    option: Annotated[Optional[list[str]], typer.Option(
+        "-o", "--option", metavar="KIND.OPTION=VALUE",
+        help="Set one component option, e.g. -o encoder.latent_dim=7 (repeatable; "
+             "`aurora plugins show KIND NAME` lists them).",
+    )] = None,
+    **components: Name,
 ) -> None:
-    """Run AURORA (or a baseline) with components chosen by name."""
-    from aurora_core.config import read_config_file, resolve_config
+    """Run AURORA (or a baseline) with components chosen by name (PLUGIN:NAME picks one
+    of two providers)."""
+    from aurora_core.config import parse_option_assignments, read_config_file, resolve_config
 
     registry = _load_registry()
-    names = dict(
-        sim=sim, controller=controller, task=task, descriptor=descriptor, encoder=encoder,
-        container=container, selector=selector, variation=variation,
-    )
-    flags = dict(
-        iterations=iterations, batch_size=batch_size, target_size=target_size,
-        latent_dim=latent_dim, seed=seed, out=None if out is None else str(out),
-        components={k: v for k, v in names.items() if v is not None},
-    )
     try:
+        flags = dict(
+            iterations=iterations, batch_size=batch_size, target_size=target_size,
+            latent_dim=latent_dim, seed=seed, out=None if out is None else str(out),
+            components={k: v for k, v in components.items() if v is not None},
+            options=parse_option_assignments(option or []),
+        )
         file_values = read_config_file(config) if config is not None else None
         resolved = resolve_config(preset, file_values, flags)
-        from aurora_core.assembly import check_component_names
+        from aurora_core.assembly import chosen_entries
 
-        check_component_names(resolved, registry)
+        chosen_entries(resolved, registry)
         from aurora_cli.running import run_with_progress
 
         run_with_progress(resolved, registry)

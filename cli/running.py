@@ -8,7 +8,7 @@ from pathlib import Path
 from aurora_core import compilation_cache, rundir
 from aurora_core.assembly import assemble
 from aurora_core.config import RunConfig
-from aurora_core.engine import component_versions, run
+from aurora_core.engine import run
 from aurora_core.registry import Registry
 
 
@@ -22,12 +22,14 @@ def run_with_progress(config: RunConfig, registry: Registry) -> None:
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
     assembly = assemble(config, registry)
+    console = Console(stderr=True)
+    for reason in assembly.skipped:
+        console.print(f"[yellow]warning:[/yellow] not evaluated: {reason}", soft_wrap=True, highlight=False)
     compilation_cache.enable(compilation_cache.cache_directory())
     out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
     run_dir = rundir.prepare_run_directory(out)
     # SIGTERM (a scheduler's kill) unwinds like Ctrl-C, so the archive is saved first.
     signal.signal(signal.SIGTERM, _interrupt)
-    console = Console(stderr=True)
     columns = (
         TextColumn("[bold]AURORA[/bold] {task.completed}/{task.total} it"), BarColumn(),
         TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(),
@@ -44,7 +46,7 @@ def run_with_progress(config: RunConfig, registry: Registry) -> None:
             )
 
         try:
-            report = run(config, assembly, run_dir, component_versions(config, registry), on_progress)
+            report = run(config, assembly, run_dir, on_progress)
         except KeyboardInterrupt:
             console.print(f"interrupted: the archive so far is saved in {run_dir}")
             raise SystemExit(130) from None

@@ -5,8 +5,10 @@ import os
 import jax
 import pytest
 
+from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.mlp.controller import MLPController
+from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -37,3 +39,11 @@ def random_genotypes():
 def random_policy_rollout(batched_mlp_rollout, random_genotypes):
     """Real hexapod rollouts of 128 random MLP policies."""
     return jax.block_until_ready(batched_mlp_rollout(random_genotypes))
+
+
+@pytest.fixture(scope="session")
+def short_rollout():
+    """Real 20-step mujoco rollouts of 8 random MLP policies (compile in seconds), which
+    pass the conformance kit's simulator check on the way."""
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (8, MLPController().genotype_size))
+    return check_simulator(MujocoHexapod(episode_steps=20), MLPController(), genotypes)

@@ -8,7 +8,7 @@ import pytest
 from aurora_core import rundir
 from aurora_core.assembly import assemble
 from aurora_core.config import resolve_config
-from aurora_core.engine import component_versions, run
+from aurora_core.engine import run
 from aurora_core.registry import load_registry
 
 TINY = {
@@ -24,8 +24,7 @@ def registry():
 
 def tiny_run(registry, out, **overrides):
     config = resolve_config(None, TINY, overrides)
-    return run(config, assemble(config, registry), rundir.prepare_run_directory(out),
-               component_versions(config, registry))
+    return run(config, assemble(config, registry), rundir.prepare_run_directory(out))
 
 
 @pytest.fixture(scope="session")

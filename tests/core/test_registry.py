@@ -50,11 +50,44 @@ def test_unknown_kind_lists_kinds():
         registry.names("robot")
 
 
-def test_duplicate_name_names_both_providers():
+def test_duplicate_name_loads_both_and_only_the_bare_name_fails():
+    registry = load_registry(
+        [("first", selector_plugin(factory=lambda: "one")), ("second", selector_plugin(factory=lambda: "two"))],
+        entry_point_group=None,
+    )
+    assert [e.provider.plugin for e in registry.providers("selector", "toy")] == ["first", "second"]
     with pytest.raises(DuplicateComponentError) as caught:
-        load_registry([("first", selector_plugin()), ("second", selector_plugin())], entry_point_group=None)
+        registry.get("selector", "toy")
     message = str(caught.value)
     assert "'first'" in message and "'second'" in message and "'toy'" in message
+    assert "first:toy or second:toy" in message
+
+
+def test_qualified_name_picks_one_provider():
+    registry = load_registry(
+        [("first", selector_plugin(factory=lambda: "one")), ("second", selector_plugin(factory=lambda: "two"))],
+        entry_point_group=None,
+    )
+    assert registry.create("selector", "second:toy") == "two"
+    assert registry.create("selector", "first:toy") == "one"
+    with pytest.raises(UnknownComponentError, match="third:toy"):
+        registry.get("selector", "third:toy")
+
+
+def test_unknown_name_mentions_the_plugins_that_failed_to_load():
+    plugin = make_plugin(register_selectors=lambda registry: None)
+    registry = load_registry([("typo", plugin), ("good", selector_plugin())], entry_point_group=None)
+    with pytest.raises(UnknownComponentError) as caught:
+        registry.get("selector", "typo-selector")
+    message = str(caught.value)
+    assert "installed selectors: toy" in message
+    assert "plugin 'typo' failed to load" in message and "register_selectors" in message
+
+
+def test_unknown_name_suggests_the_closest():
+    registry = load_registry([("a", selector_plugin("uniform"))], entry_point_group=None)
+    with pytest.raises(UnknownComponentError, match="did you mean 'uniform'"):
+        registry.get("selector", "unifrom")
 
 
 def test_plugin_raising_while_registering_is_recorded_and_others_survive():

@@ -1,6 +1,7 @@
 import jax.numpy as jnp
 import pytest
 
+from aurora_core.testing import check_task
 from aurora_tasks.forw import ForwardTask
 
 
@@ -13,3 +14,7 @@ def test_duty_factor_is_the_fraction_of_steps_in_contact(make_rollout):
 
 def test_grid_is_five_bins_per_leg():
     assert ForwardTask().grid_shape == (5,) * 6
+
+
+def test_passes_the_conformance_kit(short_rollout):
+    check_task(ForwardTask(), short_rollout, "forw")

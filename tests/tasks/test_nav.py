@@ -4,6 +4,7 @@ import pytest
 from aurora_tasks.nav import NavigationTask, desired_heading, orientation_error
 
 from .conftest import quaternion_about
+from aurora_core.testing import check_task
 
 
 @pytest.mark.parametrize(
@@ -33,3 +34,7 @@ def test_navigation_grid_is_50_by_50():
     task = NavigationTask()
     assert task.grid_shape == (50, 50)
     assert task.descriptor_low == (-task.extent, -task.extent)
+
+
+def test_passes_the_conformance_kit(short_rollout):
+    check_task(NavigationTask(), short_rollout, "nav")

@@ -9,6 +9,7 @@ from aurora_core.metrics import coverage
 from aurora_tasks.roll import HalfRollTask, half_roll_angles
 
 from .conftest import compose, quaternion_about, reference_half_roll_angles
+from aurora_core.testing import check_task
 
 X, Y, Z = (1, 0, 0), (0, 1, 0), (0, 0, 1)
 PI = np.pi
@@ -167,3 +168,7 @@ def test_quaternion_sign_does_not_matter():
 def test_descriptor_bounds_cover_all_angles():
     task = HalfRollTask()
     assert task.descriptor_low == (-PI, -PI) and task.grid_shape == (50, 50)
+
+
+def test_passes_the_conformance_kit(short_rollout):
+    check_task(HalfRollTask(), short_rollout, "roll")

@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from aurora_core.errors import ConfigError
+from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import is_valid
+from aurora_plugins.mlp.controller import MLPController
 
 
 def test_full_episode_observation_is_30_by_18():
@@ -45,3 +47,9 @@ def test_exploded_state_is_invalid():
 def test_bad_options_are_named(options, fragment):
     with pytest.raises(ConfigError, match=fragment):
         BraxHexapod(**options)
+
+
+@pytest.mark.slow
+def test_passes_the_conformance_kit():
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, MLPController().genotype_size))
+    check_simulator(BraxHexapod(episode_steps=10), MLPController(), genotypes)

@@ -7,6 +7,7 @@ import pytest
 
 from aurora_core.errors import ConfigError
 from aurora_core.records import Evaluation
+from aurora_core.testing import check_container
 from aurora_plugins.containers.unstructured import UnstructuredContainer
 
 
@@ -136,3 +137,7 @@ def test_size_control_drives_the_container_to_the_target(start_threshold):
 def test_capacity_must_exceed_target():
     with pytest.raises(ConfigError, match="capacity"):
         UnstructuredContainer(target_size=100, capacity=100)
+
+
+def test_passes_the_conformance_kit():
+    check_container(UnstructuredContainer(target_size=10))

@@ -5,7 +5,10 @@ import pytest
 
 from aurora_core.errors import ConfigError
 from aurora_core.records import Evaluation
+from aurora_core.testing import check_descriptor
 from aurora_plugins.descriptors.builtin import HandCodedDescriptor, LatentDescriptor, MeanStreamsDescriptor
+from aurora_plugins.encoders.conv_ae import ConvAutoEncoder
+from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
 
 
@@ -31,3 +34,19 @@ def test_hc_is_the_task_descriptor():
 def test_ae_requires_an_encoder():
     with pytest.raises(ConfigError, match="needs an encoder"):
         LatentDescriptor()
+
+
+def real_evaluation(rollout):
+    task = NavigationTask()
+    fitness, descriptor = task.evaluate(rollout)
+    return Evaluation(rollout.observation, {"nav": fitness}, {"nav": descriptor}, rollout.valid)
+
+
+def test_the_three_pass_the_conformance_kit(short_rollout):
+    evaluation = real_evaluation(short_rollout)
+    shape = tuple(short_rollout.observation.shape[1:])
+    check_descriptor(HandCodedDescriptor(task=NavigationTask()), evaluation)
+    check_descriptor(MeanStreamsDescriptor(observation_shape=shape), evaluation)
+    encoder = ConvAutoEncoder(latent_dim=4)
+    state = encoder.init(jax.random.PRNGKey(0), shape)
+    check_descriptor(LatentDescriptor(encoder=encoder), evaluation, state)

@@ -5,6 +5,7 @@ import jax.numpy as jnp
 import pytest
 
 from aurora_core.errors import ConfigError
+from aurora_core.testing import check_encoder
 from aurora_plugins.encoders.conv_ae import ConvAutoEncoder
 
 
@@ -55,3 +56,7 @@ def test_standardisation_uses_only_the_stored_rows(random_policy_rollout):
 def test_too_long_observations_are_rejected():
     with pytest.raises(ConfigError, match="at most 32 samples"):
         ConvAutoEncoder().init(jax.random.PRNGKey(0), (40, 18))
+
+
+def test_passes_the_conformance_kit(short_rollout):
+    check_encoder(ConvAutoEncoder(latent_dim=4, max_epochs=2), short_rollout.observation)

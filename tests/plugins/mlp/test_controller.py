@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from aurora_core.errors import ConfigError
+from aurora_core.testing import check_controller
 from aurora_plugins.mlp.controller import MLPController
 
 
@@ -30,3 +31,7 @@ def test_outputs_stay_within_the_joint_range():
 def test_empty_weight_range_is_rejected():
     with pytest.raises(ConfigError, match="weight_min"):
         MLPController(weight_min=1.0, weight_max=1.0)
+
+
+def test_passes_the_conformance_kit():
+    check_controller(MLPController())

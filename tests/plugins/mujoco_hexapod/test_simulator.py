@@ -78,3 +78,7 @@ def test_engine_init_does_not_deadlock_on_the_host_callback():
     for seed in (0, 1):
         state = jax.block_until_ready(engine.init(seed))
         assert int(state.archive.size) > 0
+
+
+def test_passes_the_conformance_kit(short_rollout):
+    assert short_rollout.observation.shape[0] == 8  # checked by check_simulator in the fixture

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from aurora_core.errors import ConfigError
+from aurora_core.testing import check_variation
 from aurora_plugins.variation.polynomial import PolynomialMutation
 
 
@@ -33,3 +34,8 @@ def test_same_key_same_children():
 def test_rate_outside_unit_interval_is_rejected():
     with pytest.raises(ConfigError, match="rate"):
         PolynomialMutation(rate=1.5)
+
+
+def test_passes_the_conformance_kit():
+    parents = jax.random.uniform(jax.random.PRNGKey(0), (16, 6))
+    check_variation(PolynomialMutation(), parents)

@@ -1,0 +1,179 @@
+"""The checks every assembled component passes before anything is compiled.
+
+Declarations are read from the components; shapes come from tracing the whole
+evaluation with ``jax.eval_shape``, which runs no physics and compiles nothing. Each
+failure is a :class:`ContractError` whose message names the component and its
+plugin, so the author of that plugin knows what to fix.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import inspect
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+from aurora_core import protocols
+from aurora_core.errors import AuroraError, ContractError
+from aurora_core.kinds import BY_NAME
+
+# What the engine, the selector and the run directory read from a container's state.
+CONTAINER_STATE_FIELDS = (
+    "genotypes", "descriptors", "fitness", "evaluation", "size", "threshold", "occupied",
+    "capacity", "dropped",
+)
+
+
+def protocol_members(protocol: type) -> list[str]:
+    """The attributes and methods a protocol requires, in declaration order."""
+    members = list(getattr(protocol, "__annotations__", {}))
+    members += [
+        name for name, value in vars(protocol).items()
+        if not name.startswith("_") and inspect.isfunction(value)
+    ]
+    return members
+
+
+def check_members(component: Any, kind: str, owner: str) -> None:
+    """Every attribute and method of ``kind``'s protocol is present on ``component``."""
+    protocol = getattr(protocols, BY_NAME[kind].protocol)
+    missing = [name for name in protocol_members(protocol) if not hasattr(component, name)]
+    if missing:
+        raise ContractError(
+            f"{owner} lacks {', '.join(missing)}, required by the {protocol.__name__} protocol "
+            "(docs/plugins.md)"
+        )
+
+
+def check_task_declaration(task: Any, registered_name: str, owner: str) -> None:
+    """The task's name is the one it is registered under, and its bounds and grid agree."""
+    if task.name != registered_name:
+        raise ContractError(
+            f"{owner} is registered as {registered_name!r} but its Task.name is {task.name!r}; "
+            "the two must be the same (the name keys its fitness and descriptor in every record)"
+        )
+    low, high, grid = task.descriptor_low, task.descriptor_high, task.grid_shape
+    if not all(isinstance(v, tuple) for v in (low, high, grid)):
+        raise ContractError(f"{owner}: descriptor_low, descriptor_high and grid_shape must be tuples")
+    if not (len(low) == len(high) == len(grid) >= 1):
+        raise ContractError(
+            f"{owner} declares {len(low)} lower bounds, {len(high)} upper bounds and a "
+            f"{len(grid)}-D grid; all three must have the task descriptor's width"
+        )
+    if not all(isinstance(n, int) and n >= 1 for n in grid):
+        raise ContractError(f"{owner}: grid_shape must hold positive integers, got {grid}")
+    if not all(lo < hi for lo, hi in zip(low, high)):
+        raise ContractError(f"{owner}: every descriptor_low must be below its descriptor_high, got {low} and {high}")
+
+
+@contextlib.contextmanager
+def blamed_on(owner: str, doing: str) -> Iterator[None]:
+    """Turn any error raised by a plugin's code into one line that names the plugin."""
+    try:
+        yield
+    except AuroraError:
+        raise
+    except Exception as error:
+        first_line = (str(error).strip().splitlines() or [""])[0][:300]
+        raise ContractError(f"{owner} failed {doing}: {type(error).__name__}: {first_line}") from None
+
+
+def expect_shape(value: Any, shape: tuple[int, ...], owner: str, what: str, why: str = "") -> None:
+    actual = tuple(getattr(value, "shape", ()))
+    if actual != tuple(shape):
+        raise ContractError(f"{owner} returns {what} of shape {actual}, expected {tuple(shape)}{why}")
+
+
+def check_task_output(task: Any, fitness: Any, descriptor: Any, batch: int, owner: str) -> None:
+    expect_shape(fitness, (batch,), owner, "a fitness")
+    width = len(task.descriptor_low)
+    expect_shape(descriptor, (batch, width), owner, "a task descriptor",
+                 f": its bounds and grid are {width}-D")
+
+
+def check_container_state(state: Any, owner: str) -> None:
+    missing = [name for name in CONTAINER_STATE_FIELDS if not hasattr(state, name)]
+    if missing:
+        raise ContractError(
+            f"{owner}'s state lacks {', '.join(missing)}, which the engine and the selector read "
+            "(docs/plugins.md, Container)"
+        )
+
+
+def trace_evaluation(assembly: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
+    """Trace one iteration of ``assembly`` with ``jax.eval_shape`` and check every shape.
+
+    Returns the error of each task other than the run's whose traced output does not
+    fit, by task name; the caller skips those. Any other misfit raises.
+    """
+    import jax
+    import jax.numpy as jnp
+
+    from aurora_core.records import Evaluation
+
+    a = assembly
+    genotype_size = a.controller.genotype_size
+    key = jax.ShapeDtypeStruct((2,), jnp.uint32)
+    genotypes = jax.ShapeDtypeStruct((batch, genotype_size), jnp.float32)
+    with blamed_on(owners["controller"], "to decode genotypes [B, genotype_size]"):
+        params = jax.eval_shape(a.controller.decode, genotypes)
+    with blamed_on(owners["sim"], "to roll out a batch"):
+        rollout = jax.eval_shape(lambda p: a.simulator.rollout(a.controller, p), params)
+    expect_shape(rollout.observation, (batch, *a.simulator.observation_shape), owners["sim"],
+                 "observations", ": [B, *observation_shape]")
+    expect_shape(rollout.valid, (batch,), owners["sim"], "a valid flag")
+
+    fitness, task_descriptors, failures = {}, {}, {}
+    for task in a.tasks:
+        try:
+            with blamed_on(task_owners[task.name], "to evaluate a rollout"):
+                task_fitness, task_descriptor = jax.eval_shape(task.evaluate, rollout)
+            check_task_output(task, task_fitness, task_descriptor, batch, task_owners[task.name])
+        except ContractError as error:
+            failures[task.name] = error
+            continue
+        fitness[task.name], task_descriptors[task.name] = task_fitness, task_descriptor
+    if a.task.name in failures:
+        raise failures[a.task.name]
+
+    encoder_state = None
+    if a.encoder is not None:
+        with blamed_on(owners["encoder"], "to initialise"):
+            encoder_state = jax.eval_shape(lambda k: a.encoder.init(k, a.simulator.observation_shape), key)
+        with blamed_on(owners["encoder"], "to encode observations"):
+            codes = jax.eval_shape(a.encoder.encode, encoder_state, rollout.observation)
+        expect_shape(codes, (batch, a.encoder.latent_dim), owners["encoder"], "latent codes",
+                     f": [B, latent_dim] with latent_dim = {a.encoder.latent_dim}")
+
+    evaluation = Evaluation(rollout.observation, fitness, task_descriptors, rollout.valid)
+    with blamed_on(owners["descriptor"], "to describe an evaluation"):
+        features = jax.eval_shape(a.descriptor.describe, evaluation, encoder_state)
+    expect_shape(features, (batch, a.descriptor.dimension), owners["descriptor"], "features",
+                 f": [B, dimension] with dimension = {a.descriptor.dimension}")
+
+    stored = evaluation.replace(features=features)
+    with blamed_on(owners["container"], "to initialise"):
+        state = jax.eval_shape(
+            lambda e: a.container.init(genotype_size, a.descriptor.dimension, e, 2 * batch), stored
+        )
+    with blamed_on(owners["container"], "to add a batch, control its size and rebuild"):
+        def one_iteration(s, g, d, f, e, valid):
+            # Inside the trace, so that properties such as `occupied` see arrays.
+            check_container_state(s, owners["container"])
+            s = a.container.calibrate(s, d, valid)
+            s = a.container.add(s, g, d, f, e)
+            s = a.container.control_size(s)
+            s = a.container.rebuild(s, s.descriptors)
+            check_container_state(s, owners["container"])
+            return s
+
+        state = jax.eval_shape(
+            one_iteration, state, genotypes, features, fitness[a.task.name], stored, rollout.valid
+        )
+    with blamed_on(owners["selector"], "to select parents"):
+        parents = jax.eval_shape(lambda k, s: a.selector.select(k, s, batch), key, state)
+    expect_shape(parents, (batch, genotype_size), owners["selector"], "parents")
+    with blamed_on(owners["variation"], "to vary parents"):
+        offspring = jax.eval_shape(a.variation.vary, key, parents)
+    expect_shape(offspring, (batch, genotype_size), owners["variation"], "offspring")
+    return failures

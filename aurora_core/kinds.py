@@ -1,0 +1,43 @@
+"""The component kinds, defined once: the hooks, the config, the CLI flags and the
+assembly are all built from this table. Imports nothing heavy."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Kind:
+    """One kind of component: what registers it, what selects it, what it must implement."""
+
+    name: str  # the hook is register_<name>
+    key: str  # the config key, the `aurora run --<key>` flag and the [options.<key>] section
+    protocol: str  # the class in aurora_core.protocols
+    default: str  # the built-in a run uses when it names none
+    role: str  # one line: the hook's docstring and the flag's help
+    # Factory arguments the run supplies itself; not settable as options.
+    context: tuple[str, ...] = ()
+    # Options that are also top-level run settings (`latent_dim`, `--latent-dim`).
+    run_settings: tuple[str, ...] = ()
+
+
+KINDS: tuple[Kind, ...] = (
+    Kind("simulator", "sim", "Simulator", "brax", "physics that rolls policies out"),
+    Kind("controller", "controller", "Controller", "mlp",
+         "genotype to policy parameters to actions"),
+    Kind("task", "task", "Task", "roll",
+         "fitness and task descriptor of a rollout; the run's task gives the container's fitness"),
+    Kind("descriptor", "descriptor", "Descriptor", "ae",
+         "the behavioural descriptor the container uses",
+         context=("task", "encoder", "observation_shape")),
+    Kind("encoder", "encoder", "Encoder", "conv-ae",
+         "a learned map from observations to latent codes, used by the ae descriptor",
+         run_settings=("latent_dim",)),
+    Kind("container", "container", "Container", "unstructured", "where the population lives",
+         run_settings=("target_size",)),
+    Kind("selector", "selector", "Selector", "uniform", "how parents are drawn from the container"),
+    Kind("variation", "variation", "Variation", "polynomial",
+         "how offspring genotypes are made from parents"),
+)
+BY_NAME = {kind.name: kind for kind in KINDS}
+BY_KEY = {kind.key: kind for kind in KINDS}

@@ -1,0 +1,141 @@
+"""A component's options are its factory's keyword arguments: a dataclass's fields.
+
+They are read from the factory itself, so ``aurora plugins show`` can print them and
+a run can reject an unknown or mistyped option before anything is built.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import types
+import typing
+from dataclasses import dataclass
+from typing import Any
+
+from aurora_core.errors import ConfigError, did_you_mean
+from aurora_core.kinds import Kind
+
+REQUIRED = inspect.Parameter.empty
+
+
+@dataclass(frozen=True)
+class OptionSpec:
+    """One option of a component: its name, type (None: not declared) and default."""
+
+    name: str
+    annotation: Any
+    default: Any = REQUIRED
+
+    @property
+    def type_name(self) -> str:
+        if self.annotation is None:
+            return "any"
+        if isinstance(self.annotation, type):
+            return self.annotation.__name__
+        return str(self.annotation).replace("typing.", "")
+
+
+def option_specs(factory: Any, kind: Kind) -> tuple[list[OptionSpec], bool]:
+    """The options of ``factory`` (the run's context arguments left out), and whether it
+    also takes any other keyword (``**options``)."""
+    try:
+        hints = typing.get_type_hints(factory)
+    except Exception:
+        hints = {}
+    specs, open_ended = [], False
+    if dataclasses.is_dataclass(factory):
+        for f in dataclasses.fields(factory):
+            if not f.init or f.name in kind.context:
+                continue
+            default = f.default
+            if f.default_factory is not dataclasses.MISSING:
+                default = f.default_factory()
+            specs.append(OptionSpec(f.name, hints.get(f.name),
+                                    REQUIRED if default is dataclasses.MISSING else default))
+        return specs, open_ended
+    try:
+        parameters = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):
+        return [], True
+    for parameter in parameters:
+        if parameter.kind is inspect.Parameter.VAR_KEYWORD:
+            open_ended = True
+        elif parameter.kind in (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD):
+            if parameter.name not in kind.context:
+                specs.append(OptionSpec(parameter.name, hints.get(parameter.name), parameter.default))
+    return specs, open_ended
+
+
+def checked_options(factory: Any, kind: Kind, owner: str, options: dict[str, Any]) -> dict[str, Any]:
+    """``options`` checked against the factory's: every name known, every value of its
+    type (TOML arrays become tuples, integers may stand for floats)."""
+    specs, open_ended = option_specs(factory, kind)
+    by_name = {spec.name: spec for spec in specs}
+    checked = {}
+    for name, value in options.items():
+        if name in kind.context:
+            raise ConfigError(f"{owner}: option {name!r} is supplied by the run and cannot be set")
+        spec = by_name.get(name)
+        if spec is None:
+            if open_ended:
+                checked[name] = value
+                continue
+            valid = ", ".join(sorted(by_name)) or "none"
+            raise ConfigError(
+                f"unknown option {kind.key}.{name}{did_you_mean(name, by_name)} for {owner}; "
+                f"its options: {valid} (aurora plugins show {kind.name} NAME lists them)"
+            )
+        try:
+            checked[name] = _conform(value, spec.annotation)
+        except TypeError:
+            raise ConfigError(
+                f"option {kind.key}.{name} of {owner} must be {spec.type_name}, got {value!r}"
+            ) from None
+    return checked
+
+
+def _conform(value: Any, annotation: Any) -> Any:
+    """``value`` as ``annotation`` asks, or TypeError. Types it cannot judge pass."""
+    if annotation is None or annotation is Any:
+        return value
+    origin = typing.get_origin(annotation)
+    if origin in (typing.Union, types.UnionType):
+        for member in typing.get_args(annotation):
+            if member is type(None):
+                if value is None:
+                    return None
+                continue
+            try:
+                return _conform(value, member)
+            except TypeError:
+                pass
+        raise TypeError(annotation)
+    if annotation is bool:
+        if isinstance(value, bool):
+            return value
+        raise TypeError(annotation)
+    if annotation is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        raise TypeError(annotation)
+    if annotation is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+        raise TypeError(annotation)
+    if annotation is str:
+        if isinstance(value, str):
+            return value
+        raise TypeError(annotation)
+    if annotation is tuple or origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise TypeError(annotation)
+        members = typing.get_args(annotation)
+        if len(members) == 2 and members[1] is Ellipsis:
+            return tuple(_conform(v, members[0]) for v in value)
+        if members and len(members) == len(value):
+            return tuple(_conform(v, m) for v, m in zip(value, members))
+        if members:
+            raise TypeError(annotation)
+        return tuple(value)
+    return value

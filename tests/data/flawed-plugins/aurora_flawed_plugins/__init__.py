@@ -1,0 +1,1 @@
+"""Plugins with the mistakes of docs/plugins.md's error table, one per module."""
