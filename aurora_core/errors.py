@@ -34,8 +34,8 @@ class UnknownComponentError(AuroraError):
         broken = list(broken)
         if broken:
             message += (
-                f". {len(broken)} plugin(s) failed to load and may have provided it: "
-                + "; ".join(broken) + " (see `aurora plugins list`)"
+                ". These plugins failed to load, and one may provide it: "
+                + "; ".join(broken) + " (`aurora plugins list` shows them)"
             )
         super().__init__(message)
 

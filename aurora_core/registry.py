@@ -19,7 +19,7 @@ import pluggy
 
 from aurora_core import hookspecs
 from aurora_core.kinds import KINDS
-from aurora_core.errors import DuplicateComponentError, UnknownComponentError
+from aurora_core.errors import DuplicateComponentError, UnknownComponentError, did_you_mean
 
 ENTRY_POINT_GROUP = "aurora"
 Factory = Callable[..., Any]
@@ -65,7 +65,7 @@ class BrokenPlugin:
     details: str
 
     def __str__(self) -> str:
-        return f"{self.provider} failed to load: {self.error}"
+        return f"{self.provider}: {self.error}"
 
 
 class ComponentRegistrar:
@@ -212,9 +212,14 @@ def _check_pending(manager: pluggy.PluginManager, plugin_name: str) -> None:
     """Reject a plugin whose hook implementations name hooks that do not exist."""
     try:
         manager.check_pending()
-    except pluggy.PluginValidationError as error:
+    except pluggy.PluginValidationError:
+        known = [f"register_{k.name}" for k in KINDS]
+        unknown = [
+            impl_name for impl_name in dir(manager.get_plugin(plugin_name))
+            if impl_name.startswith("register_") and impl_name not in known
+        ] or ["an unknown hook"]
         raise pluggy.PluginValidationError(
-            error.plugin,
-            f"plugin {plugin_name!r} implements an unknown hook: {error}. "
-            f"Known hooks: {', '.join('register_' + k.name for k in KINDS)}",
+            manager.get_plugin(plugin_name),
+            f"implements {', '.join(f'{name}{did_you_mean(name, known)}' for name in unknown)}, "
+            f"which is not a hook; the hooks are {', '.join(known)}",
         ) from None

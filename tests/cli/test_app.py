@@ -85,3 +85,52 @@ def test_console_script_reports_unknown_name_without_traceback():
     assert result.returncode == 2
     assert "unknown simulator 'bullet'; installed simulators: brax" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_plugins_show_prints_options_with_types_and_defaults():
+    result = runner.invoke(app, ["plugins", "show", "container", "unstructured"])
+    assert result.exit_code == 0, result.output
+    assert "size_gain" in result.output and "float" in result.output and "0.025" in result.output
+    assert "[options.container]" in result.output and "--target-size" in result.output
+    details = json.loads(runner.invoke(app, ["plugins", "show", "encoder", "conv-ae", "--json"]).output)
+    assert {"name": "latent_dim", "type": "int", "default": 10, "required": False} in details["options"]
+    assert details["distribution"] == "aurora-qd"
+
+
+def test_plugins_show_accepts_the_config_key_of_a_kind():
+    details = json.loads(runner.invoke(app, ["plugins", "show", "sim", "mujoco", "--json"]).output)
+    assert details["kind"] == "simulator" and any(o["name"] == "threads" for o in details["options"])
+
+
+def test_plugins_show_of_an_unknown_kind_or_name_exits_2():
+    result = runner.invoke(app, ["plugins", "show", "robot", "x"])
+    assert result.exit_code == 2 and "simulator" in result.output
+    result = runner.invoke(app, ["plugins", "show", "task", "rol"])
+    assert result.exit_code == 2 and "did you mean 'roll'" in result.output
+
+
+def test_run_with_an_unknown_component_option_exits_2_with_a_suggestion(tmp_path):
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["run", "--sim", "mujoco", "-o", "encoder.latent_dimm=7", "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert "unknown option encoder.latent_dimm (did you mean 'latent_dim'?)" in result.output
+    assert "Traceback" not in result.output and not out.exists()
+
+
+def test_run_with_a_malformed_option_exits_2():
+    result = runner.invoke(app, ["run", "-o", "latent_dim"])
+    assert result.exit_code == 2 and "KIND.OPTION=VALUE" in result.output
+
+
+def test_run_with_a_flag_and_an_option_that_disagree_exits_2():
+    result = runner.invoke(app, ["run", "--latent-dim", "5", "-o", "encoder.latent_dim=7"])
+    assert result.exit_code == 2 and "give one of them" in result.output
+
+
+def test_run_help_has_one_flag_per_kind():
+    result = runner.invoke(app, ["run", "--help"])
+    from aurora_core.kinds import KINDS
+
+    for kind in KINDS:
+        assert f"--{kind.key}" in result.output
+    assert "-o" in result.output

@@ -1,9 +1,18 @@
 """Configuration layering and validation."""
 
+import dataclasses
+
 import pytest
 
-from aurora_core.config import PRESETS, read_config_file, resolve_config
+from aurora_core.config import (
+    PRESETS,
+    Components,
+    parse_option_assignments,
+    read_config_file,
+    resolve_config,
+)
 from aurora_core.errors import ConfigError
+from aurora_core.kinds import BY_KEY, KINDS
 
 
 def test_flags_override_file_override_preset():
@@ -63,3 +72,56 @@ def test_a_preset_sets_component_options_that_a_file_or_flag_overrides():
     assert "container" not in resolve_config("paper").options
     overridden = resolve_config(None, {"options": {"container": {"size_gain": 0.3, "k": 10}}})
     assert overridden.options["container"] == {"size_gain": 0.3, "k": 10}
+
+
+def test_container_target_size_option_is_the_target_size_setting():
+    config = resolve_config(None, {"options": {"container": {"target_size": 50}}})
+    assert config.target_size == 50  # not the quick preset's 1,000
+    assert "target_size" not in config.component_options("container")
+
+
+def test_encoder_latent_dim_option_is_the_latent_dim_setting():
+    assert resolve_config(None, {"options": {"encoder": {"latent_dim": 7}}}).latent_dim == 7
+
+
+def test_a_later_layer_wins_whichever_way_the_setting_is_written():
+    assert resolve_config(None, {"options": {"encoder": {"latent_dim": 7}}}, {"latent_dim": 5}).latent_dim == 5
+    assert resolve_config(None, {"latent_dim": 5}, {"options": {"encoder": {"latent_dim": 7}}}).latent_dim == 7
+    assert resolve_config(None, {"target_size": 80}, {"options": {"container": {"target_size": 60}}}).target_size == 60
+
+
+def test_one_layer_giving_two_values_of_one_setting_is_refused():
+    with pytest.raises(ConfigError, match=r"latent_dim = 5 and options.encoder.latent_dim = 7"):
+        resolve_config(None, {"latent_dim": 5, "options": {"encoder": {"latent_dim": 7}}})
+    assert resolve_config(None, {"target_size": 9, "options": {"container": {"target_size": 9}}}).target_size == 9
+
+
+def test_option_assignments_parse_as_toml_values():
+    assert parse_option_assignments(
+        ["encoder.latent_dim=7", "simulator.pipeline=generalized", "container.eps=0.5", "task.x=[1, 2]"]
+    ) == {"encoder": {"latent_dim": 7}, "sim": {"pipeline": "generalized"},
+          "container": {"eps": 0.5}, "task": {"x": [1, 2]}}
+
+
+@pytest.mark.parametrize("assignment", ["latent_dim=7", "encoder.latent_dim", "encoder.=3"])
+def test_malformed_option_assignment_is_refused(assignment):
+    with pytest.raises(ConfigError, match="KIND.OPTION=VALUE"):
+        parse_option_assignments([assignment])
+
+
+def test_unknown_options_section_suggests_the_closest():
+    with pytest.raises(ConfigError, match="did you mean 'encoder'"):
+        resolve_config(None, {"options": {"encodr": {"latent_dim": 3}}})
+
+
+def test_preset_component_options_apply_only_to_the_component_they_name():
+    assert resolve_config(None).component_options("container") == {"size_gain": 0.1}
+    other = resolve_config(None, {"components": {"container": "grid"}})
+    assert other.component_options("container") == {}
+    qualified = resolve_config(None, {"components": {"container": "containers:unstructured"}})
+    assert qualified.component_options("container") == {"size_gain": 0.1}
+
+
+def test_components_have_one_field_per_kind():
+    assert [f.name for f in dataclasses.fields(Components)] == [kind.key for kind in KINDS]
+    assert Components().sim == BY_KEY["sim"].default

@@ -4,7 +4,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from aurora_core import hookimpl
+from aurora_core import hookimpl, hookspecs
+from aurora_core.kinds import KINDS
 from aurora_core.errors import DuplicateComponentError, UnknownComponentError
 from aurora_core.registry import load_registry
 
@@ -130,3 +131,10 @@ def test_builtins_come_from_the_projects_own_entry_points():
         assert names <= set(registry.names(kind)), kind
         for name in names:
             assert registry.get(kind, name).provider.distribution == "aurora-qd"
+
+
+def test_there_is_one_documented_hook_per_kind():
+    hooks = [name for name in vars(hookspecs) if name.startswith("register_")]
+    assert hooks == [f"register_{kind.name}" for kind in KINDS]
+    for name in hooks:
+        assert getattr(hookspecs, name).__doc__.startswith("Add ")

@@ -99,6 +99,7 @@ def test_installed_but_unused_flawed_tasks_are_skipped_and_the_run_works(flawed_
     assert {"coverage/roll", "coverage/nav", "coverage/forw"} <= set(metrics)
     assert not any(name in key for key in metrics for name in ("wide", "hollow", "misnamed"))
     assert rundir.read_config(out)["components"]["task"]["plugin"] == "tasks"
+    assert rundir.read_config(out)["components"]["encoder"] is None  # MeS trains none
 
 
 @pytest.mark.slow

@@ -4,10 +4,12 @@ import json
 import subprocess
 import sys
 
+import jax
 import pytest
 
 from aurora_core import rundir
 from aurora_core.registry import load_registry
+from aurora_core.testing import check_encoder
 
 from .conftest import ROOT, uninstall
 
@@ -32,7 +34,9 @@ def test_pca_example_appears_after_install_and_disappears_after_uninstall(instal
     assert ("pca", "aurora-pca-encoder") in encoders(plugins_list_json())
     entry = load_registry().get("encoder", "pca")
     assert entry.provider.distribution == "aurora-pca-encoder"
-    assert type(load_registry().create("encoder", "pca", latent_dim=3)).__name__ == "PCAEncoder"
+    encoder = load_registry().create("encoder", "pca", latent_dim=3)
+    assert type(encoder).__name__ == "PCAEncoder"
+    check_encoder(encoder, jax.random.normal(jax.random.PRNGKey(0), (32, 30, 18)))
     run_with_pca(install_package.tmp_path)
     uninstall("aurora-pca-encoder")
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
