@@ -82,7 +82,8 @@ def test_unknown_name_mentions_the_plugins_that_failed_to_load():
         registry.get("selector", "typo-selector")
     message = str(caught.value)
     assert "installed selectors: toy" in message
-    assert "plugin 'typo' failed to load" in message and "register_selectors" in message
+    assert "failed to load" in message and "plugin 'typo'" in message
+    assert "register_selectors (did you mean 'register_selector'?)" in message
 
 
 def test_unknown_name_suggests_the_closest():
