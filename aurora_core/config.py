@@ -19,7 +19,7 @@ RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_sett
 
 Components = dataclasses.make_dataclass(
     "Components",
-    [(kind.key, str, field(default=kind.default)) for kind in KINDS],
+    [(kind.key, tuple[str, ...] if kind.multiple else str, field(default=kind.default)) for kind in KINDS],
     frozen=True,
     namespace={"__doc__": "The component chosen for each kind, by registered name "
                           "(`plugin:name` picks one of two providers)."},
@@ -166,6 +166,9 @@ def resolve_config(
     for _, layer in layers:
         _check_keys("components", layer.get("components", {}) or {}, set(BY_KEY))
         components.update(layer.get("components", {}) or {})
+    for key, value in components.items():
+        if BY_KEY[key].multiple and isinstance(value, (list, tuple)):
+            components[key] = tuple(value)
     chosen_components = Components(**components)
     options: dict[str, dict[str, Any]] = {}
     for where, layer in layers:
@@ -173,7 +176,7 @@ def resolve_config(
         layer.pop("components", None)
         layer_options = _options_sections(where, layer.pop("options", {}) or {})
         for (key, component), values in layer.pop("component_options", {}).items():
-            if getattr(chosen_components, key).rpartition(":")[2] == component:
+            if str(getattr(chosen_components, key)).rpartition(":")[2] == component:
                 layer_options.setdefault(key, {}).update(values)
         _lift_run_settings(where, layer, layer_options)
         for key, values in layer_options.items():
@@ -204,7 +207,10 @@ def validate(config: RunConfig) -> None:
     if not isinstance(config.seed, int) or isinstance(config.seed, bool):
         raise ConfigError(f"seed must be an integer, got {config.seed!r}")
     for key, name in dataclasses.asdict(config.components).items():
-        if not isinstance(name, str) or not name:
+        if BY_KEY[key].multiple:
+            if not isinstance(name, tuple) or not all(isinstance(n, str) and n for n in name):
+                raise ConfigError(f"components.{key} must be a list of component names, got {name!r}")
+        elif not isinstance(name, str) or not name:
             raise ConfigError(f"components.{key} must be a component name, got {name!r}")
     for key, values in config.options.items():
         for option, value in values.items():

@@ -1,20 +1,19 @@
-"""The AURORA loop: jitted chunks of iterations between host events.
+"""The AURORA algorithm: pure steps that return ``(state, metrics)``.
 
 The jitted step owns the maths: select, vary, roll out, score with every task,
-describe, add, control the size, and every ``container_update_every`` iterations
-re-describe and re-add the whole container. The host loop owns time: logging,
-encoder training on its schedule (then re-encoding and rebuilding), and writing the
-run directory. All run state is one pytree, :class:`RunState`, PRNG key included.
+describe, add, control the size (when the container is size-controlled), and every
+``container_update_every`` iterations re-describe and re-add the whole container.
+Encoder training (on the host) re-encodes and rebuilds. All run state is one pytree,
+:class:`RunState`, PRNG key included. When these run, and what is written, is the
+runner's business (aurora_core/runner.py).
 """
 
 from __future__ import annotations
 
 import functools
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import jax
@@ -22,27 +21,33 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from aurora_core import metrics, rundir
 from aurora_core.assembly import Assembly
-from aurora_core.config import RunConfig
-from aurora_core.records import Evaluation
-from aurora_core.schedule import encoder_update_iterations
-from aurora_core.watchdog import Watchdog
+from aurora_core.protocols import Growable, SizeControlled
+from aurora_core.records import AddInfo, Evaluation, Population
 
 CONTAINER_UPDATE_EVERY = 10  # T_C of the paper
 
 
 class RunState(struct.PyTreeNode):
-    archive: Any
+    archive: Any  # the container's state
     encoder: Any
     key: jax.Array
     iteration: jax.Array  # int32: iterations completed
     evaluations: jax.Array  # int32: policies evaluated, the initial population included
 
 
+def _step_metrics(info: AddInfo, evaluation: Evaluation) -> dict[str, jax.Array]:
+    return {"added": info.added, "replaced": info.replaced, "invalid": (~evaluation.valid).sum()}
+
+
 @dataclass(frozen=True)
 class Engine:
-    """One configured AURORA (or HC / MeS) run; hashable, so its methods jit with it static."""
+    """One configured AURORA (or HC / MeS) run; hashable, so its methods jit with it static.
+
+    ``init``, ``run_chunk`` and ``update_encoder`` return ``(state, metrics)`` and do no
+    I/O; the runner (aurora_core/runner.py) decides when to call them and hands what
+    they return to the reporters.
+    """
 
     assembly: Assembly
     batch_size: int
@@ -52,6 +57,13 @@ class Engine:
     @property
     def uses_encoder(self) -> bool:
         return self.assembly.encoder is not None
+
+    @property
+    def size_controlled(self) -> bool:
+        return isinstance(self.assembly.container, SizeControlled)
+
+    def population(self, state: RunState) -> Population:
+        return self.assembly.container.population(state.archive)
 
     # -- the maths (jit-safe) -------------------------------------------------
     def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
@@ -76,66 +88,71 @@ class Engine:
             return features
         return standardised(features, *feature_statistics(reference, mask))
 
-    def describe_offspring(self, evaluation: Evaluation, archive) -> jax.Array:
+    def describe_offspring(self, evaluation: Evaluation, population: Population) -> jax.Array:
         """Offspring BDs, standardised over the container's current members (over the
         offspring themselves while the container holds fewer than two)."""
         if not self.assembly.descriptor.standardised:
             return evaluation.features
-        of_container = feature_statistics(archive.evaluation.features, archive.occupied)
+        of_container = feature_statistics(population.evaluation.features, population.occupied)
         of_offspring = feature_statistics(evaluation.features, evaluation.valid)
-        mean, std = (jnp.where(archive.size >= 2, c, o) for c, o in zip(of_container, of_offspring))
+        mean, std = (jnp.where(population.size >= 2, c, o) for c, o in zip(of_container, of_offspring))
         return standardised(evaluation.features, mean, std)
 
-    def describe_archive(self, archive) -> jax.Array:
-        """Every stored individual's BD, from its cached features."""
-        return self.standardise(archive.evaluation.features, archive.evaluation.features, archive.occupied)
+    def describe_members(self, population: Population) -> jax.Array:
+        """Every member's BD, from its cached features."""
+        features = population.evaluation.features
+        return self.standardise(features, features, population.occupied)
 
     def rebuild(self, archive):
-        return self.assembly.container.rebuild(archive, self.describe_archive(archive))
+        population = self.assembly.container.population(archive)
+        return self.assembly.container.rebuild(archive, self.describe_members(population), population.evaluation)
 
-    def step(self, state: RunState) -> RunState:
+    def step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
         a = self.assembly
         key, select_key, vary_key = jax.random.split(state.key, 3)
-        parents = a.selector.select(select_key, state.archive, self.batch_size)
+        parents = a.selector.select(select_key, self.population(state), self.batch_size)
         offspring = a.variation.vary(vary_key, parents)
         evaluation, fitness = self.evaluate(offspring, state.encoder)
-        descriptors = self.describe_offspring(evaluation, state.archive)
-        archive = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
-        archive = a.container.control_size(archive)
+        descriptors = self.describe_offspring(evaluation, self.population(state))
+        archive, info = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
+        if self.size_controlled:
+            archive = a.container.control_size(archive)
         iteration = state.iteration + 1
         archive = jax.lax.cond(
             iteration % self.container_update_every == 0, self.rebuild, lambda arc: arc, archive,
         )
-        return state.replace(
+        state = state.replace(
             archive=archive, key=key, iteration=iteration,
             evaluations=state.evaluations + self.batch_size,
         )
+        return state, _step_metrics(info, evaluation)
 
     @functools.partial(jax.jit, static_argnums=(0, 2))
-    def run_chunk(self, state: RunState, length: int) -> RunState:
-        return jax.lax.scan(lambda s, _: (self.step(s), None), state, None, length=length)[0]
+    def run_chunk(self, state: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
+        """``length`` iterations; the metrics of each, stacked ([length] per name)."""
+        return jax.lax.scan(lambda s, _: self.step(s), state, None, length=length)
 
     @functools.partial(jax.jit, static_argnums=0)
     def _evaluate_jit(self, genotypes, encoder_state):
         return self.evaluate(genotypes, encoder_state)
 
     @functools.partial(jax.jit, static_argnums=0)
-    def _reencode_jit(self, archive, encoder_state):
-        """The archive with every stored individual's features recomputed, and their BDs."""
-        features = self.assembly.descriptor.describe(archive.evaluation, encoder_state)
-        archive = archive.replace(evaluation=archive.evaluation.replace(features=features))
-        return archive, self.describe_archive(archive)
+    def _reencode_jit(self, population: Population, encoder_state):
+        """Every member's evaluation with its features recomputed, and their BDs."""
+        features = self.assembly.descriptor.describe(population.evaluation, encoder_state)
+        evaluation = population.evaluation.replace(features=features)
+        return evaluation, self.describe_members(population.replace(evaluation=evaluation))
 
     @functools.partial(jax.jit, static_argnums=0)
-    def _rebuild_jit(self, archive):
-        return self.rebuild(archive)
+    def _rebuild_jit(self, archive, descriptors, evaluation):
+        return self.assembly.container.rebuild(archive, descriptors, evaluation)
 
     @functools.partial(jax.jit, static_argnums=0)
     def _add_jit(self, archive, genotypes, descriptors, fitness, evaluation):
         return self.assembly.container.add(archive, genotypes, descriptors, fitness, evaluation)
 
     # -- host-side events ---------------------------------------------------------
-    def init(self, seed: int) -> RunState:
+    def init(self, seed: int) -> tuple[RunState, dict[str, Any]]:
         """Evaluate 2 x batch random genotypes, set l from their spread, and add them."""
         a = self.assembly
         key = jax.random.PRNGKey(seed)
@@ -152,7 +169,8 @@ class Engine:
             batches.append((genotypes, *self._evaluate_jit(genotypes, encoder_state)))
         # Room for a full chunk of accepted offspring beyond the default capacity, so
         # that ensure_room (and the recompilation a larger archive costs) stays rare.
-        capacity = a.container.initial_capacity + 2 * self.chunk_length * self.batch_size
+        room = 2 * self.chunk_length * self.batch_size
+        capacity = room + (a.container.initial_capacity if isinstance(a.container, Growable) else 0)
         archive = a.container.init(
             a.controller.genotype_size, a.descriptor.dimension, batches[0][1], capacity
         )
@@ -160,38 +178,50 @@ class Engine:
         all_features = jnp.concatenate([b[1].features for b in batches])
         all_valid = jnp.concatenate([b[1].valid for b in batches])
         all_descriptors = self.standardise(all_features, all_features, all_valid)
-        archive = a.container.calibrate(archive, all_descriptors, all_valid)
+        if self.size_controlled:
+            archive = a.container.calibrate(archive, all_descriptors, all_valid)
+        metrics = {"added": 0, "replaced": 0, "invalid": int((~all_valid).sum())}
         for index, (genotypes, evaluation, fitness) in enumerate(batches):
             descriptors = all_descriptors[index * self.batch_size : (index + 1) * self.batch_size]
-            archive = self._add_jit(archive, genotypes, descriptors, fitness, evaluation)
-        return RunState(
+            archive, info = self._add_jit(archive, genotypes, descriptors, fitness, evaluation)
+            metrics["added"] += int(info.added)
+            metrics["replaced"] += int(info.replaced)
+        state = RunState(
             archive=archive, encoder=encoder_state, key=key,
             iteration=jnp.int32(0), evaluations=jnp.int32(2 * self.batch_size),
         )
+        return state, metrics
 
-    def update_encoder(self, state: RunState, first: bool) -> tuple[RunState, float]:
+    def update_encoder(self, state: RunState, first: bool) -> tuple[RunState, dict[str, Any]]:
         """Retrain on the stored observations, re-encode everything, rebuild the container."""
         a = self.assembly
         key, train_key = jax.random.split(state.key)
-        archive = state.archive
+        archive, population = state.archive, self.population(state)
+        size_before = int(population.size)
         encoder_state, loss = a.encoder.train(
-            state.encoder, archive.evaluation.observation, archive.occupied, train_key
+            state.encoder, population.evaluation.observation, population.occupied, train_key
         )
-        archive, descriptors = self._reencode_jit(archive, encoder_state)
+        evaluation, descriptors = self._reencode_jit(population, encoder_state)
         # l is recomputed at the first update only, as the original: the standardised
         # codes keep the scale of the descriptor space from one encoder to the next.
-        if first:
-            archive = a.container.calibrate(archive, descriptors, archive.occupied)
-        archive = self._rebuild_jit(archive)
-        return state.replace(archive=archive, encoder=encoder_state, key=key), loss
+        if first and self.size_controlled:
+            archive = a.container.calibrate(archive, descriptors, population.occupied)
+        archive = self._rebuild_jit(archive, descriptors, evaluation)
+        state = state.replace(archive=archive, encoder=encoder_state, key=key)
+        return state, {"encoder_loss": float(loss), "archive_size_before_update": size_before}
 
     def ensure_room(self, state: RunState, iterations: int) -> RunState:
-        """Grow the container before a chunk could fill it: no valid individual is dropped."""
-        archive = state.archive
-        needed = int(archive.size) + iterations * self.batch_size
-        if needed <= archive.capacity:
+        """Grow a growable container before a chunk could fill it: no valid individual
+        is ever turned away for lack of room."""
+        container = self.assembly.container
+        if not isinstance(container, Growable):
             return state
-        return state.replace(archive=self.assembly.container.grow(archive, max(needed, 2 * archive.capacity)))
+        population = self.population(state)
+        capacity = population.occupied.shape[0]
+        needed = int(population.size) + iterations * self.batch_size
+        if needed <= capacity:
+            return state
+        return state.replace(archive=container.grow(state.archive, max(needed, 2 * capacity)))
 
 
 def over_local_devices(function: Callable, batch_size: int) -> Callable:
@@ -229,140 +259,6 @@ def standardised(features: jax.Array, mean: jax.Array, std: jax.Array) -> jax.Ar
     return (features - mean) / std
 
 
-def archive_arrays(state: RunState) -> dict[str, np.ndarray]:
-    """The archive.npz arrays of the run-directory contract, occupied slots only."""
-    archive = state.archive
-    size = int(archive.size)
-    arrays = {
-        "genotype": np.asarray(archive.genotypes[:size]),
-        "fitness": np.asarray(archive.fitness[:size]),
-        "descriptor": np.asarray(archive.descriptors[:size]),
-        "observation": np.asarray(archive.evaluation.observation[:size]),
-    }
-    for name, values in archive.evaluation.task_descriptor.items():
-        arrays[f"task_bd/{name}"] = np.asarray(values[:size])
-    for name, values in archive.evaluation.task_fitness.items():
-        arrays[f"task_fitness/{name}"] = np.asarray(values[:size])
-    return arrays
-
-
-def iteration_metrics(engine: Engine, state: RunState, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
-    record = {
-        "iteration": int(state.iteration),
-        "evaluations": int(state.evaluations),
-        "archive_size": int(state.archive.size),
-        "l": float(state.archive.threshold),
-        "max_fitness": float(arrays["fitness"].max()) if len(arrays["fitness"]) else None,
-    }
-    for task in engine.assembly.tasks:
-        record[f"coverage/{task.name}"] = metrics.coverage(
-            arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
-            task.descriptor_low, task.descriptor_high, task.grid_shape,
-        )
-    return record
-
-
-@dataclass
-class RunReport:
-    run_dir: Path
-    state: RunState
-    wall_s: float
-    records: list[dict[str, Any]]
-
-
 def chunk_length(log_every: int, container_update_every: int = CONTAINER_UPDATE_EVERY) -> int:
     """Iterations per jitted chunk: every host event falls on a chunk boundary."""
     return math.gcd(log_every, container_update_every)
-
-
-def run(
-    config: RunConfig,
-    assembly: Assembly,
-    run_dir: Path,
-    on_progress: Callable[[dict[str, Any]], None] | None = None,
-    watchdog: Watchdog | None = None,
-) -> RunReport:
-    """Run to ``config.iterations``, writing the run directory as it goes."""
-    from tensorboardX import SummaryWriter
-
-    length = chunk_length(config.log_every)
-    engine = Engine(assembly, config.batch_size, length)
-    rundir.write_config(run_dir, {
-        **config.to_dict(),
-        "target_size_resolved": assembly.container.target_size,
-        "components": dict(assembly.provenance),
-        "skipped": list(assembly.skipped),
-        "jax": jax.__version__,
-    })
-    writer = SummaryWriter(str(run_dir / rundir.TENSORBOARD))
-    own_watchdog = watchdog is None
-    watchdog = watchdog or Watchdog()
-    schedule = set(encoder_update_iterations(config.iterations)) if engine.uses_encoder else set()
-    started = time.monotonic()
-    records: list[dict[str, Any]] = []
-    encoder_loss = None
-
-    def wait(what, function, *args):
-        with watchdog.waiting(what):
-            return jax.block_until_ready(function(*args))
-
-    def images(state, arrays):
-        for task in assembly.tasks:
-            picture = metrics.grid_image(
-                arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
-                task.descriptor_low, task.descriptor_high, task.grid_shape,
-            )
-            writer.add_image(f"archive/{task.name}", picture, int(state.iteration), dataformats="HWC")
-
-    state = wait("the initial population (compiles the rollout)", engine.init, config.seed)
-    arrays = archive_arrays(state)
-    rundir.write_archive(run_dir, arrays)
-    saved_at, pictured_at = 0, None  # iterations whose archive and images are written
-    try:
-        while int(state.iteration) < config.iterations:
-            steps = min(length, config.iterations - int(state.iteration))
-            state = engine.ensure_room(state, steps)
-            first, last = int(state.iteration) + 1, int(state.iteration) + steps
-            state = wait(f"iterations {first}-{last}", engine.run_chunk, state, steps)
-            iteration = int(state.iteration)
-            trained = iteration in schedule
-            if trained:
-                size_before_update = int(state.archive.size)
-                state, encoder_loss = wait(
-                    f"encoder training at iteration {iteration}", engine.update_encoder,
-                    state, iteration == min(schedule),
-                )
-            if iteration % config.log_every == 0 or trained or iteration == config.iterations:
-                arrays = archive_arrays(state)
-                record = iteration_metrics(engine, state, arrays)
-                if trained:
-                    record["encoder_loss"] = encoder_loss
-                    record["archive_size_before_update"] = size_before_update
-                elapsed = time.monotonic() - started
-                record["elapsed_s"] = round(elapsed, 3)
-                record["evals_per_s"] = round(record["evaluations"] / elapsed, 2)
-                rundir.append_metrics(run_dir, record)
-                for name, value in record.items():
-                    if name != "iteration" and isinstance(value, (int, float)):
-                        writer.add_scalar(name, value, iteration)
-                if trained:
-                    images(state, arrays)
-                    pictured_at = iteration
-                rundir.write_archive(run_dir, arrays)
-                saved_at = iteration
-                records.append(record)
-                if on_progress:
-                    on_progress({**record, "encoder_loss": encoder_loss})
-            if int(state.archive.dropped):
-                raise RuntimeError("the container dropped accepted individuals; this is a bug")
-    finally:
-        # At the end, or when interrupted: save whatever the last log line did not.
-        if int(state.iteration) != saved_at:
-            arrays = archive_arrays(state)
-            rundir.write_archive(run_dir, arrays)
-        if int(state.iteration) != pictured_at:
-            images(state, arrays)
-        writer.close()
-        if own_watchdog:
-            watchdog.close()
-    return RunReport(run_dir, state, time.monotonic() - started, records)

@@ -13,18 +13,22 @@ class Kind:
     name: str  # the hook is register_<name>
     key: str  # the config key, the `aurora run --<key>` flag and the [options.<key>] section
     protocol: str  # the class in aurora_core.protocols
-    default: str  # the built-in a run uses when it names none
+    default: str | tuple[str, ...]  # the built-in(s) a run uses when it names none
     role: str  # one line: the hook's docstring and the flag's help
-    # Factory arguments the run supplies itself; not settable as options.
+    # Factory arguments the run supplies itself, to a factory that takes them; not
+    # settable as options.
     context: tuple[str, ...] = ()
     # Options that are also top-level run settings (`latent_dim`, `--latent-dim`).
     run_settings: tuple[str, ...] = ()
+    # A run uses several of this kind at once (a list of names), not one.
+    multiple: bool = False
 
 
 KINDS: tuple[Kind, ...] = (
     Kind("simulator", "sim", "Simulator", "brax", "physics that rolls policies out"),
     Kind("controller", "controller", "Controller", "mlp",
-         "genotype to policy parameters to actions"),
+         "genotype to policy parameters to actions, sized from the simulator",
+         context=("input_size", "output_size", "output_scale")),
     Kind("task", "task", "Task", "roll",
          "fitness and task descriptor of a rollout; the run's task gives the container's fitness"),
     Kind("descriptor", "descriptor", "Descriptor", "ae",
@@ -38,6 +42,8 @@ KINDS: tuple[Kind, ...] = (
     Kind("selector", "selector", "Selector", "uniform", "how parents are drawn from the container"),
     Kind("variation", "variation", "Variation", "polynomial",
          "how offspring genotypes are made from parents"),
+    Kind("reporter", "reporters", "Reporter", ("run-directory", "tensorboard", "progress"),
+         "what a run writes and shows as it goes: files, loggers, progress", multiple=True),
 )
 BY_NAME = {kind.name: kind for kind in KINDS}
 BY_KEY = {kind.key: kind for kind in KINDS}

@@ -36,35 +36,41 @@ class OptionSpec:
         return str(self.annotation).replace("typing.", "")
 
 
-def option_specs(factory: Any, kind: Kind) -> tuple[list[OptionSpec], bool]:
-    """The options of ``factory`` (the run's context arguments left out), and whether it
-    also takes any other keyword (``**options``)."""
+def factory_keywords(factory: Any) -> tuple[list[OptionSpec], bool]:
+    """Every keyword argument ``factory`` takes (a dataclass: its ``__init__``, InitVars
+    included), and whether it also takes ``**options``."""
     try:
         hints = typing.get_type_hints(factory)
     except Exception:
         hints = {}
-    specs, open_ended = [], False
-    if dataclasses.is_dataclass(factory):
-        for f in dataclasses.fields(factory):
-            if not f.init or f.name in kind.context:
-                continue
-            default = f.default
-            if f.default_factory is not dataclasses.MISSING:
-                default = f.default_factory()
-            specs.append(OptionSpec(f.name, hints.get(f.name),
-                                    REQUIRED if default is dataclasses.MISSING else default))
-        return specs, open_ended
     try:
         parameters = inspect.signature(factory).parameters.values()
     except (TypeError, ValueError):
         return [], True
+    specs, open_ended = [], False
     for parameter in parameters:
         if parameter.kind is inspect.Parameter.VAR_KEYWORD:
             open_ended = True
         elif parameter.kind in (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD):
-            if parameter.name not in kind.context:
-                specs.append(OptionSpec(parameter.name, hints.get(parameter.name), parameter.default))
+            hint = hints.get(parameter.name)
+            if isinstance(hint, dataclasses.InitVar):
+                hint = hint.type
+            specs.append(OptionSpec(parameter.name, hint, parameter.default))
     return specs, open_ended
+
+
+def option_specs(factory: Any, kind: Kind) -> tuple[list[OptionSpec], bool]:
+    """The options of ``factory`` (the run's context arguments left out), and whether it
+    also takes any other keyword (``**options``)."""
+    specs, open_ended = factory_keywords(factory)
+    return [spec for spec in specs if spec.name not in kind.context], open_ended
+
+
+def accepted_context(factory: Any, context: dict[str, Any]) -> dict[str, Any]:
+    """The part of the run's ``context`` that ``factory`` takes."""
+    specs, open_ended = factory_keywords(factory)
+    names = {spec.name for spec in specs}
+    return {name: value for name, value in context.items() if open_ended or name in names}
 
 
 def checked_options(factory: Any, kind: Kind, owner: str, options: dict[str, Any]) -> dict[str, Any]:

@@ -1,17 +1,19 @@
 """The component protocols. Every method takes and returns batched arrays or pytrees.
 
 Components are frozen dataclasses (static, hashable under ``jit``); their mutable
-state is a pytree passed in and returned. Only ``Encoder.train`` runs on the host.
+state is a pytree passed in and returned. ``Encoder.train``, ``Growable.grow`` and
+the reporters run on the host; everything else runs inside ``jit``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
     import jax
 
-    from aurora_core.records import Evaluation, Rollout
+    from aurora_core.records import AddInfo, Evaluation, Population, Rollout
 
     Array = jax.Array
     PRNGKey = jax.Array
@@ -36,11 +38,13 @@ class Controller(Protocol):
 
 @runtime_checkable
 class Simulator(Protocol):
-    """Rolls a batch of policies out and returns their batched Rollout record."""
+    """Rolls a batch of policies out and returns their Rollout, extras as declared."""
 
     controller_input_size: int
     action_size: int
+    action_scale: float  # the largest action magnitude it uses
     observation_shape: tuple[int, int]
+    extras: Mapping[str, tuple[int, ...]]  # Rollout.extras: name -> per-episode shape
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout: ...
 
@@ -50,6 +54,7 @@ class Task(Protocol):
     """Scores rollouts: a fitness [B] and a task descriptor [B, k] for each policy."""
 
     name: str
+    needs: tuple[str, ...]  # the Rollout extras it reads
     descriptor_low: tuple[float, ...]
     descriptor_high: tuple[float, ...]
     grid_shape: tuple[int, ...]
@@ -87,16 +92,11 @@ class Descriptor(Protocol):
 
 @runtime_checkable
 class Container(Protocol):
-    """Holds the population and decides, novelty-first, which offspring enter it."""
-
-    target_size: int
-    initial_capacity: int
+    """Holds the population and decides which offspring enter it."""
 
     def init(
         self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
     ) -> PyTree: ...
-
-    def calibrate(self, state: PyTree, descriptors: Array, valid: Array) -> PyTree: ...
 
     def add(
         self,
@@ -105,20 +105,40 @@ class Container(Protocol):
         descriptors: Array,
         fitness: Array,
         evaluation: Evaluation,
-    ) -> PyTree: ...
+    ) -> tuple[PyTree, AddInfo]: ...
 
     def rebuild(self, state: PyTree, descriptors: Array) -> PyTree: ...
 
+    def population(self, state: PyTree) -> Population: ...
+
+
+@runtime_checkable
+class SizeControlled(Protocol):
+    """A container whose novelty threshold is steered toward a target size (optional)."""
+
+    target_size: int
+
+    def calibrate(self, state: PyTree, descriptors: Array, valid: Array) -> PyTree: ...
+
     def control_size(self, state: PyTree) -> PyTree: ...
+
+    def threshold(self, state: PyTree) -> Array: ...
+
+
+@runtime_checkable
+class Growable(Protocol):
+    """A container whose capacity the engine grows on the host before it fills (optional)."""
+
+    initial_capacity: int
 
     def grow(self, state: PyTree, capacity: int) -> PyTree: ...
 
 
 @runtime_checkable
 class Selector(Protocol):
-    """Draws ``count`` parent genotypes [count, G] from the container."""
+    """Draws ``count`` parent genotypes [count, G] from the container's population."""
 
-    def select(self, key: PRNGKey, container_state: PyTree, count: int) -> Array: ...
+    def select(self, key: PRNGKey, population: Population, count: int) -> Array: ...
 
 
 @runtime_checkable
@@ -126,3 +146,14 @@ class Variation(Protocol):
     """Makes offspring genotypes [B, G] in [0, 1] from parent genotypes [B, G]."""
 
     def vary(self, key: PRNGKey, parents: Array) -> Array: ...
+
+
+@runtime_checkable
+class Reporter(Protocol):
+    """Receives a run's records and state as it goes, on the host: files, logs, progress."""
+
+    def start(self, run: Any) -> None: ...
+
+    def report(self, record: dict[str, Any], run: Any) -> None: ...
+
+    def finish(self, run: Any, interrupted: bool) -> None: ...

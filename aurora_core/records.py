@@ -5,22 +5,21 @@ from __future__ import annotations
 import jax
 from flax import struct
 
+# Add statuses, per candidate (AddInfo.status).
+REJECTED, ADDED, REPLACED = 0, 1, 2
+
 
 class Rollout(struct.PyTreeNode):
-    """What a Simulator saw during a batch of episodes of T control steps.
+    """What a Simulator saw during a batch of episodes.
 
-    Angles are radians. ``torso_euler`` is (yaw, pitch, roll), intrinsic z-y'-x'',
-    so an upright robot has pitch = roll = 0 (see docs/robot.md).
+    ``observation`` and ``valid`` are what every simulator has. Everything else is in
+    ``extras``, by the names and per-episode shapes the simulator declares in
+    ``Simulator.extras`` (docs/plugins.md); a task names the extras it needs.
     """
 
-    joint_angles: jax.Array  # [B, T, J] every joint, in model order
-    joint_velocities: jax.Array  # [B, T, J]
-    torso_position: jax.Array  # [B, T, 3] world frame, metres
-    torso_quaternion: jax.Array  # [B, T, 4] (w, x, y, z), body to world
-    torso_euler: jax.Array  # [B, T, 3] (yaw, pitch, roll)
-    foot_contact: jax.Array  # [B, T * substeps, feet] bool, every physics step
     observation: jax.Array  # [B, samples, streams] the encoder's input
     valid: jax.Array  # [B] bool: finite and not exploded
+    extras: dict[str, jax.Array] = struct.field(default_factory=dict)  # name -> [B, ...]
 
 
 class Evaluation(struct.PyTreeNode):
@@ -36,3 +35,35 @@ class Evaluation(struct.PyTreeNode):
     task_descriptor: dict[str, jax.Array]  # task name -> [B, k_t]
     valid: jax.Array  # [B] bool
     features: jax.Array | None = None  # [B, d] Descriptor.describe before standardisation
+
+
+class Population(struct.PyTreeNode):
+    """A container's members as the core reads them: every slot, and which are occupied.
+
+    The selector, the engine and the run directory read only this, whatever the
+    container keeps besides.
+    """
+
+    genotypes: jax.Array  # [C, G]
+    descriptors: jax.Array  # [C, d] the BDs the container decided with
+    fitness: jax.Array  # [C]
+    evaluation: Evaluation  # leaves [C, ...]
+    occupied: jax.Array  # [C] bool
+
+    @property
+    def size(self) -> jax.Array:
+        return self.occupied.sum()
+
+
+class AddInfo(struct.PyTreeNode):
+    """What ``Container.add`` did with each candidate: REJECTED, ADDED or REPLACED."""
+
+    status: jax.Array  # [B] int32
+
+    @property
+    def added(self) -> jax.Array:
+        return (self.status == ADDED).sum()
+
+    @property
+    def replaced(self) -> jax.Array:
+        return (self.status == REPLACED).sum()

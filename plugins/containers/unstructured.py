@@ -14,7 +14,7 @@ import jax.numpy as jnp
 from flax import struct
 
 from aurora_core.errors import ConfigError
-from aurora_core.records import Evaluation
+from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, Evaluation, Population
 
 
 class ArchiveState(struct.PyTreeNode):
@@ -24,7 +24,6 @@ class ArchiveState(struct.PyTreeNode):
     evaluation: Evaluation  # leaves [C, ...]
     size: jax.Array  # int32 scalar
     threshold: jax.Array  # float32 scalar: the novelty threshold l
-    dropped: jax.Array  # int32 scalar: accepted candidates that found no free slot
 
     @property
     def capacity(self) -> int:
@@ -96,7 +95,6 @@ class UnstructuredContainer:
             evaluation=_empty_slots(evaluation, capacity),
             size=jnp.int32(0),
             threshold=jnp.float32(1.0),
-            dropped=jnp.int32(0),
         )
 
     def grow(self, state: ArchiveState, capacity: int) -> ArchiveState:
@@ -123,11 +121,18 @@ class UnstructuredContainer:
         descriptors: jax.Array,
         fitness: jax.Array,
         evaluation: Evaluation,
-    ) -> ArchiveState:
+    ) -> tuple[ArchiveState, AddInfo]:
         """Add a batch, one candidate after another; invalid ones never enter."""
         candidates = (genotypes, descriptors, fitness, evaluation)
-        state, _ = jax.lax.scan(self._add_one, state, candidates)
-        return state
+        state, status = jax.lax.scan(self._add_one, state, candidates)
+        return state, AddInfo(status)
+
+    def population(self, state: ArchiveState) -> Population:
+        return Population(state.genotypes, state.descriptors, state.fitness, state.evaluation,
+                          state.occupied)
+
+    def threshold(self, state: ArchiveState) -> jax.Array:
+        return state.threshold
 
     def _novelty(self, state: ArchiveState, distances: jax.Array, skip_nearest: bool) -> jax.Array:
         """Mean distance to the k nearest stored individuals (skipping the point itself)."""
@@ -180,9 +185,9 @@ class UnstructuredContainer:
             fitness=put(state.fitness, fitness),
             evaluation=jax.tree.map(put, state.evaluation, evaluation),
             size=state.size + (insert & has_room).astype(jnp.int32),
-            dropped=state.dropped + (insert & ~has_room).astype(jnp.int32),
         )
-        return state, None
+        status = jnp.where(insert & has_room, ADDED, jnp.where(replace, REPLACED, REJECTED))
+        return state, status.astype(jnp.int32)
 
     def rebuild(self, state: ArchiveState, descriptors: jax.Array) -> ArchiveState:
         """Empty the archive and re-add every stored individual under new descriptors, l (1 - eps).

@@ -1,0 +1,52 @@
+"""A progress bar on stderr while the run goes, and one summary line at the end."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass
+class ProgressReporter:
+    """The iteration, ETA, archive size, l (for a size-controlled container) and the
+    latest encoder loss; then the run's time, size and coverage."""
+
+    _progress: Any = field(default=None, init=False)
+    _bar: Any = field(default=None, init=False)
+    _loss: str = field(default="-", init=False)
+
+    def start(self, run) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+        columns = (
+            TextColumn("[bold]AURORA[/bold] {task.completed}/{task.total} it"), BarColumn(),
+            TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(),
+            TextColumn("archive {task.fields[size]}  l {task.fields[l]}  loss {task.fields[loss]}"),
+        )
+        self._progress = Progress(*columns, console=Console(stderr=True))
+        self._progress.start()
+        self._bar = self._progress.add_task("run", total=run.config.iterations, size=0, l="-", loss="-")
+
+    def report(self, record, run) -> None:
+        if record.get("encoder_loss") is not None:
+            self._loss = f"{record['encoder_loss']:.4f}"
+        self._progress.update(
+            self._bar, completed=record["iteration"], size=record["archive_size"],
+            l=f"{record['l']:.3g}" if "l" in record else "-", loss=self._loss,
+        )
+
+    def finish(self, run, interrupted: bool) -> None:
+        if self._progress is None:
+            return
+        self._progress.stop()
+        console = self._progress.console
+        if interrupted:
+            console.print(f"interrupted at iteration {run.iteration}: results so far in {run.run_dir}")
+            return
+        last = run.records[-1] if run.records else {}
+        coverage = ", ".join(f"{k} {v}" for k, v in last.items() if k.startswith("coverage/"))
+        console.print(
+            f"done in {run.wall_s:.0f} s: archive of {last.get('archive_size', 0)} policies, "
+            f"{coverage}; results in {run.run_dir}"
+        )

@@ -1,0 +1,30 @@
+"""The run directory (docs/run-directory.md), written as the run goes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from aurora_core import rundir
+
+
+@dataclass
+class RunDirectoryReporter:
+    """config.json at the start; a metrics line and the archive at every record; the
+    archive again at the end if the last record did not write it."""
+
+    _saved_at: int | None = field(default=None, init=False)
+
+    def start(self, run) -> None:
+        rundir.write_config(run.run_dir, run.description())
+
+    def report(self, record, run) -> None:
+        rundir.append_metrics(run.run_dir, record)
+        self._save(run)
+
+    def finish(self, run, interrupted: bool) -> None:
+        if self._saved_at != run.iteration:
+            self._save(run)
+
+    def _save(self, run) -> None:
+        rundir.write_archive(run.run_dir, run.arrays())
+        self._saved_at = run.iteration

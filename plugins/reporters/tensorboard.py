@@ -1,0 +1,46 @@
+"""TensorBoard: every numeric metric as a scalar, and archive pictures per task."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from aurora_core import metrics, rundir
+
+
+@dataclass
+class TensorBoardReporter:
+    """Scalars at every record under ``tb/``; each task's archive picture after every
+    encoder update and at the end."""
+
+    _writer: Any = field(default=None, init=False)
+    _pictured_at: int | None = field(default=None, init=False)
+
+    def start(self, run) -> None:
+        from tensorboardX import SummaryWriter
+
+        self._writer = SummaryWriter(str(run.run_dir / rundir.TENSORBOARD))
+
+    def report(self, record, run) -> None:
+        for name, value in record.items():
+            if name != "iteration" and isinstance(value, (int, float)) and not isinstance(value, bool):
+                self._writer.add_scalar(name, value, record["iteration"])
+        if "encoder_loss" in record:
+            self._pictures(run)
+
+    def finish(self, run, interrupted: bool) -> None:
+        if self._writer is None:
+            return
+        if self._pictured_at != run.iteration:
+            self._pictures(run)
+        self._writer.close()
+
+    def _pictures(self, run) -> None:
+        arrays = run.arrays()
+        for task in run.assembly.tasks:
+            picture = metrics.grid_image(
+                arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
+                task.descriptor_low, task.descriptor_high, task.grid_shape,
+            )
+            self._writer.add_image(f"archive/{task.name}", picture, run.iteration, dataformats="HWC")
+        self._pictured_at = run.iteration
