@@ -16,8 +16,8 @@ from typing import Any
 from aurora_core import contracts
 from aurora_core.config import RunConfig
 from aurora_core.errors import AuroraError, ContractError
-from aurora_core.kinds import BY_NAME, KINDS
-from aurora_core.options import checked_options
+from aurora_core.kinds import BY_KEY, BY_NAME, KINDS
+from aurora_core.options import accepted_context, checked_options
 from aurora_core.protocols import (
     Container,
     Controller,
@@ -36,10 +36,18 @@ def owner(entry: ComponentEntry) -> str:
     return f"{entry.kind} {entry.name!r} from {entry.provider}"
 
 
-def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, ComponentEntry]:
-    """The registry entry of every component ``config`` names, by config key; raises for
-    an unknown name (listing the installed ones) or a contested one (naming both)."""
-    return {kind.key: registry.get(kind.name, getattr(config.components, kind.key)) for kind in KINDS}
+def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
+    """The registry entry of every component ``config`` names, by config key (a list of
+    entries for a kind a run uses several of); raises for an unknown name (listing the
+    installed ones) or a contested one (naming both)."""
+    entries: dict[str, Any] = {}
+    for kind in KINDS:
+        chosen = getattr(config.components, kind.key)
+        if kind.multiple:
+            entries[kind.key] = [registry.get(kind.name, name) for name in chosen]
+        else:
+            entries[kind.key] = registry.get(kind.name, chosen)
+    return entries
 
 
 @dataclass(frozen=True)
@@ -62,13 +70,14 @@ class Assembly:
 
 
 def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[str, Any] = {}) -> Any:
-    """``entry``'s component, built with checked options and checked against its protocol."""
+    """``entry``'s component, built with checked options (and the part of the run's
+    ``context`` its factory takes), and checked against its protocol."""
     kind = BY_NAME[entry.kind]
     with contracts.blamed_on(owner(entry), "to import its factory"):
         factory = entry.resolve_factory()
     checked = checked_options(factory, kind, owner(entry), dict(options))
     with contracts.blamed_on(owner(entry), "to build"):
-        component = factory(**checked, **context)
+        component = factory(**checked, **accepted_context(factory, dict(context)))
     contracts.check_members(component, entry.kind, owner(entry))
     return component
 
@@ -81,8 +90,10 @@ def _provenance(entry: ComponentEntry | None) -> dict[str, Any] | None:
             "distribution": provider.distribution, "version": provider.version}
 
 
-def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentEntry):
-    """Every installed task that builds and declares itself soundly; the others, with why."""
+def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentEntry, simulator: Any):
+    """Every installed task that builds, declares itself soundly and finds the extras it
+    needs in the simulator's rollouts; the others, with why (none, for a task that is
+    simply for another simulator)."""
     tasks, owners, skipped = [], {}, []
     for name in registry.names("task"):
         providers = registry.providers("task", name)
@@ -103,11 +114,19 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
         try:
             task = build(entry, config.component_options("task") if entry is run_task else {})
             contracts.check_task_declaration(task, name, owner(entry))
+            missing = [extra for extra in task.needs if extra not in simulator.extras]
+            if missing and entry is run_task:
+                raise ContractError(
+                    f"{owner(entry)} needs the rollout extras {', '.join(missing)}, which the "
+                    f"simulator does not record; it records: {', '.join(simulator.extras) or 'none'}"
+                )
         except AuroraError as error:
             if entry is run_task:
                 raise
             skipped.append(str(error))
             continue
+        if missing:
+            continue  # a task for another simulator: not an error, not evaluated
         tasks.append(task)
         owners[name] = owner(entry)
     return tasks, owners, skipped
@@ -116,12 +135,16 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
 def assemble(config: RunConfig, registry: Registry) -> Assembly:
     """Create every component of ``config``, check each one and how they fit together."""
     entries = chosen_entries(config, registry)
-    owners = {key: owner(entry) for key, entry in entries.items()}
+    owners = {key: owner(entry) for key, entry in entries.items() if not BY_KEY[key].multiple}
 
     def create(key: str, **context: Any) -> Any:
         return build(entries[key], config.component_options(key), context)
 
-    simulator, controller = create("sim"), create("controller")
+    simulator = create("sim")
+    controller = create(
+        "controller", input_size=simulator.controller_input_size,
+        output_size=simulator.action_size, output_scale=simulator.action_scale,
+    )
     if (controller.input_size, controller.output_size) != (
         simulator.controller_input_size, simulator.action_size,
     ):
@@ -130,7 +153,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
             f"{controller.output_size} actions, but {owners['sim']} provides "
             f"{simulator.controller_input_size} inputs and takes {simulator.action_size} actions"
         )
-    tasks, task_owners, skipped = _installed_tasks(config, registry, entries["task"])
+    tasks, task_owners, skipped = _installed_tasks(config, registry, entries["task"], simulator)
     task = next(t for t in tasks if t.name == entries["task"].name)
     encoder = create("encoder", latent_dim=config.latent_dim)
     if encoder.latent_dim != config.latent_dim:
@@ -154,7 +177,10 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         variation=create("variation"),
     )
     failures = contracts.trace_evaluation(assembly, owners, config.batch_size, task_owners)
-    provenance = {kind.key: _provenance(entries[kind.key]) for kind in KINDS}
+    provenance = {
+        kind.key: [_provenance(e) for e in entries[kind.key]] if kind.multiple else _provenance(entries[kind.key])
+        for kind in KINDS
+    }
     if assembly.encoder is None:
         provenance["encoder"] = None  # the descriptor uses no encoder
     return dataclasses.replace(
@@ -163,3 +189,8 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         provenance=provenance,
         skipped=tuple(skipped) + tuple(str(error) for error in failures.values()),
     )
+
+
+def build_reporters(config: RunConfig, registry: Registry) -> list[Any]:
+    """The run's reporters, in the order named (``components.reporters``)."""
+    return [build(entry, {}) for entry in chosen_entries(config, registry)["reporters"]]

@@ -17,13 +17,6 @@ from aurora_core import protocols
 from aurora_core.errors import AuroraError, ContractError
 from aurora_core.kinds import BY_NAME
 
-# What the engine, the selector and the run directory read from a container's state.
-CONTAINER_STATE_FIELDS = (
-    "genotypes", "descriptors", "fitness", "evaluation", "size", "threshold", "occupied",
-    "capacity", "dropped",
-)
-
-
 def protocol_members(protocol: type) -> list[str]:
     """The attributes and methods a protocol requires, in declaration order."""
     members = list(getattr(protocol, "__annotations__", {}))
@@ -91,13 +84,42 @@ def check_task_output(task: Any, fitness: Any, descriptor: Any, batch: int, owne
                  f": its bounds and grid are {width}-D")
 
 
-def check_container_state(state: Any, owner: str) -> None:
-    missing = [name for name in CONTAINER_STATE_FIELDS if not hasattr(state, name)]
-    if missing:
+def check_population(population: Any, genotype_size: int, descriptor_size: int, owner: str) -> None:
+    """``Container.population`` returns a core Population of consistent shapes."""
+    from aurora_core.records import Population
+
+    if not isinstance(population, Population):
         raise ContractError(
-            f"{owner}'s state lacks {', '.join(missing)}, which the engine and the selector read "
-            "(docs/plugins.md, Container)"
+            f"{owner}: population(state) returns {type(population).__name__}, not an "
+            "aurora_core.records.Population"
         )
+    slots = population.occupied.shape[:1]
+    expect_shape(population.occupied, slots, owner, "an occupancy mask", " from population(state)")
+    expect_shape(population.genotypes, (*slots, genotype_size), owner, "genotypes", " from population(state)")
+    expect_shape(population.descriptors, (*slots, descriptor_size), owner, "descriptors", " from population(state)")
+    expect_shape(population.fitness, slots, owner, "a fitness", " from population(state)")
+
+
+def check_add_info(info: Any, batch: int, owner: str) -> None:
+    from aurora_core.records import AddInfo
+
+    if not isinstance(info, AddInfo):
+        raise ContractError(
+            f"{owner}: add returns ({type(info).__name__}) as its second value, not an "
+            "aurora_core.records.AddInfo; add returns (state, AddInfo)"
+        )
+    expect_shape(info.status, (batch,), owner, "an add status", ": one per candidate")
+
+
+def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: int, owner: str) -> None:
+    """The rollout's extras are exactly the declared names, each [B, *declared shape]."""
+    recorded = set(rollout.extras)
+    if recorded != set(declared):
+        raise ContractError(
+            f"{owner} declares the extras {sorted(declared)} but its rollout holds {sorted(recorded)}"
+        )
+    for name, shape in declared.items():
+        expect_shape(rollout.extras[name], (batch, *shape), owner, f"the extra {name!r}")
 
 
 def trace_evaluation(assembly: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
@@ -122,6 +144,7 @@ def trace_evaluation(assembly: Any, owners: Mapping[str, str], batch: int, task_
     expect_shape(rollout.observation, (batch, *a.simulator.observation_shape), owners["sim"],
                  "observations", ": [B, *observation_shape]")
     expect_shape(rollout.valid, (batch,), owners["sim"], "a valid flag")
+    check_extras(rollout, a.simulator.extras, batch, owners["sim"])
 
     fitness, task_descriptors, failures = {}, {}, {}
     for task in a.tasks:
@@ -152,26 +175,30 @@ def trace_evaluation(assembly: Any, owners: Mapping[str, str], batch: int, task_
                  f": [B, dimension] with dimension = {a.descriptor.dimension}")
 
     stored = evaluation.replace(features=features)
+    size_controlled = isinstance(a.container, protocols.SizeControlled)
     with blamed_on(owners["container"], "to initialise"):
         state = jax.eval_shape(
             lambda e: a.container.init(genotype_size, a.descriptor.dimension, e, 2 * batch), stored
         )
-    with blamed_on(owners["container"], "to add a batch, control its size and rebuild"):
+    with blamed_on(owners["container"], "to add a batch and rebuild"):
         def one_iteration(s, g, d, f, e, valid):
-            # Inside the trace, so that properties such as `occupied` see arrays.
-            check_container_state(s, owners["container"])
-            s = a.container.calibrate(s, d, valid)
-            s = a.container.add(s, g, d, f, e)
-            s = a.container.control_size(s)
-            s = a.container.rebuild(s, s.descriptors)
-            check_container_state(s, owners["container"])
-            return s
+            if size_controlled:
+                s = a.container.calibrate(s, d, valid)
+            s, info = a.container.add(s, g, d, f, e)
+            if size_controlled:
+                s = a.container.control_size(s)
+                a.container.threshold(s)
+            members = a.container.population(s)
+            s = a.container.rebuild(s, members.descriptors, members.evaluation)
+            return info, a.container.population(s)
 
-        state = jax.eval_shape(
+        info, population = jax.eval_shape(
             one_iteration, state, genotypes, features, fitness[a.task.name], stored, rollout.valid
         )
+    check_add_info(info, batch, owners["container"])
+    check_population(population, genotype_size, a.descriptor.dimension, owners["container"])
     with blamed_on(owners["selector"], "to select parents"):
-        parents = jax.eval_shape(lambda k, s: a.selector.select(k, s, batch), key, state)
+        parents = jax.eval_shape(lambda k, p: a.selector.select(k, p, batch), key, population)
     expect_shape(parents, (batch, genotype_size), owners["selector"], "parents")
     with blamed_on(owners["variation"], "to vary parents"):
         offspring = jax.eval_shape(a.variation.vary, key, parents)

@@ -22,7 +22,8 @@ import numpy as np
 
 from aurora_core import contracts
 from aurora_core.errors import ContractError
-from aurora_core.records import Evaluation, Rollout
+from aurora_core.protocols import Growable, SizeControlled
+from aurora_core.records import REJECTED, Evaluation, Population, Rollout
 
 __all__ = [
     "check_container",
@@ -91,9 +92,13 @@ def check_simulator(simulator: Any, controller: Any, genotypes: jax.Array) -> Ro
                            "observations", ": [B, *observation_shape]")
     contracts.expect_shape(rollout.valid, (batch,), owner, "a valid flag")
     _require(rollout.valid.dtype == jnp.bool_, owner, f"valid is {rollout.valid.dtype}, not bool")
-    for field in ("observation", "torso_position", "torso_quaternion", "torso_euler"):
-        _require(_finite_where(getattr(rollout, field), rollout.valid), owner,
-                 f"{field} is not finite on a rollout flagged valid")
+    contracts.check_extras(rollout, simulator.extras, batch, owner)
+    _require(_finite_where(rollout.observation, rollout.valid), owner,
+             "observation is not finite on a rollout flagged valid")
+    for name, values in rollout.extras.items():
+        if jnp.issubdtype(values.dtype, jnp.floating):
+            _require(_finite_where(values, rollout.valid), owner,
+                     f"the extra {name!r} is not finite on a rollout flagged valid")
     _require(_same(rollout, roll_out(genotypes)), owner, "the same genotypes gave another record")
     return rollout
 
@@ -169,8 +174,9 @@ def check_descriptor(descriptor: Any, evaluation: Evaluation, encoder_state: Any
 
 
 def check_container(container: Any, genotype_size: int = 6, batch: int = 32, seed: int = 0) -> Any:
-    """init, calibrate, add (valid candidates only, size and occupancy consistent),
-    control_size, rebuild (no new members) and grow (members kept). Returns the state."""
+    """init and add (only valid candidates enter; AddInfo and the population agree),
+    rebuild (no new members), then the optional protocols: size control (calibrate,
+    control_size, threshold) and growth (members kept). Returns the state."""
     owner = f"container {_name(container)}"
     contracts.check_members(container, "container", owner)
     evaluation = example_evaluation(batch, seed=seed)
@@ -178,52 +184,60 @@ def check_container(container: Any, genotype_size: int = 6, batch: int = 32, see
     genotypes = jax.random.uniform(jax.random.PRNGKey(seed + 1), (batch, genotype_size))
     fitness = evaluation.task_fitness["example"]
     state = container.init(genotype_size, descriptors.shape[1], evaluation, 4 * batch)
-    contracts.check_container_state(state, owner)
-    capacity = state.capacity
-    state = jax.jit(container.calibrate)(state, descriptors, evaluation.valid)
-    _require(np.isfinite(float(state.threshold)) and float(state.threshold) > 0, owner,
-             f"calibrate set the threshold to {float(state.threshold)}")
+    population = container.population(state)
+    contracts.check_population(population, genotype_size, descriptors.shape[1], owner)
+    _require(int(population.size) == 0, owner, f"starts with {int(population.size)} members")
+    size_controlled = isinstance(container, SizeControlled)
+    if size_controlled:
+        state = jax.jit(container.calibrate)(state, descriptors, evaluation.valid)
+        threshold = float(container.threshold(state))
+        _require(np.isfinite(threshold) and threshold > 0, owner, f"calibrate set the threshold to {threshold}")
     add = jax.jit(container.add)
-    state = add(state, genotypes, descriptors, fitness, evaluation)
-    size = int(state.size)
+    state, info = add(state, genotypes, descriptors, fitness, evaluation)
+    contracts.check_add_info(info, batch, owner)
+    population = container.population(state)
+    size = int(population.size)
     _require(1 <= size <= int(evaluation.valid.sum()), owner,
              f"holds {size} members after adding {int(evaluation.valid.sum())} valid candidates")
-    _require(int(np.asarray(state.occupied).sum()) == size, owner, "occupied does not count size members")
-    members = np.asarray(state.genotypes)[np.asarray(state.occupied)]
+    _require(int(info.added) == size, owner, f"reports {int(info.added)} added but holds {size}")
+    status = np.asarray(info.status)
+    _require((status[~np.asarray(evaluation.valid)] == REJECTED).all(), owner,
+             "reports an invalid candidate as added or replacing")
+    members = np.asarray(population.genotypes)[np.asarray(population.occupied)]
     valid_genotypes = np.asarray(genotypes)[np.asarray(evaluation.valid)]
     _require(all((valid_genotypes == row).all(1).any() for row in members), owner,
              "holds a genotype that was not a valid candidate")
     invalid = evaluation.replace(valid=jnp.zeros_like(evaluation.valid))
-    far = descriptors + 100.0
-    _require(int(add(state, genotypes, far, fitness, invalid).size) == size, owner,
-             "took in candidates flagged invalid")
-    controlled = jax.jit(container.control_size)(state)
-    _require(jax.tree.structure(controlled) == jax.tree.structure(state), owner,
-             "control_size changed the state's structure")
-    rebuilt = jax.jit(container.rebuild)(state, state.descriptors)
-    _require(1 <= int(rebuilt.size) <= size, owner,
-             f"rebuild turned {size} members into {int(rebuilt.size)}")
-    grown = container.grow(state, 2 * capacity)
-    _require(grown.capacity == 2 * capacity, owner, f"grow to {2 * capacity} gave {grown.capacity}")
-    _require(int(grown.size) == size and np.array_equal(
-        np.asarray(grown.genotypes)[np.asarray(grown.occupied)], members), owner, "grow lost members")
-    _require(int(state.dropped) == 0, owner, "dropped accepted candidates with room to spare")
+    _, refused = add(state, genotypes, descriptors + 100.0, fitness, invalid)
+    _require(int(refused.added) + int(refused.replaced) == 0, owner, "took in candidates flagged invalid")
+    rebuilt = container.population(jax.jit(container.rebuild)(state, population.descriptors, population.evaluation))
+    _require(1 <= int(rebuilt.size) <= size, owner, f"rebuild turned {size} members into {int(rebuilt.size)}")
+    if size_controlled:
+        controlled = jax.jit(container.control_size)(state)
+        _require(jax.tree.structure(controlled) == jax.tree.structure(state), owner,
+                 "control_size changed the state's structure")
+    if isinstance(container, Growable):
+        capacity = population.occupied.shape[0]
+        grown = container.population(container.grow(state, 2 * capacity))
+        _require(grown.occupied.shape[0] == 2 * capacity, owner,
+                 f"grow to {2 * capacity} slots gave {grown.occupied.shape[0]}")
+        _require(int(grown.size) == size and np.array_equal(
+            np.asarray(grown.genotypes)[np.asarray(grown.occupied)], members), owner, "grow lost members")
     return state
 
 
-def check_selector(selector: Any, container_state: Any, count: int = 16, seed: int = 0) -> jax.Array:
-    """``count`` parents [count, G], each a member of the container, the same for one key."""
+def check_selector(selector: Any, population: Population, count: int = 16, seed: int = 0) -> jax.Array:
+    """``count`` parents [count, G], each a member of the population, the same for one key."""
     owner = f"selector {_name(selector)}"
     contracts.check_members(selector, "selector", owner)
     select = jax.jit(selector.select, static_argnums=2)
     key = jax.random.PRNGKey(seed)
-    parents = select(key, container_state, count)
-    genotype_size = container_state.genotypes.shape[1]
-    contracts.expect_shape(parents, (count, genotype_size), owner, "parents")
-    members = np.asarray(container_state.genotypes)[np.asarray(container_state.occupied)]
+    parents = select(key, population, count)
+    contracts.expect_shape(parents, (count, population.genotypes.shape[1]), owner, "parents")
+    members = np.asarray(population.genotypes)[np.asarray(population.occupied)]
     _require(all((members == row).all(1).any() for row in np.asarray(parents)), owner,
              "drew a parent that is not a member of the container")
-    _require(_same(parents, select(key, container_state, count)), owner, "the same key drew other parents")
+    _require(_same(parents, select(key, population, count)), owner, "the same key drew other parents")
     return parents
 
 

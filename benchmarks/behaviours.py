@@ -30,7 +30,7 @@ from aurora_tasks.roll import HalfRollTask  # noqa: E402
 
 
 def study(weight: float, count: int, batch: int) -> dict:
-    controller, simulator = MLPController(weight_min=-weight, weight_max=weight), BraxHexapod()
+    controller, simulator = MLPController.sized_for(BraxHexapod, weight_min=-weight, weight_max=weight), BraxHexapod()
     tasks = (NavigationTask(), ForwardTask(), HalfRollTask())
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     results = {task.name: ([], []) for task in tasks}
@@ -43,7 +43,7 @@ def study(weight: float, count: int, batch: int) -> dict:
             results[task.name][0].append(np.asarray(fitness))
             results[task.name][1].append(np.asarray(descriptor))
         valid.append(np.asarray(record.valid))
-        distance.append(np.linalg.norm(np.asarray(record.torso_position[:, -1, :2]), axis=1))
+        distance.append(np.linalg.norm(np.asarray(record.extras["torso_position"][:, -1, :2]), axis=1))
     valid, distance = np.concatenate(valid), np.concatenate(distance)
     summary = {
         "weight_range": [-weight, weight], "policies": int(len(valid)),

@@ -31,7 +31,7 @@ from tests.plugins.hexapod.gaits import StandStill, TripodGait  # noqa: E402
 
 
 def speed(pipeline: str, batch: int, repeats: int) -> dict:
-    simulator, controller = BraxHexapod(pipeline=pipeline), MLPController()
+    simulator, controller = BraxHexapod(pipeline=pipeline), MLPController.sized_for(BraxHexapod)
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     genotypes = jax.random.uniform(jax.random.PRNGKey(batch), (batch, controller.genotype_size))
     start = time.perf_counter()
@@ -58,12 +58,12 @@ def fidelity(pipeline: str) -> dict:
     return {
         "pipeline": pipeline,
         "stand_valid": bool(stand.valid[0]),
-        "stand_min_torso_z": round(float(jnp.nanmin(stand.torso_position[0, :, 2])), 4),
-        "stand_foot_contact": round(float(stand.foot_contact[0].mean()), 3),
+        "stand_min_torso_z": round(float(jnp.nanmin(stand.extras["torso_position"][0, :, 2])), 4),
+        "stand_foot_contact": round(float(stand.extras["foot_contact"][0].mean()), 3),
         "tripod_valid": bool(walk.valid[0]),
-        "tripod_forward_m": round(float(walk.torso_position[0, -1, 0]), 3),
-        "tripod_min_torso_z": round(float(jnp.nanmin(walk.torso_position[0, :, 2])), 4),
-        "tripod_duty_factor": [round(float(d), 2) for d in walk.foot_contact[0].mean(0)],
+        "tripod_forward_m": round(float(walk.extras["torso_position"][0, -1, 0]), 3),
+        "tripod_min_torso_z": round(float(jnp.nanmin(walk.extras["torso_position"][0, :, 2])), 4),
+        "tripod_duty_factor": [round(float(d), 2) for d in walk.extras["foot_contact"][0].mean(0)],
     }
 
 

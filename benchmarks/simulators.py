@@ -84,7 +84,7 @@ def raw_stepping(name: str, batch: int, repeats: int) -> float:
 
 
 def speed(name: str, batch: int, repeats: int, registry) -> dict:
-    controller, simulator = MLPController(), SIMULATORS[name]()
+    controller, simulator = MLPController.sized_for(MujocoHexapod), SIMULATORS[name]()
     genotypes = jax.random.uniform(jax.random.PRNGKey(batch), (batch, controller.genotype_size))
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     compile_s, rollout_s, result = timed(rollout, genotypes, repeats=repeats)
@@ -110,23 +110,23 @@ def percentiles(values) -> list[float]:
 
 
 def parity(batch: int) -> dict:
-    controller = MLPController()
+    controller = MLPController.sized_for(MujocoHexapod)
     genotypes = jax.random.uniform(jax.random.PRNGKey(7), (batch, controller.genotype_size))
     rollouts, summary = {}, {}
     for name, simulator_class in SIMULATORS.items():
         simulator = simulator_class()
         rollout = jax.jit(lambda g, s=simulator: s.rollout(controller, controller.decode(g)))(genotypes)
         rollouts[name] = rollout
-        final = np.asarray(rollout.torso_position[:, -1])
+        final = np.asarray(rollout.extras["torso_position"][:, -1])
         summary[name] = {
             "final_x_p10_p50_p90": percentiles(final[:, 0]),
             "final_y_p10_p50_p90": percentiles(final[:, 1]),
             "distance_p10_p50_p90": percentiles(np.linalg.norm(final[:, :2], axis=1)),
             "final_height_p10_p50_p90": percentiles(final[:, 2]),
-            "duty_factor_p10_p50_p90": percentiles(np.asarray(rollout.foot_contact).mean(1)),
+            "duty_factor_p10_p50_p90": percentiles(np.asarray(rollout.extras["foot_contact"]).mean(1)),
             "valid_fraction": float(np.asarray(rollouts[name].valid).mean()),
         }
-    a, b = (np.asarray(rollouts[n].torso_position[:, -1]) for n in SIMULATORS)
+    a, b = (np.asarray(rollouts[n].extras["torso_position"][:, -1]) for n in SIMULATORS)
     summary["per_policy_final_xy_gap_p50_p90"] = percentiles(np.linalg.norm(a[:, :2] - b[:, :2], axis=1))
     summary["per_policy_final_height_gap_p50_p90"] = percentiles(np.abs(a[:, 2] - b[:, 2]))
     summary["batch"] = batch

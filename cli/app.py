@@ -79,17 +79,19 @@ Name = Optional[str]
 
 
 def _with_component_flags(command):
-    """Give ``command`` one ``--<key> NAME`` flag per kind of aurora_core.kinds.KINDS,
-    collected by its ``**components``."""
+    """Give ``command`` one ``--<key> NAME`` flag per kind of aurora_core.kinds.KINDS
+    (``NAME,NAME`` for a kind a run uses several of), collected by its ``**components``."""
     from aurora_core.kinds import KINDS
+
+    def help_of(kind):
+        if kind.multiple:
+            return f"The {kind.name}s, comma-separated: {kind.role} (default {','.join(kind.default)})."
+        return f"The {kind.name}: {kind.role} (default {kind.default})."
 
     flags = [
         inspect.Parameter(
             kind.key, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None,
-            annotation=Annotated[Name, typer.Option(
-                f"--{kind.key}", help=f"The {kind.name}: {kind.role} (default {kind.default}).",
-                show_default=False,
-            )],
+            annotation=Annotated[Name, typer.Option(f"--{kind.key}", help=help_of(kind), show_default=False)],
         )
         for kind in KINDS
     ]
@@ -123,10 +125,16 @@ def run(
 
     registry = _load_registry()
     try:
+        from aurora_core.kinds import BY_KEY
+
+        chosen = {
+            key: tuple(n.strip() for n in value.split(",") if n.strip()) if BY_KEY[key].multiple else value
+            for key, value in components.items() if value is not None
+        }
         flags = dict(
             iterations=iterations, batch_size=batch_size, target_size=target_size,
             latent_dim=latent_dim, seed=seed, out=None if out is None else str(out),
-            components={k: v for k, v in components.items() if v is not None},
+            components=chosen,
             options=parse_option_assignments(option or []),
         )
         file_values = read_config_file(config) if config is not None else None
@@ -134,9 +142,9 @@ def run(
         from aurora_core.assembly import chosen_entries
 
         chosen_entries(resolved, registry)
-        from aurora_cli.running import run_with_progress
+        from aurora_cli.running import run_from_terminal
 
-        run_with_progress(resolved, registry)
+        run_from_terminal(resolved, registry)
     except AuroraError as error:
         fail(str(error))
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import jax
 
@@ -14,6 +15,7 @@ class ForwardTask:
     """b_T = duty factor of each foot (6-D, [0, 1]); f = final x displacement (m)."""
 
     name: str = "forw"
+    needs: ClassVar[tuple[str, ...]] = ("foot_contact", "torso_position")
     bins_per_leg: int = 5  # the duty-factor grid of Cully et al. (2014)
     legs: int = 6
     default_target_size: int = 5000
@@ -31,6 +33,7 @@ class ForwardTask:
         return (self.bins_per_leg,) * self.legs
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
-        duty_factor = rollout.foot_contact.mean(axis=1)
-        forward = rollout.torso_position[:, -1, 0] - rollout.torso_position[:, 0, 0]
+        duty_factor = rollout.extras["foot_contact"].mean(axis=1)
+        position = rollout.extras["torso_position"]
+        forward = position[:, -1, 0] - position[:, 0, 0]
         return forward, duty_factor

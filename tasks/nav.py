@@ -3,18 +3,20 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
 
 from aurora_core.records import Rollout
-from aurora_core.rotations import wrap_angle
+from aurora_plugins.hexapod.rotations import wrap_angle
 
 
 def final_position_in_initial_frame(rollout: Rollout) -> jax.Array:
     """[B, 2] final (x, y), in the frame of the first recorded torso pose."""
-    offset = rollout.torso_position[:, -1, :2] - rollout.torso_position[:, 0, :2]
-    yaw0 = rollout.torso_euler[:, 0, 0]
+    position = rollout.extras["torso_position"]
+    offset = position[:, -1, :2] - position[:, 0, :2]
+    yaw0 = rollout.extras["torso_euler"][:, 0, 0]
     cos, sin = jnp.cos(yaw0), jnp.sin(yaw0)
     return jnp.stack([cos * offset[:, 0] + sin * offset[:, 1], -sin * offset[:, 0] + cos * offset[:, 1]], -1)
 
@@ -34,6 +36,7 @@ class NavigationTask:
     """b_T = final (x, y) in the initial body frame; f = orientation error (<= 0)."""
 
     name: str = "nav"
+    needs: ClassVar[tuple[str, ...]] = ("torso_position", "torso_euler")
     # Measured (docs/benchmarks.md): 2,048 random policies end within 0.64 m, the
     # policies of ten quick-preset archives within 1.02 m, as does the hand-written
     # tripod gait; 1.25 m leaves room for longer runs. Cells are 5 cm.
@@ -55,5 +58,6 @@ class NavigationTask:
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
         position = final_position_in_initial_frame(rollout)
-        yaw = rollout.torso_euler[:, -1, 0] - rollout.torso_euler[:, 0, 0]
+        euler = rollout.extras["torso_euler"]
+        yaw = euler[:, -1, 0] - euler[:, 0, 0]
         return orientation_error(position, yaw), position

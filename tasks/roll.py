@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
 
 from aurora_core.records import Rollout
-from aurora_core.rotations import quaternion_to_matrix
+from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 
 # Below this horizontal length the forward axis counts as vertical and has no heading.
 VERTICAL_FORWARD = 1e-6
@@ -53,6 +54,7 @@ class HalfRollTask:
     """b_T = final (yaw, roll); f = -|pitch_T + pi/2|: -pi upright, 0 on the back."""
 
     name: str = "roll"
+    needs: ClassVar[tuple[str, ...]] = ("torso_quaternion",)
     cells_per_axis: int = 50
     default_target_size: int = 5000
 
@@ -69,5 +71,6 @@ class HalfRollTask:
         return (self.cells_per_axis, self.cells_per_axis)
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
-        yaw, pitch, roll = jnp.moveaxis(half_roll_angles(rollout.torso_quaternion[:, -1]), -1, 0)
+        final = rollout.extras["torso_quaternion"][:, -1]
+        yaw, pitch, roll = jnp.moveaxis(half_roll_angles(final), -1, 0)
         return -jnp.abs(pitch + jnp.pi / 2), jnp.stack([yaw, roll], -1)

@@ -11,7 +11,7 @@ import jax.numpy as jnp
 
 from aurora_core.errors import ConfigError
 from aurora_core.protocols import Controller, PyTree
-from aurora_core.rotations import quaternion_to_matrix
+from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
     LEGS,

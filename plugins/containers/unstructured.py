@@ -189,8 +189,9 @@ class UnstructuredContainer:
         status = jnp.where(insert & has_room, ADDED, jnp.where(replace, REPLACED, REJECTED))
         return state, status.astype(jnp.int32)
 
-    def rebuild(self, state: ArchiveState, descriptors: jax.Array) -> ArchiveState:
-        """Empty the archive and re-add every stored individual under new descriptors, l (1 - eps).
+    def rebuild(self, state: ArchiveState, descriptors: jax.Array, evaluation: Evaluation) -> ArchiveState:
+        """Empty the archive and re-add every stored individual under new descriptors
+        (and ``evaluation``, its refreshed record), with l (1 - eps).
 
         Only the ``size`` occupied slots are visited (a dynamic loop), so a rebuild costs
         O(size * capacity * d), not O(capacity^2 * d).
@@ -202,7 +203,7 @@ class UnstructuredContainer:
 
         def re_add(i, archive):
             candidate = jax.tree.map(
-                lambda x: x[i], (state.genotypes, descriptors, state.fitness, state.evaluation)
+                lambda x: x[i], (state.genotypes, descriptors, state.fitness, evaluation)
             )
             return self._add_one(archive, candidate)[0]
 

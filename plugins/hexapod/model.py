@@ -8,6 +8,7 @@ mujoco simulator runs them on the host between physics steps and brax inside jit
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 from pathlib import Path
 
 import jax
@@ -16,7 +17,7 @@ import jax.numpy as jnp
 from aurora_core.config import require_positive_integers
 from aurora_core.errors import ConfigError
 from aurora_core.records import Rollout
-from aurora_core.rotations import quaternion_to_euler_zyx
+from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
 
 MODEL_PATH = Path(__file__).with_name("pexod.xml")
 LEGS = ("front_right", "middle_right", "rear_right", "rear_left", "middle_left", "front_left")
@@ -81,8 +82,10 @@ class HexapodEpisode:
     start_height: float = 0.15
     start_upside_down: bool = False
 
-    controller_input_size: int = 2 * len(CONTROLLED_JOINTS)
-    action_size: int = len(CONTROLLED_JOINTS)
+    # The robot's, not settings: ClassVar keeps them out of the options.
+    controller_input_size: ClassVar[int] = 2 * len(CONTROLLED_JOINTS)
+    action_size: ClassVar[int] = len(CONTROLLED_JOINTS)
+    action_scale: ClassVar[float] = JOINT_LIMIT  # rad: the controller's targets span the joint range
 
     def __post_init__(self) -> None:
         require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))
@@ -97,6 +100,19 @@ class HexapodEpisode:
         # The controlled joint angles, then torso position (3) and Euler angles (3).
         return (self.episode_steps // self.observation_every, len(CONTROLLED_JOINTS) + 6)
 
+    @property
+    def extras(self) -> dict[str, tuple[int, ...]]:
+        """What the hexapod records besides the observation, per episode (docs/robot.md)."""
+        steps = self.episode_steps
+        return {
+            "joint_angles": (steps, JOINT_COUNT),  # rad, every joint in model order
+            "joint_velocities": (steps, JOINT_COUNT),  # rad/s
+            "torso_position": (steps, 3),  # m, world frame
+            "torso_quaternion": (steps, 4),  # (w, x, y, z), body to world
+            "torso_euler": (steps, 3),  # rad, (yaw, pitch, roll) intrinsic z-y'-x''
+            "foot_contact": (steps * self.substeps, len(LEGS)),  # bool, every physics step
+        }
+
     def episode_record(self, q, qd, position, quaternion, contacts, valid) -> Rollout:
         """The Rollout of one episode ([T, ...] arrays per control step, contacts
         [T * substeps, 6]) or of a batch (the same with a leading axis B)."""
@@ -107,13 +123,8 @@ class HexapodEpisode:
              euler[..., sampled, :]],
             axis=-1,
         )
-        return Rollout(
-            joint_angles=q,
-            joint_velocities=qd,
-            torso_position=position,
-            torso_quaternion=quaternion,
-            torso_euler=euler,
-            foot_contact=contacts,
-            observation=jnp.nan_to_num(observation),
-            valid=valid,
-        )
+        extras = {
+            "joint_angles": q, "joint_velocities": qd, "torso_position": position,
+            "torso_quaternion": quaternion, "torso_euler": euler, "foot_contact": contacts,
+        }
+        return Rollout(observation=jnp.nan_to_num(observation), valid=valid, extras=extras)

@@ -13,18 +13,25 @@ from aurora_core.errors import ConfigError
 
 @dataclass(frozen=True)
 class MLPController:
-    """Maps a genotype in [0, 1]^308 linearly onto weights in [weight_min, weight_max].
+    """Maps a genotype in [0, 1]^G linearly onto weights in [weight_min, weight_max].
 
-    Outputs go through tanh and are scaled by ``output_scale`` (the joint range, pi/2
-    rad, by default) into target joint angles.
+    Its input, output and output scale are the simulator's (the run supplies them):
+    for the hexapod 24 inputs, 12 target joint angles within pi/2 rad, so G = 308.
+    Outputs go through tanh and are scaled by ``output_scale``.
     """
 
-    input_size: int = 24
+    input_size: int
+    output_size: int
+    output_scale: float
     hidden_size: int = 8
-    output_size: int = 12
     weight_min: float = -5.0
     weight_max: float = 5.0
-    output_scale: float = 1.5708
+
+    @classmethod
+    def sized_for(cls, simulator, **options) -> MLPController:
+        """The MLP that fits ``simulator``, as a run builds it."""
+        return cls(input_size=simulator.controller_input_size, output_size=simulator.action_size,
+                   output_scale=simulator.action_scale, **options)
 
     def __post_init__(self) -> None:
         if not self.weight_min < self.weight_max:
@@ -37,7 +44,7 @@ class MLPController:
         return (self.input_size + 1) * self.hidden_size + (self.hidden_size + 1) * self.output_size
 
     def decode(self, genotypes: jax.Array) -> dict[str, jax.Array]:
-        """[..., G] genotypes to weights w1 [..., 24, 8], b1, w2 [..., 8, 12], b2."""
+        """[..., G] genotypes to weights w1 [..., inputs, hidden], b1, w2 [..., hidden, outputs], b2."""
         weights = self.weight_min + genotypes * (self.weight_max - self.weight_min)
         i, h, o = self.input_size, self.hidden_size, self.output_size
         sizes = {"w1": (i, h), "b1": (h,), "w2": (h, o), "b2": (o,)}
@@ -49,6 +56,6 @@ class MLPController:
         return params
 
     def act(self, params: dict[str, jax.Array], inputs: jax.Array, time: jax.Array) -> jax.Array:
-        """Target angles [12] from joint angles and velocities [24]; closed loop, so no time."""
+        """Actions [outputs] from the simulator's inputs [inputs]; closed loop, so no time."""
         hidden = jnp.tanh(inputs @ params["w1"] + params["b1"])
         return self.output_scale * jnp.tanh(hidden @ params["w2"] + params["b2"])

@@ -9,10 +9,10 @@ from pathlib import Path
 import jax
 
 from aurora_core import rundir
-from aurora_core.assembly import assemble
+from aurora_core.assembly import assemble, build_reporters
 from aurora_core.config import resolve_config
-from aurora_core.engine import run
 from aurora_core.registry import load_registry
+from aurora_core.runner import run
 
 simulator, out = sys.argv[1], Path(sys.argv[2])
 config = resolve_config(None, {
@@ -20,5 +20,5 @@ config = resolve_config(None, {
     "components": {"sim": simulator, "descriptor": "hc"}, "options": {"sim": {"episode_steps": 10}},
 })
 registry = load_registry()
-run(config, assemble(config, registry), rundir.prepare_run_directory(out))
+run(config, assemble(config, registry), rundir.prepare_run_directory(out), build_reporters(config, registry))
 print(f"devices {jax.local_device_count()}")

@@ -2,6 +2,7 @@
 throwaway plugins registered beside the built-ins."""
 
 from dataclasses import dataclass
+from typing import ClassVar
 from types import SimpleNamespace
 
 import jax.numpy as jnp
@@ -19,12 +20,13 @@ TINY = {"batch_size": 8, "components": {"sim": "mujoco"}, "options": {"sim": {"e
 @dataclass(frozen=True)
 class WideTask:
     name: str = "wide"
+    needs: ClassVar[tuple] = ("torso_position",)
     descriptor_low: tuple = (-1.0, -1.0)
     descriptor_high: tuple = (1.0, 1.0)
     grid_shape: tuple = (10, 10)
 
     def evaluate(self, rollout):
-        return jnp.zeros(rollout.valid.shape), rollout.torso_position[:, -1, :3]
+        return jnp.zeros(rollout.valid.shape), rollout.extras["torso_position"][:, -1, :3]
 
 
 @dataclass(frozen=True)
@@ -78,7 +80,7 @@ def flawed_registry():
 @pytest.mark.parametrize("task, says", [
     ("wide", "returns a task descriptor of shape (8, 3), expected (8, 2): its bounds and grid are 2-D"),
     ("crashing", "failed to evaluate a rollout: AttributeError"),
-    ("hollow", "lacks name, descriptor_low, descriptor_high, grid_shape, evaluate"),
+    ("hollow", "lacks name, needs, descriptor_low, descriptor_high, grid_shape, evaluate"),
     ("misnamed", "registered as 'misnamed' but its Task.name is 'other'"),
 ])
 def test_the_runs_own_flawed_task_is_an_error_naming_its_plugin(flawed_registry, task, says):
@@ -149,6 +151,28 @@ def test_a_run_without_an_encoder_records_none(registry):
     assert assembly.provenance["descriptor"]["distribution"] == "aurora-qd"
 
 
-def test_a_controller_that_does_not_fit_the_simulator_names_both(registry):
-    with pytest.raises(ContractError, match=r"controller 'mlp' .* maps 24 inputs to 5 actions.*simulator 'mujoco'"):
-        assembled(registry, options={**TINY["options"], "controller": {"output_size": 5}})
+def test_the_mlp_is_sized_from_the_simulator(registry):
+    assembly = assembled(registry)
+    assert (assembly.controller.input_size, assembly.controller.output_size) == (24, 12)
+    assert assembly.controller.genotype_size == 308
+
+
+def test_a_controller_that_does_not_fit_the_simulator_names_both():
+    from aurora_plugins.mlp.controller import MLPController
+
+    fixed = plugin("controller", "fixed", lambda: MLPController(input_size=24, output_size=5, output_scale=1.0))
+    with pytest.raises(ContractError, match=r"controller 'fixed' .* maps 24 inputs to 5 actions.*simulator 'mujoco'"):
+        assembled(registry_with(fixed), components={"controller": "fixed"})
+
+
+def test_a_task_for_another_simulator_is_left_out_quietly(registry):
+    @dataclass(frozen=True)
+    class WheelTask(WideTask):
+        name: str = "wheels"
+        needs: ClassVar[tuple] = ("wheel_speeds",)
+
+    registry = registry_with(plugin("task", "wheels", WheelTask))
+    assembly = assembled(registry, components={"task": "nav", "descriptor": "mes"})
+    assert "wheels" not in {t.name for t in assembly.tasks} and assembly.skipped == ()
+    with pytest.raises(ContractError, match="needs the rollout extras wheel_speeds.*records: joint_angles"):
+        assembled(registry, components={"task": "wheels", "descriptor": "mes"})

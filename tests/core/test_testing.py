@@ -18,6 +18,7 @@ from aurora_core.testing import (
     check_variation,
 )
 from aurora_plugins.containers.unstructured import UnstructuredContainer
+from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.selectors.uniform import UniformSelector
 from aurora_tasks.nav import NavigationTask
@@ -94,7 +95,7 @@ class CredulousContainer(UnstructuredContainer):
 
 
 def test_check_container_catches_a_container_that_stores_invalid_rollouts():
-    with pytest.raises(ContractError, match="not a valid candidate|flagged invalid|valid candidates"):
+    with pytest.raises(ContractError, match="invalid candidate|not a valid candidate|flagged invalid|valid candidates"):
         check_container(CredulousContainer(target_size=10))
 
 
@@ -105,10 +106,11 @@ class FirstSlotSelector:
 
 
 def test_check_selector_catches_parents_outside_the_container():
-    state = check_container(UnstructuredContainer(target_size=10))
-    check_selector(UniformSelector(), state)
+    container = UnstructuredContainer(target_size=10)
+    population = container.population(check_container(container))
+    check_selector(UniformSelector(), population)
     with pytest.raises(ContractError, match="not a member"):
-        check_selector(FirstSlotSelector(), state)
+        check_selector(FirstSlotSelector(), population)
 
 
 @dataclass(frozen=True)
@@ -129,4 +131,4 @@ def test_check_controller_catches_missing_members():
 
     with pytest.raises(ContractError, match="lacks input_size, output_size, decode, act"):
         check_controller(Partial())
-    check_controller(dataclasses.replace(MLPController()))
+    check_controller(dataclasses.replace(MLPController.sized_for(HexapodEpisode)))

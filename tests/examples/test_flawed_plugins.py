@@ -48,7 +48,7 @@ def names_culprit(line, name, plugin):
 @pytest.mark.slow
 @pytest.mark.parametrize("args, name, plugin, says", [
     (["--task", "wide", "--descriptor", "mes"], "wide", "wide-task", "shape (8, 3), expected (8, 2)"),
-    (["--task", "hollow", "--descriptor", "mes"], "hollow", "hollow-task", "lacks name, descriptor_low"),
+    (["--task", "hollow", "--descriptor", "mes"], "hollow", "hollow-task", "lacks name, needs, descriptor_low"),
     (["--task", "misnamed", "--descriptor", "mes"], "misnamed", "misnamed-task", "Task.name is 'other'"),
     (["--task", "nav", "--encoder", "narrow"], "narrow", "narrow-encoder", "latent_dim = 10"),
 ], ids=["bd-wider-than-bounds", "no-attributes", "name-mismatch", "encoder-width"])

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from aurora_core.records import Rollout
-from aurora_core.rotations import quaternion_to_euler_zyx
+from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
 
 
 def quaternion_about(axis, angle):
@@ -36,12 +36,12 @@ def make_rollout():
         quaternion = jnp.tile(jnp.array([1.0, 0.0, 0.0, 0.0]), (1, steps, 1))
         quaternion = quaternion.at[0, -1].set(jnp.asarray(final_quaternion, dtype=jnp.float32))
         contacts = jnp.zeros((1, steps, 6), bool) if contacts is None else contacts
-        return Rollout(
-            joint_angles=jnp.zeros((1, steps, 18)), joint_velocities=jnp.zeros((1, steps, 18)),
-            torso_position=position, torso_quaternion=quaternion,
-            torso_euler=quaternion_to_euler_zyx(quaternion), foot_contact=contacts,
-            observation=jnp.zeros((1, 2, 18)), valid=jnp.ones(1, bool),
-        )
+        extras = {
+            "joint_angles": jnp.zeros((1, steps, 18)), "joint_velocities": jnp.zeros((1, steps, 18)),
+            "torso_position": position, "torso_quaternion": quaternion,
+            "torso_euler": quaternion_to_euler_zyx(quaternion), "foot_contact": contacts,
+        }
+        return Rollout(observation=jnp.zeros((1, 2, 18)), valid=jnp.ones(1, bool), extras=extras)
 
     return make
 

@@ -149,7 +149,7 @@ def test_random_rotations_match_an_independent_formulation():
 
 def test_real_rollouts_score_the_formulas_of_their_final_orientation(random_policy_rollout):
     rollout = random_policy_rollout
-    final = np.asarray(rollout.torso_quaternion[:, -1], np.float64)
+    final = np.asarray(rollout.extras["torso_quaternion"][:, -1], np.float64)
     expected, _ = reference_half_roll_angles(final / np.linalg.norm(final, axis=1, keepdims=True))
     yaw, pitch, roll = expected.T
     fitness, descriptor = HalfRollTask().evaluate(rollout)

@@ -8,7 +8,7 @@ import pytest
 from aurora_core.errors import ConfigError
 from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
-from aurora_plugins.hexapod.model import is_valid
+from aurora_plugins.hexapod.model import HexapodEpisode, is_valid
 from aurora_plugins.mlp.controller import MLPController
 
 
@@ -26,7 +26,7 @@ def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(
     for a, b in zip(jax.tree.leaves(first), jax.tree.leaves(second)):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     assert first.observation.shape == (128, 30, 18)
-    assert not np.allclose(np.asarray(first.joint_angles[0]), np.asarray(first.joint_angles[1]))
+    assert not np.allclose(np.asarray(first.extras["joint_angles"][0]), np.asarray(first.extras["joint_angles"][1]))
 
 
 def test_exploded_state_is_invalid():
@@ -51,5 +51,5 @@ def test_bad_options_are_named(options, fragment):
 
 @pytest.mark.slow
 def test_passes_the_conformance_kit():
-    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, MLPController().genotype_size))
-    check_simulator(BraxHexapod(episode_steps=10), MLPController(), genotypes)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, MLPController.sized_for(HexapodEpisode).genotype_size))
+    check_simulator(BraxHexapod(episode_steps=10), MLPController.sized_for(HexapodEpisode), genotypes)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aurora_core.errors import ConfigError
-from aurora_core.records import Evaluation
+from aurora_core.records import ADDED, REJECTED, REPLACED, Evaluation
 from aurora_core.testing import check_container
 from aurora_plugins.containers.unstructured import UnstructuredContainer
 
@@ -24,14 +24,19 @@ def archive_with(points, fitness, threshold=1.0, k=2, capacity=16):
     container = UnstructuredContainer(target_size=10, k=k)
     state = container.init(1, 2, evaluations(1), capacity).replace(threshold=jnp.float32(threshold))
     points = jnp.asarray(points, jnp.float32)
-    state = container.add(state, jnp.arange(len(points), dtype=jnp.float32)[:, None], points,
-                          jnp.asarray(fitness, jnp.float32), evaluations(len(points)))
+    state, _ = container.add(state, jnp.arange(len(points), dtype=jnp.float32)[:, None], points,
+                             jnp.asarray(fitness, jnp.float32), evaluations(len(points)))
     return container, state
 
 
 def add(container, state, point, fitness, genotype=99.0, valid=True):
-    return container.add(state, jnp.array([[genotype]]), jnp.array([point], jnp.float32),
-                         jnp.array([fitness], jnp.float32), evaluations(1, valid))
+    return add_with_status(container, state, point, fitness, genotype, valid)[0]
+
+
+def add_with_status(container, state, point, fitness, genotype=99.0, valid=True):
+    state, info = container.add(state, jnp.array([[genotype]]), jnp.array([point], jnp.float32),
+                                jnp.array([fitness], jnp.float32), evaluations(1, valid))
+    return state, int(info.status[0])
 
 
 def test_far_points_are_novel_and_all_enter():
@@ -41,8 +46,8 @@ def test_far_points_are_novel_and_all_enter():
 
 def test_candidate_farther_than_l_is_added():
     container, state = archive_with([[0, 0], [5, 0]], [1, 1])
-    state = add(container, state, [0, 1.5], 0.0)
-    assert int(state.size) == 3
+    state, status = add_with_status(container, state, [0, 1.5], 0.0)
+    assert int(state.size) == 3 and status == ADDED
 
 
 def test_second_neighbour_closer_than_threshold_rejects():
@@ -64,8 +69,8 @@ def test_fitter_candidate_replaces_its_nearest_neighbour():
     # Nearest (0, 0) at 0.5 < l; second nearest 2.5 away: not crowded. Its novelty
     # (2.82) is within eps of the neighbour's (3.0), and the fitness gain outweighs it.
     container, state = ring_archive()
-    state = add(container, state, [-0.5, 0], 2.0)
-    assert int(state.size) == 16
+    state, status = add_with_status(container, state, [-0.5, 0], 2.0)
+    assert int(state.size) == 16 and status == REPLACED
     assert float(state.genotypes[0, 0]) == 99.0
     assert float(state.fitness[0]) == 2.0
 
@@ -85,15 +90,15 @@ def test_small_fitness_gain_does_not_pay_for_lost_novelty():
 
 def test_invalid_candidates_never_enter():
     container, state = archive_with([[0, 0]], [0])
-    state = add(container, state, [9, 9], 5.0, valid=False)
-    state = add(container, state, [jnp.nan, 9], 5.0)
-    assert int(state.size) == 1
+    state, first = add_with_status(container, state, [9, 9], 5.0, valid=False)
+    state, second = add_with_status(container, state, [jnp.nan, 9], 5.0)
+    assert int(state.size) == 1 and first == second == REJECTED
 
 
 def test_rebuild_reinserts_with_new_descriptors_and_keeps_l():
     container, state = archive_with([[0, 0], [2, 0], [4, 0]], [0, 1, 2])
     collapsed = jnp.zeros_like(state.descriptors).at[:3].set(jnp.array([[0, 0], [0.1, 0], [5, 0]]))
-    rebuilt = container.rebuild(state, collapsed)
+    rebuilt = container.rebuild(state, collapsed, state.evaluation)
     assert int(rebuilt.size) == 2
     assert float(rebuilt.threshold) == float(state.threshold)
 
@@ -121,15 +126,14 @@ def test_size_control_drives_the_container_to_the_target(start_threshold):
     def iteration(carry, key):
         state, step = carry
         points = jax.random.uniform(key, (32, 2))
-        state = container.add(state, jnp.zeros((32, 1)), points, jnp.zeros(32), evaluations(32))
+        state, _ = container.add(state, jnp.zeros((32, 1)), points, jnp.zeros(32), evaluations(32))
         state = container.control_size(state)
         step = step + 1
-        state = jax.lax.cond(step % 10 == 0, lambda s: container.rebuild(s, s.descriptors), lambda s: s, state)
+        state = jax.lax.cond(step % 10 == 0, lambda s: container.rebuild(s, s.descriptors, s.evaluation), lambda s: s, state)
         return (state, step), state.size
 
     keys = jax.random.split(jax.random.PRNGKey(1), 500)
     (state, _), sizes = jax.jit(lambda s: jax.lax.scan(iteration, (s, 0), keys))(state)
-    assert int(state.dropped) == 0
     final = np.asarray(sizes[-100:]).mean()
     assert 160 <= final <= 240, f"container settled at {final}, target 200 (start l {start_threshold})"
 

@@ -10,13 +10,13 @@ from aurora_tasks.roll import HalfRollTask
 
 def test_all_zero_targets_stand_still_on_six_feet(scripted_rollouts):
     rollout = scripted_rollouts["stand"]
-    height = np.asarray(rollout.torso_position[0, :, 2])
+    height = np.asarray(rollout.extras["torso_position"][0, :, 2])
     assert height.min() > 0.10, "the torso sank towards the floor"
     assert 0.12 < height[-1] < 0.14, "the neutral pose stands about 0.13 m high"
-    assert np.asarray(rollout.foot_contact[0]).mean(axis=0).min() > 0.95
-    drift = np.linalg.norm(np.asarray(rollout.torso_position[0, -1, :2]))
+    assert np.asarray(rollout.extras["foot_contact"][0]).mean(axis=0).min() > 0.95
+    drift = np.linalg.norm(np.asarray(rollout.extras["torso_position"][0, -1, :2]))
     assert drift < 0.01
-    assert np.abs(np.asarray(rollout.torso_euler[0, -1, 1:])).max() < 0.05
+    assert np.abs(np.asarray(rollout.extras["torso_euler"][0, -1, 1:])).max() < 0.05
     assert bool(rollout.valid[0])
 
 
@@ -24,14 +24,14 @@ def test_tripod_gait_walks_forward_with_duty_factor_near_half(scripted_rollouts)
     rollout = scripted_rollouts["tripod"]
     forward, duty_factor = ForwardTask().evaluate(rollout)
     assert 0.7 < float(forward[0]) < 1.4, "the tripod gait walks about 1 m in 3 s"
-    assert abs(float(rollout.torso_position[0, -1, 1])) < 0.25
+    assert abs(float(rollout.extras["torso_position"][0, -1, 1])) < 0.25
     assert np.all(np.abs(np.asarray(duty_factor[0]) - 0.5) < 0.2), duty_factor
     assert bool(rollout.valid[0])
 
 
 def test_feet_do_not_sink_into_the_floor(scripted_rollouts):
     # The lowest torso height while walking stays near the standing height.
-    height = np.asarray(scripted_rollouts["tripod"].torso_position[0, :, 2])
+    height = np.asarray(scripted_rollouts["tripod"].extras["torso_position"][0, :, 2])
     assert height.min() > 0.09
 
 
@@ -49,11 +49,11 @@ def test_nan_actions_make_the_rollout_invalid(scripted_rollouts):
 
 def test_record_shapes(scripted_rollouts):
     rollout = scripted_rollouts["stand"]
-    assert rollout.joint_angles.shape == (1, 150, 18)
-    assert rollout.joint_velocities.shape == (1, 150, 18)
-    assert rollout.torso_position.shape == (1, 150, 3)
-    assert rollout.torso_quaternion.shape == (1, 150, 4)
-    assert rollout.torso_euler.shape == (1, 150, 3)
-    assert rollout.foot_contact.shape == (1, 600, 6)
+    assert rollout.extras["joint_angles"].shape == (1, 150, 18)
+    assert rollout.extras["joint_velocities"].shape == (1, 150, 18)
+    assert rollout.extras["torso_position"].shape == (1, 150, 3)
+    assert rollout.extras["torso_quaternion"].shape == (1, 150, 4)
+    assert rollout.extras["torso_euler"].shape == (1, 150, 3)
+    assert rollout.extras["foot_contact"].shape == (1, 600, 6)
     assert rollout.observation.shape == (1, 30, 18)
     assert rollout.valid.shape == (1,)

@@ -6,6 +6,7 @@ import pytest
 
 from aurora_core.errors import ConfigError
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
@@ -13,13 +14,13 @@ SHORT = {"episode_steps": 20}
 
 
 def short_rollout(genotypes, **options):
-    controller, simulator = MLPController(), MujocoHexapod(**SHORT, **options)
+    controller, simulator = MLPController.sized_for(HexapodEpisode), MujocoHexapod(**SHORT, **options)
     return jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))(genotypes)
 
 
 @pytest.fixture(scope="module")
 def genotypes():
-    return jax.random.uniform(jax.random.PRNGKey(5), (16, MLPController().genotype_size))
+    return jax.random.uniform(jax.random.PRNGKey(5), (16, MLPController.sized_for(HexapodEpisode).genotype_size))
 
 
 def test_same_genotypes_give_the_same_record_on_any_threads_and_in_any_order(genotypes):
@@ -28,12 +29,12 @@ def test_same_genotypes_give_the_same_record_on_any_threads_and_in_any_order(gen
     for a, b, c in zip(jax.tree.leaves(one), jax.tree.leaves(two), jax.tree.leaves(reversed_two)):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
         np.testing.assert_array_equal(np.asarray(a), np.asarray(c)[::-1])
-    assert not np.allclose(np.asarray(one.joint_angles[0]), np.asarray(one.joint_angles[1]))
+    assert not np.allclose(np.asarray(one.extras["joint_angles"][0]), np.asarray(one.extras["joint_angles"][1]))
 
 
 def test_the_record_has_the_brax_simulators_structure_and_dtypes(genotypes):
     ours = short_rollout(genotypes[:2])
-    controller, brax = MLPController(), BraxHexapod(**SHORT)
+    controller, brax = MLPController.sized_for(HexapodEpisode), BraxHexapod(**SHORT)
     theirs = jax.eval_shape(lambda g: brax.rollout(controller, controller.decode(g)), genotypes[:2])
     assert jax.tree.structure(ours) == jax.tree.structure(theirs)
     for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(theirs)):
@@ -43,10 +44,10 @@ def test_the_record_has_the_brax_simulators_structure_and_dtypes(genotypes):
 
 
 def test_it_runs_inside_a_jitted_scan(genotypes):
-    controller, simulator = MLPController(), MujocoHexapod(**SHORT)
+    controller, simulator = MLPController.sized_for(HexapodEpisode), MujocoHexapod(**SHORT)
 
     def body(carry, g):
-        return carry + simulator.rollout(controller, controller.decode(g)).torso_position[:, -1, 0].sum(), None
+        return carry + simulator.rollout(controller, controller.decode(g)).extras["torso_position"][:, -1, 0].sum(), None
 
     total, _ = jax.jit(lambda gs: jax.lax.scan(body, 0.0, gs))(genotypes.reshape(2, 8, -1))
     assert np.isfinite(float(total))
@@ -76,8 +77,8 @@ def test_engine_init_does_not_deadlock_on_the_host_callback():
     config = resolve_config(None, {"components": {"sim": "mujoco", "descriptor": "hc"}}, {})
     engine = Engine(assemble(config, load_registry()), config.batch_size, 5)
     for seed in (0, 1):
-        state = jax.block_until_ready(engine.init(seed))
-        assert int(state.archive.size) > 0
+        state, _ = jax.block_until_ready(engine.init(seed))
+        assert int(engine.population(state).size) > 0
 
 
 def test_passes_the_conformance_kit(short_rollout):
