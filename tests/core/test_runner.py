@@ -1,11 +1,20 @@
 """The runner and the built-in reporters: the run directory, TensorBoard, records."""
 
 import json
+from dataclasses import dataclass, field
+from types import SimpleNamespace
 
+import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from aurora_core import rundir
+from aurora_core import hookimpl, rundir
+from aurora_core.assembly import assemble, build_reporters
+from aurora_core.config import resolve_config
+from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, Population
+from aurora_core.registry import load_registry
+from aurora_core.runner import run
 
 
 def test_run_directory_holds_the_contract(tiny_ae_run):
@@ -42,3 +51,121 @@ def test_refuses_to_overwrite_a_directory(tiny_ae_run):
     with pytest.raises(ConfigError, match="already exists"):
         rundir.prepare_run_directory(tiny_ae_run.run_dir)
     json.loads((tiny_ae_run.run_dir / "config.json").read_text())
+
+
+@dataclass(frozen=True)
+class GridContainer:
+    """A MAP-Elites grid over 2-D descriptors in [-1.25, 1.25]^2: the core Container
+    protocol only, with no threshold, size control or growth."""
+
+    cells_per_axis: int = 8
+
+    def init(self, genotype_size, descriptor_size, evaluation, capacity):
+        cells = self.cells_per_axis ** 2
+        empty = jax.tree.map(lambda x: jnp.zeros((cells, *x.shape[1:]), x.dtype), evaluation)
+        return Population(jnp.zeros((cells, genotype_size)), jnp.zeros((cells, descriptor_size)),
+                          jnp.full((cells,), -jnp.inf), empty, jnp.zeros(cells, bool))
+
+    def _cell(self, descriptor):
+        index = jnp.clip(((descriptor + 1.25) / 2.5 * self.cells_per_axis).astype(jnp.int32), 0,
+                         self.cells_per_axis - 1)
+        return index[0] * self.cells_per_axis + index[1]
+
+    def _add_one(self, state, candidate):
+        genotype, descriptor, fitness, evaluation = candidate
+        cell = self._cell(descriptor)
+        better = evaluation.valid & (fitness > state.fitness[cell])
+        status = jnp.where(better, jnp.where(state.occupied[cell], REPLACED, ADDED), REJECTED)
+
+        def put(stored, value):
+            return stored.at[cell].set(jnp.where(better, value, stored[cell]))
+
+        state = Population(put(state.genotypes, genotype), put(state.descriptors, descriptor),
+                           put(state.fitness, fitness), jax.tree.map(put, state.evaluation, evaluation),
+                           state.occupied.at[cell].set(state.occupied[cell] | better))
+        return state, status.astype(jnp.int32)
+
+    def add(self, state, genotypes, descriptors, fitness, evaluation):
+        state, status = jax.lax.scan(self._add_one, state, (genotypes, descriptors, fitness, evaluation))
+        return state, AddInfo(status)
+
+    def rebuild(self, state, descriptors, evaluation):
+        empty = state.replace(fitness=jnp.full_like(state.fitness, -jnp.inf),
+                              occupied=jnp.zeros_like(state.occupied))
+        members = evaluation.replace(valid=state.occupied & evaluation.valid)
+        return self.add(empty, state.genotypes, descriptors, state.fitness, members)[0]
+
+    def population(self, state):
+        return state
+
+
+@dataclass
+class RecordingReporter:
+    calls: list = field(default_factory=list)
+
+    def start(self, run):
+        self.calls.append(("start", run.iteration))
+
+    def report(self, record, run):
+        self.calls.append(("report", record["iteration"]))
+
+    def finish(self, run, interrupted):
+        self.calls.append(("finish", run.iteration, interrupted))
+
+
+def throwaway(kind, name, factory):
+    def register(registry):
+        registry.add(name, factory, summary="a throwaway")
+
+    return SimpleNamespace(**{f"register_{kind}": hookimpl(register)})
+
+
+MUJOCO_TINY = {
+    "iterations": 10, "batch_size": 8, "log_every": 5, "components": {"sim": "mujoco", "task": "nav"},
+    "options": {"sim": {"episode_steps": 10}},
+}
+
+
+def test_a_container_with_only_the_core_protocol_runs_through_the_engine(tmp_path):
+    from aurora_core.testing import check_container
+
+    check_container(GridContainer())
+    registry = load_registry([("grid-plugin", throwaway("container", "grid", GridContainer))])
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"container": "grid", "descriptor": "hc",
+                                                               "reporters": ("run-directory",)}})
+    result = run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
+    records = rundir.read_metrics(tmp_path)
+    assert [r["iteration"] for r in records] == [0, 5, 10]
+    assert all("l" not in r for r in records)
+    assert sum(r["added"] for r in records) == records[-1]["archive_size"] == int(result.population().size)
+    assert 0 < records[-1]["archive_size"] <= 64
+    assert rundir.read_config(tmp_path)["target_size_resolved"] is None
+
+
+def test_a_third_party_reporter_registered_through_the_hook_gets_every_record(tmp_path):
+    recorder = RecordingReporter()
+    registry = load_registry([("recorder-plugin", throwaway("reporter", "recorder", lambda: recorder))])
+    assert registry.get("reporter", "recorder").provider.plugin == "recorder-plugin"
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc",
+                                                               "reporters": ("recorder",)}})
+    run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
+    assert recorder.calls == [("start", 0), ("report", 0), ("report", 5), ("report", 10), ("finish", 10, False)]
+    assert list(tmp_path.iterdir()) == []  # no run-directory reporter, no files
+
+
+def test_reporters_finish_when_the_run_is_interrupted(tmp_path):
+    class Interrupting(RecordingReporter):
+        def report(self, record, run):
+            super().report(record, run)
+            if record["iteration"] == 5:
+                raise KeyboardInterrupt
+
+    recorder = Interrupting()
+    registry = load_registry([("recorder-plugin", throwaway("reporter", "recorder", lambda: recorder))])
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc",
+                                                               "reporters": ("recorder", "run-directory")}})
+    reporters = build_reporters(config, registry)
+    with pytest.raises(KeyboardInterrupt):
+        run(config, assemble(config, registry), tmp_path, reporters)
+    assert recorder.calls[-1] == ("finish", 5, True)
+    assert len(rundir.read_archive(tmp_path)["fitness"]) > 0  # the run directory saved on finish

@@ -1,0 +1,104 @@
+"""The maze example, installed as a real package: a second simulator that shares
+nothing with the hexapod runs AURORA end to end through the same core."""
+
+import json
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from aurora_core import rundir
+
+from .conftest import ROOT, pip
+
+TINY = ["--iterations", "12", "--batch-size", "8", "--target-size", "30",
+        "-o", "sim.steps=200", "-o", "sim.sample_every=10", "-o", "encoder.max_epochs=3"]
+
+
+@pytest.fixture(scope="module")
+def maze_installed(tmp_path_factory):
+    copy = tmp_path_factory.mktemp("maze") / "aurora-maze"
+    shutil.copytree(ROOT / "examples" / "aurora-maze", copy)
+    pip("install", "--no-deps", "--no-build-isolation", str(copy))
+    yield
+    pip("uninstall", "-y", "aurora-maze")
+
+
+def aurora(*args):
+    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args],
+                          capture_output=True, text=True, timeout=600)
+
+
+@pytest.mark.slow
+def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, tmp_path):
+    out = tmp_path / "maze-run"
+    result = aurora("run", "--sim", "maze", "--task", "maze", "--descriptor", "ae", *TINY, "--out", str(out))
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "not evaluated" not in result.stderr  # the hexapod tasks are left out quietly
+    config = rundir.read_config(out)
+    assert config["components"]["sim"]["distribution"] == "aurora-maze"
+    assert config["skipped"] == []
+    records = rundir.read_metrics(out)
+    assert [k for k in records[-1] if k.startswith("coverage/")] == ["coverage/maze"]
+    assert any("encoder_loss" in r for r in records)
+    archive = rundir.read_archive(out)
+    assert archive["genotype"].shape[1] == (5 + 1) * 8 + (8 + 1) * 2  # the MLP sized for 5 inputs, 2 wheels
+    assert archive["observation"].shape[1:] == (20, 3)
+    assert archive["descriptor"].shape[1] == 10
+    assert sorted(k for k in archive if k.startswith("task_bd/")) == ["task_bd/maze"]
+    final = archive["task_bd/maze"]
+    assert ((final >= 0) & (final <= 200)).all()
+
+
+@pytest.mark.slow
+def test_the_maze_components_pass_the_conformance_kit(maze_installed):
+    script = (
+        "import jax\n"
+        "from aurora_core.testing import check_simulator, check_task\n"
+        "from aurora_maze.simulator import MazeSimulator\n"
+        "from aurora_maze.task import MazeTask\n"
+        "from aurora_plugins.mlp.controller import MLPController\n"
+        "simulator = MazeSimulator(steps=200, sample_every=10)\n"
+        "controller = MLPController.sized_for(simulator)\n"
+        "genotypes = jax.random.uniform(jax.random.PRNGKey(0), (16, controller.genotype_size))\n"
+        "rollout = check_simulator(simulator, controller, genotypes)\n"
+        "check_task(MazeTask(), rollout, 'maze')\n"
+        "print('moved', float(abs(rollout.extras['position'][:, -1] - rollout.extras['position'][:, 0]).max()))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert float(result.stdout.split()[-1]) > 1.0  # the robots go somewhere
+
+
+@pytest.mark.slow
+def test_a_hexapod_task_on_the_maze_is_refused_naming_the_missing_extras(maze_installed):
+    result = aurora("run", "--sim", "maze", "--task", "roll", *TINY)
+    assert result.returncode == 2
+    assert "needs the rollout extras torso_quaternion" in result.stderr
+    assert "records: position, heading, wheel_speeds" in result.stderr
+    listing = json.loads(aurora("plugins", "list", "--json").stdout)
+    assert ("simulator", "maze", "aurora-maze") in {
+        (c["kind"], c["name"], c["distribution"]) for c in listing["components"]
+    }
+
+
+@pytest.mark.slow
+def test_a_robot_driving_straight_stops_at_the_wall_with_its_bumpers_pressed(maze_installed):
+    script = (
+        "import jax.numpy as jnp\n"
+        "from aurora_maze.simulator import MazeSimulator\n"
+        "class Straight:\n"
+        "    def act(self, params, inputs, time):\n"
+        "        return jnp.array([5.0, 5.0]) * params\n"
+        "simulator = MazeSimulator(steps=200, sample_every=10)\n"
+        "rollout = simulator.rollout(Straight(), jnp.ones((1, 1)))\n"
+        "x, y = rollout.extras['position'][0, -1]\n"
+        "print(float(x), float(y), float(rollout.extras['heading'][0, -1]))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    x, y, heading = map(float, result.stdout.split())
+    # From (20, 20) facing +x at 5 units a step: the east wall (x = 200) stops the centre
+    # one radius (6) short of it, and nothing turned it.
+    assert 189.0 <= x < 194.0 and y == 20.0 and heading == 0.0
