@@ -82,6 +82,12 @@ def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[st
     return component
 
 
+def controller_context(simulator: Any) -> dict[str, Any]:
+    """What a controller factory is told about the simulator it drives."""
+    return {"input_size": simulator.controller_input_size, "output_size": simulator.action_size,
+            "output_scale": simulator.action_scale}
+
+
 def _provenance(entry: ComponentEntry | None) -> dict[str, Any] | None:
     if entry is None:
         return None
@@ -141,10 +147,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         return build(entries[key], config.component_options(key), context)
 
     simulator = create("sim")
-    controller = create(
-        "controller", input_size=simulator.controller_input_size,
-        output_size=simulator.action_size, output_scale=simulator.action_scale,
-    )
+    controller = create("controller", **controller_context(simulator))
     if (controller.input_size, controller.output_size) != (
         simulator.controller_input_size, simulator.action_size,
     ):

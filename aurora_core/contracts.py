@@ -27,8 +27,13 @@ def protocol_members(protocol: type) -> list[str]:
     return members
 
 
+# Protocols a component of a kind may implement as a whole, or not at all.
+OPTIONAL_PROTOCOLS = {"container": (protocols.SizeControlled, protocols.Growable)}
+
+
 def check_members(component: Any, kind: str, owner: str) -> None:
-    """Every attribute and method of ``kind``'s protocol is present on ``component``."""
+    """Every attribute and method of ``kind``'s protocol is present on ``component``, and
+    each optional protocol it starts to implement is implemented whole."""
     protocol = getattr(protocols, BY_NAME[kind].protocol)
     missing = [name for name in protocol_members(protocol) if not hasattr(component, name)]
     if missing:
@@ -36,6 +41,15 @@ def check_members(component: Any, kind: str, owner: str) -> None:
             f"{owner} lacks {', '.join(missing)}, required by the {protocol.__name__} protocol "
             "(docs/plugins.md)"
         )
+    for optional in OPTIONAL_PROTOCOLS.get(kind, ()):
+        members = protocol_members(optional)
+        present = [name for name in members if hasattr(component, name)]
+        if present and len(present) < len(members):
+            absent = [name for name in members if name not in present]
+            raise ContractError(
+                f"{owner} has {', '.join(present)} of the optional {optional.__name__} protocol "
+                f"but lacks {', '.join(absent)}; implement all of it or none (docs/plugins.md)"
+            )
 
 
 def check_task_declaration(task: Any, registered_name: str, owner: str) -> None:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from aurora_core import rundir
+from aurora_core.assembly import build, controller_context
 from aurora_core.config import resolve_config
 from aurora_core.errors import ConfigError
 from aurora_core.registry import Registry
@@ -42,12 +43,14 @@ def choose_genotype(source: Path, index: int | None, best: bool, task: str | Non
 
 def render_policy(genotype: np.ndarray, stored: dict, registry: Registry) -> str:
     """HTML of the policy's episode, with the simulator and controller it was evolved with."""
-    components = {k: v["name"] for k, v in stored.get("components", {}).items()}
-    options = stored.get("options", {})
-    config = resolve_config(None, {"components": {k: components[k] for k in ("sim", "controller") if k in components},
-                                   "options": {k: options[k] for k in ("sim", "controller") if k in options}})
-    simulator = registry.create("simulator", config.components.sim, **config.component_options("sim"))
-    controller = registry.create("controller", config.components.controller, **config.component_options("controller"))
+    stored_components, options = stored.get("components", {}), stored.get("options", {})
+    config = resolve_config(None, {
+        "components": {k: stored_components[k]["name"] for k in ("sim", "controller") if stored_components.get(k)},
+        "options": {k: options[k] for k in ("sim", "controller") if k in options},
+    })
+    simulator = build(registry.get("simulator", config.components.sim), config.component_options("sim"))
+    controller = build(registry.get("controller", config.components.controller),
+                       config.component_options("controller"), controller_context(simulator))
     if not hasattr(simulator, "render_html"):
         raise ConfigError(f"simulator {config.components.sim!r} cannot render episodes (no render_html)")
     if genotype.shape != (controller.genotype_size,):

@@ -62,6 +62,13 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, desc
     if descriptor == "ae":
         assert "encoder_loss" in tags
     assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
+    if descriptor == "hc":  # a run without an encoder: config.json records encoder null
+        assert rundir.read_config(out)["components"]["encoder"] is None
+        page = tmp_path / "best.html"
+        shown = subprocess.run([sys.executable, "-m", "aurora_cli.app", "show", str(out), "--best",
+                                "--out", str(page)], capture_output=True, text=True, timeout=600)
+        assert shown.returncode == 0, shown.stderr[-3000:]
+        assert page.stat().st_size > 1000
 
 
 def test_run_refuses_an_existing_run_directory(tmp_path):
@@ -94,7 +101,7 @@ def test_a_terminated_run_keeps_its_archive_and_metrics(tmp_path):
     )
     deadline = time.monotonic() + 400
     while time.monotonic() < deadline and not (
-        (out / "metrics.jsonl").exists() and (out / "metrics.jsonl").read_text().count("\n") >= 2
+        (out / "metrics.jsonl").exists() and (out / "metrics.jsonl").read_text().count("\n") >= 3
     ):
         time.sleep(0.5)
     process.send_signal(signal.SIGTERM)

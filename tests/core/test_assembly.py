@@ -176,3 +176,19 @@ def test_a_task_for_another_simulator_is_left_out_quietly(registry):
     assert "wheels" not in {t.name for t in assembly.tasks} and assembly.skipped == ()
     with pytest.raises(ContractError, match="needs the rollout extras wheel_speeds.*records: joint_angles"):
         assembled(registry, components={"task": "wheels", "descriptor": "mes"})
+
+
+def test_a_container_with_half_of_the_size_control_protocol_is_refused(registry):
+    class HalfControlled:
+        """The core protocol, and calibrate and control_size without the rest."""
+
+        def init(self, genotype_size, descriptor_size, evaluation, capacity): ...
+        def add(self, state, genotypes, descriptors, fitness, evaluation): ...
+        def rebuild(self, state, descriptors, evaluation): ...
+        def population(self, state): ...
+        def calibrate(self, state, descriptors, valid): ...
+        def control_size(self, state): ...
+
+    with pytest.raises(ContractError, match="has calibrate, control_size of the optional SizeControlled "
+                                            "protocol but lacks target_size, threshold"):
+        assembled(registry_with(plugin("container", "half", HalfControlled)), components={"container": "half"})

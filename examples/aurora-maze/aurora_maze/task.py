@@ -6,7 +6,6 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import jax
-import jax.numpy as jnp
 
 from aurora_core.records import Rollout
 from aurora_maze.geometry import SIZE
