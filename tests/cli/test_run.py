@@ -36,13 +36,15 @@ def read_events(tb_dir):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("descriptor", "task"), [("ae", "roll"), ("mes", "nav"), ("hc", "forw")])
-def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, descriptor, task, compilation_cache):
+@pytest.mark.parametrize(("sim", "descriptor", "task"), [
+    ("brax", "ae", "roll"), ("mujoco", "mes", "nav"), ("brax", "hc", "forw"),
+])
+def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, sim, descriptor, task, compilation_cache):
     config = tmp_path / "tiny.toml"
     config.write_text(TINY_TOML)
     out = tmp_path / "run"
     result = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
+        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config), "--sim", sim,
          "--descriptor", descriptor, "--task", task, "--out", str(out)],
         capture_output=True, text=True, timeout=600,
     )
@@ -96,7 +98,7 @@ def test_a_terminated_run_keeps_its_archive_and_metrics(tmp_path):
     out = tmp_path / "run"
     process = subprocess.Popen(
         [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
-         "--descriptor", "mes", "--out", str(out)],
+         "--sim", "mujoco", "--descriptor", "mes", "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     deadline = time.monotonic() + 400

@@ -8,8 +8,10 @@ from aurora_core.config import resolve_config
 from aurora_core.registry import load_registry
 from aurora_core.runner import run
 
+# mujoco compiles in seconds where brax takes a minute; the CLI tests cover brax runs.
 TINY = {
     "iterations": 20, "batch_size": 8, "log_every": 5, "target_size": 20,
+    "components": {"sim": "mujoco"},
     "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
 }
 

@@ -39,16 +39,18 @@ def test_ae_archive_descriptors_are_standardised_latent_codes(tiny_ae_run):
     archive = rundir.read_archive(tiny_ae_run.run_dir)
     descriptors = archive["descriptor"]
     assert len(descriptors) >= 10
-    # The last iteration rebuilt the container from codes standardised over all its
-    # members; the rebuild may drop a few, so the moments are close to, not exactly, 0 and 1.
-    np.testing.assert_allclose(descriptors.mean(0), 0.0, atol=0.35)
-    np.testing.assert_allclose(descriptors.std(0), 1.0, atol=0.35)
     # The raw codes are cached in the stored evaluations and are not standardised.
     population = tiny_ae_run.population()
     features = np.asarray(population.evaluation.features)[np.asarray(population.occupied)]
-    expected = (features - features.mean(0)) / features.std(0)
     assert not np.allclose(features.std(0), 1.0, atol=0.05)
-    assert np.corrcoef(expected[:, 0], descriptors[:, 0])[0, 1] > 0.95
+    # The last iteration rebuilt the container from the codes standardised over the
+    # members before it (the rebuild drops some): per dimension the BD is the code
+    # shifted and divided by a deviation of the members' order.
+    for j in range(descriptors.shape[1]):
+        slope, intercept = np.polyfit(features[:, j], descriptors[:, j], 1)
+        np.testing.assert_allclose(descriptors[:, j], slope * features[:, j] + intercept, atol=1e-3)
+        assert 0.5 < slope * features[:, j].std() < 2.0
+        assert abs(intercept / slope + features[:, j].mean()) < 2 * features[:, j].std()
 
 
 def test_offspring_are_standardised_with_the_statistics_of_the_container(registry, tiny_ae_run):

@@ -52,7 +52,7 @@ def run_with_pca(tmp_path):
     out = tmp_path / "pca-run"
     result = subprocess.run(
         [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
-         "--descriptor", "ae", "--encoder", "pca", "--out", str(out)],
+         "--sim", "mujoco", "--descriptor", "ae", "--encoder", "pca", "--out", str(out)],
         capture_output=True, text=True, timeout=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
