@@ -21,20 +21,21 @@ configuration to restore into.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
+import json
 from pathlib import Path
 from typing import Any
 
 from aurora_core import rundir
 from aurora_core.errors import ConfigError
 
-CHECKPOINT = "checkpoint.msgpack"
 FORMAT = 1
 _DIGEST = 32
 
 
 def checkpoint_path(run_dir: Path) -> Path:
-    return Path(run_dir) / CHECKPOINT
+    return Path(run_dir) / rundir.CHECKPOINT
 
 
 def save(run_dir: Path, state: Any, pending: dict[str, int], config: dict[str, Any]) -> None:
@@ -45,7 +46,7 @@ def save(run_dir: Path, state: Any, pending: dict[str, int], config: dict[str, A
         "format": FORMAT,
         "state": serialization.to_state_dict(state),
         "pending": dict(pending),
-        "config": config,
+        "config": json.loads(json.dumps(config)),  # tuples as lists: msgpack takes no tuples
     })
     digest = hashlib.sha256(payload).digest()
     rundir.replace_atomically(checkpoint_path(run_dir), lambda handle: handle.write(digest + payload))
@@ -61,7 +62,7 @@ def load(run_dir: Path) -> dict[str, Any]:
         data = path.read_bytes()
     except FileNotFoundError:
         raise ConfigError(
-            f"{str(Path(run_dir))!r} has no {CHECKPOINT}, so it cannot be resumed (a run writes one "
+            f"{str(Path(run_dir))!r} has no {rundir.CHECKPOINT}, so it cannot be resumed (a run writes one "
             "every --checkpoint-every iterations, at the end and when stopped)"
         ) from None
     digest, payload = data[:_DIGEST], data[_DIGEST:]
@@ -80,12 +81,70 @@ def load(run_dir: Path) -> dict[str, Any]:
 
 
 def restore_state(template: Any, state_dict: dict[str, Any], path: Path) -> Any:
-    """``state_dict`` restored into the structure of ``template``."""
+    """``state_dict`` restored into the structure of ``template``: the same tree, and
+    each array of the template's dtype and trailing shape (a container's capacity, the
+    leading axis, may have grown)."""
+    import jax
+    import numpy as np
     from flax import serialization
 
+    def misfit(reason: str) -> ConfigError:
+        return ConfigError(f"checkpoint {str(path)!r} does not fit this run's components: {reason}")
+
     try:
-        return serialization.from_state_dict(template, state_dict)
+        restored = serialization.from_state_dict(template, state_dict)
     except Exception as error:
+        raise misfit(str(error)) from None
+    if jax.tree.structure(restored) != jax.tree.structure(template):
+        raise misfit("its state has another structure")
+    for expected, value in zip(jax.tree.leaves(template), jax.tree.leaves(restored)):
+        value = np.asarray(value)
+        if value.dtype != np.dtype(expected.dtype) or value.shape[1:] != tuple(expected.shape[1:]) \
+                or value.ndim != len(expected.shape):
+            raise misfit(f"an array of {value.dtype}{list(value.shape)} where this run has "
+                         f"{np.dtype(expected.dtype)}{list(expected.shape)}")
+    return jax.tree.map(jax.numpy.asarray, restored)
+
+
+def resumed_config(run_dir: Path, flag_values: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+    """The configuration to resume ``run_dir`` with, and its checkpoint.
+
+    The settings are the run's own. A flag may repeat one of them, and ``iterations``
+    may grow; any other flag that differs is an error naming both values.
+    """
+    from aurora_core.config import config_from_dict
+
+    content = load(run_dir)
+    path = checkpoint_path(run_dir)
+    saved = config_from_dict(content["config"], f"checkpoint {str(path)!r}")
+    iterations = flag_values.get("iterations")
+    if iterations is not None and iterations < saved.iterations:
         raise ConfigError(
-            f"checkpoint {str(path)!r} does not fit this run's components: {error}"
-        ) from None
+            f"--iterations {iterations} is below the run's {saved.iterations}; a resumed run "
+            "may only extend its iterations"
+        )
+    for key, value in flag_values.items():
+        if value is None or key in ("iterations", "components", "options", "out"):
+            continue
+        if getattr(saved, key) != value:
+            raise ConfigError(_contradiction(f"--{key.replace('_', '-')} {value!r}", key, getattr(saved, key)))
+    for key, name in (flag_values.get("components") or {}).items():
+        if getattr(saved.components, key) != name:
+            raise ConfigError(_contradiction(f"--{key} {name!r}", f"{key}", getattr(saved.components, key)))
+    for section, options in (flag_values.get("options") or {}).items():
+        for option, value in options.items():
+            kept = saved.options.get(section, {}).get(option, "its default")
+            if kept != value:
+                raise ConfigError(_contradiction(f"-o {section}.{option}={value!r}", f"{section}.{option}", kept))
+    out = flag_values.get("out")
+    if out is not None and Path(out).resolve() != Path(run_dir).resolve():
+        raise ConfigError(f"--out {out!r} is not the resumed run's directory {str(run_dir)!r}; give one of them")
+    config = dataclasses.replace(saved, iterations=iterations or saved.iterations, out=str(run_dir))
+    return config, content
+
+
+def _contradiction(given: str, setting: str, saved: Any) -> str:
+    return (
+        f"{given} contradicts the resumed run's {setting} {saved!r}; a resumed run keeps its "
+        "settings (only --iterations may grow)"
+    )

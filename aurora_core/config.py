@@ -39,6 +39,7 @@ class RunConfig:
     latent_dim: int = 10
     seed: int = 0
     log_every: int = 10
+    checkpoint_every: int = 50
     out: str | None = None
     options: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
@@ -64,7 +65,9 @@ PRESETS: dict[str, dict[str, Any]] = {
               "component_options": {("container", "unstructured"): {"size_gain": 0.1}}},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
-POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every")
+POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every", "checkpoint_every")
+# The evaluation counter is a 32-bit integer on the device (jax's default).
+LARGEST_EVALUATION_COUNT = 2**31 - 1
 TOP_LEVEL_KEYS = {f.name for f in dataclasses.fields(RunConfig)} - {"preset"}
 
 
@@ -200,6 +203,13 @@ def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
 def validate(config: RunConfig) -> None:
     """Raise ConfigError naming the first invalid value and what would be valid."""
     require_positive_integers(config, POSITIVE_INTEGERS)
+    evaluations = (config.iterations + 2) * config.batch_size
+    if evaluations > LARGEST_EVALUATION_COUNT:
+        raise ConfigError(
+            f"iterations {config.iterations} x batch_size {config.batch_size} makes {evaluations:,} "
+            f"evaluations, more than the counter holds ({LARGEST_EVALUATION_COUNT:,}); "
+            "lower --iterations or --batch-size"
+        )
     if config.target_size is not None and (
         not isinstance(config.target_size, int) or config.target_size < 2
     ):
@@ -216,3 +226,20 @@ def validate(config: RunConfig) -> None:
         for option, value in values.items():
             if not isinstance(option, str) or isinstance(value, Mapping):
                 raise ConfigError(f"options.{key}.{option} must be a single value, got {value!r}")
+
+
+def config_from_dict(data: Mapping[str, Any], where: str) -> RunConfig:
+    """The RunConfig that ``to_dict`` wrote (a checkpoint's), validated; ConfigError naming
+    ``where`` if it is not one."""
+    try:
+        values = {key: data[key] for key in TOP_LEVEL_KEYS | {"preset"} if key in data}
+        components = {
+            key: tuple(name) if BY_KEY[key].multiple else name
+            for key, name in dict(data["components"]).items()
+        }
+        config = RunConfig(**{**values, "components": Components(**components),
+                              "options": {k: dict(v) for k, v in dict(data.get("options", {})).items()}})
+    except (KeyError, TypeError, ValueError) as error:
+        raise ConfigError(f"{where} does not hold a run configuration: {error}") from None
+    validate(config)
+    return config

@@ -192,6 +192,21 @@ class Engine:
         )
         return state, metrics
 
+    def state_template(self) -> RunState:
+        """A RunState of this run's structure, to restore a checkpoint into; its values
+        are placeholders, and nothing is compiled or simulated."""
+        a = self.assembly
+        genotypes = jax.ShapeDtypeStruct((self.batch_size, a.controller.genotype_size), jnp.float32)
+        encoder_state = (
+            a.encoder.init(jax.random.PRNGKey(0), a.simulator.observation_shape) if self.uses_encoder else None
+        )
+        evaluation, _ = jax.eval_shape(self.evaluate, genotypes, encoder_state)
+        archive = jax.eval_shape(
+            lambda e: a.container.init(a.controller.genotype_size, a.descriptor.dimension, e, 1), evaluation
+        )
+        return RunState(archive=archive, encoder=encoder_state, key=jax.random.PRNGKey(0),
+                        iteration=jnp.int32(0), evaluations=jnp.int32(0))
+
     def update_encoder(self, state: RunState, first: bool) -> tuple[RunState, dict[str, Any]]:
         """Retrain on the stored observations, re-encode everything, rebuild the container."""
         a = self.assembly

@@ -18,6 +18,10 @@ class ContractError(AuroraError):
     """A component does not meet its protocol's contract; the message names its plugin."""
 
 
+class ComponentFailure(AuroraError):
+    """A component raised while the run was going; the message names it and its plugin."""
+
+
 def did_you_mean(given: str, choices: Iterable[str]) -> str:
     """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing."""
     close = difflib.get_close_matches(given, list(choices), n=1, cutoff=0.6)

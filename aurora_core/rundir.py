@@ -5,6 +5,7 @@
                     task_bd/<t>, task_fitness/<t> for every installed task t
     metrics.jsonl   one JSON object per logged iteration
     tb/             TensorBoard event files
+    checkpoint.msgpack  the whole run state, to resume from (aurora_core/checkpoint.py)
 
 Every file is written whole (to a temporary name, then renamed) or appended line by
 line, so a run killed at any moment leaves a readable directory behind.
@@ -23,6 +24,7 @@ import numpy as np
 from aurora_core.errors import ConfigError
 
 CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.jsonl", "tb"
+CHECKPOINT = "checkpoint.msgpack"
 
 
 def default_run_dir(task: str, descriptor: str) -> Path:
@@ -35,6 +37,11 @@ def default_run_dir(task: str, descriptor: str) -> Path:
 def prepare_run_directory(path: Path) -> Path:
     """Create ``path`` for a new run; refuse one that already holds anything."""
     if path.exists() and (not path.is_dir() or any(path.iterdir())):
+        if (path / CHECKPOINT).exists():
+            raise ConfigError(
+                f"run directory {str(path)!r} already holds a run; continue it with "
+                f"`aurora run --resume {path}`, or choose a new --out"
+            )
         raise ConfigError(
             f"run directory {str(path)!r} already exists and is not empty; "
             "choose a new --out so that no earlier run is overwritten"
@@ -43,7 +50,9 @@ def prepare_run_directory(path: Path) -> Path:
     return path
 
 
-def _replace_atomically(path: Path, write) -> None:
+def replace_atomically(path: Path, write) -> None:
+    """Write ``path`` through a temporary file and a rename: readers see the old file or
+    the new one, never half of one."""
     temporary = path.with_name(f".{path.name}.partial")
     with open(temporary, "wb") as handle:
         write(handle)
@@ -53,7 +62,7 @@ def _replace_atomically(path: Path, write) -> None:
 
 
 def write_config(run_dir: Path, config: dict[str, Any]) -> None:
-    _replace_atomically(run_dir / CONFIG, lambda h: h.write(json.dumps(config, indent=2).encode()))
+    replace_atomically(run_dir / CONFIG, lambda h: h.write(json.dumps(config, indent=2).encode()))
 
 
 def append_metrics(run_dir: Path, record: dict[str, Any]) -> None:
@@ -63,18 +72,46 @@ def append_metrics(run_dir: Path, record: dict[str, Any]) -> None:
 
 
 def write_archive(run_dir: Path, arrays: dict[str, np.ndarray]) -> None:
-    _replace_atomically(run_dir / ARCHIVE, lambda h: np.savez_compressed(h, **arrays))
+    replace_atomically(run_dir / ARCHIVE, lambda h: np.savez_compressed(h, **arrays))
 
 
 def read_archive(run_dir: Path) -> dict[str, np.ndarray]:
-    with np.load(Path(run_dir) / ARCHIVE) as data:
-        return {name: data[name] for name in data.files}
+    path = Path(run_dir) / ARCHIVE
+    try:
+        with np.load(path) as data:
+            return {name: data[name] for name in data.files}
+    except FileNotFoundError:
+        raise ConfigError(f"{str(path)!r} does not exist") from None
+    except Exception as error:
+        raise ConfigError(f"{str(path)!r} is corrupt or truncated: {type(error).__name__}: {error}") from None
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
-    lines = (Path(run_dir) / METRICS).read_text().splitlines()
-    return [json.loads(line) for line in lines if line.strip()]
+    """Every whole line of metrics.jsonl; a line cut short by a kill is left out."""
+    path = Path(run_dir) / METRICS
+    if not path.exists():
+        return []
+    records = []
+    for line in path.read_text().splitlines():
+        try:
+            records.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return records
+
+
+def keep_metrics_through(run_dir: Path, iteration: int) -> None:
+    """Drop the metrics lines past ``iteration`` (a resumed run writes them again)."""
+    kept = [r for r in read_metrics(run_dir) if r.get("iteration", 0) <= iteration]
+    replace_atomically(Path(run_dir) / METRICS,
+                       lambda h: h.write("".join(json.dumps(r) + "\n" for r in kept).encode()))
 
 
 def read_config(run_dir: Path) -> dict[str, Any]:
-    return json.loads((Path(run_dir) / CONFIG).read_text())
+    path = Path(run_dir) / CONFIG
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{str(path)!r} does not exist") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise ConfigError(f"{str(path)!r} is corrupt or truncated: {error}") from None

@@ -1,10 +1,14 @@
 """The thin runner: calls the engine's pure steps on schedule and hands each record to
-the reporters. It writes nothing itself; the run directory, TensorBoard and the
-progress bar are reporters (``register_reporter``), and so is anything a third party
-adds.
+the reporters. The run directory, TensorBoard and the progress bar are reporters
+(``register_reporter``), and so is anything a third party adds.
 
 A record goes to the reporters after the initial population (iteration 0), at every
 ``log_every`` iteration, after every encoder update and at the last iteration.
+
+The runner itself writes one file, the checkpoint: at the first record at or after
+every ``checkpoint_every`` iterations, after the reporters have written that record
+(so a resumed run never misses a line), and at the end, also when stopped. A run
+resumed from it continues exactly where it stopped (docs/resume.md).
 """
 
 from __future__ import annotations
@@ -18,14 +22,18 @@ from typing import Any
 import jax
 import numpy as np
 
-from aurora_core import metrics
+from aurora_core import checkpoint, metrics
 from aurora_core.assembly import Assembly
 from aurora_core.config import RunConfig
 from aurora_core.engine import Engine, RunState, chunk_length
+from aurora_core.errors import AuroraError, ComponentFailure
 from aurora_core.protocols import Reporter, SizeControlled
 from aurora_core.records import Population
 from aurora_core.schedule import encoder_update_iterations
 from aurora_core.watchdog import Watchdog
+
+
+COUNTS = ("added", "replaced", "invalid")
 
 
 def population_arrays(population: Population) -> dict[str, np.ndarray]:
@@ -53,9 +61,11 @@ class Run:
     assembly: Assembly
     engine: Engine
     run_dir: Path
-    state: RunState | None = None
+    state: RunState | None = None  # the last consistent state: after a chunk and its encoder update
     records: list[dict[str, Any]] = field(default_factory=list)
     started: float = field(default_factory=time.monotonic)
+    pending: dict[str, int] = field(default_factory=lambda: dict.fromkeys(COUNTS, 0))  # since the last record
+    resumed_from: int | None = None  # the checkpoint's iteration, for a resumed run
     _arrays: tuple[int, dict[str, np.ndarray]] | None = None
 
     @property
@@ -110,57 +120,112 @@ def _record(run: Run, chunk_metrics: dict[str, int], extra: dict[str, Any]) -> d
     return record
 
 
+def _owner(assembly: Assembly, key: str) -> str:
+    entry = assembly.provenance[key]
+    return f"{key} {entry['name']!r} ({entry['distribution'] or entry['plugin']})"
+
+
+def _components(assembly: Assembly) -> str:
+    return ", ".join(_owner(assembly, key) for key, entry in assembly.provenance.items() if isinstance(entry, dict))
+
+
 def run(
     config: RunConfig,
     assembly: Assembly,
     run_dir: Path,
     reporters: Sequence[Reporter],
     watchdog: Watchdog | None = None,
+    resume: dict[str, Any] | None = None,
 ) -> Run:
-    """Run to ``config.iterations``, reporting as it goes. Reporters always get
-    ``finish``, with ``interrupted`` True when the run was stopped or failed."""
+    """Run to ``config.iterations``, reporting as it goes, from the start or from a
+    loaded checkpoint (``resume``). Reporters always get ``finish``, with
+    ``interrupted`` True when the run was stopped or failed."""
     engine = Engine(assembly, config.batch_size, chunk_length(config.log_every))
     current = Run(config, assembly, engine, run_dir)
     own_watchdog = watchdog is None
     watchdog = watchdog or Watchdog()
     schedule = set(encoder_update_iterations(config.iterations)) if engine.uses_encoder else set()
+    checkpointed_at = None
 
-    def wait(what, function, *args):
+    def wait(what, owner, function, *args):
+        """``function(*args)``, watched; a failure is blamed on ``owner``."""
         with watchdog.waiting(what):
-            return jax.block_until_ready(function(*args))
+            try:
+                return jax.block_until_ready(function(*args))
+            except (AuroraError, KeyboardInterrupt):
+                raise
+            except Exception as error:
+                first_line = (str(error).strip().splitlines() or [""])[0][:300]
+                raise ComponentFailure(
+                    f"the run failed during {what}, in {owner}: {type(error).__name__}: {first_line}"
+                ) from error
 
-    def report(chunk_metrics, extra=None):
-        record = _record(current, chunk_metrics, extra or {})
+    def blame(reporter, what, method, *args):
+        try:
+            method(*args)
+        except (AuroraError, KeyboardInterrupt):
+            raise
+        except Exception as error:
+            raise ComponentFailure(
+                f"reporter {type(reporter).__name__} ({type(reporter).__module__}) failed in {what}: "
+                f"{type(error).__name__}: {error}"
+            ) from error
+
+    def save_checkpoint():
+        nonlocal checkpointed_at
+        checkpoint.save(run_dir, current.state, current.pending, config.to_dict())
+        checkpointed_at = current.iteration
+
+    def report(extra):
+        record = _record(current, current.pending, extra)
+        current.pending = dict.fromkeys(COUNTS, 0)
         current.records.append(record)
         for reporter in reporters:
-            reporter.report(record, current)
+            blame(reporter, "report", reporter.report, record, current)
+        if current.iteration - checkpointed_at >= config.checkpoint_every:
+            save_checkpoint()
 
+    every_component = f"one of the components ({_components(assembly)})"
     interrupted = True
     try:
-        current.state, init_metrics = wait("the initial population (compiles the rollout)", engine.init, config.seed)
-        for reporter in reporters:
-            reporter.start(current)
-        report(init_metrics)
-        pending = {"added": 0, "replaced": 0, "invalid": 0}
+        if resume is None:
+            current.state, init_metrics = wait(
+                "the initial population (compiles the rollout)", every_component, engine.init, config.seed,
+            )
+            current.pending.update(init_metrics)
+            checkpointed_at = 0
+            for reporter in reporters:
+                blame(reporter, "start", reporter.start, current)
+            report({})
+        else:
+            template = engine.state_template()
+            current.state = checkpoint.restore_state(template, resume["state"], checkpoint.checkpoint_path(run_dir))
+            current.pending = {name: int(resume["pending"].get(name, 0)) for name in COUNTS}
+            current.resumed_from = checkpointed_at = current.iteration
+            for reporter in reporters:
+                blame(reporter, "start", reporter.start, current)
         while current.iteration < config.iterations:
             steps = min(engine.chunk_length, config.iterations - current.iteration)
             state = engine.ensure_room(current.state, steps)
             first, last = current.iteration + 1, current.iteration + steps
-            current.state, chunk = wait(f"iterations {first}-{last}", engine.run_chunk, state, steps)
-            for name, values in chunk.items():
-                pending[name] += int(np.asarray(values).sum())
+            state, chunk = wait(f"iterations {first}-{last}", every_component, engine.run_chunk, state, steps)
             extra = {}
-            if current.iteration in schedule:
-                current.state, extra = wait(
-                    f"encoder training at iteration {current.iteration}", engine.update_encoder,
-                    current.state, current.iteration == min(schedule),
+            iteration = int(state.iteration)
+            if iteration in schedule:
+                state, extra = wait(
+                    f"encoder training at iteration {iteration}", _owner(assembly, "encoder"),
+                    engine.update_encoder, state, iteration == min(schedule),
                 )
-            if current.iteration % config.log_every == 0 or extra or current.iteration == config.iterations:
-                report(pending, extra)
-                pending = {name: 0 for name in pending}
+            current.state = state
+            for name, values in chunk.items():
+                current.pending[name] += int(np.asarray(values).sum())
+            if iteration % config.log_every == 0 or extra or iteration == config.iterations:
+                report(extra)
         interrupted = False
     finally:
         if current.state is not None:
+            if checkpointed_at != current.iteration or not checkpoint.checkpoint_path(run_dir).exists():
+                save_checkpoint()
             for reporter in reporters:
                 reporter.finish(current, interrupted)
         if own_watchdog:

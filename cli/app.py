@@ -104,12 +104,22 @@ def _with_component_flags(command):
 @app.command()
 @_with_component_flags
 def run(
-    iterations: Annotated[Optional[int], typer.Option(help="QD iterations.")] = None,
-    batch_size: Annotated[Optional[int], typer.Option(help="Offspring per iteration.")] = None,
-    target_size: Annotated[Optional[int], typer.Option(help="Target container size N_C.")] = None,
-    latent_dim: Annotated[Optional[int], typer.Option(help="Latent dimension of the encoder.")] = None,
-    seed: Annotated[Optional[int], typer.Option(help="Random seed.")] = None,
-    out: Annotated[Optional[Path], typer.Option(help="Run directory to write.")] = None,
+    iterations: Annotated[Optional[int], typer.Option(
+        help="QD iterations (default: the preset's, 100 quick, 15,000 paper).")] = None,
+    batch_size: Annotated[Optional[int], typer.Option(
+        help="Offspring per iteration (default: 64 quick, 128 paper).")] = None,
+    target_size: Annotated[Optional[int], typer.Option(
+        help="Target container size N_C (default: 1,000 quick; paper: the task's, 5,000 or 1,500 for nav).")] = None,
+    latent_dim: Annotated[Optional[int], typer.Option(help="Latent dimension of the encoder (default 10).")] = None,
+    seed: Annotated[Optional[int], typer.Option(help="Random seed (default 0).")] = None,
+    checkpoint_every: Annotated[Optional[int], typer.Option(
+        help="Write a checkpoint at the first record at or after every K iterations (default 50); "
+             "one is also written at the end and when the run is stopped.")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        help="Run directory to write (default: runs/<date>-<time>-<task>-<descriptor>).")] = None,
+    resume: Annotated[Optional[Path], typer.Option(
+        help="Continue the run in this directory from its last checkpoint, with its own settings; "
+             "only --iterations may grow (docs/resume.md).")] = None,
     config: Annotated[Optional[Path], typer.Option(help="TOML file of run settings.")] = None,
     preset: Annotated[Name, typer.Option(help="quick (default) or paper.")] = None,
     option: Annotated[Optional[list[str]], typer.Option(
@@ -133,18 +143,26 @@ def run(
         }
         flags = dict(
             iterations=iterations, batch_size=batch_size, target_size=target_size,
-            latent_dim=latent_dim, seed=seed, out=None if out is None else str(out),
-            components=chosen,
+            latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every,
+            out=None if out is None else str(out), components=chosen,
             options=parse_option_assignments(option or []),
         )
-        file_values = read_config_file(config) if config is not None else None
-        resolved = resolve_config(preset, file_values, flags)
+        checkpoint = None
+        if resume is not None:
+            if config is not None:
+                raise AuroraError("give either --resume or --config: a resumed run keeps its own settings")
+            from aurora_core.checkpoint import resumed_config
+
+            resolved, checkpoint = resumed_config(resume, {**flags, "preset": preset})
+        else:
+            file_values = read_config_file(config) if config is not None else None
+            resolved = resolve_config(preset, file_values, flags)
         from aurora_core.assembly import chosen_entries
 
         chosen_entries(resolved, registry)
         from aurora_cli.running import run_from_terminal
 
-        run_from_terminal(resolved, registry)
+        run_from_terminal(resolved, registry, checkpoint)
     except AuroraError as error:
         fail(str(error))
 

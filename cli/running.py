@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import signal
+import traceback
 from pathlib import Path
 
 from aurora_core import compilation_cache, rundir
 from aurora_core.assembly import assemble, build_reporters
 from aurora_core.config import RunConfig
+from aurora_core.errors import ComponentFailure
 from aurora_core.registry import Registry
 from aurora_core.runner import run
 
@@ -16,9 +18,11 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def run_from_terminal(config: RunConfig, registry: Registry) -> None:
-    """Validate and assemble first (no compilation yet), then run; the progress bar and
-    the summary are the ``progress`` reporter's."""
+def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | None = None) -> None:
+    """Validate and assemble first (no compilation yet), then run, from the start or
+    from ``checkpoint``; the progress bar and the summary are the ``progress``
+    reporter's. A component failing mid-run is one line (exit 1), with its traceback
+    in the run directory's error.log."""
     from rich.console import Console
 
     assembly = assemble(config, registry)
@@ -27,12 +31,28 @@ def run_from_terminal(config: RunConfig, registry: Registry) -> None:
     for reason in assembly.skipped:
         console.print(f"[yellow]warning:[/yellow] not evaluated: {reason}", soft_wrap=True, highlight=False)
     compilation_cache.enable(compilation_cache.cache_directory())
-    out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
-    run_dir = rundir.prepare_run_directory(out)
+    if checkpoint is None:
+        out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
+        run_dir = rundir.prepare_run_directory(out)
+    else:
+        run_dir = Path(config.out)
+        done = int(checkpoint["state"]["iteration"])
+        if done >= config.iterations:
+            console.print(f"{run_dir} is complete at {done} iterations; extend it with --iterations N")
+            return
+        console.print(f"resuming {run_dir} at iteration {done} of {config.iterations}", highlight=False)
     # SIGTERM (a scheduler's kill) unwinds like Ctrl-C, so the reporters finish first.
     signal.signal(signal.SIGTERM, _interrupt)
     try:
-        run(config, assembly, run_dir, reporters)
+        run(config, assembly, run_dir, reporters, resume=checkpoint)
     except KeyboardInterrupt:
-        console.print(f"interrupted: the archive so far is saved in {run_dir}")
+        console.print(
+            f"interrupted: the archive so far is saved in {run_dir}; continue with "
+            f"`aurora run --resume {run_dir}`", highlight=False, soft_wrap=True,
+        )
         raise SystemExit(130) from None
+    except ComponentFailure as failure:
+        (run_dir / "error.log").write_text("".join(traceback.format_exception(failure.__cause__ or failure)))
+        console.print(f"[red]error:[/red] {failure} (traceback in {run_dir / 'error.log'}; "
+                      f"continue with `aurora run --resume {run_dir}`)", soft_wrap=True, highlight=False)
+        raise SystemExit(1) from None

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import importlib
+import io
+import logging
+import warnings
 from dataclasses import dataclass
 
 import jax
@@ -25,16 +29,31 @@ from aurora_plugins.hexapod.model import (
 )
 
 PIPELINES = ("mjx", "generalized", "positional", "spring")
+logger = logging.getLogger(__name__)
+
+
+@contextlib.contextmanager
+def quiet_brax():
+    """Brax's import prints "Failed to import warp" twice (mujoco.mjx probing for an
+    optional GPU backend we never use), and loading a model warns that Brax is not
+    actively maintained; users take both for errors. Both go to the debug log."""
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed), warnings.catch_warnings(record=True) as caught:
+        warnings.filterwarnings("always", message=".*not actively being maintained", category=UserWarning)
+        yield
+    for line in printed.getvalue().splitlines() + [str(w.message) for w in caught]:
+        logger.debug("brax: %s", line)
 
 
 @functools.lru_cache(maxsize=None)
 def load_system(pipeline: str):
     """The Brax System of pexod.xml, tuned per pipeline (cached: parsing is slow)."""
-    from brax.io import mjcf
+    with quiet_brax():
+        from brax.io import mjcf
 
-    # Concrete arrays even when first called under jit, so the cache holds no tracers.
-    with jax.ensure_compile_time_eval():
-        system = mjcf.load(MODEL_PATH)
+        # Concrete arrays even when first called under jit, so the cache holds no tracers.
+        with jax.ensure_compile_time_eval():
+            system = mjcf.load(MODEL_PATH)
     return system
 
 
@@ -67,8 +86,9 @@ class BraxHexapod(HexapodEpisode):
         """An interactive brax.io.html page of one policy's episode (unbatched params)."""
         from types import SimpleNamespace
 
-        from brax.base import Transform
-        from brax.io import html
+        with quiet_brax():
+            from brax.base import Transform
+            from brax.io import html
 
         simulate = jax.jit(functools.partial(self._simulate, controller, record_links=True))
         _, (positions, rotations) = simulate(params)
@@ -79,7 +99,8 @@ class BraxHexapod(HexapodEpisode):
         return html.render(load_system(self.pipeline), frames, colab=False)
 
     def _pipeline_module(self):
-        return importlib.import_module(f"brax.{self.pipeline}.pipeline")
+        with quiet_brax():
+            return importlib.import_module(f"brax.{self.pipeline}.pipeline")
 
     def initial_state(self):
         system = load_system(self.pipeline)

@@ -26,7 +26,8 @@ class ProgressReporter:
         )
         self._progress = Progress(*columns, console=Console(stderr=True))
         self._progress.start()
-        self._bar = self._progress.add_task("run", total=run.config.iterations, size=0, l="-", loss="-")
+        self._bar = self._progress.add_task("run", total=run.config.iterations, completed=run.iteration,
+                                            size=0, l="-", loss="-")
 
     def report(self, record, run) -> None:
         if record.get("encoder_loss") is not None:

@@ -10,11 +10,16 @@ from aurora_core import rundir
 @dataclass
 class RunDirectoryReporter:
     """config.json at the start; a metrics line and the archive at every record; the
-    archive again at the end if the last record did not write it."""
+    archive again at the end if the last record did not write it. A resumed run first
+    drops the metrics lines past its checkpoint."""
 
     _saved_at: int | None = field(default=None, init=False)
 
     def start(self, run) -> None:
+        if run.resumed_from is not None:
+            # Lines written after the checkpoint, before the run stopped, come again.
+            rundir.keep_metrics_through(run.run_dir, run.resumed_from)
+            self._saved_at = None
         rundir.write_config(run.run_dir, run.description())
 
     def report(self, record, run) -> None:

@@ -11,7 +11,7 @@ from aurora_core import metrics, rundir
 @dataclass
 class TensorBoardReporter:
     """Scalars at every record under ``tb/``; each task's archive picture after every
-    encoder update and at the end."""
+    encoder update and at the end. A resumed run continues the same steps."""
 
     _writer: Any = field(default=None, init=False)
     _pictured_at: int | None = field(default=None, init=False)
@@ -19,7 +19,9 @@ class TensorBoardReporter:
     def start(self, run) -> None:
         from tensorboardX import SummaryWriter
 
-        self._writer = SummaryWriter(str(run.run_dir / rundir.TENSORBOARD))
+        # A resumed run purges the steps past its checkpoint that the stopped run wrote.
+        purge_step = None if run.resumed_from is None else run.resumed_from + 1
+        self._writer = SummaryWriter(str(run.run_dir / rundir.TENSORBOARD), purge_step=purge_step)
 
     def report(self, record, run) -> None:
         for name, value in record.items():
@@ -27,6 +29,8 @@ class TensorBoardReporter:
                 self._writer.add_scalar(name, value, record["iteration"])
         if "encoder_loss" in record:
             self._pictures(run)
+        # On disk before the runner's checkpoint, so a kill loses no step a resume skips.
+        self._writer.flush()
 
     def finish(self, run, interrupted: bool) -> None:
         if self._writer is None:

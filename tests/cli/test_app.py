@@ -134,3 +134,14 @@ def test_run_help_has_one_flag_per_kind():
     for kind in KINDS:
         assert f"--{kind.key}" in result.output
     assert "-o" in result.output
+
+
+def test_run_help_shows_every_default():
+    import re
+
+    boxed = runner.invoke(app, ["run", "--help"], env={"COLUMNS": "200"}).output
+    output = " ".join(re.sub(r"[│╭╮╰╯─]", " ", boxed).split())
+    for default in ("default brax", "default roll", "default ae", "100 quick, 15,000 paper", "64 quick",
+                    "1,000 quick", "(default 10)", "(default 0)", "(default 50)",
+                    "default run-directory,tensorboard,progress", "runs/<date>-<time>-<task>-<descriptor>"):
+        assert default in output, default

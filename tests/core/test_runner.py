@@ -48,7 +48,7 @@ def test_run_directory_holds_the_contract(tiny_ae_run):
 def test_refuses_to_overwrite_a_directory(tiny_ae_run):
     from aurora_core.errors import ConfigError
 
-    with pytest.raises(ConfigError, match="already exists"):
+    with pytest.raises(ConfigError, match="already holds a run; continue it with `aurora run --resume"):
         rundir.prepare_run_directory(tiny_ae_run.run_dir)
     json.loads((tiny_ae_run.run_dir / "config.json").read_text())
 
@@ -150,7 +150,8 @@ def test_a_third_party_reporter_registered_through_the_hook_gets_every_record(tm
                                                                "reporters": ("recorder",)}})
     run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
     assert recorder.calls == [("start", 0), ("report", 0), ("report", 5), ("report", 10), ("finish", 10, False)]
-    assert list(tmp_path.iterdir()) == []  # no run-directory reporter, no files
+    # No run-directory reporter: no files but the runner's own checkpoint.
+    assert [p.name for p in tmp_path.iterdir()] == ["checkpoint.msgpack"]
 
 
 def test_reporters_finish_when_the_run_is_interrupted(tmp_path):
@@ -169,3 +170,34 @@ def test_reporters_finish_when_the_run_is_interrupted(tmp_path):
         run(config, assemble(config, registry), tmp_path, reporters)
     assert recorder.calls[-1] == ("finish", 5, True)
     assert len(rundir.read_archive(tmp_path)["fitness"]) > 0  # the run directory saved on finish
+
+
+def test_a_component_raising_mid_run_is_named_with_its_plugin(tmp_path):
+    from aurora_core.errors import ComponentFailure
+    from aurora_plugins.encoders.conv_ae import ConvAutoEncoder
+
+    @dataclass(frozen=True)
+    class ExplodingEncoder(ConvAutoEncoder):
+        def train(self, state, observations, valid, key):
+            raise RuntimeError("out of GPU memory")
+
+    registry = load_registry([("exploding-plugin", throwaway("encoder", "exploding", ExplodingEncoder))])
+    config = resolve_config(None, MUJOCO_TINY, {"iterations": 12, "components": {
+        "encoder": "exploding", "reporters": ("run-directory",)}})
+    with pytest.raises(ComponentFailure, match=r"during encoder training at iteration 10, in encoder "
+                                               r"'exploding' \(exploding-plugin\): RuntimeError: out of GPU memory"):
+        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
+    assert rundir.read_metrics(tmp_path)[-1]["iteration"] == 5  # what ran before it is kept
+
+
+def test_a_reporter_raising_is_named(tmp_path):
+    from aurora_core.errors import ComponentFailure
+
+    class Broken(RecordingReporter):
+        def report(self, record, run):
+            raise OSError("disk full")
+
+    registry = load_registry([("broken-plugin", throwaway("reporter", "broken", Broken))])
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("broken",)}})
+    with pytest.raises(ComponentFailure, match=r"reporter Broken \(.*test_runner\) failed in report: OSError: disk full"):
+        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))

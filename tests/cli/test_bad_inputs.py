@@ -1,0 +1,68 @@
+"""Every bad input: exit code 2, one message naming the bad value (and the valid
+choices where there are some), no traceback, and the output directory untouched."""
+
+import pytest
+from typer.testing import CliRunner
+
+from aurora_cli.app import app
+
+runner = CliRunner()
+
+
+@pytest.fixture
+def files(tmp_path):
+    (tmp_path / "broken.toml").write_text("iterations = [1,")
+    (tmp_path / "typo.toml").write_text("iteratons = 5\n")
+    (tmp_path / "section.toml").write_text("[options.encodr]\nlatent_dim = 3\n")
+    (tmp_path / "plain").mkdir()
+    return tmp_path
+
+
+CASES = [
+    (["--iterations", "0"], "iterations must be a positive integer, got 0"),
+    (["--batch-size", "-3"], "batch_size must be a positive integer, got -3"),
+    (["--checkpoint-every", "0"], "checkpoint_every must be a positive integer, got 0"),
+    (["--target-size", "1"], "target_size must be an integer of at least 2, got 1"),
+    (["--iterations", "40000000", "--batch-size", "128"], "more than the counter holds"),
+    (["--seed", "abc"], "Invalid value for '--seed'"),
+    (["--preset", "huge"], "unknown preset 'huge'; valid presets: quick, paper"),
+    (["--preset", "papr"], "did you mean 'paper'"),
+    (["--task", "nope"], "unknown task 'nope'; installed tasks: forw,"),
+    (["--sim", "bullet"], "unknown simulator 'bullet'"),
+    (["--descriptor", "aee"], "unknown descriptor 'aee' (did you mean 'ae'?)"),
+    (["--reporters", "run-directory,tensorbord"], "unknown reporter 'tensorbord' (did you mean 'tensorboard'?)"),
+    (["-o", "encoder.latent_dimm=7"], "unknown option encoder.latent_dimm (did you mean 'latent_dim'?)"),
+    (["-o", "encoder.max_epochs=many"], "option encoder.max_epochs of encoder 'conv-ae'"),
+    (["-o", "latent_dim"], "-o 'latent_dim' must look like KIND.OPTION=VALUE"),
+    (["-o", "descriptor.task=nav"], "option 'task' is supplied by the run"),
+    (["--latent-dim", "5", "-o", "encoder.latent_dim=7"], "give one of them"),
+    (["--config", "{tmp}/absent.toml"], "absent.toml"),
+    (["--config", "{tmp}/broken.toml"], "broken.toml' is not valid TOML"),
+    (["--config", "{tmp}/typo.toml"], "unknown key 'iteratons'"),
+    (["--config", "{tmp}/typo.toml"], "did you mean 'iterations'"),
+    (["--config", "{tmp}/section.toml"], "unknown options section 'encodr'"),
+    (["--resume", "{tmp}/plain"], "plain' has no checkpoint.msgpack, so it cannot be resumed"),
+    (["--resume", "{tmp}/absent-run"], "absent-run' has no checkpoint.msgpack"),
+]
+
+
+@pytest.mark.parametrize("args, says", CASES, ids=[" ".join(a)[:40] for a, _ in CASES])
+def test_a_bad_input_exits_2_naming_it_and_writes_nothing(files, args, says):
+    out = files / "out"
+    args = [a.replace("{tmp}", str(files)) for a in args]
+    before = sorted(p.name for p in files.iterdir())
+    result = runner.invoke(app, ["run", *args, "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert says in " ".join(result.output.split()), result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()
+    assert sorted(p.name for p in files.iterdir()) == before
+
+
+def test_an_existing_directory_is_never_overwritten(files):
+    taken = files / "taken"
+    taken.mkdir()
+    (taken / "archive.npz").write_text("precious")
+    result = runner.invoke(app, ["run", "--sim", "mujoco", "--out", str(taken)])
+    assert result.exit_code == 2 and "already exists and is not empty" in result.output
+    assert (taken / "archive.npz").read_text() == "precious"

@@ -1,0 +1,140 @@
+"""Checkpoint and resume through the console script: killed runs, resumed, end exactly
+as an uninterrupted run; and a resume that would contradict the run is refused."""
+
+import hashlib
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from aurora_core import rundir
+
+TINY = ["--sim", "mujoco", "--descriptor", "ae", "--iterations", "24", "--batch-size", "8",
+        "--target-size", "20", "--checkpoint-every", "2", "-o", "sim.episode_steps=10",
+        "-o", "encoder.max_epochs=2"]
+LOG_EVERY_2 = "log_every = 2\n"
+
+
+def aurora(*args, **kwargs):
+    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args], capture_output=True,
+                          text=True, timeout=600, **kwargs)
+
+
+def start(*args):
+    return subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *args],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def logged_iterations(run_dir):
+    return [r["iteration"] for r in rundir.read_metrics(run_dir)] if (run_dir / "metrics.jsonl").exists() else []
+
+
+def kill_after(process, run_dir, iteration):
+    """SIGKILL ``process`` once metrics.jsonl has reached ``iteration``."""
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and not any(i >= iteration for i in logged_iterations(run_dir)):
+        if process.poll() is not None:
+            pytest.fail(f"the run ended before iteration {iteration}: {process.stderr.read()[-2000:]}")
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait(timeout=60)
+
+
+@pytest.fixture(scope="module")
+def config_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("resume") / "log2.toml"
+    path.write_text(LOG_EVERY_2)
+    return path
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory, config_file):
+    out = tmp_path_factory.mktemp("resume") / "whole"
+    result = aurora("run", "--config", str(config_file), *TINY, "--out", str(out))
+    assert result.returncode == 0, result.stderr[-3000:]
+    return out
+
+
+@pytest.mark.slow
+def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted, config_file, tmp_path):
+    out = tmp_path / "killed"
+    kill_after(start("run", "--config", str(config_file), *TINY, "--out", str(out)), out, 4)
+    # A kill during a checkpoint write leaves its temporary file half written; the
+    # resume must ignore it and use the last whole checkpoint.
+    (out / ".checkpoint.msgpack.partial").write_bytes(b"half a checkpoint")
+    for iteration in (12, 18):  # after the encoder update at iteration 10, then later
+        kill_after(start("run", "--resume", str(out)), out, iteration)
+    result = aurora("run", "--resume", str(out))
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "resuming" in result.stderr
+
+    whole, resumed = rundir.read_archive(uninterrupted), rundir.read_archive(out)
+    assert whole.keys() == resumed.keys()
+    for name in whole:
+        np.testing.assert_array_equal(whole[name], resumed[name], err_msg=name)
+    assert logged_iterations(out) == logged_iterations(uninterrupted) == [0] + list(range(2, 25, 2))
+    for a, b in zip(rundir.read_metrics(uninterrupted), rundir.read_metrics(out)):
+        assert {k: v for k, v in a.items() if k not in ("elapsed_s", "evals_per_s")} == \
+               {k: v for k, v in b.items() if k not in ("elapsed_s", "evals_per_s")}
+
+
+@pytest.mark.slow
+def test_a_finished_run_extends_with_more_iterations(uninterrupted, tmp_path):
+    import shutil
+
+    out = tmp_path / "extended"
+    shutil.copytree(uninterrupted, out)
+    done = aurora("run", "--resume", str(out))
+    assert done.returncode == 0 and "complete at 24 iterations" in done.stderr + done.stdout
+    result = aurora("run", "--resume", str(out), "--iterations", "28")
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert logged_iterations(out)[-3:] == [24, 26, 28]
+    assert rundir.read_config(out)["iterations"] == 28
+
+
+def tree_digest(directory):
+    digest = hashlib.sha256()
+    for path in sorted(p for p in directory.rglob("*") if p.is_file()):
+        digest.update(path.name.encode() + path.read_bytes())
+    return digest.hexdigest()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("flags, says", [
+    (["--seed", "5"], "--seed 5 contradicts the resumed run's seed 0"),
+    (["--iterations", "10"], "--iterations 10 is below the run's 24"),
+    (["--task", "nav"], "--task 'nav' contradicts the resumed run's task 'roll'"),
+    (["-o", "encoder.max_epochs=9"], "-o encoder.max_epochs=9 contradicts"),
+    (["--config", "x.toml"], "give either --resume or --config"),
+])
+def test_a_resume_that_contradicts_the_run_is_refused_and_touches_nothing(uninterrupted, flags, says):
+    before = tree_digest(uninterrupted)
+    result = aurora("run", "--resume", str(uninterrupted), *flags)
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert says in result.stderr and "Traceback" not in result.stderr
+    assert tree_digest(uninterrupted) == before
+
+
+@pytest.mark.slow
+def test_a_damaged_checkpoint_or_archive_is_a_clear_error(uninterrupted, tmp_path):
+    import shutil
+
+    out = tmp_path / "damaged"
+    shutil.copytree(uninterrupted, out)
+    path = out / "checkpoint.msgpack"
+    path.write_bytes(path.read_bytes()[:1000])
+    result = aurora("run", "--resume", str(out))
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert "checkpoint.msgpack' is corrupt or truncated" in result.stderr
+    (out / "archive.npz").write_bytes(b"not a zip")
+    shown = aurora("show", str(out), "--out", str(tmp_path / "page.html"))
+    assert shown.returncode == 2 and "archive.npz' is corrupt or truncated" in shown.stderr
+    shutil.copy(uninterrupted / "archive.npz", out / "archive.npz")
+    (out / "config.json").write_text("{ half")
+    shown = aurora("show", str(out), "--out", str(tmp_path / "page.html"))
+    assert shown.returncode == 2 and "config.json' is corrupt or truncated" in shown.stderr
+    fresh = aurora("run", "--out", str(out))
+    assert fresh.returncode == 2 and "aurora run --resume" in fresh.stderr
