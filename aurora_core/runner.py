@@ -14,7 +14,7 @@ resumed from it continues exactly where it stopped (docs/resume.md).
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -122,7 +122,8 @@ def _record(run: Run, chunk_metrics: dict[str, int], extra: dict[str, Any]) -> d
 
 def _owner(assembly: Assembly, key: str) -> str:
     entry = assembly.provenance[key]
-    return f"{key} {entry['name']!r} ({entry['distribution'] or entry['plugin']})"
+    shipped = f" ({entry['distribution']} {entry['version']})" if entry["distribution"] else ""
+    return f"{key} {entry['name']!r} from plugin {entry['plugin']!r}{shipped}"
 
 
 def _components(assembly: Assembly) -> str:
@@ -136,9 +137,11 @@ def run(
     reporters: Sequence[Reporter],
     watchdog: Watchdog | None = None,
     resume: dict[str, Any] | None = None,
+    stop_requested: Callable[[], bool] = lambda: False,
 ) -> Run:
     """Run to ``config.iterations``, reporting as it goes, from the start or from a
-    loaded checkpoint (``resume``). Reporters always get ``finish``, with
+    loaded checkpoint (``resume``). ``stop_requested`` is asked after every chunk; True
+    stops the run there as an interrupt. Reporters always get ``finish``, with
     ``interrupted`` True when the run was stopped or failed."""
     engine = Engine(assembly, config.batch_size, chunk_length(config.log_every))
     current = Run(config, assembly, engine, run_dir)
@@ -221,6 +224,8 @@ def run(
                 current.pending[name] += int(np.asarray(values).sum())
             if iteration % config.log_every == 0 or extra or iteration == config.iterations:
                 report(extra)
+            if stop_requested() and current.iteration < config.iterations:
+                raise KeyboardInterrupt
         interrupted = False
     finally:
         if current.state is not None:

@@ -14,8 +14,25 @@ from aurora_core.registry import Registry
 from aurora_core.runner import run
 
 
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt
+class StopOnSignal:
+    """The first SIGTERM or Ctrl-C asks the run to stop at the end of its current chunk
+    of iterations, where the state is consistent and a checkpoint is written. A signal
+    raised as an exception could land inside a JAX callback and be swallowed there.
+    A second one stops at once."""
+
+    def __init__(self, console):
+        self.console, self.requested = console, False
+        for number in (signal.SIGTERM, signal.SIGINT):
+            signal.signal(number, self._handle)
+
+    def _handle(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+        self.console.print("stopping after the current iterations (again to stop at once)")
+
+    def __call__(self) -> bool:
+        return self.requested
 
 
 def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | None = None) -> None:
@@ -41,10 +58,9 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
             console.print(f"{run_dir} is complete at {done} iterations; extend it with --iterations N")
             return
         console.print(f"resuming {run_dir} at iteration {done} of {config.iterations}", highlight=False)
-    # SIGTERM (a scheduler's kill) unwinds like Ctrl-C, so the reporters finish first.
-    signal.signal(signal.SIGTERM, _interrupt)
+    stop = StopOnSignal(console)
     try:
-        run(config, assembly, run_dir, reporters, resume=checkpoint)
+        run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop)
     except KeyboardInterrupt:
         console.print(
             f"interrupted: the archive so far is saved in {run_dir}; continue with "

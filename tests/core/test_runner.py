@@ -185,7 +185,7 @@ def test_a_component_raising_mid_run_is_named_with_its_plugin(tmp_path):
     config = resolve_config(None, MUJOCO_TINY, {"iterations": 12, "components": {
         "encoder": "exploding", "reporters": ("run-directory",)}})
     with pytest.raises(ComponentFailure, match=r"during encoder training at iteration 10, in encoder "
-                                               r"'exploding' \(exploding-plugin\): RuntimeError: out of GPU memory"):
+                                               r"'exploding' from plugin 'exploding-plugin': RuntimeError: out of GPU memory"):
         run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
     assert rundir.read_metrics(tmp_path)[-1]["iteration"] == 5  # what ran before it is kept
 
@@ -201,3 +201,20 @@ def test_a_reporter_raising_is_named(tmp_path):
     config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("broken",)}})
     with pytest.raises(ComponentFailure, match=r"reporter Broken \(.*test_runner\) failed in report: OSError: disk full"):
         run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
+
+
+def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tmp_path):
+    from aurora_core import checkpoint
+
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("run-directory",)}})
+    asked = []
+
+    def stop_after_the_first_chunk():
+        asked.append(True)
+        return True
+
+    with pytest.raises(KeyboardInterrupt):
+        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry),
+            stop_requested=stop_after_the_first_chunk)
+    assert len(asked) == 1
+    assert int(checkpoint.load(tmp_path)["state"]["iteration"]) == 5  # chunks of gcd(5, 10) = 5
