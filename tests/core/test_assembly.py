@@ -1,11 +1,12 @@
 """Assembly: every component checked against its contract before compiling, with
 throwaway plugins registered beside the built-ins."""
 
+import sys
 from dataclasses import dataclass
-from typing import ClassVar
+from pathlib import Path
 from types import SimpleNamespace
+from typing import ClassVar
 
-import jax.numpy as jnp
 import pytest
 
 from aurora_core import hookimpl
@@ -14,19 +15,12 @@ from aurora_core.config import resolve_config
 from aurora_core.errors import ConfigError, ContractError, DuplicateComponentError
 from aurora_core.registry import load_registry
 
+# The installable fixture's flawed components, used here in-process, without installing.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "data" / "flawed-plugins"))
+from aurora_flawed_plugins.narrow_encoder import NarrowEncoder  # noqa: E402
+from aurora_flawed_plugins.wide_task import WideTask  # noqa: E402
+
 TINY = {"batch_size": 8, "components": {"sim": "mujoco"}, "options": {"sim": {"episode_steps": 10}}}
-
-
-@dataclass(frozen=True)
-class WideTask:
-    name: str = "wide"
-    needs: ClassVar[tuple] = ("torso_position",)
-    descriptor_low: tuple = (-1.0, -1.0)
-    descriptor_high: tuple = (1.0, 1.0)
-    grid_shape: tuple = (10, 10)
-
-    def evaluate(self, rollout):
-        return jnp.zeros(rollout.valid.shape), rollout.extras["torso_position"][:, -1, :3]
 
 
 @dataclass(frozen=True)
@@ -35,20 +29,6 @@ class CrashingTask(WideTask):
 
     def evaluate(self, rollout):
         return rollout.valid.sum(), rollout.no_such_field
-
-
-@dataclass(frozen=True)
-class NarrowEncoder:
-    latent_dim: int = 10
-
-    def init(self, key, observation_shape):
-        return None
-
-    def train(self, state, observations, valid, key):
-        return state, 0.0
-
-    def encode(self, state, observations):
-        return observations.mean(1)[:, :3]
 
 
 def plugin(kind, name, factory):
