@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import inspect
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -24,6 +25,15 @@ app = typer.Typer(
 )
 plugins_app = typer.Typer(help="Inspect the installed plugins.", no_args_is_help=True)
 app.add_typer(plugins_app, name="plugins")
+
+
+def quiet_xla() -> None:
+    """Hide XLA's C++ log lines unless the user asked for them. Loading a program from
+    the persistent compilation cache logs "Assume version compatibility" and, per
+    program, an "E"-level line about CPU feature flags (+prefer-no-gather), which are
+    harmless on the machine that compiled them but read as errors. Must run before jax
+    is imported: XLA reads the level once."""
+    os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
 
 
 def fail(message: str) -> None:
@@ -131,6 +141,7 @@ def run(
 ) -> None:
     """Run AURORA (or a baseline) with components chosen by name (PLUGIN:NAME picks one
     of two providers)."""
+    quiet_xla()
     from aurora_core.config import parse_option_assignments, read_config_file, resolve_config
 
     registry = _load_registry()
@@ -176,6 +187,7 @@ def show(
     task: Annotated[Name, typer.Option(help="Task whose fitness --best uses (default: the run's).")] = None,
 ) -> None:
     """Render one policy's episode to an interactive HTML viewer (brax.io.html)."""
+    quiet_xla()
     from aurora_core.show import choose_genotype, render_policy
 
     try:

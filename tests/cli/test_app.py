@@ -145,3 +145,23 @@ def test_run_help_shows_every_default():
                     "1,000 quick", "(default 10)", "(default 0)", "(default 50)",
                     "default run-directory,tensorboard,progress", "runs/<date>-<time>-<task>-<descriptor>"):
         assert default in output, default
+
+
+def test_run_hides_xla_log_lines_before_jax_starts_unless_asked_for():
+    """Programs loaded from the compilation cache make XLA log harmless "E" lines; a run
+    sets TF_CPP_MIN_LOG_LEVEL before jax is imported, and keeps a level the user set."""
+    probe = (
+        "import os, sys\n"
+        "from aurora_cli.app import main\n"
+        "sys.argv = ['aurora', 'run', '--preset', 'huge']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print('LEVEL:' + os.environ.get('TF_CPP_MIN_LOG_LEVEL', ''), 'jax' in sys.modules)\n"
+    )
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "TF_CPP_MIN_LOG_LEVEL"}
+    quiet = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, env=env)
+    assert "LEVEL:3 False" in quiet.stdout
+    chatty = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
+                            env={**env, "TF_CPP_MIN_LOG_LEVEL": "0"})
+    assert "LEVEL:0" in chatty.stdout

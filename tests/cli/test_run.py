@@ -52,7 +52,7 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, sim,
     assert "archive of" in result.stderr
     # Third-party noise is routed to the debug log, not the terminal.
     for noise in ("Failed to import warp", "Failed to import mujoco_warp", "not actively being maintained",
-                  "Warning", "warn("):
+                  "Warning", "warn(", "pjrt_executable.cc", "cpu_aot_loader.cc"):
         assert noise not in result.stdout + result.stderr, noise
     archive = rundir.read_archive(out)
     expected_dimension = {"ae": 10, "mes": 18, "hc": {"nav": 2, "forw": 6, "roll": 2}[task]}[descriptor]
