@@ -28,12 +28,15 @@ app.add_typer(plugins_app, name="plugins")
 
 
 def quiet_xla() -> None:
-    """Hide XLA's C++ log lines unless the user asked for them. Loading a program from
+    """Hide XLA's C++ log lines unless AURORA_XLA_LOGS is set. Loading a program from
     the persistent compilation cache logs "Assume version compatibility" and, per
     program, an "E"-level line about CPU feature flags (+prefer-no-gather), which are
     harmless on the machine that compiled them but read as errors. Must run before jax
-    is imported: XLA reads the level once."""
-    os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
+    is imported: XLA reads the level once. The level is set, not defaulted, because
+    any parent process that imported jax (a test runner, a sweep) exported jax's
+    own default of 1."""
+    if not os.environ.get("AURORA_XLA_LOGS"):
+        os.environ["TF_CPP_MIN_LOG_LEVEL"] = "3"
 
 
 def fail(message: str) -> None:

@@ -149,7 +149,8 @@ def test_run_help_shows_every_default():
 
 def test_run_hides_xla_log_lines_before_jax_starts_unless_asked_for():
     """Programs loaded from the compilation cache make XLA log harmless "E" lines; a run
-    sets TF_CPP_MIN_LOG_LEVEL before jax is imported, and keeps a level the user set."""
+    sets TF_CPP_MIN_LOG_LEVEL=3 before jax is imported, over the 1 that a parent
+    process importing jax exports, unless AURORA_XLA_LOGS asks for the lines."""
     probe = (
         "import os, sys\n"
         "from aurora_cli.app import main\n"
@@ -159,9 +160,11 @@ def test_run_hides_xla_log_lines_before_jax_starts_unless_asked_for():
     )
     import os
 
-    env = {k: v for k, v in os.environ.items() if k != "TF_CPP_MIN_LOG_LEVEL"}
-    quiet = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, env=env)
-    assert "LEVEL:3 False" in quiet.stdout
+    env = {k: v for k, v in os.environ.items() if k not in ("TF_CPP_MIN_LOG_LEVEL", "AURORA_XLA_LOGS")}
+    for inherited in ({}, {"TF_CPP_MIN_LOG_LEVEL": "1"}):
+        quiet = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
+                               env={**env, **inherited})
+        assert "LEVEL:3 False" in quiet.stdout
     chatty = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
-                            env={**env, "TF_CPP_MIN_LOG_LEVEL": "0"})
+                            env={**env, "TF_CPP_MIN_LOG_LEVEL": "0", "AURORA_XLA_LOGS": "1"})
     assert "LEVEL:0" in chatty.stdout
