@@ -31,11 +31,6 @@ from aurora_core.protocols import (
 from aurora_core.registry import ComponentEntry, Registry
 
 
-def owner(entry: ComponentEntry) -> str:
-    """How errors name a component: ``task 'roll' from plugin 'tasks' (aurora-qd 0.1.0)``."""
-    return f"{entry.kind} {entry.name!r} from {entry.provider}"
-
-
 def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
     """The registry entry of every component ``config`` names, by config key (a list of
     entries for a kind a run uses several of); raises for an unknown name (listing the
@@ -63,9 +58,11 @@ class Assembly:
     container: Container
     selector: Selector
     variation: Variation
-    # Who provided each component (config.json), and the installed tasks left out, with
-    # why. Not part of the computation, so not part of the hash.
+    # Who provided each component (config.json), how errors name each (by config key),
+    # and the installed tasks left out, with why. Not part of the computation, so not
+    # part of the hash.
     provenance: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    owners: Mapping[str, str] = field(default_factory=dict, compare=False)
     skipped: tuple[str, ...] = field(default=(), compare=False)
 
 
@@ -73,12 +70,12 @@ def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[st
     """``entry``'s component, built with checked options (and the part of the run's
     ``context`` its factory takes), and checked against its protocol."""
     kind = BY_NAME[entry.kind]
-    with contracts.blamed_on(owner(entry), "to import its factory"):
+    with contracts.blamed_on(entry.owner, "to import its factory"):
         factory = entry.resolve_factory()
-    checked = checked_options(factory, kind, owner(entry), dict(options))
-    with contracts.blamed_on(owner(entry), "to build"):
+    checked = checked_options(factory, kind, entry.owner, dict(options))
+    with contracts.blamed_on(entry.owner, "to build"):
         component = factory(**checked, **accepted_context(factory, dict(context)))
-    contracts.check_members(component, entry.kind, owner(entry))
+    contracts.check_members(component, entry.kind, entry.owner)
     return component
 
 
@@ -119,11 +116,11 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
             entry = providers[0]
         try:
             task = build(entry, config.component_options("task") if entry is run_task else {})
-            contracts.check_task_declaration(task, name, owner(entry))
+            contracts.check_task_declaration(task, name, entry.owner)
             missing = [extra for extra in task.needs if extra not in simulator.extras]
             if missing and entry is run_task:
                 raise ContractError(
-                    f"{owner(entry)} needs the rollout extras {', '.join(missing)}, which the "
+                    f"{entry.owner} needs the rollout extras {', '.join(missing)}, which the "
                     f"simulator does not record; it records: {', '.join(simulator.extras) or 'none'}"
                 )
         except AuroraError as error:
@@ -134,14 +131,14 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
         if missing:
             continue  # a task for another simulator: not an error, not evaluated
         tasks.append(task)
-        owners[name] = owner(entry)
+        owners[name] = entry.owner
     return tasks, owners, skipped
 
 
 def assemble(config: RunConfig, registry: Registry) -> Assembly:
     """Create every component of ``config``, check each one and how they fit together."""
     entries = chosen_entries(config, registry)
-    owners = {key: owner(entry) for key, entry in entries.items() if not BY_KEY[key].multiple}
+    owners = {key: entry.owner for key, entry in entries.items() if not BY_KEY[key].multiple}
 
     def create(key: str, **context: Any) -> Any:
         return build(entries[key], config.component_options(key), context)
@@ -168,6 +165,8 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         "descriptor", task=task, encoder=encoder, observation_shape=simulator.observation_shape,
     )
     target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
+    if descriptor.encoder is None:
+        del owners["encoder"]  # the descriptor uses no encoder
     assembly = Assembly(
         simulator=simulator,
         controller=controller,
@@ -178,8 +177,9 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         container=create("container", target_size=target_size),
         selector=create("selector"),
         variation=create("variation"),
+        owners=owners,
     )
-    failures = contracts.trace_evaluation(assembly, owners, config.batch_size, task_owners)
+    failures = contracts.trace_evaluation(assembly, config.batch_size, task_owners)
     provenance = {
         kind.key: [_provenance(e) for e in entries[kind.key]] if kind.multiple else _provenance(entries[kind.key])
         for kind in KINDS

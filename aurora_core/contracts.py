@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import contextlib
 import inspect
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 from aurora_core import protocols
-from aurora_core.errors import AuroraError, ContractError
+from aurora_core.errors import ContractError, blamed
 from aurora_core.kinds import BY_NAME
 
 def protocol_members(protocol: type) -> list[str]:
@@ -73,16 +73,9 @@ def check_task_declaration(task: Any, registered_name: str, owner: str) -> None:
         raise ContractError(f"{owner}: every descriptor_low must be below its descriptor_high, got {low} and {high}")
 
 
-@contextlib.contextmanager
-def blamed_on(owner: str, doing: str) -> Iterator[None]:
+def blamed_on(owner: str, doing: str) -> contextlib.AbstractContextManager[None]:
     """Turn any error raised by a plugin's code into one line that names the plugin."""
-    try:
-        yield
-    except AuroraError:
-        raise
-    except Exception as error:
-        first_line = (str(error).strip().splitlines() or [""])[0][:300]
-        raise ContractError(f"{owner} failed {doing}: {type(error).__name__}: {first_line}") from None
+    return blamed(f"{owner} failed {doing}", ContractError)
 
 
 def expect_shape(value: Any, shape: tuple[int, ...], owner: str, what: str, why: str = "") -> None:
@@ -136,7 +129,7 @@ def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: i
         expect_shape(rollout.extras[name], (batch, *shape), owner, f"the extra {name!r}")
 
 
-def trace_evaluation(assembly: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
+def trace_evaluation(assembly: Any, batch: int, task_owners: Mapping[str, str]):
     """Trace one iteration of ``assembly`` with ``jax.eval_shape`` and check every shape.
 
     Returns the error of each task other than the run's whose traced output does not
@@ -147,7 +140,7 @@ def trace_evaluation(assembly: Any, owners: Mapping[str, str], batch: int, task_
 
     from aurora_core.records import Evaluation
 
-    a = assembly
+    a, owners = assembly, assembly.owners
     genotype_size = a.controller.genotype_size
     key = jax.ShapeDtypeStruct((2,), jnp.uint32)
     genotypes = jax.ShapeDtypeStruct((batch, genotype_size), jnp.float32)

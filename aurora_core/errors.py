@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import difflib
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 
 
 class AuroraError(Exception):
@@ -26,6 +27,19 @@ def did_you_mean(given: str, choices: Iterable[str]) -> str:
     """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing."""
     close = difflib.get_close_matches(given, list(choices), n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+@contextlib.contextmanager
+def blamed(prefix: str, error_type: type[AuroraError]) -> Iterator[None]:
+    """Turn any error that is not already an AuroraError into ``error_type`` with one
+    line, ``prefix: Type: first line of the message``; the original is its cause."""
+    try:
+        yield
+    except AuroraError:
+        raise
+    except Exception as error:
+        first_line = (str(error).strip().splitlines() or [""])[0][:300]
+        raise error_type(f"{prefix}: {type(error).__name__}: {first_line}") from error
 
 
 class UnknownComponentError(AuroraError):

@@ -49,6 +49,11 @@ class ComponentEntry:
     summary: str
     provider: Provider
 
+    @property
+    def owner(self) -> str:
+        """How errors name it: ``task 'roll' from plugin 'tasks' (aurora-qd 0.1.0)``."""
+        return f"{self.kind} {self.name!r} from {self.provider}"
+
     def resolve_factory(self) -> Factory:
         if callable(self.factory):
             return self.factory

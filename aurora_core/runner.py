@@ -26,7 +26,7 @@ from aurora_core import checkpoint, metrics
 from aurora_core.assembly import Assembly
 from aurora_core.config import RunConfig
 from aurora_core.engine import Engine, RunState, chunk_length
-from aurora_core.errors import AuroraError, ComponentFailure
+from aurora_core.errors import ComponentFailure, blamed
 from aurora_core.protocols import Reporter, SizeControlled
 from aurora_core.records import Population
 from aurora_core.schedule import encoder_update_iterations
@@ -120,16 +120,6 @@ def _record(run: Run, chunk_metrics: dict[str, int], extra: dict[str, Any]) -> d
     return record
 
 
-def _owner(assembly: Assembly, key: str) -> str:
-    entry = assembly.provenance[key]
-    shipped = f" ({entry['distribution']} {entry['version']})" if entry["distribution"] else ""
-    return f"{key} {entry['name']!r} from plugin {entry['plugin']!r}{shipped}"
-
-
-def _components(assembly: Assembly) -> str:
-    return ", ".join(_owner(assembly, key) for key, entry in assembly.provenance.items() if isinstance(entry, dict))
-
-
 def run(
     config: RunConfig,
     assembly: Assembly,
@@ -152,27 +142,13 @@ def run(
 
     def wait(what, owner, function, *args):
         """``function(*args)``, watched; a failure is blamed on ``owner``."""
-        with watchdog.waiting(what):
-            try:
-                return jax.block_until_ready(function(*args))
-            except (AuroraError, KeyboardInterrupt):
-                raise
-            except Exception as error:
-                first_line = (str(error).strip().splitlines() or [""])[0][:300]
-                raise ComponentFailure(
-                    f"the run failed during {what}, in {owner}: {type(error).__name__}: {first_line}"
-                ) from error
+        with watchdog.waiting(what), blamed(f"the run failed during {what}, in {owner}", ComponentFailure):
+            return jax.block_until_ready(function(*args))
 
     def blame(reporter, what, method, *args):
-        try:
+        prefix = f"reporter {type(reporter).__name__} ({type(reporter).__module__}) failed in {what}"
+        with blamed(prefix, ComponentFailure):
             method(*args)
-        except (AuroraError, KeyboardInterrupt):
-            raise
-        except Exception as error:
-            raise ComponentFailure(
-                f"reporter {type(reporter).__name__} ({type(reporter).__module__}) failed in {what}: "
-                f"{type(error).__name__}: {error}"
-            ) from error
 
     def save_checkpoint():
         nonlocal checkpointed_at
@@ -188,7 +164,7 @@ def run(
         if current.iteration - checkpointed_at >= config.checkpoint_every:
             save_checkpoint()
 
-    every_component = f"one of the components ({_components(assembly)})"
+    every_component = f"one of the components ({', '.join(assembly.owners.values())})"
     interrupted = True
     try:
         if resume is None:
@@ -216,7 +192,7 @@ def run(
             iteration = int(state.iteration)
             if iteration in schedule:
                 state, extra = wait(
-                    f"encoder training at iteration {iteration}", _owner(assembly, "encoder"),
+                    f"encoder training at iteration {iteration}", assembly.owners["encoder"],
                     engine.update_encoder, state, iteration == min(schedule),
                 )
             current.state = state

@@ -76,7 +76,7 @@ def component_details(registry: Registry, kind_name: str, name: str) -> dict[str
     if kind is None:
         raise UnknownComponentError("component kind", kind_name, BY_NAME)
     entry = registry.get(kind.name, name)
-    with blamed_on(f"{kind.name} {entry.name!r} from {entry.provider}", "to import its factory"):
+    with blamed_on(entry.owner, "to import its factory"):
         factory = entry.resolve_factory()
     specs, open_ended = option_specs(factory, kind)
     return {
