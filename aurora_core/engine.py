@@ -110,10 +110,11 @@ class Engine:
     def step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
         a = self.assembly
         key, select_key, vary_key = jax.random.split(state.key, 3)
-        parents = a.selector.select(select_key, self.population(state), self.batch_size)
+        population = self.population(state)
+        parents = a.selector.select(select_key, population, self.batch_size)
         offspring = a.variation.vary(vary_key, parents)
         evaluation, fitness = self.evaluate(offspring, state.encoder)
-        descriptors = self.describe_offspring(evaluation, self.population(state))
+        descriptors = self.describe_offspring(evaluation, population)
         archive, info = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
         if self.size_controlled:
             archive = a.container.control_size(archive)
