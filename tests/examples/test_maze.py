@@ -25,6 +25,13 @@ def maze_installed(tmp_path_factory):
     pip("uninstall", "-y", "aurora-maze")
 
 
+def python_output(script):
+    """The stdout of ``script`` run by this environment's python, which must succeed."""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return result.stdout
+
+
 def aurora(*args):
     return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args],
                           capture_output=True, text=True, timeout=600)
@@ -66,9 +73,7 @@ def test_the_maze_components_pass_the_conformance_kit(maze_installed):
         "check_task(MazeTask(), rollout, 'maze')\n"
         "print('moved', float(abs(rollout.extras['position'][:, -1] - rollout.extras['position'][:, 0]).max()))\n"
     )
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert float(result.stdout.split()[-1]) > 1.0  # the robots go somewhere
+    assert float(python_output(script).split()[-1]) > 1.0  # the robots go somewhere
 
 
 @pytest.mark.slow
@@ -84,7 +89,7 @@ def test_a_hexapod_task_on_the_maze_is_refused_naming_the_missing_extras(maze_in
 
 
 @pytest.mark.slow
-def test_a_robot_driving_straight_stops_at_the_wall_with_its_bumpers_pressed(maze_installed):
+def test_a_robot_driving_straight_stops_one_radius_short_of_the_wall(maze_installed):
     script = (
         "import jax.numpy as jnp\n"
         "from aurora_maze.simulator import MazeSimulator\n"
@@ -96,9 +101,7 @@ def test_a_robot_driving_straight_stops_at_the_wall_with_its_bumpers_pressed(maz
         "x, y = rollout.extras['position'][0, -1]\n"
         "print(float(x), float(y), float(rollout.extras['heading'][0, -1]))\n"
     )
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
-    assert result.returncode == 0, result.stderr[-3000:]
-    x, y, heading = map(float, result.stdout.split())
+    x, y, heading = map(float, python_output(script).split())
     # From (20, 20) facing +x at 5 units a step: the east wall (x = 200) stops the centre
     # one radius (6) short of it, and nothing turned it.
     assert 189.0 <= x < 194.0 and y == 20.0 and heading == 0.0
