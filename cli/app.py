@@ -145,40 +145,105 @@ def run(
     """Run AURORA (or a baseline) with components chosen by name (PLUGIN:NAME picks one
     of two providers)."""
     quiet_xla()
-    from aurora_core.config import parse_option_assignments, read_config_file, resolve_config
-
     registry = _load_registry()
     try:
-        from aurora_core.kinds import BY_KEY
-
-        chosen = {
-            key: tuple(n.strip() for n in value.split(",") if n.strip()) if BY_KEY[key].multiple else value
-            for key, value in components.items() if value is not None
-        }
-        flags = dict(
-            iterations=iterations, batch_size=batch_size, target_size=target_size,
-            latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every,
-            out=None if out is None else str(out), components=chosen,
-            options=parse_option_assignments(option or []),
+        resolved, checkpoint = resolve_run(
+            registry, iterations=iterations, batch_size=batch_size, target_size=target_size,
+            latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, out=out,
+            resume=resume, config=config, preset=preset, option=option, **components,
         )
-        checkpoint = None
-        if resume is not None:
-            if config is not None:
-                raise AuroraError("give either --resume or --config: a resumed run keeps its own settings")
-            from aurora_core.checkpoint import resumed_config
-
-            resolved, checkpoint = resumed_config(resume, {**flags, "preset": preset})
-        else:
-            file_values = read_config_file(config) if config is not None else None
-            resolved = resolve_config(preset, file_values, flags)
-        from aurora_core.assembly import chosen_entries
-
-        chosen_entries(resolved, registry)
         from aurora_cli.running import run_from_terminal
 
         run_from_terminal(resolved, registry, checkpoint)
     except AuroraError as error:
         fail(str(error))
+
+
+def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, seed, checkpoint_every,
+                out, resume, config, preset, option, **components):
+    """The configuration of ``aurora run`` with these parameters, and the checkpoint it
+    resumes from (None for a new run); AuroraError for any bad value."""
+    from aurora_core.assembly import chosen_entries
+    from aurora_core.config import parse_option_assignments, read_config_file, resolve_config
+    from aurora_core.kinds import BY_KEY
+
+    chosen = {
+        key: tuple(n.strip() for n in value.split(",") if n.strip()) if BY_KEY[key].multiple else value
+        for key, value in components.items() if value is not None
+    }
+    flags = dict(
+        iterations=iterations, batch_size=batch_size, target_size=target_size,
+        latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every,
+        out=None if out is None else str(out), components=chosen,
+        options=parse_option_assignments(option or []),
+    )
+    checkpoint = None
+    if resume is not None:
+        if config is not None:
+            raise AuroraError("give either --resume or --config: a resumed run keeps its own settings")
+        from aurora_core.checkpoint import resumed_config
+
+        resolved, checkpoint = resumed_config(resume, {**flags, "preset": preset})
+    else:
+        file_values = read_config_file(config) if config is not None else None
+        resolved = resolve_config(preset, file_values, flags)
+    chosen_entries(resolved, registry)
+    return resolved, checkpoint
+
+
+def _comma_list(value: str) -> tuple[str, ...]:
+    return tuple(part.strip() for part in value.split(",") if part.strip())
+
+
+@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+def sweep(
+    context: typer.Context,
+    out: Annotated[Path, typer.Option(help="The sweep directory (docs/experiments.md).")],
+    tasks: Annotated[str, typer.Option(help="Tasks, comma-separated; each run optimises one.")] = "nav,forw,roll",
+    variants: Annotated[str, typer.Option(
+        help="Variants, comma-separated: aurora (AE descriptor), mes, hc (the run's task's hand-coded "
+             "BD), or any installed descriptor's name.")] = "aurora,mes,hc",
+    seeds: Annotated[int, typer.Option(help="Replications per (task, variant): seeds 0 to N-1.")] = 3,
+    executor: Annotated[str, typer.Option(help="local (this machine) or ray (a Ray cluster).")] = "local",
+    jobs: Annotated[int, typer.Option(help="Runs at once with --executor local.")] = 1,
+    address: Annotated[Optional[str], typer.Option(
+        help="The Ray cluster's address with --executor ray (default: start a local Ray instance).")] = None,
+    cpus_per_run: Annotated[float, typer.Option(help="CPUs Ray reserves for each run.")] = 1.0,
+) -> None:
+    """Run every task x variant x seed, each an `aurora run` with the options that follow
+    (any `aurora run` option except --task, --descriptor, --seed, --out and --resume).
+    Rerun the same command to continue a stopped sweep: finished runs are skipped,
+    stopped ones resumed."""
+    quiet_xla()
+    from aurora_core.sweep import SweepSpec
+
+    run_options = tuple(context.args)
+    try:
+        if seeds < 1:
+            raise AuroraError(f"--seeds must be at least 1, got {seeds}")
+        if executor not in ("local", "ray"):
+            raise AuroraError(f"unknown executor {executor!r}; valid executors: local, ray")
+        if executor == "local" and address is not None:
+            raise AuroraError("--address is for --executor ray")
+        spec = SweepSpec(_comma_list(tasks), _comma_list(variants), tuple(range(seeds)), run_options)
+        from aurora_cli.sweeping import sweep_from_terminal
+
+        sweep_from_terminal(spec, out, _load_registry(), executor, jobs=jobs, address=address,
+                            cpus_per_run=cpus_per_run)
+    except AuroraError as error:
+        fail(str(error))
+
+
+def resolve_run_arguments(registry, arguments: list[str]):
+    """``resolve_run`` for an ``aurora run`` command line."""
+    command = typer.main.get_command(app).commands["run"]
+    try:
+        context = command.make_context("aurora run", list(arguments))
+    except Exception as error:
+        if not hasattr(error, "format_message"):  # not a usage error of Typer's click
+            raise
+        raise AuroraError(f"{error.format_message()} (in `aurora run {' '.join(arguments)}`)") from None
+    return resolve_run(registry, **context.params)
 
 
 @app.command()

@@ -1,0 +1,304 @@
+"""Sweeps: every (task, variant, seed) of a study, each an ``aurora run`` of its own.
+
+The layout of a sweep directory (docs/experiments.md):
+
+    sweep.json              what the sweep is: tasks, variants, seeds, the run options
+    runs/<task>-<variant>-<seed>/   one run directory each (docs/run-directory.md)
+    logs/<task>-<variant>-<seed>.log   each run's terminal output, appended on resume
+    abandoned/              run directories stopped before their first checkpoint
+
+A run's state is read from its directory alone, so the same command picks a stopped
+sweep up: a run whose checkpoint holds all its iterations is skipped, one with an
+earlier checkpoint is resumed, and one stopped before any checkpoint starts again
+(its directory is moved to abandoned/, not deleted).
+
+Each run is a process of its own, which keeps JAX's state and memory per run. The
+executors only decide where those processes start: here (``LocalExecutor``) or as
+Ray tasks on a cluster (``RayExecutor``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from aurora_core import rundir
+from aurora_core.errors import ConfigError
+
+SPEC, RUNS, LOGS, ABANDONED, LOCK = "sweep.json", "runs", "logs", "abandoned", ".lock"
+# The paper's variants, by the descriptor each runs; any other variant is taken as a
+# descriptor's registered name, so a third-party descriptor joins a sweep as it is.
+VARIANT_DESCRIPTORS = {"aurora": "ae", "mes": "mes", "hc": "hc"}
+# The options a sweep sets for each run itself.
+OWNED_OPTIONS = ("--task", "--descriptor", "--seed", "--out", "--resume")
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """One run of a sweep."""
+
+    task: str
+    variant: str
+    seed: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.task.rpartition(':')[2]}-{self.variant.rpartition(':')[2]}-{self.seed}"
+
+    @property
+    def descriptor(self) -> str:
+        return VARIANT_DESCRIPTORS.get(self.variant, self.variant)
+
+    def arguments(self, run_options: Sequence[str]) -> list[str]:
+        """The ``aurora run`` arguments of a fresh start, without ``--out``."""
+        return ["--task", self.task, "--descriptor", self.descriptor, "--seed", str(self.seed), *run_options]
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """What a sweep runs: every task x variant x seed, each with the same run options."""
+
+    tasks: tuple[str, ...]
+    variants: tuple[str, ...]
+    seeds: tuple[int, ...]
+    run_options: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        for field_name in ("tasks", "variants", "seeds"):
+            values = getattr(self, field_name)
+            if not values:
+                raise ConfigError(f"a sweep needs at least one of --{field_name}")
+            if len(set(values)) != len(values):
+                raise ConfigError(f"--{field_name} lists a value twice: {', '.join(map(str, values))}")
+        for option in self.run_options:
+            if option.split("=", 1)[0] in OWNED_OPTIONS:
+                raise ConfigError(
+                    f"{option} cannot be given to a sweep: it sets {', '.join(OWNED_OPTIONS[:4])} "
+                    "of each run itself (use --tasks, --variants, --seeds and --out)"
+                )
+
+    @property
+    def runs(self) -> list[SweepRun]:
+        return [SweepRun(t, v, s) for t in self.tasks for v in self.variants for s in self.seeds]
+
+    def to_dict(self) -> dict:
+        return {key: list(value) for key, value in asdict(self).items()}
+
+
+def run_directory(out: Path, run: SweepRun) -> Path:
+    return Path(out) / RUNS / run.name
+
+
+def log_path(out: Path, run: SweepRun) -> Path:
+    return Path(out) / LOGS / f"{run.name}.log"
+
+
+def open_sweep(out: Path, spec: SweepSpec) -> None:
+    """Create the sweep directory, or check that the one there holds this same sweep."""
+    out = Path(out)
+    path = out / SPEC
+    if path.exists():
+        try:
+            stored = json.loads(path.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError) as error:
+            raise ConfigError(f"{str(path)!r} is corrupt: {error}") from None
+        if stored != spec.to_dict():
+            differences = ", ".join(
+                f"{key} {stored.get(key)!r} there, {value!r} now"
+                for key, value in spec.to_dict().items() if stored.get(key) != value
+            )
+            raise ConfigError(
+                f"{str(out)!r} holds another sweep ({differences}); rerun it with its own "
+                "options to continue it, or choose a new --out"
+            )
+        return
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise ConfigError(
+            f"{str(out)!r} already exists and is not a sweep directory (it has no {SPEC}); "
+            "choose a new --out so that nothing in it is overwritten"
+        )
+    for folder in (RUNS, LOGS):
+        (out / folder).mkdir(parents=True, exist_ok=True)
+    rundir.replace_atomically(path, lambda h: h.write(json.dumps(spec.to_dict(), indent=2).encode()))
+
+
+@contextlib.contextmanager
+def locked(out: Path) -> Iterator[None]:
+    """Hold the sweep directory's lock: two sweeps in one directory would run each run twice."""
+    with open(Path(out) / LOCK, "w") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ConfigError(f"another sweep is running in {str(out)!r}; wait for it or stop it first") from None
+        yield
+
+
+def completed_iterations(run_dir: Path) -> int | None:
+    """Iterations held by the run's checkpoint; None when it has none."""
+    from aurora_core import checkpoint
+
+    if not checkpoint.checkpoint_path(run_dir).exists():
+        return None
+    return int(checkpoint.load(run_dir)["state"]["iteration"])
+
+
+@dataclass(frozen=True)
+class Launch:
+    """One ``aurora run`` to start: its arguments and where its output goes."""
+
+    run: SweepRun
+    arguments: tuple[str, ...]
+    log: Path
+    run_dir: Path
+    iterations: int
+
+
+def plan(out: Path, spec: SweepSpec, iterations_of: Callable[[SweepRun], int]) -> tuple[list[Launch], list[SweepRun]]:
+    """The launches that the sweep still needs, and the runs already finished.
+
+    A run directory that has no checkpoint (stopped during its first iterations) is
+    moved to abandoned/ and its run starts again.
+    """
+    launches, finished = [], []
+    for run in spec.runs:
+        run_dir, iterations = run_directory(out, run), iterations_of(run)
+        done = completed_iterations(run_dir) if run_dir.exists() else None
+        if done is not None and done >= iterations:
+            finished.append(run)
+            continue
+        if done is not None:
+            arguments = ["--resume", str(run_dir), "--iterations", str(iterations)]
+        else:
+            if run_dir.exists():
+                _abandon(out, run_dir)
+            arguments = [*run.arguments(spec.run_options), "--out", str(run_dir)]
+        launches.append(Launch(run, tuple(arguments), log_path(out, run), run_dir, iterations))
+    return launches, finished
+
+
+def _abandon(out: Path, run_dir: Path) -> None:
+    target = Path(out) / ABANDONED / run_dir.name
+    number = 1
+    while target.exists():
+        number += 1
+        target = target.with_name(f"{run_dir.name}.{number}")
+    target.parent.mkdir(exist_ok=True)
+    shutil.move(str(run_dir), str(target))
+
+
+def latest_iteration(run_dir: Path) -> int:
+    """The last iteration in the run's metrics.jsonl (0 before the first line)."""
+    records = rundir.read_metrics(run_dir)
+    return int(records[-1]["iteration"]) if records else 0
+
+
+def run_aurora(arguments: Sequence[str], log: Path,
+               started: Callable[[subprocess.Popen], None] | None = None) -> int:
+    """``aurora run ARGUMENTS`` in a new process, its output appended to ``log``; its exit
+    code. Interrupted, it asks the run to stop (SIGTERM: the run writes its checkpoint)
+    and waits for it. The run gets a session of its own, so that a Ctrl-C reaches the
+    sweep alone, which then stops each run this way."""
+    log.parent.mkdir(parents=True, exist_ok=True)
+    with open(log, "ab") as output:
+        process = subprocess.Popen(
+            [sys.executable, "-m", "aurora_cli.app", "run", *arguments],
+            stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+        )
+        if started is not None:
+            started(process)
+        try:
+            return process.wait()
+        except BaseException:
+            process.terminate()
+            process.wait()
+            raise
+
+
+class LocalExecutor:
+    """Runs on this machine, ``jobs`` at a time."""
+
+    def __init__(self, jobs: int = 1):
+        if jobs < 1:
+            raise ConfigError(f"--jobs must be at least 1, got {jobs}")
+        self.jobs = jobs
+        self._stopping = threading.Event()
+        self._processes: set[subprocess.Popen] = set()
+        self._lock = threading.Lock()
+
+    def _started(self, process: subprocess.Popen) -> None:
+        with self._lock:
+            self._processes.add(process)
+
+    def _start(self, launch: Launch) -> int | None:
+        if self._stopping.is_set():
+            return None
+        code = run_aurora(launch.arguments, launch.log, self._started)
+        return None if self._stopping.is_set() and code != 0 else code
+
+    def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
+        """Each launch with its exit code as it ends (None: stopped before it finished)."""
+        with ThreadPoolExecutor(max_workers=self.jobs) as pool:
+            futures = {pool.submit(self._start, launch): launch for launch in launches}
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+
+    def stop(self) -> None:
+        """Start no more runs; ask the running ones to stop at their next chunk."""
+        self._stopping.set()
+        with self._lock:
+            for process in self._processes:
+                if process.poll() is None:
+                    process.send_signal(signal.SIGTERM)
+
+
+class RayExecutor:
+    """Runs each launch as a Ray task on the cluster at ``address`` (a new local Ray
+    instance when None). The sweep directory must be on storage that every node sees
+    at the same path."""
+
+    def __init__(self, address: str | None, cpus_per_run: float = 1.0):
+        try:
+            import ray
+        except ImportError:
+            raise ConfigError(
+                'the ray executor needs Ray: pip install "aurora-qd[ray]"'
+            ) from None
+        self._ray = ray
+        ray.init(address=address, ignore_reinit_error=True, log_to_driver=False,
+                 include_dashboard=False, configure_logging=False)
+        self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_aurora)
+        self._pending: dict = {}
+
+    def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
+        ray = self._ray
+        self._pending = {self._remote.remote(list(l.arguments), l.log): l for l in launches}
+        while self._pending:
+            done, _ = ray.wait(list(self._pending), num_returns=1, timeout=1.0)
+            for reference in done:
+                launch = self._pending.pop(reference)
+                try:
+                    code = ray.get(reference)
+                except ray.exceptions.TaskCancelledError:
+                    code = None
+                except ray.exceptions.RayError:
+                    code = 1  # the task itself failed: its worker died or could not start
+                yield launch, code
+
+    def stop(self) -> None:
+        """Cancel the tasks: a running one gets KeyboardInterrupt, which stops its run
+        cleanly (``run_aurora``)."""
+        for reference in list(self._pending):
+            self._ray.cancel(reference)
+
+    def close(self) -> None:
+        self._ray.shutdown()

@@ -1,0 +1,108 @@
+"""``aurora sweep`` on a terminal: check every run first, then run them with one
+progress bar for the whole sweep."""
+
+from __future__ import annotations
+
+import queue
+import signal
+import threading
+from pathlib import Path
+
+from aurora_core import sweep
+from aurora_core.errors import AuroraError
+from aurora_core.registry import Registry
+
+
+def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, executor_name: str,
+                        jobs: int, address: str | None, cpus_per_run: float) -> None:
+    """Every run's configuration is resolved before anything starts, so a bad option is
+    one error naming the run, not a failure per run."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from aurora_cli.app import resolve_run_arguments
+
+    iterations = {}
+    for run in spec.runs:
+        try:
+            config, _ = resolve_run_arguments(registry, [*run.arguments(spec.run_options), "--out",
+                                                         str(sweep.run_directory(out, run))])
+        except AuroraError as error:
+            hint = "" if run.variant in sweep.VARIANT_DESCRIPTORS else (
+                f" (variant {run.variant!r} is read as a descriptor's name; the paper's variants are "
+                f"{', '.join(sweep.VARIANT_DESCRIPTORS)})")
+            raise AuroraError(f"run {run.name}: {error}{hint}") from None
+        iterations[run] = config.iterations
+    executor = _executor(executor_name, jobs, address, cpus_per_run)
+    sweep.open_sweep(out, spec)
+    with sweep.locked(out):
+        launches, finished = sweep.plan(out, spec, iterations.__getitem__)
+        console = Console(stderr=True)
+        console.print(f"sweep {out}: {len(spec.runs)} runs, {len(finished)} finished already, "
+                      f"{len(launches)} to run ({executor_name})", highlight=False)
+        if not launches:
+            return
+        results: queue.Queue = queue.Queue()
+
+        def drain():
+            try:
+                for launch, code in executor.execute(launches):
+                    results.put((launch, code))
+            finally:
+                results.put(None)
+
+        started_at = {launch: sweep.latest_iteration(launch.run_dir) for launch in launches}
+        total = sum(launch.iterations - started_at[launch] for launch in launches)
+        progress = Progress(
+            TextColumn("[bold]sweep[/bold] {task.fields[runs]}"), BarColumn(),
+            TextColumn("{task.percentage:>3.0f}% of iterations"), TimeElapsedColumn(),
+            TextColumn("eta"), TimeRemainingColumn(), console=console,
+        )
+        done, failed, stopped = [], [], []
+        previous_handler = signal.signal(signal.SIGTERM, signal.default_int_handler)
+        worker = threading.Thread(target=drain, daemon=True)
+        with progress:
+            bar = progress.add_task("sweep", total=total, runs=f"0/{len(launches)} runs")
+            worker.start()
+            interrupted = False
+            while True:
+                try:
+                    item = results.get(timeout=1.0)
+                except queue.Empty:
+                    item = ()
+                except KeyboardInterrupt:
+                    if interrupted:
+                        raise
+                    interrupted = True
+                    console.print("stopping: each running run writes its checkpoint (again to stop at once)")
+                    executor.stop()
+                    continue
+                if item is None:
+                    break
+                if item:
+                    launch, code = item
+                    (done if code == 0 else stopped if code is None else failed).append((launch, code))
+                progress.update(
+                    bar, completed=sum(min(sweep.latest_iteration(l.run_dir), l.iterations) - started_at[l]
+                                       for l in launches),
+                    runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
+                )
+        signal.signal(signal.SIGTERM, previous_handler)
+        getattr(executor, "close", lambda: None)()
+    for launch, code in failed:
+        console.print(f"[red]failed:[/red] run {launch.run.name} exited with {code}; its output is in "
+                      f"{launch.log}", soft_wrap=True, highlight=False)
+    if interrupted or stopped:
+        console.print(f"stopped with {len(launches) - len(done) - len(failed)} runs unfinished; "
+                      "run the same command again to continue", highlight=False)
+        raise SystemExit(130)
+    if failed:
+        raise SystemExit(1)
+    console.print(f"done: {len(spec.runs)} runs in {out / sweep.RUNS}; `aurora report {out}` draws the "
+                  "figures", highlight=False, soft_wrap=True)
+
+
+def _executor(name: str, jobs: int, address: str | None, cpus_per_run: float):
+    if name == "ray":
+        return sweep.RayExecutor(address, cpus_per_run)
+    return sweep.LocalExecutor(jobs)
