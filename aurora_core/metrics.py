@@ -9,19 +9,31 @@ import numpy as np
 
 def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[float],
                grid_shape: Sequence[int]) -> np.ndarray:
-    """[N, k] descriptors to [N, k] integer cell indices, clipped into the grid."""
-    low, high, shape = np.asarray(low), np.asarray(high), np.asarray(grid_shape)
-    scaled = (np.asarray(descriptors) - low) / (high - low) * shape
+    """[N, k] descriptors to [N, k] integer cell indices.
+
+    Axis i of the grid splits [low_i, high_i] into grid_shape[i] equal cells, each
+    closed below and open above, except the last, which also holds high_i. A point
+    outside the bounds is clipped into the nearest edge cell: a task's bounds are where
+    its grid is drawn, not a filter, so a policy that walked past them still covers
+    the border cell it is nearest to.
+    """
+    low, high, shape = np.asarray(low, float), np.asarray(high, float), np.asarray(grid_shape)
+    scaled = (np.asarray(descriptors, float) - low) / (high - low) * shape
     return np.clip(np.floor(scaled), 0, shape - 1).astype(np.int64)
 
 
 def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape,
              min_fitness: float = -np.inf) -> int:
-    """Number of grid cells holding at least one policy with fitness > ``min_fitness``."""
-    keep = np.asarray(fitness) > min_fitness
+    """Number of grid cells holding at least one policy with fitness > ``min_fitness``
+    (strictly greater, as the paper defines it). A policy whose descriptor or fitness
+    is not finite covers nothing."""
+    descriptors, fitness = np.asarray(descriptors, float), np.asarray(fitness, float)
+    keep = (fitness > min_fitness) & np.isfinite(fitness)
+    if descriptors.ndim == 2:
+        keep &= np.isfinite(descriptors).all(axis=1)
     if not keep.any():
         return 0
-    cells = grid_cells(np.asarray(descriptors)[keep], low, high, grid_shape)
+    cells = grid_cells(descriptors[keep], low, high, grid_shape)
     return int(np.unique(np.ravel_multi_index(cells.T, tuple(grid_shape))).size)
 
 
@@ -30,23 +42,38 @@ def coverage_curve(descriptors, fitness, low, high, grid_shape, thresholds) -> l
     return [coverage(descriptors, fitness, low, high, grid_shape, t) for t in thresholds]
 
 
+def nested_grid_position(descriptors: np.ndarray, low, high, grid_shape) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """Each descriptor's (column, row) in the grid flattened to two dimensions, and the
+    flat grid's width and height. Axes of even index nest across, odd ones down, as in
+    Cully et al. (2014): the 6-D duty-factor grid of 5 bins becomes 125 x 125 cells,
+    the first leg's bin the coarsest step. A 2-D grid is itself."""
+    shape = tuple(grid_shape)
+    cells = grid_cells(descriptors, low, high, shape).reshape(-1, len(shape))
+    across, down = list(range(0, len(shape), 2)), list(range(1, len(shape), 2))
+    width = int(np.prod([shape[a] for a in across]))
+    height = int(np.prod([shape[a] for a in down])) if down else 1
+    column = np.ravel_multi_index(cells[:, across].T, [shape[a] for a in across])
+    row = np.ravel_multi_index(cells[:, down].T, [shape[a] for a in down]) if down else np.zeros(len(cells), int)
+    return column, row, width, height
+
+
+def best_fitness_grid(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape) -> np.ndarray:
+    """[height, width] best fitness per cell of the flattened grid (-inf where empty),
+    row 0 at the lowest value of the second axis."""
+    column, row, width, height = nested_grid_position(descriptors, low, high, grid_shape)
+    best = np.full((height, width), -np.inf)
+    np.maximum.at(best, (row, column), np.asarray(fitness, float))
+    return best
+
+
 def grid_image(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape,
                pixels_per_cell: int = 4) -> np.ndarray:
     """An HWC uint8 picture of the archive in a task's grid, each cell coloured by best fitness.
 
-    Grids of more than two axes are nested as in Cully et al. (2015): even axes across,
-    odd axes down, so the 6-D duty-factor grid of 5 bins becomes 125 x 125 cells.
+    Grids of more than two axes are nested (``nested_grid_position``).
     """
-    shape = tuple(grid_shape)
-    cells = grid_cells(descriptors, low, high, shape)
-    across, down = list(range(0, len(shape), 2)), list(range(1, len(shape), 2))
-    width = int(np.prod([shape[a] for a in across]))
-    height = int(np.prod([shape[a] for a in down])) if down else 1
-    x = np.ravel_multi_index(cells[:, across].T, [shape[a] for a in across]) if len(cells) else []
-    y = np.ravel_multi_index(cells[:, down].T, [shape[a] for a in down]) if down and len(cells) else np.zeros(len(cells), int)
-    best = np.full((height, width), -np.inf)
-    np.maximum.at(best, (np.asarray(y, int), np.asarray(x, int)), np.asarray(fitness, float))
-    image = np.full((height, width, 3), 255, np.uint8)
+    best = best_fitness_grid(descriptors, fitness, low, high, grid_shape)
+    image = np.full((*best.shape, 3), 255, np.uint8)
     filled = np.isfinite(best)
     if filled.any():
         values = best[filled]

@@ -274,8 +274,14 @@ class RayExecutor:
                 'the ray executor needs Ray: pip install "aurora-qd[ray]"'
             ) from None
         self._ray = ray
-        ray.init(address=address, ignore_reinit_error=True, log_to_driver=False,
-                 include_dashboard=False, configure_logging=False)
+        if address is not None:
+            _check_reachable(address)
+        try:
+            ray.init(address=address, ignore_reinit_error=True, log_to_driver=False,
+                     include_dashboard=False, configure_logging=False)
+        except (ConnectionError, RuntimeError, ValueError) as error:
+            where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
+            raise ConfigError(f"cannot connect to {where}: {str(error).splitlines()[0]}") from None
         self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_aurora)
         self._pending: dict = {}
 
@@ -302,3 +308,22 @@ class RayExecutor:
 
     def close(self) -> None:
         self._ray.shutdown()
+
+
+def _check_reachable(address: str) -> None:
+    """Fail at once, naming ``address``, when nothing listens there: Ray itself retries
+    an unreachable address for minutes. ``auto`` and ``ray://`` addresses are Ray's to
+    resolve."""
+    import socket
+
+    host, _, port = address.rpartition(":")
+    if address == "auto" or "://" in address:
+        return
+    if not host or not port.isdigit():
+        raise ConfigError(f"--address {address!r} must look like HOST:PORT (the head node's GCS port, "
+                          "6379 by default), auto, or ray://HOST:PORT")
+    try:
+        socket.create_connection((host, int(port)), timeout=5).close()
+    except OSError as error:
+        raise ConfigError(f"no Ray cluster answers at --address {address!r}: {error.strerror or error}; "
+                          "start one with `ray start --head` or check the address") from None

@@ -247,6 +247,27 @@ def resolve_run_arguments(registry, arguments: list[str]):
 
 
 @app.command()
+def report(
+    source: Annotated[Path, typer.Argument(help="A sweep directory, any directory of runs, or one run directory.")],
+    out: Annotated[Path, typer.Option(help="Directory to write coverage.csv, the figures and summary.md in.")],
+) -> None:
+    """Coverage given minimum performance for every run in every task's grid (coverage.csv),
+    the paper's two figures, and a summary table."""
+    quiet_xla()
+    from aurora_core.report import write_report
+
+    try:
+        if out.exists() and (not out.is_dir() or any(out.iterdir())):
+            raise AuroraError(f"{str(out)!r} already exists and is not empty; choose a new --out "
+                              "so that no earlier report is overwritten")
+        written = write_report(source, out, _load_registry())
+    except AuroraError as error:
+        fail(str(error))
+    for path in written:
+        typer.echo(f"wrote {path}")
+
+
+@app.command()
 def show(
     source: Annotated[Path, typer.Argument(help="A run directory, or a genotype .npy file.")],
     out: Annotated[Path, typer.Option(help="HTML file to write.")],

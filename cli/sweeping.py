@@ -37,7 +37,7 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
     sweep.open_sweep(out, spec)
     with sweep.locked(out):
         launches, finished = sweep.plan(out, spec, iterations.__getitem__)
-        console = Console(stderr=True)
+        console = Console(stderr=True, soft_wrap=True)
         console.print(f"sweep {out}: {len(spec.runs)} runs, {len(finished)} finished already, "
                       f"{len(launches)} to run ({executor_name})", highlight=False)
         if not launches:

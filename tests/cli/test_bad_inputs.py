@@ -66,3 +66,51 @@ def test_an_existing_directory_is_never_overwritten(files):
     result = runner.invoke(app, ["run", "--sim", "mujoco", "--out", str(taken)])
     assert result.exit_code == 2 and "already exists and is not empty" in result.output
     assert (taken / "archive.npz").read_text() == "precious"
+
+
+SWEEP_CASES = [
+    (["--variants", "aurora,aurx"], "unknown descriptor 'aurx'; installed descriptors: ae, hc, mes"),
+    (["--variants", "aurora,aurx"], "the paper's variants are aurora, mes, hc"),
+    (["--tasks", "roll,rol"], "unknown task 'rol'"),
+    (["--seeds", "0"], "--seeds must be at least 1, got 0"),
+    (["--executor", "slurm"], "unknown executor 'slurm'; valid executors: local, ray"),
+    (["--jobs", "0"], "--jobs must be at least 1, got 0"),
+    (["--address", "10.0.0.1:6379"], "--address is for --executor ray"),
+    (["--executor", "ray", "--address", "nonsense"], "--address 'nonsense' must look like HOST:PORT"),
+    (["--seed", "4"], "--seed cannot be given to a sweep"),
+    (["--iterations", "0"], "run nav-aurora-0: iterations must be a positive integer, got 0"),
+    (["--bogus", "3"], "No such option: --bogus"),
+]
+
+
+@pytest.mark.parametrize("args, says", SWEEP_CASES, ids=[" ".join(a)[:40] for a, _ in SWEEP_CASES])
+def test_a_bad_sweep_exits_2_naming_it_and_writes_nothing(tmp_path, args, says):
+    out = tmp_path / "sweep"
+    result = runner.invoke(app, ["sweep", "--out", str(out), *args])
+    assert result.exit_code == 2, result.output
+    assert says in " ".join(result.output.split()), result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_a_sweep_directory_of_another_sweep_or_of_anything_else_is_left_alone(tmp_path):
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    result = runner.invoke(app, ["sweep", "--out", str(other), "--sim", "mujoco"])
+    assert result.exit_code == 2 and "is not a sweep directory" in " ".join(result.output.split())
+    assert [p.name for p in other.iterdir()] == ["notes.txt"]
+
+
+@pytest.mark.parametrize("source, out, says", [
+    ("absent", "report", "'{tmp}/absent' is not a directory"),
+    ("plain", "report", "holds no run directories"),
+    ("plain", "taken", "'{tmp}/taken' already exists and is not empty"),
+])
+def test_a_bad_report_exits_2_naming_it(files, source, out, says):
+    (files / "taken").mkdir()
+    (files / "taken" / "coverage.csv").write_text("precious")
+    result = runner.invoke(app, ["report", str(files / source), "--out", str(files / out)])
+    assert result.exit_code == 2, result.output
+    assert says.replace("{tmp}", str(files)) in " ".join(result.output.split()), result.output
+    assert (files / "taken" / "coverage.csv").read_text() == "precious"

@@ -1,0 +1,179 @@
+"""The paper's two figures, drawn with matplotlib from the runs of aurora_core.report.
+
+Figure 1: the containers (columns) projected into each task's descriptor space (rows),
+coloured by that task's fitness; a hand-coded container of another task is grey.
+Figure 2: coverage given minimum performance per task, median and interquartile
+range over seeds; a dashed line where the total coverage is read.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from aurora_core import metrics
+from aurora_core.report import HAND_CODED, Grid, RunResult
+
+GREY = "0.6"
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only: no display, no GUI toolkit
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+TITLES = {"aurora": "AURORA", "mes": "MeS"}
+
+
+def label(container: str) -> str:
+    """The paper's name of a container (``<variant>-<task>``): AURORA, MeS, HC-nav."""
+    variant, _, task = container.rpartition("-")
+    return f"HC-{task}" if variant == HAND_CODED else TITLES.get(variant, variant)
+
+
+def column_title(column: str) -> str:
+    return label(column) if column.startswith(f"{HAND_CODED}-") else TITLES.get(column, column)
+
+
+def figure_columns(runs: list[RunResult], tasks: list[str]) -> list[str]:
+    """The paper's columns: one per variant (in a task's row, that variant's run of the
+    task), then one per hand-coded container HC-x."""
+    variants = list(dict.fromkeys(run.variant for run in runs if run.variant != HAND_CODED))
+    hand_coded = [f"{HAND_CODED}-{t}" for t in tasks if any(r.container == f"{HAND_CODED}-{t}" for r in runs)]
+    return variants + hand_coded
+
+
+def shown_run(runs: list[RunResult], column: str, task: str) -> RunResult | None:
+    """The run a (column, task) cell shows: the lowest seed of the column's container
+    for that task; for a variant run on one task only (a single run), that run."""
+    if column.startswith(f"{HAND_CODED}-"):
+        candidates = [r for r in runs if r.container == column]
+    else:
+        candidates = [r for r in runs if r.variant == column and r.task == task]
+        if not candidates and len({r.task for r in runs if r.variant == column}) == 1:
+            candidates = [r for r in runs if r.variant == column]
+    return min(candidates, key=lambda r: r.seed) if candidates else None
+
+
+def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path) -> None:
+    """Figure 1. A 2-D grid shows each policy as a dot; a grid of more axes shows each
+    cell's best policy on the nested grid of Cully et al. (2014) (metrics.nested_grid_position)."""
+    plt = _pyplot()
+    tasks = list(grids)
+    columns = figure_columns(runs, tasks)
+    figure, axes = plt.subplots(len(tasks), len(columns), figsize=(2.6 * len(columns), 2.6 * len(tasks)),
+                                squeeze=False, constrained_layout=True)
+    for row, task in enumerate(tasks):
+        grid = grids[task]
+        shown = {column: shown_run(runs, column, task) for column in columns}
+        own = [r.archive[f"task_fitness/{task}"] for r in shown.values()
+               if r is not None and not _greyed(r, task) and len(r.archive[f"task_fitness/{task}"])]
+        values = np.concatenate(own) if own else np.zeros(1)
+        colour_range = dict(vmin=float(values.min()), vmax=float(values.max()), cmap="viridis")
+        image = None
+        for col, column in enumerate(columns):
+            ax, run = axes[row][col], shown[column]
+            ax.set_xticks([]), ax.set_yticks([])
+            if row == 0:
+                ax.set_title(column_title(column))
+            if col == 0:
+                ax.set_ylabel(task)
+            if run is None:
+                ax.set_facecolor("0.95")
+                continue
+            bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
+            greyed = _greyed(run, task)
+            if len(grid.shape) == 2:
+                clipped = np.clip(bd, grid.low, grid.high)
+                if greyed:
+                    ax.scatter(clipped[:, 0], clipped[:, 1], s=2, c=GREY, linewidths=0)
+                else:
+                    image = ax.scatter(clipped[:, 0], clipped[:, 1], s=2, c=fitness, linewidths=0, **colour_range)
+                ax.set_xlim(grid.low[0], grid.high[0]), ax.set_ylim(grid.low[1], grid.high[1])
+            else:
+                best = metrics.best_fitness_grid(bd, fitness, grid.low, grid.high, grid.shape)
+                filled = np.isfinite(best)
+                if greyed:
+                    ax.imshow(np.where(filled, 0.6, 1.0), cmap="gray", vmin=0, vmax=1, origin="lower",
+                              interpolation="nearest")
+                else:
+                    image = ax.imshow(np.ma.masked_where(~filled, best), origin="lower", interpolation="nearest",
+                                      **colour_range)
+                _nested_grid_lines(ax, grid.shape)
+            ax.set_aspect("equal" if len(grid.shape) != 2 else "auto")
+        if image is not None:
+            figure.colorbar(image, ax=list(axes[row]), shrink=0.8, label=f"{task} fitness")
+    figure.suptitle(_caption_seed(runs), fontsize=9)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+def _greyed(run: RunResult, task: str) -> bool:
+    return run.variant == HAND_CODED and run.task != task
+
+
+def _nested_grid_lines(ax, shape) -> None:
+    """The boundaries of the outermost nesting level, so the coarse bins can be read."""
+    across, down = shape[0::2], shape[1::2]
+    width, height = int(np.prod(across)), int(np.prod(down)) if down else 1
+    for x in np.arange(0, width + 1, width // across[0]):
+        ax.axvline(x - 0.5, color="0.85", linewidth=0.4)
+    if down:
+        for y in np.arange(0, height + 1, height // down[0]):
+            ax.axhline(y - 0.5, color="0.85", linewidth=0.4)
+
+
+def _caption_seed(runs: list[RunResult]) -> str:
+    seeds = sorted({r.seed for r in runs})
+    return f"each cell: the run of the lowest seed ({seeds[0]}) of {len(seeds)} seed(s)"
+
+
+def coverage_figure(rows: list[dict], runs: list[RunResult], grids: dict[str, Grid], path: Path) -> None:
+    """Figure 2, from coverage.csv's rows."""
+    plt = _pyplot()
+    tasks = list(grids)
+    figure, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.6), squeeze=False,
+                                constrained_layout=True)
+    curves = defaultdict(lambda: defaultdict(dict))  # task -> container -> seed -> {f_min: coverage}
+    totals = defaultdict(lambda: defaultdict(dict))  # task -> container -> seed -> coverage
+    for row in rows:
+        if row["f_min"] is None:
+            totals[row["task"]][row["variant"]][row["seed"]] = row["coverage"]
+        else:
+            curves[row["task"]][row["variant"]].setdefault(row["seed"], {})[row["f_min"]] = row["coverage"]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, task in zip(axes[0], tasks):
+        associated = sorted(curves[task])
+        for index, container in enumerate(associated):
+            per_seed = curves[task][container]
+            f_min = np.array(sorted(next(iter(per_seed.values()))))
+            values = np.array([[per_seed[seed][f] for f in f_min] for seed in sorted(per_seed)])
+            low, median, high = np.percentile(values, [25, 50, 75], axis=0)
+            colour = colours[index % len(colours)]
+            ax.plot(f_min, median, color=colour, linewidth=2, label=f"{label(container)} ({len(values)})")
+            ax.fill_between(f_min, low, high, color=colour, alpha=0.25, linewidth=0)
+        if associated:
+            read_at = min(min(next(iter(curves[task][c].values()))) for c in associated)
+            ax.axvline(read_at, color="k", linestyle="--", linewidth=1)
+            others = [c for c in totals[task] if c not in curves[task] and c.startswith(f"{HAND_CODED}-")]
+            for offset, container in enumerate(sorted(others)):
+                values = np.array(list(totals[task][container].values()), float)
+                low, median, high = np.percentile(values, [25, 50, 75])
+                ax.errorbar([read_at], [median], yerr=[[median - low], [high - median]], fmt="o",
+                            color=GREY, markersize=4 + 2 * offset, capsize=3, alpha=0.9,
+                            label=f"{label(container)} total ({len(values)})")
+        ax.set_title(task)
+        ax.set_xlabel("minimum performance $f_{min}$")
+        ax.set_ylabel(f"cells of {'x'.join(map(str, grids[task].shape))}")
+        if associated:
+            ax.legend(fontsize=7)
+        else:
+            ax.text(0.5, 0.5, "no run optimised this task", ha="center", va="center", transform=ax.transAxes)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)

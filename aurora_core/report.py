@@ -1,0 +1,211 @@
+"""The study's numbers from its run directories: which run is which container, and
+its coverage given minimum performance in every task's grid (docs/experiments.md).
+
+A run is found by its config.json and archive.npz. Its container is named
+``<variant>-<task>`` after the descriptor it used and the task it optimised:
+``aurora-roll``, ``mes-nav``, ``hc-forw`` (HC-forw in the paper). Every policy is
+scored by every installed task, so each container is projected into each task's grid
+from the archive alone, without simulating again.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aurora_core import metrics, rundir
+from aurora_core.errors import ConfigError
+from aurora_core.sweep import VARIANT_DESCRIPTORS
+
+CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
+# Minimum performances per curve: the fitness range of the task's own containers.
+CURVE_POINTS = 41
+HAND_CODED = "hc"
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """One finished run: the container it returned and what produced it."""
+
+    run_dir: Path
+    task: str
+    variant: str
+    seed: int
+    archive: dict[str, np.ndarray] = field(repr=False, compare=False)
+
+    @property
+    def container(self) -> str:
+        return f"{self.variant}-{self.task}"
+
+    def tasks(self) -> list[str]:
+        return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A task's descriptor grid."""
+
+    low: tuple[float, ...]
+    high: tuple[float, ...]
+    shape: tuple[int, ...]
+
+
+def _variant_of(descriptor: str) -> str:
+    descriptor = descriptor.rpartition(":")[2]
+    return {d: v for v, d in VARIANT_DESCRIPTORS.items()}.get(descriptor, descriptor)
+
+
+def read_run(run_dir: Path) -> RunResult:
+    config = rundir.read_config(run_dir)
+    try:
+        task = config["components"]["task"]["name"]
+        descriptor = config["components"]["descriptor"]["name"]
+        seed = int(config["seed"])
+    except (KeyError, TypeError, ValueError) as error:
+        raise ConfigError(f"{str(Path(run_dir) / rundir.CONFIG)!r} is not a run's configuration: "
+                          f"missing {error}") from None
+    return RunResult(Path(run_dir), task.rpartition(":")[2], _variant_of(descriptor), seed,
+                     rundir.read_archive(run_dir))
+
+
+def find_runs(path: Path) -> list[RunResult]:
+    """The run at ``path``, or every run below it (a sweep directory), in a stable order."""
+    path = Path(path)
+    if not path.is_dir():
+        raise ConfigError(f"{str(path)!r} is not a directory; give a run directory or a sweep directory")
+    if (path / rundir.CONFIG).exists():
+        return [read_run(path)]
+    found = sorted(p.parent for p in path.rglob(rundir.ARCHIVE)
+                   if (p.parent / rundir.CONFIG).exists() and "abandoned" not in p.parent.relative_to(path).parts)
+    if not found:
+        raise ConfigError(f"{str(path)!r} holds no run directories (none has {rundir.CONFIG} and {rundir.ARCHIVE})")
+    runs = [read_run(run_dir) for run_dir in found]
+    order = _sweep_order(path)
+    return sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.seed))
+
+
+def _sweep_order(path: Path) -> dict[str, int]:
+    """The tasks' order of the sweep at ``path`` (its --tasks), so that figures and
+    tables follow it; empty for a directory that is not a sweep."""
+    import json
+
+    from aurora_core.sweep import SPEC
+
+    try:
+        tasks = json.loads((path / SPEC).read_text())["tasks"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
+    return {task: index for index, task in enumerate(tasks)}
+
+
+def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
+    """Each task's grid, from the installed task built as the runs built it: a run's own
+    task with the run's task options, any other with its defaults."""
+    from aurora_core.assembly import build
+
+    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
+    grids = {}
+    for name in names:
+        options = {}
+        for run in runs:
+            if run.task == name:
+                options = rundir.read_config(run.run_dir).get("options", {}).get("task", {})
+                break
+        task = build(registry.get("task", name), options)
+        grids[name] = Grid(tuple(task.descriptor_low), tuple(task.descriptor_high), tuple(task.grid_shape))
+    return grids
+
+
+def thresholds(runs: list[RunResult], task: str) -> np.ndarray:
+    """The minimum performances of ``task``'s curves: from just below the lowest fitness
+    of the task's own containers (where the curve reads the total coverage) to their
+    highest (where it reaches 0)."""
+    values = np.concatenate([run.archive[f"task_fitness/{task}"] for run in runs if run.task == task]
+                            or [np.zeros(0)])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return np.zeros(0)
+    low, high = float(values.min()), float(values.max())
+    margin = max(1e-6, 1e-3 * (high - low))
+    return np.linspace(low - margin, high, CURVE_POINTS)
+
+
+def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[str, Any]]:
+    """The rows of coverage.csv: for every run and every task, the total coverage
+    (``f_min`` None), and, in the task the run optimised, the coverage at each of that
+    task's minimum performances."""
+    curves = {task: thresholds(runs, task) for task in grids}
+    rows = []
+    for run in runs:
+        for task, grid in grids.items():
+            bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
+            base = {"task": task, "variant": run.container, "seed": run.seed, "run_dir": str(run.run_dir)}
+            rows.append({**base, "f_min": None,
+                         "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)})
+            if task == run.task:
+                for f_min, value in zip(curves[task], metrics.coverage_curve(
+                        bd, fitness, grid.low, grid.high, grid.shape, curves[task])):
+                    rows.append({**base, "f_min": float(f_min), "coverage": value})
+    return rows
+
+
+def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
+    def line(row):
+        return {**row, "f_min": "" if row["f_min"] is None else repr(row["f_min"])}
+
+    rundir.replace_atomically(path, lambda handle: handle.write(_csv_text([line(r) for r in rows]).encode()))
+
+
+def _csv_text(rows: list[dict[str, Any]]) -> str:
+    import io
+
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def summary_markdown(rows: list[dict[str, Any]]) -> str:
+    """Per task, every container's total coverage and, for the task's own containers,
+    the coverage at five minimum performances: median [first quartile, third] over seeds."""
+    def cell(values):
+        low, median, high = np.percentile(np.asarray(values, float), [25, 50, 75])
+        return f"{median:g} [{low:g}, {high:g}]"
+
+    lines = []
+    for task in dict.fromkeys(row["task"] for row in rows):
+        mine = [row for row in rows if row["task"] == task]
+        curve = sorted({row["f_min"] for row in mine if row["f_min"] is not None})
+        picks = [curve[round(i * (len(curve) - 1) / 4)] for i in range(5)] if curve else []
+        lines += [f"## {task}", "", "| container | seeds | total |" + "".join(f" f > {f:.3g} |" for f in picks),
+                  "|---|---|---|" + "---|" * len(picks)]
+        for container in dict.fromkeys(row["variant"] for row in mine):
+            of = [row for row in mine if row["variant"] == container]
+            totals = [row["coverage"] for row in of if row["f_min"] is None]
+            at = [cell([row["coverage"] for row in of if row["f_min"] == f]) if any(
+                row["f_min"] == f for row in of) else "" for f in picks]
+            lines.append(f"| {container} | {len(totals)} | {cell(totals)} |" + "".join(f" {a} |" for a in at))
+        lines.append("")
+    return "\n".join(lines)
+
+
+def write_report(source: Path, out: Path, registry) -> list[Path]:
+    """coverage.csv, the two figures and summary.md for the runs at ``source``, in ``out``."""
+    from aurora_core import figures
+
+    runs = find_runs(source)
+    grids = task_grids(runs, registry)
+    rows = coverage_rows(runs, grids)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [out / "coverage.csv", out / "figure1-containers.png", out / "figure2-coverage.png",
+               out / "summary.md"]
+    write_csv(rows, written[0])
+    figures.containers_figure(runs, grids, written[1])
+    figures.coverage_figure(rows, runs, grids, written[2])
+    rundir.replace_atomically(written[3], lambda h: h.write(summary_markdown(rows).encode()))
+    return written

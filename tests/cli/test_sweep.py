@@ -1,0 +1,113 @@
+"""`aurora sweep` end to end: every run finished, a rerun skips them, a stopped sweep
+continues where it stopped, and the Ray executor gives the same archives."""
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from aurora_core import rundir, sweep
+
+from .conftest import TINY_RUN, TINY_SWEEP, aurora
+
+RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
+
+
+def assert_same_archive(one, other):
+    a, b = rundir.read_archive(one), rundir.read_archive(other)
+    assert a.keys() == b.keys()
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=f"{one.name}: {name}")
+
+
+@pytest.mark.slow
+def test_a_sweep_runs_every_combination_to_its_end(tiny_sweep):
+    assert sorted(p.name for p in (tiny_sweep / "runs").iterdir()) == sorted(RUN_NAMES)
+    for name in RUN_NAMES:
+        run_dir = tiny_sweep / "runs" / name
+        config = rundir.read_config(run_dir)
+        task, variant, _ = name.split("-")
+        assert config["components"]["task"]["name"] == task
+        assert config["components"]["descriptor"]["name"] == sweep.VARIANT_DESCRIPTORS[variant]
+        assert sweep.completed_iterations(run_dir) == 12
+        assert "done in" in (tiny_sweep / "logs" / f"{name}.log").read_text()
+
+
+@pytest.mark.slow
+def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep):
+    before = {name: (tiny_sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
+    result = aurora("sweep", "--out", str(tiny_sweep), *TINY_SWEEP, *TINY_RUN)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "4 runs, 4 finished already, 0 to run" in " ".join(result.stderr.split())
+    assert before == {name: (tiny_sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
+
+
+@pytest.mark.slow
+def test_a_stopped_sweep_continues_with_the_same_command_and_ends_as_if_never_stopped(tiny_sweep, tmp_path):
+    out = tmp_path / "stopped"
+    command = ["sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc", "--seeds", "1", *TINY_RUN]
+    process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *command],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    run_dir = out / "runs" / "roll-hc-0"
+    deadline = time.monotonic() + 300
+    while sweep.latest_iteration(run_dir) < 4 if run_dir.exists() else True:
+        assert process.poll() is None, process.stderr.read()[-2000:]
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    process.send_signal(signal.SIGTERM)
+    stderr = process.communicate(timeout=120)[1]
+    assert process.returncode == 130, stderr[-2000:]
+    assert "run the same command again to continue" in stderr
+    stopped_at = sweep.completed_iterations(run_dir)
+    assert stopped_at is not None and stopped_at < 12
+
+    result = aurora(*command)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "0 finished already, 1 to run" in result.stderr
+    log = " ".join((out / "logs" / "roll-hc-0.log").read_text().split())
+    assert "resuming" in log and f"at iteration {stopped_at} of 12" in log
+    assert_same_archive(tiny_sweep / "runs" / "roll-hc-0", run_dir)
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def ray_cluster():
+    """A one-node Ray cluster on loopback, started the way a lab starts its head node."""
+    pytest.importorskip("ray")
+    ray_command = os.path.join(os.path.dirname(sys.executable), "ray")
+    port = free_port()
+    # Token authentication guards clusters reachable from a network; this one listens on
+    # loopback only, inside the test.
+    environment = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    started = subprocess.run(
+        [ray_command, "start", "--head", "--port", str(port), "--node-ip-address", "127.0.0.1",
+         "--num-cpus", "2", "--include-dashboard=false", "--disable-usage-stats"],
+        capture_output=True, text=True, timeout=180, env=environment,
+    )
+    assert started.returncode == 0, started.stderr[-3000:]
+    try:
+        yield f"127.0.0.1:{port}", environment
+    finally:
+        subprocess.run([ray_command, "stop", "--force"], capture_output=True, timeout=180, env=environment)
+
+
+@pytest.mark.slow
+def test_the_ray_executor_gives_the_same_archives_as_the_local_one(tiny_sweep, ray_cluster, tmp_path):
+    address, environment = ray_cluster
+    out = tmp_path / "on-ray"
+    result = aurora("sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc,aurora", "--seeds", "1",
+                    "--executor", "ray", "--address", address, *TINY_RUN, env=environment)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "2 to run (ray)" in result.stderr
+    for name in ("roll-aurora-0", "roll-hc-0"):
+        assert_same_archive(tiny_sweep / "runs" / name, out / "runs" / name)
