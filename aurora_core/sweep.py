@@ -2,7 +2,8 @@
 
 The layout of a sweep directory (docs/experiments.md):
 
-    sweep.json              what the sweep is: tasks, variants, seeds, the run options
+    sweep.json              what the sweep is: tasks, variants, seeds, the run options;
+                            a rerun may add tasks, variants or seeds, never change them
     runs/<task>-<variant>-<seed>/   one run directory each (docs/run-directory.md)
     logs/<task>-<variant>-<seed>.log   each run's terminal output, appended on resume
     abandoned/              run directories stopped before their first checkpoint
@@ -112,16 +113,19 @@ def open_sweep(out: Path, spec: SweepSpec) -> None:
             stored = json.loads(path.read_text())
         except (json.JSONDecodeError, UnicodeDecodeError) as error:
             raise ConfigError(f"{str(path)!r} is corrupt: {error}") from None
-        if stored != spec.to_dict():
-            differences = ", ".join(
-                f"{key} {stored.get(key)!r} there, {value!r} now"
-                for key, value in spec.to_dict().items() if stored.get(key) != value
-            )
-            raise ConfigError(
-                f"{str(out)!r} holds another sweep ({differences}); rerun it with its own "
-                "options to continue it, or choose a new --out"
-            )
-        return
+        if stored == spec.to_dict():
+            return
+        if _grows(stored, spec.to_dict()):
+            rundir.replace_atomically(path, lambda h: h.write(json.dumps(spec.to_dict(), indent=2).encode()))
+            return
+        differences = ", ".join(
+            f"{key} {stored.get(key)!r} there, {value!r} now"
+            for key, value in spec.to_dict().items() if stored.get(key) != value
+        )
+        raise ConfigError(
+            f"{str(out)!r} holds another sweep ({differences}); rerun it with its own options to "
+            "continue it (it may grow by tasks, variants or seeds), or choose a new --out"
+        )
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ConfigError(
             f"{str(out)!r} already exists and is not a sweep directory (it has no {SPEC}); "
@@ -141,6 +145,13 @@ def locked(out: Path) -> Iterator[None]:
         except BlockingIOError:
             raise ConfigError(f"another sweep is running in {str(out)!r}; wait for it or stop it first") from None
         yield
+
+
+def _grows(stored: dict, given: dict) -> bool:
+    """Whether ``given`` is ``stored`` with more tasks, variants or seeds and the same run
+    options: every run already made stays part of the sweep."""
+    return stored.get("run_options") == given["run_options"] and all(
+        set(stored.get(key, ())) <= set(given[key]) for key in ("tasks", "variants", "seeds"))
 
 
 def completed_iterations(run_dir: Path) -> int | None:

@@ -71,6 +71,11 @@ def test_a_sweep_directory_holds_one_sweep(tmp_path):
     other = sweep.SweepSpec(("roll",), SPEC.variants, SPEC.seeds, SPEC.run_options)
     with pytest.raises(ConfigError, match=r"holds another sweep \(tasks \['roll', 'nav'\] there, \['roll'\] now\)"):
         sweep.open_sweep(tmp_path / "s", other)
+    more_seeds = sweep.SweepSpec(SPEC.tasks, SPEC.variants, (0, 1, 2, 3), SPEC.run_options)
+    sweep.open_sweep(tmp_path / "s", more_seeds)  # a sweep may grow
+    assert json.loads((tmp_path / "s" / "sweep.json").read_text())["seeds"] == [0, 1, 2, 3]
+    with pytest.raises(ConfigError, match="holds another sweep"):
+        sweep.open_sweep(tmp_path / "s", SPEC)  # but not shrink
     (tmp_path / "busy").mkdir()
     (tmp_path / "busy" / "notes.txt").write_text("mine")
     with pytest.raises(ConfigError, match="is not a sweep directory"):
