@@ -83,12 +83,15 @@ class BraxHexapod(HexapodEpisode):
         return jax.vmap(lambda p: simulate(p)[0])(params)
 
     def render_html(self, controller: Controller, params: PyTree) -> str:
-        """An interactive brax.io.html page of one policy's episode (unbatched params)."""
+        """An interactive, self-contained page of one policy's episode in the Brax viewer
+        (unbatched params); it plays offline (page.py)."""
         from types import SimpleNamespace
+
+        from aurora_plugins.brax_hexapod.page import episode_page
 
         with quiet_brax():
             from brax.base import Transform
-            from brax.io import html
+            from brax.io import json as brax_json
 
         simulate = jax.jit(functools.partial(self._simulate, controller, record_links=True))
         _, (positions, rotations) = simulate(params)
@@ -96,7 +99,7 @@ class BraxHexapod(HexapodEpisode):
             SimpleNamespace(x=Transform(pos=positions[t], rot=rotations[t]))
             for t in range(positions.shape[0])
         ]
-        return html.render(load_system(self.pipeline), frames, colab=False)
+        return episode_page(brax_json.dumps(load_system(self.pipeline), frames))
 
     def _pipeline_module(self):
         with quiet_brax():

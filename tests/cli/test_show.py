@@ -1,8 +1,11 @@
-"""aurora show: a policy's episode as an interactive HTML page, and its errors."""
+"""aurora show: a policy's episode as an interactive HTML page that plays offline, and
+its errors."""
 
 import base64
 import json
 import re
+import shutil
+import subprocess
 import zlib
 
 import numpy as np
@@ -21,17 +24,68 @@ def genotype_file(tmp_path):
     return path
 
 
-@pytest.mark.slow
-def test_show_renders_a_genotype_file_to_html(genotype_file, tmp_path):
-    out = tmp_path / "policy.html"
-    result = runner.invoke(app, ["show", str(genotype_file), "--index", "2", "--out", str(out)])
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    """One policy's page, rendered once for the module (it compiles the brax episode)."""
+    folder = tmp_path_factory.mktemp("show")
+    genotypes = folder / "genotypes.npy"
+    np.save(genotypes, np.random.default_rng(0).uniform(size=(3, 308)).astype(np.float32))
+    out = folder / "policy.html"
+    result = runner.invoke(app, ["show", str(genotypes), "--index", "2", "--out", str(out)])
     assert result.exit_code == 0, result.output
-    page = out.read_text()
-    assert "Brax visualizer" in page
-    encoded = max(re.findall(r"[A-Za-z0-9+/=]{1000,}", page), key=len)
+    return out
+
+
+@pytest.mark.slow
+def test_show_renders_a_genotype_file_to_html(page):
+    encoded = re.search(r'atob\("([A-Za-z0-9+/=]+)"\)', page.read_text()).group(1)
     scene = json.loads(zlib.decompress(base64.b64decode(encoded)))
     assert "front_right_tibia" in scene["link_names"]
     assert len(scene["states"]["x"]) == 150  # one frame per control step
+
+
+@pytest.mark.slow
+def test_the_page_loads_nothing_from_the_network(page):
+    text = page.read_text()
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", text)
+    import_map = json.loads(re.search(r'<script type="importmap">(.*?)</script>', text, re.S).group(1))
+    assert import_map["imports"] and all(url.startswith("data:") for url in import_map["imports"].values())
+    assert "default-src 'none'" in text  # and the browser is told to refuse any request
+
+
+def browser():
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def network_off(command):
+    """``command`` in a network namespace of its own, with no interface up: nothing it
+    asks for can leave the machine. Where namespaces are not allowed, the browser's
+    own resolver and proxy are pointed at nothing instead."""
+    if shutil.which("unshare") and subprocess.run(["unshare", "-n", "true"], capture_output=True).returncode == 0:
+        return ["unshare", "-n", *command]
+    return [*command, "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=http://0.0.0.0:9"]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(browser() is None, reason="no Chromium installed (Debian: apt-get install chromium; .ci/run installs it)")
+def test_the_page_shows_the_robot_in_a_browser_with_the_network_off(page, tmp_path):
+    from matplotlib.image import imread
+
+    shot = tmp_path / "shot.png"
+    command = network_off([
+        browser(), "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader", "--no-first-run", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
+        "--window-size=800,600", "--virtual-time-budget=8000", f"--screenshot={shot}", page.as_uri(),
+    ])
+    result = subprocess.run(command, capture_output=True, text=True, timeout=240)
+    assert shot.exists(), result.stderr[-3000:]
+    pixels = imread(shot)[..., :3]
+    # The sky, the chequered floor and the controls are grey; the robot is the one
+    # coloured thing in the scene. A page whose scripts did not run is all white.
+    coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
+    assert coloured.sum() > 100, f"{coloured.sum()} coloured pixels: the robot is not drawn"
+    assert (pixels.std(axis=(0, 1)) > 0.02).all()  # a scene, not a blank page
 
 
 def test_show_rejects_an_index_out_of_range(genotype_file, tmp_path):
