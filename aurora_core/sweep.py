@@ -7,6 +7,7 @@ The layout of a sweep directory (docs/experiments.md):
     runs/<task>-<variant>-<seed>/   one run directory each (docs/run-directory.md)
     logs/<task>-<variant>-<seed>.log   each run's terminal output, appended on resume
     abandoned/              run directories stopped before their first checkpoint
+    .lock, .stop            held while a sweep runs; its stop requests, read by every run
 
 A run's state is read from its directory alone, so the same command picks a stopped
 sweep up: a run whose checkpoint holds all its iterations is skipped, one with an
@@ -27,7 +28,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
@@ -36,7 +36,8 @@ from pathlib import Path
 from aurora_core import rundir
 from aurora_core.errors import ConfigError
 
-SPEC, RUNS, LOGS, ABANDONED, LOCK = "sweep.json", "runs", "logs", "abandoned", ".lock"
+SPEC, RUNS, LOGS, ABANDONED, LOCK, STOP = "sweep.json", "runs", "logs", "abandoned", ".lock", ".stop"
+STOP_POLL_S = 0.5
 # The paper's variants, by the descriptor each runs; any other variant is taken as a
 # descriptor's registered name, so a third-party descriptor joins a sweep as it is.
 VARIANT_DESCRIPTORS = {"aurora": "ae", "mes": "mes", "hc": "hc"}
@@ -172,6 +173,7 @@ class Launch:
     log: Path
     run_dir: Path
     iterations: int
+    stop_marker: Path
 
 
 def plan(out: Path, spec: SweepSpec, iterations_of: Callable[[SweepRun], int]) -> tuple[list[Launch], list[SweepRun]]:
@@ -180,6 +182,7 @@ def plan(out: Path, spec: SweepSpec, iterations_of: Callable[[SweepRun], int]) -
     A run directory that has no checkpoint (stopped during its first iterations) is
     moved to abandoned/ and its run starts again.
     """
+    (Path(out) / STOP).unlink(missing_ok=True)  # the requests of an earlier, stopped sweep
     launches, finished = [], []
     for run in spec.runs:
         run_dir, iterations = run_directory(out, run), iterations_of(run)
@@ -193,7 +196,7 @@ def plan(out: Path, spec: SweepSpec, iterations_of: Callable[[SweepRun], int]) -
             if run_dir.exists():
                 _abandon(out, run_dir)
             arguments = [*run.arguments(spec.run_options), "--out", str(run_dir)]
-        launches.append(Launch(run, tuple(arguments), log_path(out, run), run_dir, iterations))
+        launches.append(Launch(run, tuple(arguments), log_path(out, run), run_dir, iterations, Path(out) / STOP))
     return launches, finished
 
 
@@ -213,22 +216,46 @@ def latest_iteration(run_dir: Path) -> int:
     return int(records[-1]["iteration"]) if records else 0
 
 
-def run_aurora(arguments: Sequence[str], log: Path,
-               started: Callable[[subprocess.Popen], None] | None = None) -> int:
-    """``aurora run ARGUMENTS`` in a new process, its output appended to ``log``; its exit
-    code. Interrupted, it asks the run to stop (SIGTERM: the run writes its checkpoint)
-    and waits for it. The run gets a session of its own, so that a Ctrl-C reaches the
-    sweep alone, which then stops each run this way."""
+def request_stop(out: Path) -> int:
+    """Ask every run of the sweep to stop, wherever it runs: the stop file on the sweep's
+    (shared) storage counts the requests. The first makes each run write its checkpoint
+    at the end of its current iterations, the second stops it at once. Returns the count."""
+    marker = Path(out) / STOP
+    requests = _stop_requests(marker) + 1
+    rundir.replace_atomically(marker, lambda h: h.write(str(requests).encode()))
+    return requests
+
+
+def _stop_requests(marker: Path) -> int:
+    try:
+        return int(marker.read_text() or 1)
+    except (OSError, ValueError):
+        return 0
+
+
+def run_aurora(arguments: Sequence[str], log: Path, stop_marker: Path) -> int | None:
+    """``aurora run ARGUMENTS`` in a new process, its output appended to ``log``: its exit
+    code, or None when a stop was requested (``request_stop``). Each request becomes a
+    SIGTERM to the run, which handles them as on a terminal. The run gets a session of
+    its own, so that a Ctrl-C reaches the sweep alone."""
+    if _stop_requests(stop_marker):
+        return None
     log.parent.mkdir(parents=True, exist_ok=True)
     with open(log, "ab") as output:
         process = subprocess.Popen(
             [sys.executable, "-m", "aurora_cli.app", "run", *arguments],
             stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
         )
-        if started is not None:
-            started(process)
+        signalled = 0
         try:
-            return process.wait()
+            while True:
+                try:
+                    code = process.wait(timeout=STOP_POLL_S)
+                    return None if signalled else code
+                except subprocess.TimeoutExpired:
+                    while signalled < _stop_requests(stop_marker):
+                        process.send_signal(signal.SIGTERM)
+                        signalled += 1
         except BaseException:
             process.terminate()
             process.wait()
@@ -242,40 +269,19 @@ class LocalExecutor:
         if jobs < 1:
             raise ConfigError(f"--jobs must be at least 1, got {jobs}")
         self.jobs = jobs
-        self._stopping = threading.Event()
-        self._processes: set[subprocess.Popen] = set()
-        self._lock = threading.Lock()
-
-    def _started(self, process: subprocess.Popen) -> None:
-        with self._lock:
-            self._processes.add(process)
-
-    def _start(self, launch: Launch) -> int | None:
-        if self._stopping.is_set():
-            return None
-        code = run_aurora(launch.arguments, launch.log, self._started)
-        return None if self._stopping.is_set() and code != 0 else code
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
         """Each launch with its exit code as it ends (None: stopped before it finished)."""
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            futures = {pool.submit(self._start, launch): launch for launch in launches}
+            futures = {pool.submit(run_aurora, l.arguments, l.log, l.stop_marker): l for l in launches}
             for future in as_completed(futures):
                 yield futures[future], future.result()
-
-    def stop(self) -> None:
-        """Start no more runs; ask the running ones to stop at their next chunk."""
-        self._stopping.set()
-        with self._lock:
-            for process in self._processes:
-                if process.poll() is None:
-                    process.send_signal(signal.SIGTERM)
 
 
 class RayExecutor:
     """Runs each launch as a Ray task on the cluster at ``address`` (a new local Ray
     instance when None). The sweep directory must be on storage that every node sees
-    at the same path."""
+    at the same path: the runs write there, and read their stop requests from there."""
 
     def __init__(self, address: str | None, cpus_per_run: float = 1.0):
         try:
@@ -294,28 +300,19 @@ class RayExecutor:
             where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
             raise ConfigError(f"cannot connect to {where}: {str(error).splitlines()[0]}") from None
         self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_aurora)
-        self._pending: dict = {}
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
         ray = self._ray
-        self._pending = {self._remote.remote(list(l.arguments), l.log): l for l in launches}
-        while self._pending:
-            done, _ = ray.wait(list(self._pending), num_returns=1, timeout=1.0)
+        pending = {self._remote.remote(list(l.arguments), l.log, l.stop_marker): l for l in launches}
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
             for reference in done:
-                launch = self._pending.pop(reference)
+                launch = pending.pop(reference)
                 try:
                     code = ray.get(reference)
-                except ray.exceptions.TaskCancelledError:
-                    code = None
                 except ray.exceptions.RayError:
                     code = 1  # the task itself failed: its worker died or could not start
                 yield launch, code
-
-    def stop(self) -> None:
-        """Cancel the tasks: a running one gets KeyboardInterrupt, which stops its run
-        cleanly (``run_aurora``)."""
-        for reference in list(self._pending):
-            self._ray.cancel(reference)
 
     def close(self) -> None:
         self._ray.shutdown()

@@ -58,43 +58,46 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
             TextColumn("{task.percentage:>3.0f}% of iterations"), TimeElapsedColumn(),
             TextColumn("eta"), TimeRemainingColumn(), console=console,
         )
-        done, failed, stopped = [], [], []
-        previous_handler = signal.signal(signal.SIGTERM, signal.default_int_handler)
+        done, failed = [], []
+        # Ray's driver installs handlers of its own; the sweep's stop must win.
+        previous = {number: signal.signal(number, signal.default_int_handler)
+                    for number in (signal.SIGINT, signal.SIGTERM)}
         worker = threading.Thread(target=drain, daemon=True)
         with progress:
             bar = progress.add_task("sweep", total=total, runs=f"0/{len(launches)} runs")
             worker.start()
-            interrupted = False
             while True:
                 try:
                     item = results.get(timeout=1.0)
                 except queue.Empty:
                     item = ()
                 except KeyboardInterrupt:
-                    if interrupted:
-                        raise
-                    interrupted = True
-                    console.print("stopping: each running run writes its checkpoint (again to stop at once)")
-                    executor.stop()
+                    if sweep.request_stop(out) == 1:
+                        console.print("stopping: each running run writes its checkpoint (again to stop at once)")
+                    else:
+                        console.print("stopping every run at once")
                     continue
                 if item is None:
                     break
                 if item:
                     launch, code = item
-                    (done if code == 0 else stopped if code is None else failed).append((launch, code))
+                    if code is not None:
+                        (done if code == 0 else failed).append((launch, code))
                 progress.update(
                     bar, completed=sum(min(sweep.latest_iteration(l.run_dir), l.iterations) - started_at[l]
                                        for l in launches),
                     runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
                 )
-        signal.signal(signal.SIGTERM, previous_handler)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
         getattr(executor, "close", lambda: None)()
     for launch, code in failed:
         console.print(f"[red]failed:[/red] run {launch.run.name} exited with {code}; its output is in "
                       f"{launch.log}", soft_wrap=True, highlight=False)
-    if interrupted or stopped:
-        console.print(f"stopped with {len(launches) - len(done) - len(failed)} runs unfinished; "
-                      "run the same command again to continue", highlight=False)
+    unfinished = len(launches) - len(done) - len(failed)
+    if unfinished:
+        console.print(f"stopped with {unfinished} runs unfinished; run the same command again to continue",
+                      highlight=False)
         raise SystemExit(130)
     if failed:
         raise SystemExit(1)

@@ -107,3 +107,14 @@ def test_a_ray_address_with_nothing_behind_it_fails_at_once(address, says):
     pytest.importorskip("ray")
     with pytest.raises(ConfigError, match=says):
         sweep.RayExecutor(address)
+
+
+def test_stop_requests_are_counted_in_the_sweep_directory_and_cleared_by_the_next_start(tmp_path):
+    sweep.open_sweep(tmp_path, SPEC)
+    assert sweep.request_stop(tmp_path) == 1 and sweep.request_stop(tmp_path) == 2
+    launches, _ = sweep.plan(tmp_path, SPEC, lambda run: 10)
+    assert not (tmp_path / ".stop").exists()
+    sweep.request_stop(tmp_path)
+    # A run not yet started when the stop came is not started at all.
+    assert sweep.run_aurora(launches[0].arguments, launches[0].log, launches[0].stop_marker) is None
+    assert not launches[0].log.exists()
