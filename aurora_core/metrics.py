@@ -46,7 +46,7 @@ def nested_grid_position(descriptors: np.ndarray, low, high, grid_shape) -> tupl
     """Each descriptor's (column, row) in the grid flattened to two dimensions, and the
     flat grid's width and height. Axes of even index nest across, odd ones down, as in
     Cully et al. (2014): the 6-D duty-factor grid of 5 bins becomes 125 x 125 cells,
-    the first leg's bin the coarsest step. A 2-D grid is itself."""
+    the first axis's bin the coarsest step. A 2-D grid is itself."""
     shape = tuple(grid_shape)
     cells = grid_cells(descriptors, low, high, shape).reshape(-1, len(shape))
     across, down = list(range(0, len(shape), 2)), list(range(1, len(shape), 2))

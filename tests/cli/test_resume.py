@@ -12,15 +12,12 @@ import pytest
 
 from aurora_core import rundir
 
+from .conftest import aurora
+
 TINY = ["--sim", "mujoco", "--descriptor", "ae", "--iterations", "24", "--batch-size", "8",
         "--target-size", "20", "--checkpoint-every", "2", "-o", "sim.episode_steps=10",
         "-o", "encoder.max_epochs=2"]
 LOG_EVERY_2 = "log_every = 2\n"
-
-
-def aurora(*args, **kwargs):
-    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args], capture_output=True,
-                          text=True, timeout=600, **kwargs)
 
 
 def start(*args):
