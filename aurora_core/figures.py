@@ -162,11 +162,11 @@ def coverage_figure(rows: list[dict], runs: list[RunResult], grids: dict[str, Gr
             read_at = min(min(next(iter(curves[task][c].values()))) for c in associated)
             ax.axvline(read_at, color="k", linestyle="--", linewidth=1)
             others = [c for c in totals[task] if c not in curves[task] and c.startswith(f"{HAND_CODED}-")]
-            for offset, container in enumerate(sorted(others)):
+            for marker, container in zip("osD^v<>p", sorted(others)):
                 values = np.array(list(totals[task][container].values()), float)
                 low, median, high = np.percentile(values, [25, 50, 75])
-                ax.errorbar([read_at], [median], yerr=[[median - low], [high - median]], fmt="o",
-                            color=GREY, markersize=4 + 2 * offset, capsize=3, alpha=0.9,
+                ax.errorbar([read_at], [median], yerr=[[median - low], [high - median]], fmt=marker,
+                            color=GREY, markersize=5, capsize=3, alpha=0.9,
                             label=f"{label(container)} total ({len(values)})")
         ax.set_title(task)
         ax.set_xlabel("minimum performance $f_{min}$")
