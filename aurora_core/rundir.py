@@ -13,9 +13,11 @@ line, so a run killed at any moment leaves a readable directory behind.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +26,7 @@ import numpy as np
 from aurora_core.errors import ConfigError
 
 CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.jsonl", "tb"
-CHECKPOINT = "checkpoint.msgpack"
+CHECKPOINT, LOCK = "checkpoint.msgpack", ".lock"
 
 
 def default_run_dir(task: str, descriptor: str) -> Path:
@@ -48,6 +50,22 @@ def prepare_run_directory(path: Path) -> Path:
         )
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+@contextlib.contextmanager
+def in_use(path: Path) -> Iterator[None]:
+    """Hold the run directory for one process: a second ``aurora run --resume`` of the
+    same directory (or a sweep continuing a run that is still going) would write over
+    the first's files."""
+    import fcntl
+
+    with open(Path(path) / LOCK, "w") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ConfigError(f"run directory {str(path)!r} is in use by another aurora process; "
+                              "wait for it to end or stop it first") from None
+        yield
 
 
 def replace_atomically(path: Path, write) -> None:

@@ -277,6 +277,9 @@ class LocalExecutor:
             for future in as_completed(futures):
                 yield futures[future], future.result()
 
+    def close(self) -> None:
+        """The runs are this machine's processes, all ended by now: nothing to release."""
+
 
 class RayExecutor:
     """Runs each launch as a Ray task on the cluster at ``address`` (a new local Ray

@@ -60,7 +60,8 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
         console.print(f"resuming {run_dir} at iteration {done} of {config.iterations}", highlight=False)
     stop = StopOnSignal(console)
     try:
-        run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop)
+        with rundir.in_use(run_dir):
+            run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop)
     except KeyboardInterrupt:
         console.print(
             f"interrupted: the archive so far is saved in {run_dir}; continue with "

@@ -68,29 +68,29 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
             worker.start()
             while True:
                 try:
-                    item = results.get(timeout=1.0)
-                except queue.Empty:
-                    item = ()
+                    try:
+                        item = results.get(timeout=1.0)
+                    except queue.Empty:
+                        item = ()
+                    if item is None:
+                        break
+                    if item:
+                        launch, code = item
+                        if code is not None:
+                            (done if code == 0 else failed).append((launch, code))
+                    progress.update(
+                        bar, completed=sum(min(sweep.latest_iteration(l.run_dir), l.iterations) - started_at[l]
+                                           for l in launches),
+                        runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
+                    )
                 except KeyboardInterrupt:
                     if sweep.request_stop(out) == 1:
                         console.print("stopping: each running run writes its checkpoint (again to stop at once)")
                     else:
                         console.print("stopping every run at once")
-                    continue
-                if item is None:
-                    break
-                if item:
-                    launch, code = item
-                    if code is not None:
-                        (done if code == 0 else failed).append((launch, code))
-                progress.update(
-                    bar, completed=sum(min(sweep.latest_iteration(l.run_dir), l.iterations) - started_at[l]
-                                       for l in launches),
-                    runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
-                )
         for number, handler in previous.items():
             signal.signal(number, handler)
-        getattr(executor, "close", lambda: None)()
+        executor.close()
     for launch, code in failed:
         console.print(f"[red]failed:[/red] run {launch.run.name} exited with {code}; its output is in "
                       f"{launch.log}", soft_wrap=True, highlight=False)

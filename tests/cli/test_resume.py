@@ -135,3 +135,12 @@ def test_a_damaged_checkpoint_or_archive_is_a_clear_error(uninterrupted, tmp_pat
     assert shown.returncode == 2 and "config.json' is corrupt or truncated" in shown.stderr
     fresh = aurora("run", "--out", str(out))
     assert fresh.returncode == 2 and "aurora run --resume" in fresh.stderr
+
+
+def test_a_run_directory_in_use_by_another_process_is_refused(uninterrupted):
+    before = hashlib.sha256((uninterrupted / "archive.npz").read_bytes()).hexdigest()
+    with rundir.in_use(uninterrupted):
+        result = aurora("run", "--resume", str(uninterrupted), "--iterations", "30")
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert "is in use by another aurora process" in " ".join(result.stderr.split())
+    assert hashlib.sha256((uninterrupted / "archive.npz").read_bytes()).hexdigest() == before
