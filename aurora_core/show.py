@@ -41,18 +41,24 @@ def choose_genotype(source: Path, index: int | None, best: bool, task: str | Non
     return genotypes[index], config
 
 
-def render_policy(genotype: np.ndarray, stored: dict, registry: Registry) -> str:
-    """HTML of the policy's episode, with the simulator and controller it was evolved with."""
+def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: str | None = None) -> str:
+    """HTML of the policy's episode, with the simulator and controller it was evolved
+    with, or with simulator ``sim`` of the same robot (with its default options)."""
     stored_components, options = stored.get("components", {}), stored.get("options", {})
-    config = resolve_config(None, {
-        "components": {k: stored_components[k]["name"] for k in ("sim", "controller") if stored_components.get(k)},
-        "options": {k: options[k] for k in ("sim", "controller") if k in options},
-    })
+    components = {k: stored_components[k]["name"] for k in ("sim", "controller") if stored_components.get(k)}
+    kept = ("controller",) if sim is not None else ("sim", "controller")
+    if sim is not None:
+        components["sim"] = sim
+    config = resolve_config(None, {"components": components,
+                                   "options": {k: options[k] for k in kept if k in options}})
     simulator = build(registry.get("simulator", config.components.sim), config.component_options("sim"))
     controller = build(registry.get("controller", config.components.controller),
                        config.component_options("controller"), controller_context(simulator))
     if not hasattr(simulator, "render_html"):
-        raise ConfigError(f"simulator {config.components.sim!r} cannot render episodes (no render_html)")
+        raise ConfigError(
+            f"simulator {config.components.sim!r} cannot render episodes (it has no render_html); "
+            "give --sim with a simulator of the same robot that can"
+        )
     if genotype.shape != (controller.genotype_size,):
         raise ConfigError(
             f"the genotype has shape {genotype.shape}, but controller {config.components.controller!r} "

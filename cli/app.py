@@ -274,6 +274,8 @@ def show(
     index: Annotated[Optional[int], typer.Option(help="Which policy of the archive.")] = None,
     best: Annotated[bool, typer.Option("--best", help="The fittest policy for --task.")] = False,
     task: Annotated[Name, typer.Option(help="Task whose fitness --best uses (default: the run's).")] = None,
+    sim: Annotated[Name, typer.Option(
+        help="Render with this simulator of the same robot instead of the run's (brax for a mujoco run).")] = None,
 ) -> None:
     """Render one policy's episode to an interactive HTML viewer (brax.io.html)."""
     quiet_xla()
@@ -285,7 +287,7 @@ def show(
         if best and index is not None:
             raise AuroraError("give either --index or --best, not both")
         genotype, stored = choose_genotype(source, index, best, task)
-        page = render_policy(genotype, stored, _load_registry())
+        page = render_policy(genotype, stored, _load_registry(), sim)
     except AuroraError as error:
         fail(str(error))
     out.write_text(page)

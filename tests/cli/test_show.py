@@ -24,16 +24,36 @@ def genotype_file(tmp_path):
     return path
 
 
+def mujoco_run(folder):
+    """A run directory as a `--sim mujoco` run writes it, as far as `aurora show` reads it."""
+    run_dir = folder / "mujoco-run"
+    run_dir.mkdir()
+    (run_dir / "config.json").write_text(json.dumps({
+        "components": {"sim": {"name": "mujoco"}, "controller": {"name": "mlp"}},
+        "options": {"sim": {"threads": 1}},
+    }))
+    genotypes = np.random.default_rng(0).uniform(size=(3, 308)).astype(np.float32)
+    np.savez(run_dir / "archive.npz", genotype=genotypes, fitness=np.zeros(3, np.float32))
+    return run_dir
+
+
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
-    """One policy's page, rendered once for the module (it compiles the brax episode)."""
+    """One policy of a mujoco run, rendered once for the module with the brax simulator
+    (it compiles the brax episode); the mujoco simulator's own options are dropped."""
     folder = tmp_path_factory.mktemp("show")
-    genotypes = folder / "genotypes.npy"
-    np.save(genotypes, np.random.default_rng(0).uniform(size=(3, 308)).astype(np.float32))
     out = folder / "policy.html"
-    result = runner.invoke(app, ["show", str(genotypes), "--index", "2", "--out", str(out)])
+    result = runner.invoke(app, ["show", str(mujoco_run(folder)), "--index", "2", "--sim", "brax",
+                                 "--out", str(out)])
     assert result.exit_code == 0, result.output
     return out
+
+
+def test_a_simulator_that_cannot_render_says_to_pick_another(tmp_path):
+    result = runner.invoke(app, ["show", str(mujoco_run(tmp_path)), "--out", str(tmp_path / "p.html")])
+    assert result.exit_code == 2
+    assert "simulator 'mujoco' cannot render episodes" in result.output and "--sim" in result.output
+    assert not (tmp_path / "p.html").exists()
 
 
 @pytest.mark.slow
