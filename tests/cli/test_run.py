@@ -36,8 +36,10 @@ def read_events(tb_dir):
 
 
 @pytest.mark.slow
+# brax compiles for about 90 s on 2 cores, mujoco in seconds: one brax run covers the
+# README's main path, and the other descriptors run on mujoco.
 @pytest.mark.parametrize(("sim", "descriptor", "task"), [
-    ("brax", "ae", "roll"), ("mujoco", "mes", "nav"), ("brax", "hc", "forw"),
+    ("brax", "ae", "roll"), ("mujoco", "mes", "nav"), ("mujoco", "hc", "forw"),
 ])
 def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, sim, descriptor, task, compilation_cache):
     config = tmp_path / "tiny.toml"
@@ -67,11 +69,13 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, sim,
     assert {"archive/nav", "archive/forw", "archive/roll"} <= tags
     if descriptor == "ae":
         assert "encoder_loss" in tags
-    assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
+    if sim == "brax":  # jax caches only programs that took a second or more to compile
+        assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
     if descriptor == "hc":  # a run without an encoder: config.json records encoder null
         assert rundir.read_config(out)["components"]["encoder"] is None
         page = tmp_path / "best.html"
-        shown = subprocess.run([sys.executable, "-m", "aurora_cli.app", "show", str(out), "--best",
+        render = ["--sim", "brax"] if sim == "mujoco" else []  # mujoco has no renderer
+        shown = subprocess.run([sys.executable, "-m", "aurora_cli.app", "show", str(out), "--best", *render,
                                 "--out", str(page)], capture_output=True, text=True, timeout=600)
         assert shown.returncode == 0, shown.stderr[-3000:]
         assert page.stat().st_size > 1000

@@ -51,7 +51,7 @@ def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep):
 def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
     """That the resumed run ends as if never stopped is tests/cli/test_resume.py's."""
     out = tmp_path / "stopped"
-    longer = [("60" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
+    longer = [("40" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
     command = ["sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc", "--seeds", "1", *longer]
     process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *command],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -66,15 +66,15 @@ def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
     assert process.returncode == 130, stderr[-2000:]
     assert "run the same command again to continue" in stderr
     stopped_at = sweep.completed_iterations(run_dir)
-    assert stopped_at is not None and stopped_at < 60
+    assert stopped_at is not None and stopped_at < 40
 
     result = aurora(*command)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "0 finished already, 1 to run" in " ".join(result.stderr.split())
     log = " ".join((out / "logs" / "roll-hc-0.log").read_text().split())
-    assert "resuming" in log and f"at iteration {stopped_at} of 60" in log
-    assert sweep.completed_iterations(run_dir) == 60
-    assert [r["iteration"] for r in rundir.read_metrics(run_dir)] == list(range(0, 61, 5))
+    assert "resuming" in log and f"at iteration {stopped_at} of 40" in log
+    assert sweep.completed_iterations(run_dir) == 40
+    assert [r["iteration"] for r in rundir.read_metrics(run_dir)] == list(range(0, 41, 5))
 
 
 def free_port():
