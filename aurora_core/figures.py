@@ -134,7 +134,7 @@ def _caption_seed(runs: list[RunResult]) -> str:
     return f"each cell: the run of the lowest seed ({seeds[0]}) of {len(seeds)} seed(s)"
 
 
-def coverage_figure(rows: list[dict], runs: list[RunResult], grids: dict[str, Grid], path: Path) -> None:
+def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> None:
     """Figure 2, from coverage.csv's rows."""
     plt = _pyplot()
     tasks = list(grids)

@@ -11,6 +11,8 @@ from the archive alone, without simulating again.
 from __future__ import annotations
 
 import csv
+import io
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,7 +21,7 @@ import numpy as np
 
 from aurora_core import metrics, rundir
 from aurora_core.errors import ConfigError
-from aurora_core.sweep import VARIANT_DESCRIPTORS
+from aurora_core.sweep import SPEC, VARIANT_DESCRIPTORS
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
 # Minimum performances per curve: the fitness range of the task's own containers.
@@ -91,10 +93,6 @@ def find_runs(path: Path) -> list[RunResult]:
 def _sweep_order(path: Path) -> dict[str, int]:
     """The tasks' order of the sweep at ``path`` (its --tasks), so that figures and
     tables follow it; empty for a directory that is not a sweep."""
-    import json
-
-    from aurora_core.sweep import SPEC
-
     try:
         tasks = json.loads((path / SPEC).read_text())["tasks"]
     except (OSError, ValueError, KeyError, TypeError):
@@ -161,8 +159,6 @@ def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
 
 
 def _csv_text(rows: list[dict[str, Any]]) -> str:
-    import io
-
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
     writer.writeheader()
@@ -206,6 +202,6 @@ def write_report(source: Path, out: Path, registry) -> list[Path]:
                out / "summary.md"]
     write_csv(rows, written[0])
     figures.containers_figure(runs, grids, written[1])
-    figures.coverage_figure(rows, runs, grids, written[2])
+    figures.coverage_figure(rows, grids, written[2])
     rundir.replace_atomically(written[3], lambda h: h.write(summary_markdown(rows).encode()))
     return written
