@@ -43,7 +43,7 @@ def choose_genotype(source: Path, index: int | None, best: bool, task: str | Non
 
 def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: str | None = None) -> str:
     """HTML of the policy's episode, with the simulator and controller it was evolved
-    with, or with simulator ``sim`` of the same robot (with its default options)."""
+    with, or with simulator ``sim`` of the same model (with its default options)."""
     stored_components, options = stored.get("components", {}), stored.get("options", {})
     components = {k: stored_components[k]["name"] for k in ("sim", "controller") if stored_components.get(k)}
     kept = ("controller",) if sim is not None else ("sim", "controller")
@@ -57,7 +57,7 @@ def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: s
     if not hasattr(simulator, "render_html"):
         raise ConfigError(
             f"simulator {config.components.sim!r} cannot render episodes (it has no render_html); "
-            "give --sim with a simulator of the same robot that can"
+            "give --sim with a simulator of the same model that can"
         )
     if genotype.shape != (controller.genotype_size,):
         raise ConfigError(
