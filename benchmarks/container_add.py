@@ -1,6 +1,8 @@
 """Time one batched add into the unstructured container; JSON out.
 
     python benchmarks/container_add.py --out benchmarks/results/container_add.json
+    python benchmarks/container_add.py --capacities 1000 5000 20000 --dimensions 2 10 18 \
+        --out benchmarks/results/container_add_scaling.json      # issue 12's scaling table
 
 Goal (issue 4): adding 128 into a container of capacity 10,000 at d = 10 takes at most
 20 ms on the 2-core CPU. Memory stays O(B N d): peak RSS is reported per size.
@@ -68,16 +70,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--capacities", nargs="+", type=int, default=[1024, 2048, 5000, 10000])
     parser.add_argument("--batch", type=int, default=128)
-    parser.add_argument("--dimension", type=int, default=10)
+    parser.add_argument("--dimensions", nargs="+", type=int, default=[10])
     parser.add_argument("--repeats", type=int, default=20)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/container_add.json")
     args = parser.parse_args()
     results = {"machine": f"{platform.machine()}, {__import__('os').cpu_count()} CPUs",
                "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__, "runs": []}
     for scenario in ("novel", "compete"):
-        for capacity in args.capacities:
-            results["runs"].append(measure(capacity, args.batch, args.dimension, args.repeats, scenario))
-            print(json.dumps(results["runs"][-1]), flush=True)
+        for dimension in args.dimensions:
+            for capacity in args.capacities:
+                results["runs"].append(measure(capacity, args.batch, dimension, args.repeats, scenario))
+                print(json.dumps(results["runs"][-1]), flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2))
 
