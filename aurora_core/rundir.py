@@ -53,19 +53,25 @@ def prepare_run_directory(path: Path) -> Path:
 
 
 @contextlib.contextmanager
-def in_use(path: Path) -> Iterator[None]:
-    """Hold the run directory for one process: a second ``aurora run --resume`` of the
-    same directory (or a sweep continuing a run that is still going) would write over
-    the first's files."""
+def held_alone(lock: Path, busy: str) -> Iterator[None]:
+    """Hold ``lock`` (an flock, released when the process ends, however it ends), or
+    raise ConfigError(``busy``) when another process holds it."""
     import fcntl
 
-    with open(Path(path) / LOCK, "w") as handle:
+    with open(lock, "w") as handle:
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            raise ConfigError(f"run directory {str(path)!r} is in use by another aurora process; "
-                              "wait for it to end or stop it first") from None
+            raise ConfigError(busy) from None
         yield
+
+
+def in_use(path: Path) -> contextlib.AbstractContextManager[None]:
+    """Hold the run directory for one process: a second ``aurora run --resume`` of the
+    same directory (or a sweep continuing a run that is still going) would write over
+    the first's files."""
+    return held_alone(Path(path) / LOCK, f"run directory {str(path)!r} is in use by another aurora "
+                                         "process; wait for it to end or stop it first")
 
 
 def replace_atomically(path: Path, write) -> None:

@@ -22,7 +22,6 @@ Ray tasks on a cluster (``RayExecutor``).
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import json
 import shutil
 import signal
@@ -117,7 +116,7 @@ def open_sweep(out: Path, spec: SweepSpec) -> None:
         if stored == spec.to_dict():
             return
         if _grows(stored, spec.to_dict()):
-            rundir.replace_atomically(path, lambda h: h.write(json.dumps(spec.to_dict(), indent=2).encode()))
+            _write_spec(path, spec)
             return
         differences = ", ".join(
             f"{key} {stored.get(key)!r} there, {value!r} now"
@@ -134,18 +133,17 @@ def open_sweep(out: Path, spec: SweepSpec) -> None:
         )
     for folder in (RUNS, LOGS):
         (out / folder).mkdir(parents=True, exist_ok=True)
+    _write_spec(path, spec)
+
+
+def _write_spec(path: Path, spec: SweepSpec) -> None:
     rundir.replace_atomically(path, lambda h: h.write(json.dumps(spec.to_dict(), indent=2).encode()))
 
 
-@contextlib.contextmanager
-def locked(out: Path) -> Iterator[None]:
+def locked(out: Path) -> contextlib.AbstractContextManager[None]:
     """Hold the sweep directory's lock: two sweeps in one directory would run each run twice."""
-    with open(Path(out) / LOCK, "w") as handle:
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise ConfigError(f"another sweep is running in {str(out)!r}; wait for it or stop it first") from None
-        yield
+    return rundir.held_alone(Path(out) / LOCK, f"another sweep is running in {str(out)!r}; "
+                                               "wait for it or stop it first")
 
 
 def _grows(stored: dict, given: dict) -> bool:
