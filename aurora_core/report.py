@@ -21,7 +21,7 @@ import numpy as np
 
 from aurora_core import metrics, rundir
 from aurora_core.errors import ConfigError
-from aurora_core.sweep import SPEC, VARIANT_DESCRIPTORS
+from aurora_core.sweep import ABANDONED, SPEC, VARIANT_DESCRIPTORS
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
 # Minimum performances per curve: the fitness range of the task's own containers.
@@ -38,6 +38,7 @@ class RunResult:
     variant: str
     seed: int
     archive: dict[str, np.ndarray] = field(repr=False, compare=False)
+    task_options: dict[str, Any] = field(default_factory=dict, compare=False)
 
     @property
     def container(self) -> str:
@@ -71,7 +72,7 @@ def read_run(run_dir: Path) -> RunResult:
         raise ConfigError(f"{str(Path(run_dir) / rundir.CONFIG)!r} is not a run's configuration: "
                           f"missing {error}") from None
     return RunResult(Path(run_dir), task.rpartition(":")[2], _variant_of(descriptor), seed,
-                     rundir.read_archive(run_dir))
+                     rundir.read_archive(run_dir), dict(config.get("options", {}).get("task", {})))
 
 
 def find_runs(path: Path) -> list[RunResult]:
@@ -82,7 +83,7 @@ def find_runs(path: Path) -> list[RunResult]:
     if (path / rundir.CONFIG).exists():
         return [read_run(path)]
     found = sorted(p.parent for p in path.rglob(rundir.ARCHIVE)
-                   if (p.parent / rundir.CONFIG).exists() and "abandoned" not in p.parent.relative_to(path).parts)
+                   if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts)
     if not found:
         raise ConfigError(f"{str(path)!r} holds no run directories (none has {rundir.CONFIG} and {rundir.ARCHIVE})")
     runs = [read_run(run_dir) for run_dir in found]
@@ -108,11 +109,7 @@ def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
     names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
     grids = {}
     for name in names:
-        options = {}
-        for run in runs:
-            if run.task == name:
-                options = rundir.read_config(run.run_dir).get("options", {}).get("task", {})
-                break
+        options = next((run.task_options for run in runs if run.task == name), {})
         task = build(registry.get("task", name), options)
         grids[name] = Grid(tuple(task.descriptor_low), tuple(task.descriptor_high), tuple(task.grid_shape))
     return grids
