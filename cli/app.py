@@ -159,6 +159,10 @@ def run(
         fail(str(error))
 
 
+def _comma_list(value: str) -> tuple[str, ...]:
+    return tuple(part.strip() for part in value.split(",") if part.strip())
+
+
 def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, seed, checkpoint_every,
                 out, resume, config, preset, option, **components):
     """The configuration of ``aurora run`` with these parameters, and the checkpoint it
@@ -168,7 +172,7 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
     from aurora_core.kinds import BY_KEY
 
     chosen = {
-        key: tuple(n.strip() for n in value.split(",") if n.strip()) if BY_KEY[key].multiple else value
+        key: _comma_list(value) if BY_KEY[key].multiple else value
         for key, value in components.items() if value is not None
     }
     flags = dict(
@@ -189,10 +193,6 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
         resolved = resolve_config(preset, file_values, flags)
     chosen_entries(resolved, registry)
     return resolved, checkpoint
-
-
-def _comma_list(value: str) -> tuple[str, ...]:
-    return tuple(part.strip() for part in value.split(",") if part.strip())
 
 
 @app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
