@@ -58,7 +58,7 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
             TextColumn("{task.percentage:>3.0f}% of iterations"), TimeElapsedColumn(),
             TextColumn("eta"), TimeRemainingColumn(), console=console,
         )
-        done, failed = [], []
+        done, failed, ended, reached = [], [], set(), dict(started_at)
         # Ray's driver installs handlers of its own; the sweep's stop must win.
         previous = {number: signal.signal(number, signal.default_int_handler)
                     for number in (signal.SIGINT, signal.SIGTERM)}
@@ -74,13 +74,17 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
                         item = ()
                     if item is None:
                         break
+                    # An ended run's metrics no longer change: read them once more, then never.
+                    for launch in launches:
+                        if launch not in ended:
+                            reached[launch] = min(sweep.latest_iteration(launch.run_dir), launch.iterations)
                     if item:
                         launch, code = item
+                        ended.add(launch)
                         if code is not None:
                             (done if code == 0 else failed).append((launch, code))
                     progress.update(
-                        bar, completed=sum(min(sweep.latest_iteration(l.run_dir), l.iterations) - started_at[l]
-                                           for l in launches),
+                        bar, completed=sum(reached[l] - started_at[l] for l in launches),
                         runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
                     )
                 except KeyboardInterrupt:
