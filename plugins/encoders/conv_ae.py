@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import flax.linen as nn
 import jax
 import jax.numpy as jnp
-import numpy as np
 import optax
 from flax import struct
 
@@ -24,22 +23,66 @@ from aurora_core.config import require_positive_integers
 from aurora_core.errors import ConfigError
 
 
+def _correlate(x: jax.Array, kernel: jax.Array, stride: int, padding: tuple[int, int], dilation: int = 1) -> jax.Array:
+    """``y[:, o] = sum_j x'[:, o * stride + j] @ kernel[j]``, where ``x'`` is ``x`` [B, L, C]
+    with ``dilation - 1`` zeros between its steps and ``padding`` zeros at its ends: one
+    matrix product over the kernel's shifted views. XLA's CPU convolution runs about
+    7x slower than this inside a loop, and the network always runs in one (the
+    training epoch's fori_loop, the run's scan)."""
+    x = jax.lax.pad(x, jnp.zeros((), x.dtype), ((0, 0, 0), (*padding, dilation - 1), (0, 0, 0)))
+    width = kernel.shape[0]
+    length = (x.shape[1] - width) // stride + 1
+    views = [x[:, j : j + stride * (length - 1) + 1 : stride] for j in range(width)]
+    return jnp.concatenate(views, axis=-1) @ kernel.reshape(-1, kernel.shape[-1])
+
+
+class Conv1D(nn.Module):
+    """``nn.Conv(features, (width,), strides=(stride,), padding="SAME")``: its parameters,
+    initialisation and results, computed by :func:`_correlate`."""
+
+    features: int
+    width: int
+    stride: int
+
+    @nn.compact
+    def __call__(self, x: jax.Array) -> jax.Array:
+        kernel = self.param("kernel", nn.initializers.lecun_normal(), (self.width, x.shape[-1], self.features))
+        bias = self.param("bias", nn.initializers.zeros_init(), (self.features,))
+        length = -(-x.shape[1] // self.stride)
+        total = max((length - 1) * self.stride + self.width - x.shape[1], 0)
+        return _correlate(x, kernel, self.stride, (total // 2, total - total // 2)) + bias
+
+
+class ConvTranspose1D(nn.Module):
+    """``nn.ConvTranspose(features, (width,), strides=(stride,), padding="SAME")``: its
+    parameters, initialisation and results (``stride`` x longer), computed by
+    :func:`_correlate` with the padding of ``jax.lax.conv_transpose``."""
+
+    features: int
+    width: int
+    stride: int
+
+    @nn.compact
+    def __call__(self, x: jax.Array) -> jax.Array:
+        kernel = self.param("kernel", nn.initializers.lecun_normal(), (self.width, x.shape[-1], self.features))
+        bias = self.param("bias", nn.initializers.zeros_init(), (self.features,))
+        total = self.width + self.stride - 2
+        before = self.width - 1 if self.stride > self.width - 1 else -(-total // 2)
+        return _correlate(x, kernel, 1, (before, total - before), dilation=self.stride) + bias
+
+
 class AutoEncoderNetwork(nn.Module):
     latent_dim: int
     observation_shape: tuple[int, int]
 
     def setup(self) -> None:
-        self.encoder_layers = [
-            nn.Conv(128, (3,), strides=(2,), padding="SAME"),
-            nn.Conv(128, (3,), strides=(2,), padding="SAME"),
-        ]
+        self.encoder_layers = [Conv1D(128, 3, 2), Conv1D(128, 3, 2)]
         self.encoder_dense = nn.Dense(256)
         self.latent = nn.Dense(self.latent_dim)
         self.decoder_dense = nn.Dense(256)
         self.decoder_layers = [
-            nn.ConvTranspose(128, (3,), strides=(2,), padding="SAME"),
-            nn.ConvTranspose(128, (3,), strides=(2,), padding="SAME"),
-            nn.ConvTranspose(self.observation_shape[1], (3,), strides=(4,), padding="SAME"),
+            ConvTranspose1D(128, 3, 2), ConvTranspose1D(128, 3, 2),
+            ConvTranspose1D(self.observation_shape[1], 3, 4),
         ]
 
     def encode(self, x: jax.Array) -> jax.Array:
@@ -139,18 +182,22 @@ class ConvAutoEncoder:
 
 
 def _compact(observations: jax.Array, valid: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """The valid rows first, padded to a power of two (>= 256) so that a container's
-    spare capacity costs no training time and each size bucket compiles once."""
-    rows = np.flatnonzero(np.asarray(valid))
-    size = max(256, 1 << max(0, int(len(rows) - 1).bit_length()))
-    padded = np.zeros((size, *observations.shape[1:]), np.float32)
-    padded[: len(rows)] = np.asarray(observations)[rows]
-    return jnp.asarray(padded), jnp.arange(size) < len(rows)
+    """The valid rows first, in their order, and the mask of them; the shape is the
+    input's, so a run's trainings all share one compilation. The random split and
+    shuffle then depend only on the stored rows, not on where the container keeps them."""
+    order = jnp.argsort(jnp.logical_not(valid), stable=True)
+    return observations[order], jnp.arange(valid.shape[0]) < valid.sum()
+
+
+def _row_errors(network, params, standardised):
+    return ((network.apply(params, standardised) - standardised) ** 2).mean(axis=(1, 2))
 
 
 def _masked_loss(network, params, standardised, mask):
-    errors = ((network.apply(params, standardised) - standardised) ** 2).mean(axis=(1, 2))
-    return jnp.sum(jnp.where(mask, errors, 0.0)) / jnp.maximum(mask.sum(), 1)
+    return jnp.sum(jnp.where(mask, _row_errors(network, params, standardised), 0.0)) / jnp.maximum(mask.sum(), 1)
+
+
+LOSS_BLOCK = 256  # rows per forward pass of the validation loss
 
 
 @functools.lru_cache(maxsize=None)
@@ -162,7 +209,18 @@ def _training_functions(encoder: ConvAutoEncoder, observation_shape: tuple[int, 
 
     @jax.jit
     def loss(params, standardised, mask):
-        return _masked_loss(network, params, standardised, mask)
+        # Blocks of rows up to the last masked one, so that a container's spare
+        # capacity costs no time while the shape stays the container's.
+        rows = jnp.arange(mask.shape[0])
+        blocks = -(-(jnp.where(mask, rows, -1).max() + 1) // LOSS_BLOCK)
+
+        def block(i, total):
+            positions = i * LOSS_BLOCK + jnp.arange(LOSS_BLOCK)
+            taken = jnp.minimum(positions, mask.shape[0] - 1)
+            errors = _row_errors(network, params, standardised[taken])
+            return total + jnp.sum(jnp.where((positions < mask.shape[0]) & mask[taken], errors, 0.0))
+
+        return jax.lax.fori_loop(0, blocks, block, 0.0) / jnp.maximum(mask.sum(), 1)
 
     @jax.jit
     def epoch(params, opt_state, data, mask, key, steps):
