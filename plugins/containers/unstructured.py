@@ -2,7 +2,8 @@
 
 Storage is compact: slots [0, size) are occupied, in insertion order. Candidates are
 added one after another inside a ``lax.scan``, each compared with every stored
-descriptor, so memory is O(capacity * d) and time O(B * capacity * d).
+descriptor, block by block up to the last occupied slot, so memory is O(capacity * d)
+and time O(B * size * d): the spare capacity kept for growth costs nothing.
 """
 
 from __future__ import annotations
@@ -32,6 +33,37 @@ class ArchiveState(struct.PyTreeNode):
     @property
     def occupied(self) -> jax.Array:
         return jnp.arange(self.capacity) < self.size
+
+
+SEARCH_BLOCK = 1024  # stored descriptors compared per step of the nearest-neighbour search
+
+
+def nearest_two(descriptors: jax.Array, size: jax.Array, point: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
+    """(index, distance) of the stored descriptor nearest ``point`` among slots [0, size),
+    and the second-nearest distance; the first index wins a tie, as ``argmin``. inf
+    distances while fewer than one (two) are stored."""
+    capacity = descriptors.shape[0]
+    block = min(SEARCH_BLOCK, capacity)
+
+    def search(i, found):
+        best, best_index, second = found
+        # The last block may start early, to end at the capacity; its slots the block
+        # before already searched are masked out.
+        start = jnp.minimum(i * block, capacity - block)
+        slots = start + jnp.arange(block)
+        rows = jax.lax.dynamic_slice_in_dim(descriptors, start, block)
+        searched = (slots >= i * block) & (slots < size)
+        distances = jnp.where(searched, jnp.linalg.norm(rows - point, axis=1), jnp.inf)
+        index = jnp.argmin(distances)
+        nearest, next_nearest = distances[index], jnp.min(distances.at[index].set(jnp.inf))
+        closer = nearest < best
+        return (jnp.where(closer, nearest, best), jnp.where(closer, slots[index], best_index),
+                jnp.where(closer, jnp.minimum(best, next_nearest), jnp.minimum(second, nearest)))
+
+    blocks = (size + block - 1) // block
+    nearest, index, second = jax.lax.fori_loop(
+        0, blocks, search, (jnp.float32(jnp.inf), jnp.int32(0), jnp.float32(jnp.inf)))
+    return index, nearest, second
 
 
 def _empty_slots(tree, count: int):
@@ -146,17 +178,16 @@ class UnstructuredContainer:
         genotype, descriptor, fitness, evaluation = candidate
         threshold = state.threshold
         occupied = state.occupied
-        distances = jnp.where(occupied, jnp.linalg.norm(state.descriptors - descriptor, axis=1), jnp.inf)
-        nn = jnp.argmin(distances)
-        second = jnp.min(distances.at[nn].set(jnp.inf))
+        nn, nearest, second = nearest_two(state.descriptors, state.size, descriptor)
 
         valid = evaluation.valid & jnp.all(jnp.isfinite(descriptor)) & jnp.isfinite(fitness)
-        novel = (state.size == 0) | (distances[nn] > threshold)
+        novel = (state.size == 0) | (nearest > threshold)
         crowded = second < (1 - self.eps) * threshold
         competes = valid & ~novel & ~crowded
 
         def beats_nearest(_):
             # Only candidates that compete pay for the two k-nearest searches.
+            distances = jnp.where(occupied, jnp.linalg.norm(state.descriptors - descriptor, axis=1), jnp.inf)
             novelty = self._novelty(state, distances, skip_nearest=False)
             nn_distances = jnp.where(
                 occupied, jnp.linalg.norm(state.descriptors - state.descriptors[nn], axis=1), jnp.inf

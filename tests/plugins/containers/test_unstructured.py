@@ -8,7 +8,7 @@ import pytest
 from aurora_core.errors import ConfigError
 from aurora_core.records import ADDED, REJECTED, REPLACED, Evaluation
 from aurora_core.testing import check_container
-from aurora_plugins.containers.unstructured import UnstructuredContainer
+from aurora_plugins.containers.unstructured import SEARCH_BLOCK, UnstructuredContainer, nearest_two
 
 
 def evaluations(count, valid=True):
@@ -145,3 +145,22 @@ def test_capacity_must_exceed_target():
 
 def test_passes_the_conformance_kit():
     check_container(UnstructuredContainer(target_size=10))
+
+
+def test_blockwise_nearest_search_is_argmin_over_the_stored_slots():
+    """Sizes on both sides of the block edges, and equal distances within and across
+    blocks: the first index wins, and the tie is the second distance."""
+    capacity = 3 * SEARCH_BLOCK + 17
+    descriptors = jax.random.normal(jax.random.PRNGKey(0), (capacity, 3))
+    twin = SEARCH_BLOCK + 400  # the same point as slot 5, in the next block
+    descriptors = descriptors.at[twin].set(descriptors[5]).at[7].set(descriptors[5])
+    search = jax.jit(nearest_two)
+    for size in (0, 1, 2, 8, SEARCH_BLOCK - 1, SEARCH_BLOCK, SEARCH_BLOCK + 1, twin + 1, capacity - 1, capacity):
+        for point in (descriptors[5] + 1e-3, jax.random.normal(jax.random.PRNGKey(size), (3,))):
+            distances = np.where(np.arange(capacity) < size, np.linalg.norm(np.asarray(descriptors - point), axis=1), np.inf)
+            index, nearest, second = (np.asarray(x) for x in search(descriptors, jnp.int32(size), point))
+            expected = int(np.argmin(distances)) if size else 0
+            assert int(index) == expected, size
+            assert nearest == pytest.approx(distances[expected], rel=1e-6) or nearest == distances[expected] == np.inf
+            rest = np.sort(distances)[1] if size >= 2 else np.inf
+            assert second == pytest.approx(rest, rel=1e-6) or second == rest == np.inf, size
