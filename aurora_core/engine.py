@@ -240,6 +240,66 @@ class Engine:
         return state.replace(archive=container.grow(state.archive, max(needed, 2 * capacity)))
 
 
+# -- replications: several seeds of one configuration in one program -------------
+# Only the seed differs between replications, so they share the iteration count and
+# every schedule; the rest of the state gets a leading axis, one entry per seed.
+REPLICATED_AXES = RunState(archive=0, encoder=0, key=0, iteration=None, evaluations=None)
+
+
+@dataclass(frozen=True)
+class Replications:
+    """``engine`` run for several seeds at once: each chunk is the engine's step
+    vmapped over the seeds, so the simulator sees one batch of seeds x batch_size
+    (where the components allow vmapping; a GPU is mostly idle at batch 128). Encoder
+    updates and growth stay per seed, on the host. Each seed's results are those of
+    its own run, up to float rounding."""
+
+    engine: Engine
+
+    def init(self, seeds: list[int]) -> tuple[RunState, list[dict[str, Any]]]:
+        states, metrics = zip(*(self.engine.init(seed) for seed in seeds))
+        return self.stack(list(states)), list(metrics)
+
+    @functools.partial(jax.jit, static_argnums=(0, 2))
+    def run_chunk(self, states: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
+        """``length`` iterations of every seed; the metrics stacked [seeds, length] per name."""
+        def chunk(state):
+            return jax.lax.scan(lambda s, _: self.engine.step(s), state, None, length=length)
+
+        return jax.vmap(chunk, in_axes=(REPLICATED_AXES,), out_axes=(REPLICATED_AXES, 0))(states)
+
+    def update_encoder(self, states: RunState, first: bool) -> tuple[RunState, list[dict[str, Any]]]:
+        updated = [self.engine.update_encoder(state, first) for state in self.unstack(states)]
+        return self.stack([state for state, _ in updated]), [metrics for _, metrics in updated]
+
+    def ensure_room(self, states: RunState, iterations: int) -> RunState:
+        """Room for ``iterations`` more in every seed's container, all of one capacity."""
+        grown = [self.engine.ensure_room(state, iterations) for state in self.unstack(states)]
+        capacities = [self.engine.population(state).occupied.shape[0] for state in grown]
+        container = self.engine.assembly.container
+        return self.stack([
+            state if capacity == max(capacities) else state.replace(archive=container.grow(state.archive, max(capacities)))
+            for state, capacity in zip(grown, capacities)
+        ])
+
+    @staticmethod
+    def stack(states: list[RunState]) -> RunState:
+        iterations = {int(state.iteration) for state in states}
+        if len(iterations) != 1:
+            raise ValueError(f"replications must be at the same iteration, got {sorted(iterations)}")
+        stacked = jax.tree.map(lambda *leaves: jnp.stack(leaves), *states)
+        return stacked.replace(iteration=states[0].iteration, evaluations=states[0].evaluations)
+
+    @staticmethod
+    def unstack(states: RunState) -> list[RunState]:
+        count = jax.tree.leaves(states.key)[0].shape[0]
+        return [
+            jax.tree.map(lambda leaf: leaf[index], states.replace(iteration=None, evaluations=None)).replace(
+                iteration=states.iteration, evaluations=states.evaluations)
+            for index in range(count)
+        ]
+
+
 def over_local_devices(function: Callable, batch_size: int) -> Callable:
     """``function(batch, context)`` run as one shard of the batch per local device, so
     that a machine with several GPUs evaluates on all of them; ``context`` (the

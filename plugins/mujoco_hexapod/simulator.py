@@ -142,7 +142,7 @@ class MujocoHexapod(HexapodEpisode):
             state, angles, velocities = carry
             action = act(params, controller_inputs(angles, velocities), step * control_dt)
             state, *record = jax.pure_callback(
-                self._physics_step, shapes, state, action, vmap_method="sequential"
+                self._physics_step, shapes, state, action, vmap_method="broadcast_all"
             )
             finite_action = jnp.all(jnp.isfinite(action), axis=1)
             return (state, record[0], record[1]), (*record, finite_action)
@@ -161,22 +161,27 @@ class MujocoHexapod(HexapodEpisode):
         return self.episode_record(q, qd, position, quaternion, contacts, valid)
 
     def _physics_step(self, state_bits: np.ndarray, action: np.ndarray):
-        """One control step of every episode, on the host: ``substeps`` physics steps."""
+        """One control step of every episode, on the host: ``substeps`` physics steps.
+        Leading axes beyond the batch (a vmapped rollout: replications of a run) are
+        simulated as one larger batch."""
         model = load_model()
         pool, datas = thread_pool(self.thread_count)
-        state = np.ascontiguousarray(state_bits).view(np.float64).copy()
+        leading = state_bits.shape[:-1]
+        bits = np.ascontiguousarray(state_bits)
+        state = bits.view(np.float64).reshape(-1, bits.shape[-1] // 2).copy()
         batch = state.shape[0]
-        targets = joint_targets(np.nan_to_num(np.asarray(action, np.float64)), xp=np)
+        targets = joint_targets(np.nan_to_num(np.asarray(action, np.float64).reshape(batch, -1)), xp=np)
         contacts = np.zeros((batch, self.substeps, len(LEGS)), bool)
         with PHYSICS_LOCK:
             state = self._step_physics(model, pool, datas, state, targets, contacts)
         parts = (JOINT_ANGLES, JOINT_VELOCITIES, TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY)
-        return (
+        records = (
             state.view(np.uint32),
             *(state[:, part].astype(np.float32) for part in parts),
             contacts,
             state[:, TIME].astype(np.float32),
         )
+        return tuple(record.reshape(*leading, *record.shape[1:]) for record in records)
 
     def _step_physics(self, model, pool, datas, state, targets, contacts) -> np.ndarray:
         """``substeps`` physics steps of the batch; fills ``contacts`` and returns the state."""

@@ -77,3 +77,30 @@ def test_hand_coded_descriptors_reach_the_container_unstandardised(registry, tmp
     report = tiny_run(registry, tmp_path / "hc", components={"descriptor": "hc"})
     archive = rundir.read_archive(report.run_dir)
     np.testing.assert_array_equal(archive["descriptor"], archive["task_bd/roll"])
+
+
+def test_replications_run_each_seed_as_its_own_run(registry):
+    """Two seeds vmapped in one program, through a chunk, an encoder update and another
+    chunk, end where each seed's own run ends."""
+    from aurora_core.engine import Engine, Replications
+
+    config = resolve_config(None, TINY, {})
+    engine = Engine(assemble(config, registry), config.batch_size, 5)
+    replications = Replications(engine)
+    states, _ = replications.init([0, 1])
+    alone = [engine.init(seed)[0] for seed in (0, 1)]
+    for first in (True, False):
+        states = replications.ensure_room(states, 5)
+        states, metrics = replications.run_chunk(states, 5)
+        states, _ = replications.update_encoder(states, first)
+        alone = [engine.update_encoder(engine.run_chunk(engine.ensure_room(state, 5), 5)[0], first)[0]
+                 for state in alone]
+    assert metrics["added"].shape == (2, 5)
+    for replicated, own in zip(Replications.unstack(states), alone, strict=True):
+        assert int(replicated.iteration) == int(own.iteration) == 10
+        ours, theirs = engine.population(replicated), engine.population(own)
+        assert int(ours.size) == int(theirs.size)
+        np.testing.assert_allclose(ours.genotypes, theirs.genotypes, atol=1e-6)
+        np.testing.assert_allclose(ours.fitness, theirs.fitness, atol=1e-5)
+    genotypes = [np.asarray(engine.population(state).genotypes) for state in alone]
+    assert not np.array_equal(*genotypes)  # the seeds differ
