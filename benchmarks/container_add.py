@@ -14,18 +14,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
-import resource
 import statistics
-import sys
 import time
 from pathlib import Path
 
 import jax
 import jax.numpy as jnp
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from common import RESULTS, header, peak_rss_mb, write
 
 from aurora_core.records import Evaluation  # noqa: E402
 from aurora_plugins.containers.unstructured import UnstructuredContainer  # noqa: E402
@@ -63,7 +59,7 @@ def measure(capacity: int, batch: int, dimension: int, repeats: int, scenario: s
     return {"scenario": scenario, "capacity": capacity, "batch": batch, "d": dimension, "compile_s": round(compile_s, 2),
             "add_ms_median": round(1000 * statistics.median(times), 2),
             "add_ms_min": round(1000 * min(times), 2),
-            "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)}
+            "peak_rss_mb": peak_rss_mb()}
 
 
 def main() -> None:
@@ -72,17 +68,15 @@ def main() -> None:
     parser.add_argument("--batch", type=int, default=128)
     parser.add_argument("--dimensions", nargs="+", type=int, default=[10])
     parser.add_argument("--repeats", type=int, default=20)
-    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/container_add.json")
+    parser.add_argument("--out", type=Path, default=RESULTS / "container_add.json")
     args = parser.parse_args()
-    results = {"machine": f"{platform.machine()}, {__import__('os').cpu_count()} CPUs",
-               "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__, "runs": []}
+    results = {**header(), "runs": []}
     for scenario in ("novel", "compete"):
         for dimension in args.dimensions:
             for capacity in args.capacities:
                 results["runs"].append(measure(capacity, args.batch, dimension, args.repeats, scenario))
                 print(json.dumps(results["runs"][-1]), flush=True)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(results, indent=2))
+    write(args.out, results)
 
 
 if __name__ == "__main__":

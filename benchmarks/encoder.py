@@ -3,8 +3,9 @@
     python benchmarks/encoder.py --out benchmarks/results/encoder.json
     pip install -e '.[benchmarks]'    # PyTorch, for the side-by-side (skipped without it)
 
-The data: the observations [30, 24] of --samples random policies rolled out on the
+The data: the observations [30, 18] of --samples random policies rolled out on the
 ``mujoco`` simulator, standardised as the encoder does. Figures:
+- the Adam step alone and inside a loop, for aurora's layers and flax's convolutions;
 - the training step (batch 64, Adam): samples/s, in JAX and PyTorch, on all cores;
 - one epoch over the whole set (the minibatch steps and the validation loss);
 - ``ConvAutoEncoder.train`` on the whole set, twice: from fresh weights (the first
@@ -20,13 +21,15 @@ import argparse
 import os
 import time
 
+import flax.linen as nn
 import jax
 import jax.numpy as jnp
 import numpy as np
+import optax
 
 from common import RESULTS, header, timed, write
 
-from aurora_plugins.encoders.conv_ae import ConvAutoEncoder, _training_functions  # noqa: E402
+from aurora_plugins.encoders.conv_ae import AutoEncoderNetwork, ConvAutoEncoder, _training_functions  # noqa: E402
 from aurora_plugins.mlp.controller import MLPController  # noqa: E402
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod  # noqa: E402
 
@@ -43,6 +46,47 @@ def observations(samples: int) -> np.ndarray:
         genotypes = jax.random.uniform(jax.random.PRNGKey(start), (count, controller.genotype_size))
         chunks.append(np.asarray(rollout(genotypes)))
     return np.concatenate(chunks)
+
+
+class FlaxConvNetwork(AutoEncoderNetwork):
+    """The same network on flax's own convolution layers, as aurora had it before."""
+
+    def setup(self) -> None:
+        self.encoder_layers = [nn.Conv(128, (3,), strides=(2,), padding="SAME") for _ in range(2)]
+        self.encoder_dense, self.latent = nn.Dense(256), nn.Dense(self.latent_dim)
+        self.decoder_dense = nn.Dense(256)
+        self.decoder_layers = [
+            nn.ConvTranspose(128, (3,), strides=(2,), padding="SAME"),
+            nn.ConvTranspose(128, (3,), strides=(2,), padding="SAME"),
+            nn.ConvTranspose(self.observation_shape[1], (3,), strides=(4,), padding="SAME"),
+        ]
+
+
+def layer_figures(data: np.ndarray, repeats: int, steps: int = 16) -> list[dict]:
+    """ms per Adam step of batch 64, alone and inside a fori_loop (where the epoch runs
+    it), for aurora's matrix-product layers and for flax's convolution layers."""
+    shape = tuple(data.shape[1:])
+    batches = jnp.asarray(data[: steps * BATCH].reshape(steps, BATCH, *shape))
+    optimiser = optax.adam(1e-3)
+    figures = []
+    for name, network in [("matrix-product layers (aurora)", AutoEncoderNetwork(10, shape)),
+                          ("flax nn.Conv / nn.ConvTranspose", FlaxConvNetwork(10, shape))]:
+        params = network.init(jax.random.PRNGKey(0), batches[0, :1])
+
+        def step(params, opt_state, x, network=network):
+            grads = jax.grad(lambda p: ((network.apply(p, x) - x) ** 2).mean())(params)
+            updates, opt_state = optimiser.update(grads, opt_state, params)
+            return optax.apply_updates(params, updates), opt_state
+
+        def looped(params, opt_state, step=step):
+            return jax.lax.fori_loop(0, steps, lambda i, c: step(*c, batches[i]), (params, opt_state))
+
+        opt_state = optimiser.init(params)
+        alone = timed(jax.jit(step), params, opt_state, batches[0], repeats=max(repeats, 5))[1]
+        in_loop = timed(jax.jit(looped), params, opt_state, repeats=repeats)[1] / steps
+        figures.append({"layers": name, "step_ms_alone": round(1000 * alone, 2),
+                        "step_ms_in_loop": round(1000 * in_loop, 2)})
+    return figures
 
 
 def jax_figures(data: np.ndarray, repeats: int) -> dict:
@@ -163,10 +207,12 @@ def main() -> None:
     args = parser.parse_args()
     data = observations(args.samples)
     results = {**header(), "observation_shape": list(data.shape[1:]), "batch": BATCH}
-    results["jax"] = jax_figures(data, args.repeats)
-    print(results["jax"], flush=True)
-    results["torch"] = torch_figures(data, args.repeats)
-    print(results["torch"], flush=True)
+    results["layers"] = layer_figures(data, args.repeats)
+    print(results["layers"], flush=True)
+    results["aurora"] = jax_figures(data, args.repeats)
+    print(results["aurora"], flush=True)
+    results["pytorch"] = torch_figures(data, args.repeats)
+    print(results["pytorch"], flush=True)
     write(args.out, results)
 
 

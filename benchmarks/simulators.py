@@ -16,19 +16,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
-import statistics
-import sys
-import time
 from pathlib import Path
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from common import RESULTS, header, timed, write
 
 from aurora_core.assembly import assemble  # noqa: E402
 from aurora_core.config import resolve_config  # noqa: E402
@@ -39,19 +33,6 @@ from aurora_plugins.mlp.controller import MLPController  # noqa: E402
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod, load_model, thread_pool  # noqa: E402
 
 SIMULATORS = {"brax": BraxHexapod, "mujoco": MujocoHexapod}
-
-
-def timed(function, *args, repeats: int) -> tuple[float, float, object]:
-    """(first call s, median later call s, result)."""
-    start = time.perf_counter()
-    result = jax.block_until_ready(function(*args))
-    first = time.perf_counter() - start
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        jax.block_until_ready(function(*args))
-        times.append(time.perf_counter() - start)
-    return first, statistics.median(times), result
 
 
 def raw_stepping(name: str, batch: int, repeats: int) -> float:
@@ -137,21 +118,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batches", nargs="+", type=int, default=[128, 512])
     parser.add_argument("--repeats", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/simulators.json")
+    parser.add_argument("--out", type=Path, default=RESULTS / "simulators.json")
     args = parser.parse_args()
     registry = load_registry()
-    results = {
-        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, {jax.devices()[0].platform}",
-        "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__, "speed": [],
-    }
+    results = {**header(), "speed": []}
     for batch in args.batches:
         for name in SIMULATORS:
             results["speed"].append(speed(name, batch, args.repeats, registry))
             print(json.dumps(results["speed"][-1]), flush=True)
     results["parity"] = parity(128)
     print(json.dumps(results["parity"]), flush=True)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(results, indent=2))
+    write(args.out, results)
 
 
 if __name__ == "__main__":
