@@ -3,9 +3,11 @@
     python -m venv /tmp/qdax-venv
     /tmp/qdax-venv/bin/pip install jax==0.9.2 jaxlib==0.9.2 flax optax
     /tmp/qdax-venv/bin/pip install --no-deps qdax==0.5.0 chex jumanji
+    /tmp/qdax-venv/bin/pip install toolz          # chex needs it; --no-deps skipped it
     /tmp/qdax-venv/bin/python benchmarks/qdax_container.py --out benchmarks/results/qdax_container.json
 
-QDax is not a dependency of aurora; this script imports nothing of aurora. Each case
+QDax is not a dependency of aurora; this script imports nothing of aurora's but
+benchmarks/common.py. Each case
 runs in a child process under --memory-gb of address space, so that a case that asks
 for too much memory fails alone, with its error, and the machine stays usable. The
 repertoire holds capacity - 128 random points (written directly, not added) and one
@@ -17,12 +19,10 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing
-import os
-import platform
 import resource
-import statistics
-import time
 from pathlib import Path
+
+from common import header, peak_rss_mb, timed
 
 GENOTYPE_SIZE = 308  # the hexapod MLP's
 
@@ -52,16 +52,8 @@ def timed_add(capacity: int, dimension: int, batch: int, repeats: int) -> dict:
     candidates = jax.random.normal(jax.random.PRNGKey(1), (batch, dimension))
     add = jax.jit(lambda r, g, d, f: r.add(g, d, f))
     args = (repertoire, jnp.zeros((batch, GENOTYPE_SIZE)), candidates, jnp.ones(batch))
-    start = time.perf_counter()
-    jax.block_until_ready(add(*args))
-    compile_s = time.perf_counter() - start
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        jax.block_until_ready(add(*args))
-        times.append(time.perf_counter() - start)
-    return {"add_ms_median": round(1000 * statistics.median(times), 2), "compile_s": round(compile_s, 2),
-            "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)}
+    first_s, median_s, _ = timed(add, *args, repeats=repeats)
+    return {"add_ms_median": round(1000 * median_s, 2), "compile_s": round(first_s, 2), "peak_rss_mb": peak_rss_mb()}
 
 
 def main() -> None:
@@ -76,8 +68,7 @@ def main() -> None:
     args = parser.parse_args()
     import qdax
 
-    results = {"machine": f"{platform.machine()}, {os.cpu_count()} CPUs", "date": time.strftime("%Y-%m-%d"),
-               "qdax": qdax.__version__, "memory_limit_gb": args.memory_gb, "runs": []}
+    results = {**header(), "qdax": qdax.__version__, "memory_limit_gb": args.memory_gb, "runs": []}
     context = multiprocessing.get_context("spawn")
     for dimension in args.dimensions:
         for capacity in args.capacities:

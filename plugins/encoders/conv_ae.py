@@ -36,36 +36,37 @@ def _correlate(x: jax.Array, kernel: jax.Array, stride: int, padding: tuple[int,
     return jnp.concatenate(views, axis=-1) @ kernel.reshape(-1, kernel.shape[-1])
 
 
-class Conv1D(nn.Module):
-    """``nn.Conv(features, (width,), strides=(stride,), padding="SAME")``: its parameters,
-    initialisation and results, computed by :func:`_correlate`."""
-
+class _Correlation(nn.Module):
     features: int
     width: int
     stride: int
 
+    def kernel_and_bias(self, x: jax.Array) -> tuple[jax.Array, jax.Array]:
+        # flax's initialisers, names and shapes, so that the same key gives flax's weights.
+        kernel = self.param("kernel", nn.initializers.lecun_normal(), (self.width, x.shape[-1], self.features))
+        return kernel, self.param("bias", nn.initializers.zeros_init(), (self.features,))
+
+
+class Conv1D(_Correlation):
+    """``nn.Conv(features, (width,), strides=(stride,), padding="SAME")``: its parameters,
+    initialisation and results, computed by :func:`_correlate`."""
+
     @nn.compact
     def __call__(self, x: jax.Array) -> jax.Array:
-        kernel = self.param("kernel", nn.initializers.lecun_normal(), (self.width, x.shape[-1], self.features))
-        bias = self.param("bias", nn.initializers.zeros_init(), (self.features,))
+        kernel, bias = self.kernel_and_bias(x)
         length = -(-x.shape[1] // self.stride)
         total = max((length - 1) * self.stride + self.width - x.shape[1], 0)
         return _correlate(x, kernel, self.stride, (total // 2, total - total // 2)) + bias
 
 
-class ConvTranspose1D(nn.Module):
+class ConvTranspose1D(_Correlation):
     """``nn.ConvTranspose(features, (width,), strides=(stride,), padding="SAME")``: its
     parameters, initialisation and results (``stride`` x longer), computed by
     :func:`_correlate` with the padding of ``jax.lax.conv_transpose``."""
 
-    features: int
-    width: int
-    stride: int
-
     @nn.compact
     def __call__(self, x: jax.Array) -> jax.Array:
-        kernel = self.param("kernel", nn.initializers.lecun_normal(), (self.width, x.shape[-1], self.features))
-        bias = self.param("bias", nn.initializers.zeros_init(), (self.features,))
+        kernel, bias = self.kernel_and_bias(x)
         total = self.width + self.stride - 2
         before = self.width - 1 if self.stride > self.width - 1 else -(-total // 2)
         return _correlate(x, kernel, 1, (before, total - before), dilation=self.stride) + bias
