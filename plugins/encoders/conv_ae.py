@@ -26,8 +26,8 @@ from aurora_core.errors import ConfigError
 def _correlate(x: jax.Array, kernel: jax.Array, stride: int, padding: tuple[int, int], dilation: int = 1) -> jax.Array:
     """``y[:, o] = sum_j x'[:, o * stride + j] @ kernel[j]``, where ``x'`` is ``x`` [B, L, C]
     with ``dilation - 1`` zeros between its steps and ``padding`` zeros at its ends: one
-    matrix product over the kernel's shifted views. XLA's CPU convolution runs about
-    7x slower than this inside a loop, and the network always runs in one (the
+    matrix product over the kernel's shifted views. XLA's CPU convolution runs 5 to 7x
+    slower than this inside a loop, and the network always runs in one (the
     training epoch's fori_loop, the run's scan)."""
     x = jax.lax.pad(x, jnp.zeros((), x.dtype), ((0, 0, 0), (*padding, dilation - 1), (0, 0, 0)))
     width = kernel.shape[0]
