@@ -36,8 +36,9 @@ def default_run_dir(task: str, descriptor: str) -> Path:
     return Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{task}-{descriptor}"
 
 
-def prepare_run_directory(path: Path) -> Path:
-    """Create ``path`` for a new run; refuse one that already holds anything."""
+def refuse_taken_run_directory(path: Path) -> None:
+    """Raise ConfigError when ``path`` already holds anything: checked before a new run
+    assembles, so that a taken --out is refused in a second, not after the tracing."""
     if path.exists() and (not path.is_dir() or any(path.iterdir())):
         if (path / CHECKPOINT).exists():
             raise ConfigError(
@@ -48,6 +49,11 @@ def prepare_run_directory(path: Path) -> Path:
             f"run directory {str(path)!r} already exists and is not empty; "
             "choose a new --out so that no earlier run is overwritten"
         )
+
+
+def prepare_run_directory(path: Path) -> Path:
+    """Create ``path`` for a new run; refuse one that already holds anything."""
+    refuse_taken_run_directory(path)
     path.mkdir(parents=True, exist_ok=True)
     return path
 

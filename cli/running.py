@@ -42,6 +42,9 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
     in the run directory's error.log."""
     from rich.console import Console
 
+    if checkpoint is None:
+        out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
+        rundir.refuse_taken_run_directory(out)
     assembly = assemble(config, registry)
     reporters = build_reporters(config, registry)
     console = Console(stderr=True)
@@ -49,7 +52,6 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
         console.print(f"[yellow]warning:[/yellow] not evaluated: {reason}", soft_wrap=True, highlight=False)
     compilation_cache.enable(compilation_cache.cache_directory())
     if checkpoint is None:
-        out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
         run_dir = rundir.prepare_run_directory(out)
     else:
         run_dir = Path(config.out)

@@ -35,27 +35,56 @@ def read_events(tb_dir):
     return events
 
 
-@pytest.mark.slow
 # brax compiles for about 90 s on 2 cores, mujoco in seconds: one brax run covers the
 # README's main path, and the other descriptors run on mujoco.
-@pytest.mark.parametrize(("sim", "descriptor", "task"), [
-    ("brax", "ae", "roll"), ("mujoco", "mes", "nav"), ("mujoco", "hc", "forw"),
-])
-def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, sim, descriptor, task, compilation_cache):
-    config = tmp_path / "tiny.toml"
+RUNS = [("mujoco", "mes", "nav"), ("mujoco", "hc", "forw"), ("brax", "ae", "roll")]
+
+
+@pytest.fixture(scope="module")
+def started_runs(tmp_path_factory):
+    """The three runs, started at once: the brax run compiles on one core for most of its
+    life while the mujoco runs, and the page rendered from one, use the other."""
+    folder = tmp_path_factory.mktemp("runs")
+    config = folder / "tiny.toml"
     config.write_text(TINY_TOML)
-    out = tmp_path / "run"
-    result = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config), "--sim", sim,
-         "--descriptor", descriptor, "--task", task, "--out", str(out)],
-        capture_output=True, text=True, timeout=600,
-    )
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert "archive of" in result.stderr
+    started = {}
+    for sim, descriptor, task in RUNS:
+        out = folder / f"{sim}-{descriptor}-{task}"
+        streams = [open(folder / f"{out.name}.{stream}", "w+") for stream in ("stdout", "stderr")]
+        process = subprocess.Popen(
+            [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config), "--sim", sim,
+             "--descriptor", descriptor, "--task", task, "--out", str(out)],
+            stdout=streams[0], stderr=streams[1], text=True)
+        started[sim, descriptor, task] = process, out, streams
+    yield started
+    for process, _, streams in started.values():
+        if process.poll() is None:
+            process.kill()
+        for stream in streams:
+            stream.close()
+
+
+def finished(run):
+    """(out, stdout, stderr) of a started run, once it has ended."""
+    process, out, streams = run
+    returncode = process.wait(timeout=600)
+    for stream in streams:
+        stream.seek(0)
+    stdout, stderr = (stream.read() for stream in streams)
+    assert returncode == 0, stderr[-3000:]
+    return out, stdout, stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("sim", "descriptor", "task"), RUNS)
+def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, started_runs, sim, descriptor, task,
+                                                                  compilation_cache):
+    out, stdout, stderr = finished(started_runs[sim, descriptor, task])
+    assert "archive of" in stderr
     # Third-party noise is routed to the debug log, not the terminal.
     for noise in ("Failed to import warp", "Failed to import mujoco_warp", "not actively being maintained",
                   "Warning", "warn(", "pjrt_executable.cc", "cpu_aot_loader.cc"):
-        assert noise not in result.stdout + result.stderr, noise
+        assert noise not in stdout + stderr, noise
     archive = rundir.read_archive(out)
     expected_dimension = {"ae": 10, "mes": 18, "hc": {"nav": 2, "forw": 6, "roll": 2}[task]}[descriptor]
     assert archive["descriptor"].shape[1] == expected_dimension
@@ -92,6 +121,22 @@ def test_run_refuses_an_existing_run_directory(tmp_path):
     assert result.returncode == 2
     assert "already exists" in result.stderr and "Traceback" not in result.stderr
     assert (out / "archive.npz").read_text() == "precious"
+
+
+def test_a_taken_run_directory_is_refused_before_anything_is_assembled(tmp_path, monkeypatch):
+    # Assembling traces the evaluation (seconds on brax): a taken --out must not wait for it.
+    from aurora_cli import running
+    from aurora_core.config import resolve_config
+    from aurora_core.errors import ConfigError
+
+    def assemble(*args):
+        raise AssertionError("assembled before the run directory was checked")
+
+    monkeypatch.setattr(running, "assemble", assemble)
+    (tmp_path / "archive.npz").write_text("precious")
+    with pytest.raises(ConfigError, match="already exists"):
+        running.run_from_terminal(resolve_config(None, {"out": str(tmp_path)}), registry=None)
+    assert (tmp_path / "archive.npz").read_text() == "precious"
 
 
 @pytest.mark.slow
