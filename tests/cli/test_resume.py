@@ -48,15 +48,26 @@ def config_file(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def uninterrupted(tmp_path_factory, config_file):
+def uninterrupted_run(tmp_path_factory, config_file):
+    """The uninterrupted run, started: the first test's killed runs go on beside it."""
     out = tmp_path_factory.mktemp("resume") / "whole"
-    result = aurora("run", "--config", str(config_file), *TINY, "--out", str(out))
-    assert result.returncode == 0, result.stderr[-3000:]
+    process = start("run", "--config", str(config_file), *TINY, "--out", str(out))
+    yield process, out
+    if process.poll() is None:
+        process.kill()
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(uninterrupted_run):
+    process, out = uninterrupted_run
+    _, stderr = process.communicate(timeout=600)
+    assert process.returncode == 0, stderr[-3000:]
     return out
 
 
 @pytest.mark.slow
-def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted, config_file, tmp_path):
+def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted_run, config_file, tmp_path,
+                                                                     request):
     out = tmp_path / "killed"
     kill_after(start("run", "--config", str(config_file), *TINY, "--out", str(out)), out, 4)
     # A kill during a checkpoint write leaves its temporary file half written; the
@@ -68,6 +79,7 @@ def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted
     assert result.returncode == 0, result.stderr[-3000:]
     assert "resuming" in result.stderr
 
+    uninterrupted = request.getfixturevalue("uninterrupted")
     whole, resumed = rundir.read_archive(uninterrupted), rundir.read_archive(out)
     assert whole.keys() == resumed.keys()
     for name in whole:

@@ -13,18 +13,25 @@ from aurora_core import rundir
 SCRIPT = Path(__file__).with_name("device_run.py")
 
 
-def run_on(devices: int, simulator: str, out: Path) -> dict:
-    environment = {**os.environ, "XLA_FLAGS": f"--xla_force_host_platform_device_count={devices}"}
-    result = subprocess.run([sys.executable, str(SCRIPT), simulator, str(out)], env=environment,
-                            capture_output=True, text=True, timeout=600)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert f"devices {devices}" in result.stdout
-    return rundir.read_archive(out)
+def run_on_one_and_two_devices(simulator: str, folder: Path) -> tuple[dict, dict]:
+    """The archives of the same run on 1 and on 2 devices. The two runs go at the same time:
+    each is one compiling process for most of its life, and the machine has 2 cores."""
+    processes = {}
+    for devices in (1, 2):
+        environment = {**os.environ, "XLA_FLAGS": f"--xla_force_host_platform_device_count={devices}"}
+        processes[devices] = subprocess.Popen(
+            [sys.executable, str(SCRIPT), simulator, str(folder / f"devices-{devices}")],
+            env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for devices, process in processes.items():
+        stdout, stderr = process.communicate(timeout=600)
+        assert process.returncode == 0, stderr[-3000:]
+        assert f"devices {devices}" in stdout
+    return tuple(rundir.read_archive(folder / f"devices-{devices}") for devices in (1, 2))
 
 
 @pytest.mark.slow
 def test_two_devices_give_the_same_archive_as_one_on_mujoco(tmp_path):
-    one, two = run_on(1, "mujoco", tmp_path / "one"), run_on(2, "mujoco", tmp_path / "two")
+    one, two = run_on_one_and_two_devices("mujoco", tmp_path)
     assert one.keys() == two.keys()
     for name in one:
         np.testing.assert_array_equal(one[name], two[name], err_msg=name)
@@ -34,7 +41,7 @@ def test_two_devices_give_the_same_archive_as_one_on_mujoco(tmp_path):
 def test_two_devices_make_the_same_decisions_on_brax(tmp_path):
     # XLA's CPU kernels round differently for another batch size (4 episodes per device
     # against 8), about 1e-6 m after 10 steps, so brax agrees to float32 rounding.
-    one, two = run_on(1, "brax", tmp_path / "one"), run_on(2, "brax", tmp_path / "two")
+    one, two = run_on_one_and_two_devices("brax", tmp_path)
     np.testing.assert_array_equal(one["genotype"], two["genotype"])
     for name in one:
         np.testing.assert_allclose(one[name], two[name], atol=1e-3, rtol=1e-3, err_msg=name)
