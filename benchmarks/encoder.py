@@ -63,9 +63,10 @@ class FlaxConvNetwork(AutoEncoderNetwork):
 
 
 def layer_figures(data: np.ndarray, repeats: int, steps: int = 16) -> list[dict]:
-    """ms per Adam step of batch 64, alone and inside a fori_loop (where the epoch runs
-    it), for aurora's matrix-product layers and for flax's convolution layers."""
+    """ms per Adam step of batch 64, alone and inside a fori_loop of up to ``steps`` (where
+    the epoch runs it), for aurora's matrix-product layers and flax's convolution layers."""
     shape = tuple(data.shape[1:])
+    steps = min(steps, len(data) // BATCH)
     batches = jnp.asarray(data[: steps * BATCH].reshape(steps, BATCH, *shape))
     optimiser = optax.adam(1e-3)
     figures = []

@@ -116,18 +116,21 @@ def parity(batch: int) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--simulators", nargs="+", choices=list(SIMULATORS), default=list(SIMULATORS))
     parser.add_argument("--batches", nargs="+", type=int, default=[128, 512])
     parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument("--parity-batch", type=int, default=128, help="random genotypes on both simulators")
     parser.add_argument("--out", type=Path, default=RESULTS / "simulators.json")
     args = parser.parse_args()
     registry = load_registry()
     results = {**header(), "speed": []}
     for batch in args.batches:
-        for name in SIMULATORS:
+        for name in args.simulators:
             results["speed"].append(speed(name, batch, args.repeats, registry))
             print(json.dumps(results["speed"][-1]), flush=True)
-    results["parity"] = parity(128)
-    print(json.dumps(results["parity"]), flush=True)
+    if set(args.simulators) == set(SIMULATORS):
+        results["parity"] = parity(args.parity_batch)
+        print(json.dumps(results["parity"]), flush=True)
     write(args.out, results)
 
 
