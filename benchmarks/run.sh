@@ -3,7 +3,7 @@
 # each writing its JSON into RESULTS_DIR (default benchmarks/results):
 #
 #     .venv/bin/pip install -e ".[benchmarks]"     # PyTorch, for the encoder side by side
-#     benchmarks/run.sh [RESULTS_DIR]              # about 50 minutes on 2 cores
+#     benchmarks/run.sh [RESULTS_DIR]              # about 40 minutes on 2 cores
 #     benchmarks/run.sh --smoke [RESULTS_DIR]      # every script at a tiny size, both simulators
 #
 # --smoke answers "do they all still run?" in a few minutes; its figures mean nothing
