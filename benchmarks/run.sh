@@ -26,35 +26,28 @@ if $smoke; then out=${1:-$(mktemp -d -t aurora-benchmarks-smoke.XXXX)}; else out
 python=${PYTHON:-$( [ -x .venv/bin/python ] && echo .venv/bin/python || echo python )}
 mkdir -p "$out"
 
-bench() {  # bench SCRIPT FULL_ARGS -- SMOKE_ARGS
-    local script=$1 full=() tiny=()
-    shift
-    while [ $# -gt 0 ] && [ "$1" != "--" ]; do full+=("$1"); shift; done
+bench() {  # bench SCRIPT JSON FULL_ARGS -- SMOKE_ARGS: the script writes $out/JSON
+    local script=$1 json=$2 args=()
+    shift 2
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do args+=("$1"); shift; done
     [ $# -gt 0 ] && shift
-    tiny=("$@")
-    local args=("${full[@]}")
-    if $smoke; then args=("${tiny[@]}"); fi
-    echo "+ $python benchmarks/$script ${args[*]}" >&2
+    if $smoke; then args=("$@"); fi
+    echo "+ $python benchmarks/$script --out $out/$json ${args[*]}" >&2
     local start=$SECONDS
-    "$python" "benchmarks/$script" "${args[@]}"
+    "$python" "benchmarks/$script" --out "$out/$json" "${args[@]}"
     echo "  $script: $((SECONDS - start)) s" >&2
 }
 
-bench simulators.py --out "$out/simulators.json" \
-    -- --batches 8 --repeats 1 --parity-batch 8 --out "$out/simulators.json"
-bench iteration.py --out "$out/iteration.json" \
-    -- --container 300 --batch 8 --moved 2 --repeats 1 --out "$out/iteration.json"
-bench container_add.py --capacities 1000 5000 20000 --dimensions 2 10 18 --out "$out/container_add_scaling.json" \
-    -- --capacities 300 --dimensions 2 --repeats 1 --out "$out/container_add_scaling.json"
-bench encoder.py --out "$out/encoder.json" \
-    -- --samples 600 --repeats 1 --out "$out/encoder.json"
-bench replications.py --out "$out/replications.json" \
-    -- --seeds 2 --batch 8 --chunk 1 --out "$out/replications.json"
-bench quick_run.py --out "$out/quick_run.json" \
-    -- --out "$out/quick_run.json" -- --iterations 20 --batch-size 8 -o sim.episode_steps=10 -o encoder.max_epochs=2
+bench simulators.py simulators.json -- --batches 8 --repeats 1 --parity-batch 8
+bench iteration.py iteration.json -- --container 300 --batch 8 --moved 2 --repeats 1
+bench container_add.py container_add_scaling.json --capacities 1000 5000 20000 --dimensions 2 10 18 \
+    -- --capacities 300 --dimensions 2 --repeats 1
+bench encoder.py encoder.json -- --samples 600 --repeats 1
+bench replications.py replications.json -- --seeds 2 --batch 8 --chunk 1
+bench quick_run.py quick_run.json \
+    -- -- --iterations 20 --batch-size 8 -o sim.episode_steps=10 -o encoder.max_epochs=2
 if [ -n "${QDAX_PYTHON:-}" ]; then
-    python=$QDAX_PYTHON bench qdax_container.py --out "$out/qdax_container.json" \
-        -- --capacities 300 --dimensions 2 --repeats 1 --out "$out/qdax_container.json"
+    python=$QDAX_PYTHON bench qdax_container.py qdax_container.json -- --capacities 300 --dimensions 2 --repeats 1
 else
     echo "QDAX_PYTHON is not set: QDax's repertoire is left out (benchmarks/qdax_container.py says how to add it)" >&2
 fi
