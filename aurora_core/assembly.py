@@ -144,6 +144,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         return build(entries[key], config.component_options(key), context)
 
     simulator = create("sim")
+    contracts.check_action_scale(simulator, owners["sim"])
     controller = create("controller", **controller_context(simulator))
     if (controller.input_size, controller.output_size) != (
         simulator.controller_input_size, simulator.action_size,

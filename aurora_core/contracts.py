@@ -73,6 +73,20 @@ def check_task_declaration(task: Any, registered_name: str, owner: str) -> None:
         raise ContractError(f"{owner}: every descriptor_low must be below its descriptor_high, got {low} and {high}")
 
 
+def check_action_scale(simulator: Any, owner: str) -> tuple[float, ...]:
+    """``action_scale`` is one positive number, or one per action: returned per action."""
+    scale, count = simulator.action_scale, simulator.action_size
+    values = scale if isinstance(scale, tuple) else (scale,) * count
+    if len(values) != count or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) and 0 < v < float("inf") for v in values
+    ):
+        raise ContractError(
+            f"{owner}: action_scale must be a positive number or a tuple of {count} positive numbers "
+            f"(one per action), got {scale!r}"
+        )
+    return tuple(float(v) for v in values)
+
+
 def blamed_on(owner: str, doing: str) -> contextlib.AbstractContextManager[None]:
     """Turn any error raised by a plugin's code into one line that names the plugin."""
     return blamed(f"{owner} failed {doing}", ContractError)

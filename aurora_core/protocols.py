@@ -42,7 +42,9 @@ class Simulator(Protocol):
 
     controller_input_size: int
     action_size: int
-    action_scale: float  # the largest action magnitude it uses
+    # The largest action magnitude it uses: one number for every action, or a tuple of
+    # one per action (the hexapod's hip and knee amplitudes). The controller is scaled to it.
+    action_scale: float | tuple[float, ...]
     observation_shape: tuple[int, int]
     extras: Mapping[str, tuple[int, ...]]  # Rollout.extras: name -> per-episode shape
 
@@ -60,6 +62,13 @@ class Task(Protocol):
     grid_shape: tuple[int, ...]
 
     def evaluate(self, rollout: Rollout) -> tuple[Array, Array]: ...
+
+
+@runtime_checkable
+class Summarised(Protocol):
+    """A task that declares scalar summaries of a container, logged at every record (optional)."""
+
+    def summaries(self, descriptors: Any, fitness: Any) -> Mapping[str, float]: ...
 
 
 @runtime_checkable

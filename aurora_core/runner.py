@@ -27,13 +27,15 @@ from aurora_core.assembly import Assembly
 from aurora_core.config import RunConfig
 from aurora_core.engine import Engine, RunState, chunk_length
 from aurora_core.errors import ComponentFailure, blamed
-from aurora_core.protocols import Reporter, SizeControlled
+from aurora_core.protocols import Reporter, SizeControlled, Summarised
 from aurora_core.records import Population
 from aurora_core.schedule import encoder_update_iterations
 from aurora_core.watchdog import Watchdog
 
 
 COUNTS = ("added", "replaced", "invalid")
+# A task's declared summaries are logged as summary/<task>/<name>.
+SUMMARY_PREFIX = "summary/"
 
 
 def population_arrays(population: Population) -> dict[str, np.ndarray]:
@@ -110,10 +112,13 @@ def _record(run: Run, chunk_metrics: dict[str, int], extra: dict[str, Any]) -> d
     record["max_fitness"] = float(arrays["fitness"].max()) if len(arrays["fitness"]) else None
     record.update(chunk_metrics)
     for task in run.assembly.tasks:
+        descriptors, fitness = arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"]
         record[f"coverage/{task.name}"] = metrics.coverage(
-            arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
-            task.descriptor_low, task.descriptor_high, task.grid_shape,
+            descriptors, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape,
         )
+        if isinstance(task, Summarised):
+            for name, value in task.summaries(descriptors, fitness).items():
+                record[f"{SUMMARY_PREFIX}{task.name}/{name}"] = value
     record.update(extra)
     record["elapsed_s"] = round(run.wall_s, 3)
     record["evals_per_s"] = round(record["evaluations"] / max(run.wall_s, 1e-9), 2)

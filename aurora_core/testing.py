@@ -22,7 +22,7 @@ import numpy as np
 
 from aurora_core import contracts
 from aurora_core.errors import ContractError
-from aurora_core.protocols import Growable, SizeControlled
+from aurora_core.protocols import Growable, SizeControlled, Summarised
 from aurora_core.records import REJECTED, Evaluation, Population, Rollout
 
 __all__ = [
@@ -84,7 +84,14 @@ def check_simulator(simulator: Any, controller: Any, genotypes: jax.Array) -> Ro
         owner, f"takes {simulator.controller_input_size} inputs and {simulator.action_size} actions, "
                f"the controller gives {controller.input_size} and {controller.output_size}",
     )
+    scale = np.asarray(contracts.check_action_scale(simulator, owner))
     batch = genotypes.shape[0]
+    inputs = jax.random.normal(jax.random.PRNGKey(1), (batch, controller.input_size))
+    actions = jax.jit(jax.vmap(controller.act, in_axes=(0, 0, None)))(
+        controller.decode(genotypes), inputs, jnp.float32(0.0))
+    _require(np.all(np.abs(np.asarray(actions)) <= scale * (1 + 1e-6)), owner,
+             f"the controller's actions exceed action_scale {simulator.action_scale}; size the "
+             "controller from the simulator (its output_scale is the simulator's action_scale)")
     roll_out = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     rollout = jax.block_until_ready(roll_out(genotypes))
     _require(isinstance(rollout, Rollout), owner, f"returns {type(rollout).__name__}, not a Rollout")
@@ -120,6 +127,11 @@ def check_task(task: Any, rollout: Rollout, registered_name: str | None = None) 
         all(np.allclose(a, b, atol=1e-5, equal_nan=True) for a, b in zip(eager, (fitness, descriptor))),
         owner, "evaluate gives other values under jit than eagerly",
     )
+    if isinstance(task, Summarised):
+        summaries = task.summaries(np.asarray(descriptor), np.asarray(fitness))
+        _require(all(isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool)
+                     and np.isfinite(v) for k, v in summaries.items()),
+                 owner, f"summaries must map names to finite numbers, got {summaries!r}")
     return fitness, descriptor
 
 

@@ -30,7 +30,7 @@ from aurora_tasks.roll import HalfRollTask  # noqa: E402
 
 
 def study(weight: float, count: int, batch: int) -> dict:
-    controller, simulator = MLPController.sized_for(BraxHexapod, weight_min=-weight, weight_max=weight), BraxHexapod()
+    controller, simulator = MLPController.sized_for(BraxHexapod(), weight_min=-weight, weight_max=weight), BraxHexapod()
     tasks = (NavigationTask(), ForwardTask(), HalfRollTask())
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     results = {task.name: ([], []) for task in tasks}

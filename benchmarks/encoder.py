@@ -38,7 +38,7 @@ BATCH = 64
 
 def observations(samples: int) -> np.ndarray:
     simulator = MujocoHexapod()
-    controller = MLPController.sized_for(MujocoHexapod)
+    controller = MLPController.sized_for(MujocoHexapod())
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)).observation)
     chunks, chunk = [], 500
     for start in range(0, samples, chunk):

@@ -34,7 +34,7 @@ SCALES = {"pi/2 (default)": np.pi / 2, "pi/4 (original knee)": np.pi / 4, "pi/8 
 
 
 def study(scale: float, count: int, seed: int) -> dict:
-    controller, simulator = dataclasses.replace(MLPController.sized_for(MujocoHexapod), output_scale=float(scale)), MujocoHexapod()
+    controller, simulator = dataclasses.replace(MLPController.sized_for(MujocoHexapod()), output_scale=float(scale)), MujocoHexapod()
     genotypes = jax.random.uniform(jax.random.PRNGKey(seed), (count, controller.genotype_size))
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))(genotypes)
     result = {}

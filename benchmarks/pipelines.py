@@ -31,7 +31,7 @@ from tests.plugins.hexapod.gaits import StandStill, TripodGait  # noqa: E402
 
 
 def speed(pipeline: str, batch: int, repeats: int) -> dict:
-    simulator, controller = BraxHexapod(pipeline=pipeline), MLPController.sized_for(BraxHexapod)
+    simulator, controller = BraxHexapod(pipeline=pipeline), MLPController.sized_for(BraxHexapod())
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     genotypes = jax.random.uniform(jax.random.PRNGKey(batch), (batch, controller.genotype_size))
     start = time.perf_counter()

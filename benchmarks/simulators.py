@@ -65,7 +65,7 @@ def raw_stepping(name: str, batch: int, repeats: int) -> float:
 
 
 def speed(name: str, batch: int, repeats: int, registry) -> dict:
-    controller, simulator = MLPController.sized_for(MujocoHexapod), SIMULATORS[name]()
+    controller, simulator = MLPController.sized_for(MujocoHexapod()), SIMULATORS[name]()
     genotypes = jax.random.uniform(jax.random.PRNGKey(batch), (batch, controller.genotype_size))
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     compile_s, rollout_s, result = timed(rollout, genotypes, repeats=repeats)
@@ -91,7 +91,7 @@ def percentiles(values) -> list[float]:
 
 
 def parity(batch: int) -> dict:
-    controller = MLPController.sized_for(MujocoHexapod)
+    controller = MLPController.sized_for(MujocoHexapod())
     genotypes = jax.random.uniform(jax.random.PRNGKey(7), (batch, controller.genotype_size))
     rollouts, summary = {}, {}
     for name, simulator_class in SIMULATORS.items():

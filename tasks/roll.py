@@ -7,7 +7,9 @@ from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
+from aurora_core import metrics
 from aurora_core.records import Rollout
 from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 
@@ -57,6 +59,9 @@ class HalfRollTask:
     needs: ClassVar[tuple[str, ...]] = ("torso_quaternion",)
     cells_per_axis: int = 50
     default_target_size: int = 5000
+    # A policy counts as a half-roll when its fitness is above this: its final pitch is
+    # within 0.5 rad of -pi/2, on its back (the paper's half-roll claim).
+    half_roll_fitness: float = -0.5
 
     @property
     def descriptor_low(self) -> tuple[float, ...]:
@@ -69,6 +74,16 @@ class HalfRollTask:
     @property
     def grid_shape(self) -> tuple[int, ...]:
         return (self.cells_per_axis, self.cells_per_axis)
+
+    def summaries(self, descriptors: np.ndarray, fitness: np.ndarray) -> dict[str, int]:
+        """A container's half-rolls (roll fitness above ``half_roll_fitness``) and the
+        cells of this task's grid they fill."""
+        fitness = np.asarray(fitness, float)
+        return {
+            "half_rolls": int((fitness > self.half_roll_fitness).sum()),
+            "half_roll_cells": metrics.coverage(descriptors, fitness, self.descriptor_low,
+                                                self.descriptor_high, self.grid_shape, self.half_roll_fitness),
+        }
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
         final = rollout.extras["torso_quaternion"][:, -1]

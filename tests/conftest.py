@@ -27,13 +27,13 @@ def batched_mlp_rollout():
 
     Shorter episodes hang less often (10 steps did not, here), so keep the full 150.
     """
-    controller, simulator = MLPController.sized_for(HexapodEpisode), BraxHexapod()
+    controller, simulator = MLPController.sized_for(HexapodEpisode()), BraxHexapod()
     return jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
 
 
 @pytest.fixture(scope="session")
 def random_genotypes():
-    return jax.random.uniform(jax.random.PRNGKey(0), (128, MLPController.sized_for(HexapodEpisode).genotype_size))
+    return jax.random.uniform(jax.random.PRNGKey(0), (128, MLPController.sized_for(HexapodEpisode()).genotype_size))
 
 
 @pytest.fixture(scope="session")
@@ -46,5 +46,5 @@ def random_policy_rollout(batched_mlp_rollout, random_genotypes):
 def short_rollout():
     """Real 20-step mujoco rollouts of 8 random MLP policies (compile in seconds), which
     pass the conformance kit's simulator check on the way."""
-    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (8, MLPController.sized_for(HexapodEpisode).genotype_size))
-    return check_simulator(MujocoHexapod(episode_steps=20), MLPController.sized_for(HexapodEpisode), genotypes)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (8, MLPController.sized_for(HexapodEpisode()).genotype_size))
+    return check_simulator(MujocoHexapod(episode_steps=20), MLPController.sized_for(HexapodEpisode()), genotypes)

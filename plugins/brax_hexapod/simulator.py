@@ -132,7 +132,7 @@ class BraxHexapod(HexapodEpisode):
 
         def control_step(state, step):
             inputs = controller_inputs(state.q[7:], state.qd[6:])
-            targets = joint_targets(controller.act(params, inputs, step * control_dt))
+            targets = joint_targets(controller.act(params, inputs, step * control_dt), self.joint_amplitudes)
             state, contacts = jax.lax.scan(
                 lambda s, _: physics_step(s, targets), state, None, length=self.substeps
             )

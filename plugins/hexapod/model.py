@@ -7,9 +7,10 @@ mujoco simulator runs them on the host between physics steps and brax inside jit
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import ClassVar
 from pathlib import Path
+from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -25,6 +26,10 @@ JOINTS_PER_LEG = 3  # hip, knee, ankle; the ankle is always driven to minus the 
 JOINT_COUNT = len(LEGS) * JOINTS_PER_LEG
 CONTROLLED_JOINTS = tuple(leg * JOINTS_PER_LEG + j for leg in range(len(LEGS)) for j in (0, 1))
 JOINT_LIMIT = 1.5708
+# The controller's target range per joint kind, (hip, knee) in rad; the ankle follows
+# minus the knee. "full" spans the joint limits, this project's default; "original" is
+# what the original implementation's hexapod controller used (docs/robot.md).
+NAMED_AMPLITUDES = {"full": (JOINT_LIMIT, JOINT_LIMIT), "original": (math.pi / 8, math.pi / 4)}
 SERVO_GAIN = 21.0  # 1/s: velocity command per radian of position error, as the real servos
 SERVO_MAX_SPEED = 5.0  # rad/s, the servos' rated speed (the actuators' ctrlrange)
 EXPLOSION_SPEED = 50.0  # m/s or rad/s: no servo-driven hexapod gets near this
@@ -44,11 +49,29 @@ def feet_touching(foot_centre_heights):
     return foot_centre_heights <= FOOT_RADIUS + CONTACT_TOLERANCE
 
 
-def joint_targets(action, xp=jnp):
-    """Actions [..., 12] (hip, knee per leg) to target angles [..., 18], ankle = -knee."""
+def parse_amplitudes(text: str) -> tuple[float, float]:
+    """The (hip, knee) target range of an ``amplitudes`` option: a name of
+    NAMED_AMPLITUDES, or "HIP,KNEE" in rad, each in (0, JOINT_LIMIT]."""
+    if text in NAMED_AMPLITUDES:
+        return NAMED_AMPLITUDES[text]
+    valid = f"valid: {', '.join(NAMED_AMPLITUDES)}, or HIP,KNEE in rad within (0, {JOINT_LIMIT}]"
+    try:
+        hip, knee = (float(part) for part in str(text).split(","))
+    except ValueError:
+        raise ConfigError(f"unknown amplitudes {text!r}; {valid}") from None
+    if not (0 < hip <= JOINT_LIMIT and 0 < knee <= JOINT_LIMIT):
+        raise ConfigError(f"amplitudes {text!r} out of range; {valid}")
+    return hip, knee
+
+
+def joint_targets(action, amplitudes: tuple[float, float], xp=jnp):
+    """Actions [..., 12] (hip, knee per leg) to target angles [..., 18], ankle = -knee,
+    each clipped to its joint kind's amplitude (hip, knee)."""
     pairs = action.reshape(*action.shape[:-1], len(LEGS), 2)
+    limit = xp.asarray(amplitudes, dtype=pairs.dtype)
+    pairs = xp.clip(pairs, -limit, limit)
     targets = xp.concatenate([pairs, -pairs[..., 1:2]], axis=-1)
-    return xp.clip(targets.reshape(*action.shape[:-1], JOINT_COUNT), -JOINT_LIMIT, JOINT_LIMIT)
+    return targets.reshape(*action.shape[:-1], JOINT_COUNT)
 
 
 def servo_velocity(targets, angles, xp=jnp):
@@ -81,19 +104,33 @@ class HexapodEpisode:
     observation_every: int = 5
     start_height: float = 0.15
     start_upside_down: bool = False
+    # The controller's target range: "full" (+-pi/2 at hip and knee, the joint limits),
+    # "original" (hip +-pi/8, knee +-pi/4) or "HIP,KNEE" in rad; the MLP's output scale
+    # follows it through action_scale.
+    amplitudes: str = "full"
 
     # The robot's, not settings: ClassVar keeps them out of the options.
     controller_input_size: ClassVar[int] = 2 * len(CONTROLLED_JOINTS)
     action_size: ClassVar[int] = len(CONTROLLED_JOINTS)
-    action_scale: ClassVar[float] = JOINT_LIMIT  # rad: the controller's targets span the joint range
 
     def __post_init__(self) -> None:
         require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))
+        parse_amplitudes(self.amplitudes)
         if self.episode_steps % self.observation_every:
             raise ConfigError(
                 f"episode_steps ({self.episode_steps}) must be a multiple of "
                 f"observation_every ({self.observation_every})"
             )
+
+    @property
+    def joint_amplitudes(self) -> tuple[float, float]:
+        """(hip, knee) in rad: the largest target the controller gives each joint kind."""
+        return parse_amplitudes(self.amplitudes)
+
+    @property
+    def action_scale(self) -> tuple[float, ...]:
+        """Per action (hip, knee of each leg in LEGS order), the largest target in rad."""
+        return self.joint_amplitudes * len(LEGS)
 
     @property
     def observation_shape(self) -> tuple[int, int]:

@@ -16,13 +16,14 @@ class MLPController:
     """Maps a genotype in [0, 1]^G linearly onto weights in [weight_min, weight_max].
 
     Its input, output and output scale are the simulator's (the run supplies them):
-    for the hexapod 24 inputs, 12 target joint angles within pi/2 rad, so G = 308.
-    Outputs go through tanh and are scaled by ``output_scale``.
+    for the hexapod 24 inputs and 12 target joint angles, so G = 308, each within the
+    simulator's amplitude for its joint (pi/2 rad by default). Outputs go through tanh
+    and are scaled by ``output_scale``: one number for every output, or one per output.
     """
 
     input_size: int
     output_size: int
-    output_scale: float
+    output_scale: float | tuple[float, ...]
     hidden_size: int = 8
     weight_min: float = -5.0
     weight_max: float = 5.0
@@ -34,6 +35,11 @@ class MLPController:
                    output_scale=simulator.action_scale, **options)
 
     def __post_init__(self) -> None:
+        if isinstance(self.output_scale, tuple) and len(self.output_scale) != self.output_size:
+            raise ConfigError(
+                f"output_scale has {len(self.output_scale)} entries for {self.output_size} outputs; "
+                "give one number, or one per output"
+            )
         if not self.weight_min < self.weight_max:
             raise ConfigError(
                 f"weight_min ({self.weight_min}) must be below weight_max ({self.weight_max})"
@@ -58,4 +64,5 @@ class MLPController:
     def act(self, params: dict[str, jax.Array], inputs: jax.Array, time: jax.Array) -> jax.Array:
         """Actions [outputs] from the simulator's inputs [inputs]; closed loop, so no time."""
         hidden = jnp.tanh(inputs @ params["w1"] + params["b1"])
-        return self.output_scale * jnp.tanh(hidden @ params["w2"] + params["b2"])
+        scale = jnp.asarray(self.output_scale, dtype=hidden.dtype)
+        return scale * jnp.tanh(hidden @ params["w2"] + params["b2"])

@@ -170,7 +170,8 @@ class MujocoHexapod(HexapodEpisode):
         bits = np.ascontiguousarray(state_bits)
         state = bits.view(np.float64).reshape(-1, bits.shape[-1] // 2).copy()
         batch = state.shape[0]
-        targets = joint_targets(np.nan_to_num(np.asarray(action, np.float64).reshape(batch, -1)), xp=np)
+        targets = joint_targets(np.nan_to_num(np.asarray(action, np.float64).reshape(batch, -1)),
+                                self.joint_amplitudes, xp=np)
         contacts = np.zeros((batch, self.substeps, len(LEGS)), bool)
         with PHYSICS_LOCK:
             state = self._step_physics(model, pool, datas, state, targets, contacts)

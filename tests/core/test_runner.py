@@ -218,3 +218,32 @@ def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tm
             stop_requested=stop_after_the_first_chunk)
     assert len(asked) == 1
     assert int(checkpoint.load(tmp_path)["state"]["iteration"]) == 5  # chunks of gcd(5, 10) = 5
+
+
+def half_rolls_by_hand(yaw_roll, fitness, threshold, cells_per_axis=50):
+    """The half-roll summaries, computed a second way: a loop and a set of cells."""
+    count, cells = 0, set()
+    for (yaw, roll), value in zip(yaw_roll, fitness):
+        if value > threshold:
+            count += 1
+            cell = tuple(min(cells_per_axis - 1, max(0, int(np.floor((a + np.pi) / (2 * np.pi) * cells_per_axis))))
+                         for a in (yaw, roll))
+            cells.add(cell)
+    return count, len(cells)
+
+
+def test_a_tasks_summaries_are_logged_at_every_record(registry, tmp_path):
+    from .conftest import TINY, tiny_run
+
+    # A threshold inside the tiny run's fitness range (short episodes never reach the
+    # back), so that both counts are neither zero nor everything.
+    threshold = -3.1
+    options = {**TINY["options"], "task": {"half_roll_fitness": threshold}}
+    result = tiny_run(registry, tmp_path / "summaries", options=options, components={"sim": "mujoco", "descriptor": "hc"})
+    records = rundir.read_metrics(result.run_dir)
+    assert all("summary/roll/half_rolls" in r and "summary/roll/half_roll_cells" in r for r in records)
+    assert "summary/nav/half_rolls" not in records[-1]
+    archive = rundir.read_archive(result.run_dir)
+    count, cells = half_rolls_by_hand(archive["task_bd/roll"], archive["task_fitness/roll"], threshold)
+    assert 0 < cells <= count < len(archive["fitness"])
+    assert (records[-1]["summary/roll/half_rolls"], records[-1]["summary/roll/half_roll_cells"]) == (count, cells)

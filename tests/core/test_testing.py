@@ -131,4 +131,4 @@ def test_check_controller_catches_missing_members():
 
     with pytest.raises(ContractError, match="lacks input_size, output_size, decode, act"):
         check_controller(Partial())
-    check_controller(dataclasses.replace(MLPController.sized_for(HexapodEpisode)))
+    check_controller(dataclasses.replace(MLPController.sized_for(HexapodEpisode())))

@@ -51,5 +51,5 @@ def test_bad_options_are_named(options, fragment):
 
 @pytest.mark.slow
 def test_passes_the_conformance_kit():
-    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, MLPController.sized_for(HexapodEpisode).genotype_size))
-    check_simulator(BraxHexapod(episode_steps=10), MLPController.sized_for(HexapodEpisode), genotypes)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, MLPController.sized_for(HexapodEpisode()).genotype_size))
+    check_simulator(BraxHexapod(episode_steps=10), MLPController.sized_for(HexapodEpisode()), genotypes)

@@ -14,13 +14,13 @@ SHORT = {"episode_steps": 20}
 
 
 def short_rollout(genotypes, **options):
-    controller, simulator = MLPController.sized_for(HexapodEpisode), MujocoHexapod(**SHORT, **options)
+    controller, simulator = MLPController.sized_for(HexapodEpisode()), MujocoHexapod(**SHORT, **options)
     return jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))(genotypes)
 
 
 @pytest.fixture(scope="module")
 def genotypes():
-    return jax.random.uniform(jax.random.PRNGKey(5), (16, MLPController.sized_for(HexapodEpisode).genotype_size))
+    return jax.random.uniform(jax.random.PRNGKey(5), (16, MLPController.sized_for(HexapodEpisode()).genotype_size))
 
 
 def test_same_genotypes_give_the_same_record_on_any_threads_and_in_any_order(genotypes):
@@ -34,7 +34,7 @@ def test_same_genotypes_give_the_same_record_on_any_threads_and_in_any_order(gen
 
 def test_the_record_has_the_brax_simulators_structure_and_dtypes(genotypes):
     ours = short_rollout(genotypes[:2])
-    controller, brax = MLPController.sized_for(HexapodEpisode), BraxHexapod(**SHORT)
+    controller, brax = MLPController.sized_for(HexapodEpisode()), BraxHexapod(**SHORT)
     theirs = jax.eval_shape(lambda g: brax.rollout(controller, controller.decode(g)), genotypes[:2])
     assert jax.tree.structure(ours) == jax.tree.structure(theirs)
     for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(theirs)):
@@ -44,7 +44,7 @@ def test_the_record_has_the_brax_simulators_structure_and_dtypes(genotypes):
 
 
 def test_it_runs_inside_a_jitted_scan(genotypes):
-    controller, simulator = MLPController.sized_for(HexapodEpisode), MujocoHexapod(**SHORT)
+    controller, simulator = MLPController.sized_for(HexapodEpisode()), MujocoHexapod(**SHORT)
 
     def body(carry, g):
         return carry + simulator.rollout(controller, controller.decode(g)).extras["torso_position"][:, -1, 0].sum(), None
