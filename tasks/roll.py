@@ -25,7 +25,7 @@ def _signed_acos(cosine: jax.Array, positive: jax.Array) -> jax.Array:
 def half_roll_angles(quaternion: jax.Array) -> jax.Array:
     """[..., 4] torso quaternions to the original's half-roll (yaw, pitch, roll).
 
-    The formulas of shared/REFERENCE.md ("Half-roll angles"), from the body's forward
+    The original implementation's formulas (docs/original.md), from the body's forward
     (f), left (l) and up (u) axes in the world frame:
     pitch = +-acos(f . z), positive while u . z > 0: +pi/2 upright, -pi/2 on the back;
     yaw = the heading of f; roll = +-acos(u_theta . l), u_theta = z x heading, positive

@@ -1,4 +1,4 @@
-"""The unstructured archive of AURORA with container-size control (REFERENCE.md rules).
+"""The unstructured archive of AURORA with container-size control (the original's rules, docs/original.md).
 
 Storage is compact: slots [0, size) are occupied, in insertion order. Candidates are
 added one after another inside a ``lax.scan``, each compared with every stored

@@ -47,7 +47,7 @@ def make_rollout():
 
 
 def reference_half_roll_angles(quaternions):
-    """REFERENCE.md's half-roll (yaw, pitch, roll) [N, 3], written independently in numpy
+    """The original's half-roll (yaw, pitch, roll) [N, 3] (docs/original.md), written independently in numpy
     with atan2: yaw = atan2(f_y, f_x); pitch = sign(u_z) atan2(|f_xy|, f_z); and, since
     u_theta lies in the plane of l and u, roll = atan2(-(u_theta . u), u_theta . l).
 

@@ -1,4 +1,4 @@
-"""The half-roll angles against shared/REFERENCE.md, on poses built by hand and at random."""
+"""The half-roll angles against the original's formulas (docs/original.md), on poses built by hand and at random."""
 
 import jax
 import jax.numpy as jnp
