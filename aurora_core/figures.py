@@ -4,6 +4,8 @@ Figure 1: the containers (columns) projected into each task's descriptor space (
 coloured by that task's fitness; a hand-coded container of another task is grey.
 Figure 2: coverage given minimum performance per task, median and interquartile
 range over seeds; a dashed line where the total coverage is read.
+Figure 3: each claim's quantity against evaluations (aurora_core.claims), median and
+interquartile band over seeds, the crossings of AURORA's line marked.
 """
 
 from __future__ import annotations
@@ -175,5 +177,43 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
             ax.legend(fontsize=7)
         else:
             ax.text(0.5, 0.5, "no run optimised this task", ha="center", va="center", transform=ax.transAxes)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+def budget_figure(runs: list[RunResult], path: Path) -> None:
+    """Figure 3: one panel per comparison of aurora_core.claims, the claim's container
+    first; an x where another container's median line crosses it."""
+    from aurora_core import claims
+
+    plt = _pyplot()
+    panels = claims.comparisons(runs)
+    columns = max(1, min(3, len(panels)))
+    rows = max(1, -(-len(panels) // columns))
+    figure, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False,
+                                constrained_layout=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, panel in zip(axes.flat, panels):
+        curves = [claims.container_curve(runs, container, panel.quantity) for container in panel.containers]
+        for index, curve in enumerate(curves):
+            if curve is None:
+                continue
+            colour = colours[index % len(colours)]
+            ax.plot(curve.evaluations, curve.median, color=colour, linewidth=2,
+                    label=f"{label(curve.container)} ({curve.seeds})")
+            ax.fill_between(curve.evaluations, curve.low, curve.high, color=colour, alpha=0.2, linewidth=0)
+        first = curves[0]
+        for curve in curves[1:]:
+            if first is not None and curve is not None:
+                for x, y in claims.crossings(first, curve):
+                    ax.plot([x], [y], marker="x", color="k", markersize=7, markeredgewidth=1.5)
+        ax.set_title(f"claim {' & '.join(map(str, panel.claims))}: {panel.title}", fontsize=9)
+        ax.set_xlabel("evaluations")
+        ax.set_ylabel(panel.quantity.rpartition("/")[2].replace("_", " ") if panel.quantity.startswith(
+            claims.SUMMARY_PREFIX) else "cells covered")
+        ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    figure.suptitle("median and interquartile range over seeds; x: a crossing of the first line", fontsize=9)
     figure.savefig(path, dpi=120)
     plt.close(figure)

@@ -39,6 +39,7 @@ class RunResult:
     seed: int
     archive: dict[str, np.ndarray] = field(repr=False, compare=False)
     task_options: dict[str, Any] = field(default_factory=dict, compare=False)
+    records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
 
     @property
     def container(self) -> str:
@@ -72,7 +73,8 @@ def read_run(run_dir: Path) -> RunResult:
         raise ConfigError(f"{str(Path(run_dir) / rundir.CONFIG)!r} is not a run's configuration: "
                           f"missing {error}") from None
     return RunResult(Path(run_dir), task.rpartition(":")[2], _variant_of(descriptor), seed,
-                     rundir.read_archive(run_dir), dict(config.get("options", {}).get("task", {})))
+                     rundir.read_archive(run_dir), dict(config.get("options", {}).get("task", {})),
+                     tuple(rundir.read_metrics(run_dir)))
 
 
 def find_runs(path: Path) -> list[RunResult]:
@@ -188,17 +190,19 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
 
 
 def write_report(source: Path, out: Path, registry) -> list[Path]:
-    """coverage.csv, the two figures and summary.md for the runs at ``source``, in ``out``."""
-    from aurora_core import figures
+    """coverage.csv, the three figures and summary.md for the runs at ``source``, in ``out``."""
+    from aurora_core import claims, figures
 
     runs = find_runs(source)
     grids = task_grids(runs, registry)
     rows = coverage_rows(runs, grids)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / "coverage.csv", out / "figure1-containers.png", out / "figure2-coverage.png",
-               out / "summary.md"]
+               out / "figure3-budget.png", out / "summary.md"]
     write_csv(rows, written[0])
     figures.containers_figure(runs, grids, written[1])
     figures.coverage_figure(rows, grids, written[2])
-    rundir.replace_atomically(written[3], lambda h: h.write(summary_markdown(rows).encode()))
+    figures.budget_figure(runs, written[3])
+    summary = summary_markdown(rows) + "\n" + claims.verdict_markdown(runs)
+    rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
     return written

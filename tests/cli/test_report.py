@@ -77,10 +77,12 @@ def is_png(path):
 
 
 @pytest.mark.slow
-def test_the_report_holds_both_figures_and_a_summary(sweep_report):
+def test_the_report_holds_the_three_figures_and_a_summary(sweep_report):
     out, _ = sweep_report
     assert is_png(out / "figure1-containers.png") and is_png(out / "figure2-coverage.png")
+    assert is_png(out / "figure3-budget.png")
     summary = (out / "summary.md").read_text()
+    assert "## The claims against the budget" in summary
     assert summary.index("## roll") < summary.index("## nav") < summary.index("## forw")  # the sweep's order
     assert "| hc-nav | 1 |" in summary
 
