@@ -3,7 +3,7 @@
 The core imports no concrete plugin; plugins import ``hookimpl`` from here.
 """
 
-from aurora_core.hookspecs import hookimpl
+from aurora_core.host.hookspecs import hookimpl
 
 __all__ = ["hookimpl"]
 __version__ = "0.1.0"

@@ -19,7 +19,7 @@ class ContractError(AuroraError):
     """A component does not meet its protocol's contract; the message names its plugin."""
 
 
-class ComponentFailure(AuroraError):
+class ComponentFailure(AuroraError):  # noqa: N818  (a public name plugins may catch)
     """A component raised while the run was going; the message names it and its plugin."""
 
 

@@ -43,7 +43,7 @@ class Simulator(Protocol):
     controller_input_size: int
     action_size: int
     # The largest action magnitude it uses: one number for every action, or a tuple of
-    # one per action (the hexapod's hip and knee amplitudes). The controller is scaled to it.
+    # one per action (a different range for each). The controller is scaled to it.
     action_scale: float | tuple[float, ...]
     observation_shape: tuple[int, int]
     extras: Mapping[str, tuple[int, ...]]  # Rollout.extras: name -> per-episode shape
@@ -116,7 +116,10 @@ class Container(Protocol):
         evaluation: Evaluation,
     ) -> tuple[PyTree, AddInfo]: ...
 
-    def rebuild(self, state: PyTree, descriptors: Array) -> PyTree: ...
+    def rebuild(self, state: PyTree, descriptors: Array, evaluation: Evaluation) -> PyTree:
+        """Empty the container and add every member again with ``descriptors`` (the
+        members' BDs after the descriptor space moved), ``evaluation`` their records."""
+        ...
 
     def population(self, state: PyTree) -> Population: ...
 

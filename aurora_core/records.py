@@ -36,6 +36,13 @@ class Evaluation(struct.PyTreeNode):
     valid: jax.Array  # [B] bool
     features: jax.Array | None = None  # [B, d] Descriptor.describe before standardisation
 
+    @property
+    def cached_features(self) -> jax.Array:
+        """``features``, which the engine fills before any container sees the evaluation."""
+        if self.features is None:
+            raise ValueError("this Evaluation has no features yet: Descriptor.describe has not run on it")
+        return self.features
+
 
 class Population(struct.PyTreeNode):
     """A container's members as the core reads them: every slot, and which are occupied.

@@ -20,7 +20,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core import contracts
+from aurora_core.assembly import contracts
 from aurora_core.errors import ContractError
 from aurora_core.protocols import Growable, SizeControlled, Summarised
 from aurora_core.records import REJECTED, Evaluation, Population, Rollout
@@ -48,13 +48,12 @@ def _require(condition: Any, owner: str, message: str) -> None:
 
 
 def _finite_where(values: jax.Array, valid: jax.Array) -> bool:
-    values = np.asarray(values)
     rows = np.asarray(valid).astype(bool)
-    return bool(np.isfinite(values[rows]).all())
+    return bool(np.isfinite(np.asarray(values)[rows]).all())
 
 
 def _same(first: Any, second: Any) -> bool:
-    pairs = zip(jax.tree.leaves(first), jax.tree.leaves(second))
+    pairs = zip(jax.tree.leaves(first), jax.tree.leaves(second), strict=False)
     return jax.tree.structure(first) == jax.tree.structure(second) and all(
         np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True) for a, b in pairs
     )
@@ -124,7 +123,7 @@ def check_task(task: Any, rollout: Rollout, registered_name: str | None = None) 
         _require(_finite_where(values, rollout.valid), owner, f"its {what} is not finite on a valid rollout")
     eager = task.evaluate(rollout)
     _require(
-        all(np.allclose(a, b, atol=1e-5, equal_nan=True) for a, b in zip(eager, (fitness, descriptor))),
+        all(np.allclose(a, b, atol=1e-5, equal_nan=True) for a, b in zip(eager, (fitness, descriptor), strict=False)),
         owner, "evaluate gives other values under jit than eagerly",
     )
     if isinstance(task, Summarised):
@@ -192,22 +191,23 @@ def check_container(container: Any, genotype_size: int = 6, batch: int = 32, see
     owner = f"container {_name(container)}"
     contracts.check_members(container, "container", owner)
     evaluation = example_evaluation(batch, seed=seed)
-    descriptors = evaluation.features
+    descriptors = evaluation.cached_features
     genotypes = jax.random.uniform(jax.random.PRNGKey(seed + 1), (batch, genotype_size))
     fitness = evaluation.task_fitness["example"]
     state = container.init(genotype_size, descriptors.shape[1], evaluation, 4 * batch)
-    population = container.population(state)
+    population_of, add_to, rebuild = container.population, container.add, container.rebuild
+    population = population_of(state)
     contracts.check_population(population, genotype_size, descriptors.shape[1], owner)
     _require(int(population.size) == 0, owner, f"starts with {int(population.size)} members")
-    size_controlled = isinstance(container, SizeControlled)
-    if size_controlled:
-        state = jax.jit(container.calibrate)(state, descriptors, evaluation.valid)
-        threshold = float(container.threshold(state))
+    controlled = container if isinstance(container, SizeControlled) else None
+    if controlled is not None:
+        state = jax.jit(controlled.calibrate)(state, descriptors, evaluation.valid)
+        threshold = float(controlled.threshold(state))
         _require(np.isfinite(threshold) and threshold > 0, owner, f"calibrate set the threshold to {threshold}")
-    add = jax.jit(container.add)
+    add = jax.jit(add_to)
     state, info = add(state, genotypes, descriptors, fitness, evaluation)
     contracts.check_add_info(info, batch, owner)
-    population = container.population(state)
+    population = population_of(state)
     size = int(population.size)
     _require(1 <= size <= int(evaluation.valid.sum()), owner,
              f"holds {size} members after adding {int(evaluation.valid.sum())} valid candidates")
@@ -222,15 +222,15 @@ def check_container(container: Any, genotype_size: int = 6, batch: int = 32, see
     invalid = evaluation.replace(valid=jnp.zeros_like(evaluation.valid))
     _, refused = add(state, genotypes, descriptors + 100.0, fitness, invalid)
     _require(int(refused.added) + int(refused.replaced) == 0, owner, "took in candidates flagged invalid")
-    rebuilt = container.population(jax.jit(container.rebuild)(state, population.descriptors, population.evaluation))
+    rebuilt = population_of(jax.jit(rebuild)(state, population.descriptors, population.evaluation))
     _require(1 <= int(rebuilt.size) <= size, owner, f"rebuild turned {size} members into {int(rebuilt.size)}")
-    if size_controlled:
-        controlled = jax.jit(container.control_size)(state)
-        _require(jax.tree.structure(controlled) == jax.tree.structure(state), owner,
+    if controlled is not None:
+        after = jax.jit(controlled.control_size)(state)
+        _require(jax.tree.structure(after) == jax.tree.structure(state), owner,
                  "control_size changed the state's structure")
     if isinstance(container, Growable):
         capacity = population.occupied.shape[0]
-        grown = container.population(container.grow(state, 2 * capacity))
+        grown = population_of(container.grow(state, 2 * capacity))
         _require(grown.occupied.shape[0] == 2 * capacity, owner,
                  f"grow to {2 * capacity} slots gave {grown.occupied.shape[0]}")
         _require(int(grown.size) == size and np.array_equal(

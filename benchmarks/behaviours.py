@@ -21,7 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from aurora_core.metrics import coverage  # noqa: E402
+from aurora_core.algorithm.metrics import coverage  # noqa: E402
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod  # noqa: E402
 from aurora_plugins.mlp.controller import MLPController  # noqa: E402
 from aurora_tasks.forw import ForwardTask  # noqa: E402

@@ -20,7 +20,6 @@ from pathlib import Path
 
 import jax
 import jax.numpy as jnp
-
 from common import RESULTS, header, peak_rss_mb, write
 
 from aurora_core.records import Evaluation  # noqa: E402

@@ -26,7 +26,6 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import optax
-
 from common import RESULTS, header, timed, write
 
 from aurora_plugins.encoders.conv_ae import AutoEncoderNetwork, ConvAutoEncoder, _training_functions  # noqa: E402

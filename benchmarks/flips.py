@@ -23,7 +23,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from aurora_core import metrics  # noqa: E402
+from aurora_core.algorithm import metrics  # noqa: E402
 from aurora_plugins.mlp.controller import MLPController  # noqa: E402
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod  # noqa: E402
 from aurora_tasks.forw import ForwardTask  # noqa: E402

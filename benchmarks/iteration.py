@@ -37,16 +37,15 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 import numpy as np
-
 from common import RESULTS, header, peak_rss_mb, timed, write
 
-from aurora_core import checkpoint  # noqa: E402
+from aurora_core.algorithm.engine import CONTAINER_UPDATE_EVERY, Engine, RunState  # noqa: E402
+from aurora_core.algorithm.schedule import encoder_update_iterations  # noqa: E402
 from aurora_core.assembly import assemble  # noqa: E402
-from aurora_core.config import resolve_config  # noqa: E402
-from aurora_core.engine import CONTAINER_UPDATE_EVERY, Engine, RunState  # noqa: E402
-from aurora_core.registry import load_registry  # noqa: E402
-from aurora_core.runner import Run, _record  # noqa: E402
-from aurora_core.schedule import encoder_update_iterations  # noqa: E402
+from aurora_core.assembly.config import resolve_config  # noqa: E402
+from aurora_core.host.registry import load_registry  # noqa: E402
+from aurora_core.runs import checkpoint  # noqa: E402
+from aurora_core.runs.runner import Run, _record  # noqa: E402
 
 PAPER_ITERATIONS, PAPER_LOG_EVERY = 15_000, 50
 
@@ -69,14 +68,14 @@ class EvaluationFree(Engine):
 def engine_for(simulator: str, batch: int, container: int, latent: int, registry) -> Engine:
     config = resolve_config("paper", {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}},
                             {"batch_size": batch, "target_size": container, "latent_dim": latent})
-    return Engine(assemble(config, registry), batch, CONTAINER_UPDATE_EVERY), config
+    return Engine(assemble(config, registry).components, batch, CONTAINER_UPDATE_EVERY), config
 
 
 def filled(engine: Engine, filler: Engine, size: int) -> RunState:
     """The engine's initial state with ``size`` members: random policies evaluated by
     ``filler`` and added under a near-zero l, which is then restored."""
     state, _ = engine.init(0)
-    container = engine.assembly.container
+    container = engine.components.container
     threshold = state.archive.threshold
     archive = state.archive.replace(threshold=jnp.float32(1e-6))
     add = jax.jit(lambda archive, genotypes, evaluation, fitness: container.add(
@@ -85,7 +84,7 @@ def filled(engine: Engine, filler: Engine, size: int) -> RunState:
     key = jax.random.PRNGKey(1)
     while int(archive.size) < size:
         key, genotype_key = jax.random.split(key)
-        genotypes = jax.random.uniform(genotype_key, (engine.batch_size, engine.assembly.controller.genotype_size))
+        genotypes = jax.random.uniform(genotype_key, (engine.batch_size, engine.components.controller.genotype_size))
         evaluation, fitness = filler._evaluate_jit(genotypes, state.encoder)
         archive = add(archive, genotypes, evaluation, fitness)
     return state.replace(archive=archive.replace(threshold=threshold))

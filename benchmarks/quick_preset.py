@@ -25,8 +25,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from aurora_core import metrics, rundir  # noqa: E402
-from aurora_core.registry import load_registry  # noqa: E402
+from aurora_core.algorithm import metrics  # noqa: E402
+from aurora_core.host.registry import load_registry  # noqa: E402
+from aurora_core.runs import rundir  # noqa: E402
 
 HALF_ROLL_FITNESS = -0.5
 # Minimum performances at which the run's own task is read (the paper's figure 2):

@@ -15,16 +15,17 @@ from pathlib import Path
 
 from common import RESULTS, header, timed, write
 
+from aurora_core.algorithm.engine import Engine  # noqa: E402
+from aurora_core.algorithm.replications import Replications  # noqa: E402
 from aurora_core.assembly import assemble  # noqa: E402
-from aurora_core.config import resolve_config  # noqa: E402
-from aurora_core.engine import Engine, Replications  # noqa: E402
-from aurora_core.registry import load_registry  # noqa: E402
+from aurora_core.assembly.config import resolve_config  # noqa: E402
+from aurora_core.host.registry import load_registry  # noqa: E402
 
 
 def measure(simulator: str, seeds: int, batch: int, chunk: int, repeats: int, registry) -> dict:
     config = resolve_config(None, {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}},
                             {"batch_size": batch})
-    engine = Engine(assemble(config, registry), batch, chunk)
+    engine = Engine(assemble(config, registry).components, batch, chunk)
     replications = Replications(engine)
     states, _ = replications.init(list(range(seeds)))
     together_compile_s, together_s, _ = timed(replications.run_chunk, states, chunk, repeats=repeats)

@@ -21,13 +21,12 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 import numpy as np
-
 from common import RESULTS, header, timed, write
 
+from aurora_core.algorithm.engine import Engine  # noqa: E402
 from aurora_core.assembly import assemble  # noqa: E402
-from aurora_core.config import resolve_config  # noqa: E402
-from aurora_core.engine import Engine  # noqa: E402
-from aurora_core.registry import load_registry  # noqa: E402
+from aurora_core.assembly.config import resolve_config  # noqa: E402
+from aurora_core.host.registry import load_registry  # noqa: E402
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod, load_system  # noqa: E402
 from aurora_plugins.mlp.controller import MLPController  # noqa: E402
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod, load_model, thread_pool  # noqa: E402
@@ -72,8 +71,8 @@ def speed(name: str, batch: int, repeats: int, registry) -> dict:
 
     config = resolve_config(None, {"components": {"sim": name, "descriptor": "ae"}}, {"batch_size": batch})
     assembly = assemble(config, registry)
-    engine = Engine(assembly, batch, 5)
-    encoder_state = assembly.encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
+    engine = Engine(assembly.components, batch, 5)
+    encoder_state = assembly.components.encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
     _, evaluation_s, _ = timed(engine._evaluate_jit, genotypes, encoder_state, repeats=repeats)
     stepping_s = raw_stepping(name, batch, repeats)
     return {

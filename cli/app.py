@@ -11,7 +11,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated, NoReturn
 
 import typer
 
@@ -39,14 +39,14 @@ def quiet_xla() -> None:
         os.environ["TF_CPP_MIN_LOG_LEVEL"] = "3"
 
 
-def fail(message: str) -> None:
+def fail(message: str) -> NoReturn:
     """Print a user error to stderr and exit with code 2, without a traceback."""
     typer.secho(f"error: {message}", fg=typer.colors.RED, err=True)
     raise typer.Exit(code=2)
 
 
 def _load_registry():
-    from aurora_core.registry import load_registry
+    from aurora_core.host.registry import load_registry
 
     try:
         return load_registry()
@@ -88,13 +88,13 @@ def plugins_show(
         render_component_details(details)
 
 
-Name = Optional[str]
+Name = str | None
 
 
 def _with_component_flags(command):
-    """Give ``command`` one ``--<key> NAME`` flag per kind of aurora_core.kinds.KINDS
+    """Give ``command`` one ``--<key> NAME`` flag per kind of aurora_core.host.kinds.KINDS
     (``NAME,NAME`` for a kind a run uses several of), collected by its ``**components``."""
-    from aurora_core.kinds import KINDS
+    from aurora_core.host.kinds import KINDS
 
     def help_of(kind):
         if kind.multiple:
@@ -117,25 +117,25 @@ def _with_component_flags(command):
 @app.command()
 @_with_component_flags
 def run(
-    iterations: Annotated[Optional[int], typer.Option(
+    iterations: Annotated[int | None, typer.Option(
         help="QD iterations (default: the preset's, 100 quick, 15,000 paper).")] = None,
-    batch_size: Annotated[Optional[int], typer.Option(
+    batch_size: Annotated[int | None, typer.Option(
         help="Offspring per iteration (default: 64 quick, 128 paper).")] = None,
-    target_size: Annotated[Optional[int], typer.Option(
+    target_size: Annotated[int | None, typer.Option(
         help="Target container size N_C (default: 1,000 quick; paper: the task's, 5,000 or 1,500 for nav).")] = None,
-    latent_dim: Annotated[Optional[int], typer.Option(help="Latent dimension of the encoder (default 10).")] = None,
-    seed: Annotated[Optional[int], typer.Option(help="Random seed (default 0).")] = None,
-    checkpoint_every: Annotated[Optional[int], typer.Option(
+    latent_dim: Annotated[int | None, typer.Option(help="Latent dimension of the encoder (default 10).")] = None,
+    seed: Annotated[int | None, typer.Option(help="Random seed (default 0).")] = None,
+    checkpoint_every: Annotated[int | None, typer.Option(
         help="Write a checkpoint at the first record at or after every K iterations (default 50); "
              "one is also written at the end and when the run is stopped.")] = None,
-    out: Annotated[Optional[Path], typer.Option(
+    out: Annotated[Path | None, typer.Option(
         help="Run directory to write (default: runs/<date>-<time>-<task>-<descriptor>).")] = None,
-    resume: Annotated[Optional[Path], typer.Option(
+    resume: Annotated[Path | None, typer.Option(
         help="Continue the run in this directory from its last checkpoint, with its own settings; "
              "only --iterations may grow (docs/resume.md).")] = None,
-    config: Annotated[Optional[Path], typer.Option(help="TOML file of run settings.")] = None,
+    config: Annotated[Path | None, typer.Option(help="TOML file of run settings.")] = None,
     preset: Annotated[Name, typer.Option(help="quick (default) or paper.")] = None,
-    option: Annotated[Optional[list[str]], typer.Option(
+    option: Annotated[list[str] | None, typer.Option(
         "-o", "--option", metavar="KIND.OPTION=VALUE",
         help="Set one component option, e.g. -o encoder.latent_dim=7 (repeatable; "
              "`aurora plugins show KIND NAME` lists them).",
@@ -168,8 +168,8 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
     """The configuration of ``aurora run`` with these parameters, and the checkpoint it
     resumes from (None for a new run); AuroraError for any bad value."""
     from aurora_core.assembly import chosen_entries
-    from aurora_core.config import parse_option_assignments, read_config_file, resolve_config
-    from aurora_core.kinds import BY_KEY
+    from aurora_core.assembly.config import parse_option_assignments, read_config_file, resolve_config
+    from aurora_core.host.kinds import BY_KEY
 
     chosen = {
         key: _comma_list(value) if BY_KEY[key].multiple else value
@@ -185,7 +185,7 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
     if resume is not None:
         if config is not None:
             raise AuroraError("give either --resume or --config: a resumed run keeps its own settings")
-        from aurora_core.checkpoint import resumed_config
+        from aurora_core.runs.checkpoint import resumed_config
 
         resolved, checkpoint = resumed_config(resume, {**flags, "preset": preset})
     else:
@@ -206,7 +206,7 @@ def sweep(
     seeds: Annotated[int, typer.Option(help="Replications per (task, variant): seeds 0 to N-1.")] = 3,
     executor: Annotated[str, typer.Option(help="local (this machine) or ray (a Ray cluster).")] = "local",
     jobs: Annotated[int, typer.Option(help="Runs at once with --executor local.")] = 1,
-    address: Annotated[Optional[str], typer.Option(
+    address: Annotated[str | None, typer.Option(
         help="The Ray cluster's address with --executor ray (default: start a local Ray instance).")] = None,
     cpus_per_run: Annotated[float, typer.Option(help="CPUs Ray reserves for each run.")] = 1.0,
 ) -> None:
@@ -215,7 +215,7 @@ def sweep(
     Rerun the same command to continue a stopped sweep: finished runs are skipped,
     stopped ones resumed."""
     quiet_xla()
-    from aurora_core.sweep import SweepSpec
+    from aurora_core.studies.sweep import SweepSpec
 
     run_options = tuple(context.args)
     try:
@@ -236,13 +236,17 @@ def sweep(
 
 def resolve_run_arguments(registry, arguments: list[str]):
     """``resolve_run`` for an ``aurora run`` command line."""
-    command = typer.main.get_command(app).commands["run"]
+    from typer.core import TyperGroup
+
+    group = typer.main.get_command(app)
+    assert isinstance(group, TyperGroup), "the aurora app is a group of commands"
     try:
-        context = command.make_context("aurora run", list(arguments))
+        context = group.commands["run"].make_context("aurora run", list(arguments))
     except Exception as error:
-        if not hasattr(error, "format_message"):  # not a usage error of Typer's click
+        format_message = getattr(error, "format_message", None)
+        if format_message is None:  # not a usage error of Typer's click
             raise
-        raise AuroraError(f"{error.format_message()} (in `aurora run {' '.join(arguments)}`)") from None
+        raise AuroraError(f"{format_message()} (in `aurora run {' '.join(arguments)}`)") from None
     return resolve_run(registry, **context.params)
 
 
@@ -254,7 +258,7 @@ def report(
     """Coverage given minimum performance for every run in every task's grid (coverage.csv),
     the paper's two figures, and a summary table."""
     quiet_xla()
-    from aurora_core.report import write_report
+    from aurora_core.studies.report import write_report
 
     try:
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
@@ -271,7 +275,7 @@ def report(
 def show(
     source: Annotated[Path, typer.Argument(help="A run directory, or a genotype .npy file.")],
     out: Annotated[Path, typer.Option(help="HTML file to write.")],
-    index: Annotated[Optional[int], typer.Option(help="Which policy of the archive.")] = None,
+    index: Annotated[int | None, typer.Option(help="Which policy of the archive.")] = None,
     best: Annotated[bool, typer.Option("--best", help="The fittest policy for --task.")] = False,
     task: Annotated[Name, typer.Option(help="Task whose fitness --best uses (default: the run's).")] = None,
     sim: Annotated[Name, typer.Option(
@@ -279,7 +283,7 @@ def show(
 ) -> None:
     """Render one policy's episode to an interactive HTML viewer (brax.io.html)."""
     quiet_xla()
-    from aurora_core.show import choose_genotype, render_policy
+    from aurora_core.studies.show import choose_genotype, render_policy
 
     try:
         if out.exists():

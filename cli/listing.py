@@ -5,8 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from aurora_core.errors import UnknownComponentError
-from aurora_core.kinds import BY_KEY, BY_NAME
-from aurora_core.registry import ComponentEntry, Registry
+from aurora_core.host.kinds import BY_KEY, BY_NAME
+from aurora_core.host.registry import ComponentEntry, Registry
 
 
 def _provider_fields(entry: ComponentEntry) -> dict[str, Any]:
@@ -69,8 +69,8 @@ def render_plugin_table(listing: dict[str, list[dict[str, Any]]]) -> None:
 def component_details(registry: Registry, kind_name: str, name: str) -> dict[str, Any]:
     """One component's provider, summary, options (type and default) and the arguments
     the run supplies. Imports the component's module."""
-    from aurora_core.contracts import blamed_on
-    from aurora_core.options import REQUIRED, option_specs
+    from aurora_core.assembly.contracts import blamed_on
+    from aurora_core.host.options import REQUIRED, option_specs
 
     kind = BY_NAME.get(kind_name) or BY_KEY.get(kind_name)
     if kind is None:

@@ -6,12 +6,12 @@ import signal
 import traceback
 from pathlib import Path
 
-from aurora_core import compilation_cache, rundir
 from aurora_core.assembly import assemble, build_reporters
-from aurora_core.config import RunConfig
+from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import ComponentFailure
-from aurora_core.registry import Registry
-from aurora_core.runner import run
+from aurora_core.host.registry import Registry
+from aurora_core.runs import compilation_cache, rundir
+from aurora_core.runs.runner import run
 
 
 class StopOnSignal:
@@ -42,8 +42,9 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
     in the run directory's error.log."""
     from rich.console import Console
 
+    names = config.components
+    out = Path(config.out) if config.out else rundir.default_run_dir(names.task, names.descriptor)
     if checkpoint is None:
-        out = Path(config.out) if config.out else rundir.default_run_dir(config.components.task, config.components.descriptor)
         rundir.refuse_taken_run_directory(out)
     assembly = assemble(config, registry)
     reporters = build_reporters(config, registry)
@@ -54,7 +55,7 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
     if checkpoint is None:
         run_dir = rundir.prepare_run_directory(out)
     else:
-        run_dir = Path(config.out)
+        run_dir = out
         done = int(checkpoint["state"]["iteration"])
         if done >= config.iterations:
             console.print(f"{run_dir} is complete at {done} iterations; extend it with --iterations N")

@@ -8,9 +8,9 @@ import signal
 import threading
 from pathlib import Path
 
-from aurora_core import sweep
 from aurora_core.errors import AuroraError
-from aurora_core.registry import Registry
+from aurora_core.host.registry import Registry
+from aurora_core.studies import sweep
 
 
 def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, executor_name: str,
@@ -84,7 +84,7 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
                         if code is not None:
                             (done if code == 0 else failed).append((launch, code))
                     progress.update(
-                        bar, completed=sum(reached[l] - started_at[l] for l in launches),
+                        bar, completed=sum(reached[launch] - started_at[launch] for launch in launches),
                         runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
                     )
                 except KeyboardInterrupt:

@@ -9,7 +9,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core import metrics
+from aurora_core.algorithm import metrics
 from aurora_core.records import Rollout
 from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 

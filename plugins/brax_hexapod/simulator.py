@@ -9,13 +9,14 @@ import io
 import logging
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import jax
 import jax.numpy as jnp
 
 from aurora_core.errors import ConfigError
 from aurora_core.protocols import Controller, PyTree
-from aurora_plugins.hexapod.rotations import quaternion_to_matrix
+from aurora_core.records import Rollout
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
     LEGS,
@@ -27,6 +28,7 @@ from aurora_plugins.hexapod.model import (
     joint_targets,
     servo_velocity,
 )
+from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 
 PIPELINES = ("mjx", "generalized", "positional", "spring")
 logger = logging.getLogger(__name__)
@@ -45,7 +47,7 @@ def quiet_brax():
         logger.debug("brax: %s", line)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def load_system(pipeline: str):
     """The Brax System of pexod.xml, tuned per pipeline (cached: parsing is slow)."""
     with quiet_brax():
@@ -53,7 +55,7 @@ def load_system(pipeline: str):
 
         # Concrete arrays even when first called under jit, so the cache holds no tracers.
         with jax.ensure_compile_time_eval():
-            system = mjcf.load(MODEL_PATH)
+            system = mjcf.load(str(MODEL_PATH))
     return system
 
 
@@ -95,7 +97,8 @@ class BraxHexapod(HexapodEpisode):
 
         simulate = jax.jit(functools.partial(self._simulate, controller, record_links=True))
         _, (positions, rotations) = simulate(params)
-        frames = [
+        # brax.io.json reads only each state's link transforms, x.
+        frames: list[Any] = [
             SimpleNamespace(x=Transform(pos=positions[t], rot=rotations[t]))
             for t in range(positions.shape[0])
         ]

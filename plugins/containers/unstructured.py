@@ -38,6 +38,12 @@ class ArchiveState(struct.PyTreeNode):
 SEARCH_BLOCK = 1024  # stored descriptors compared per step of the nearest-neighbour search
 
 
+def distances_to(points: jax.Array, point: jax.Array, among: jax.Array) -> jax.Array:
+    """The L2 distance from each of ``points`` [N, d] to ``point`` [d]; inf where not ``among``."""
+    distance: jax.Array = jnp.linalg.norm(points - point, axis=1)
+    return jnp.where(among, distance, jnp.inf)
+
+
 def nearest_two(descriptors: jax.Array, size: jax.Array, point: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
     """(index, distance) of the stored descriptor nearest ``point`` among slots [0, size),
     and the second-nearest distance; the first index wins a tie, as ``argmin``. inf
@@ -53,7 +59,7 @@ def nearest_two(descriptors: jax.Array, size: jax.Array, point: jax.Array) -> tu
         slots = start + jnp.arange(block)
         rows = jax.lax.dynamic_slice_in_dim(descriptors, start, block)
         searched = (slots >= i * block) & (slots < size)
-        distances = jnp.where(searched, jnp.linalg.norm(rows - point, axis=1), jnp.inf)
+        distances = distances_to(rows, point, searched)
         index = jnp.argmin(distances)
         nearest, next_nearest = distances[index], jnp.min(distances.at[index].set(jnp.inf))
         closer = nearest < best
@@ -133,7 +139,7 @@ class UnstructuredContainer:
         """The same archive with room for ``capacity`` individuals (host side)."""
         extra = capacity - state.capacity
 
-        def pad(x, fill=0):
+        def pad(x, fill: float = 0):
             return jnp.concatenate([x, jnp.full((extra, *x.shape[1:]), fill, x.dtype)])
 
         return state.replace(
@@ -187,11 +193,9 @@ class UnstructuredContainer:
 
         def beats_nearest(_):
             # Only candidates that compete pay for the two k-nearest searches.
-            distances = jnp.where(occupied, jnp.linalg.norm(state.descriptors - descriptor, axis=1), jnp.inf)
+            distances = distances_to(state.descriptors, descriptor, occupied)
             novelty = self._novelty(state, distances, skip_nearest=False)
-            nn_distances = jnp.where(
-                occupied, jnp.linalg.norm(state.descriptors - state.descriptors[nn], axis=1), jnp.inf
-            )
+            nn_distances = distances_to(state.descriptors, state.descriptors[nn], occupied)
             nn_novelty = self._novelty(state, nn_distances, skip_nearest=True)
             nn_fitness = state.fitness[nn]
             return (

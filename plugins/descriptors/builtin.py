@@ -57,6 +57,9 @@ class MeanStreamsDescriptor:
         return evaluation.observation.mean(axis=1)
 
 
+NO_ENCODER = "descriptor 'ae' needs an encoder; choose one with --encoder"
+
+
 @dataclass(frozen=True)
 class LatentDescriptor:
     """AURORA: the encoder's latent code of the observation.
@@ -73,11 +76,17 @@ class LatentDescriptor:
 
     def __post_init__(self, task, observation_shape) -> None:
         if self.encoder is None:
-            raise ConfigError("descriptor 'ae' needs an encoder; choose one with --encoder")
+            raise ConfigError(NO_ENCODER)
+
+    @property
+    def _encoder(self) -> Encoder:
+        if self.encoder is None:  # refused in __post_init__
+            raise ConfigError(NO_ENCODER)
+        return self.encoder
 
     @property
     def dimension(self) -> int:
-        return self.encoder.latent_dim
+        return self._encoder.latent_dim
 
     def describe(self, evaluation: Evaluation, encoder_state) -> jax.Array:
-        return self.encoder.encode(encoder_state, evaluation.observation)
+        return self._encoder.encode(encoder_state, evaluation.observation)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from typing import Any, cast
 
 import flax.linen as nn
 import jax
@@ -19,7 +20,7 @@ import jax.numpy as jnp
 import optax
 from flax import struct
 
-from aurora_core.config import require_positive_integers
+from aurora_core.assembly.config import require_positive_integers
 from aurora_core.errors import ConfigError
 
 
@@ -74,7 +75,7 @@ class ConvTranspose1D(_Correlation):
 
 class AutoEncoderNetwork(nn.Module):
     latent_dim: int
-    observation_shape: tuple[int, int]
+    observation_shape: tuple[int, ...]  # (samples, streams)
 
     def setup(self) -> None:
         self.encoder_layers = [Conv1D(128, 3, 2), Conv1D(128, 3, 2)]
@@ -103,7 +104,7 @@ class AutoEncoderNetwork(nn.Module):
 
 
 class AutoEncoderState(struct.PyTreeNode):
-    params: dict
+    params: Any  # flax's variables
     mean: jax.Array  # [T, S] feature means over the last training set
     scale: jax.Array  # [T, S] feature std + 1e-3
 
@@ -121,7 +122,7 @@ class ConvAutoEncoder:
     def __post_init__(self) -> None:
         require_positive_integers(self, ("latent_dim", "batch_size", "max_epochs", "patience"))
 
-    def _network(self, observation_shape: tuple[int, int]) -> AutoEncoderNetwork:
+    def _network(self, observation_shape: tuple[int, ...]) -> AutoEncoderNetwork:
         return AutoEncoderNetwork(self.latent_dim, tuple(observation_shape))
 
     def init(self, key: jax.Array, observation_shape: tuple[int, int]) -> AutoEncoderState:
@@ -136,7 +137,8 @@ class ConvAutoEncoder:
     def encode(self, state: AutoEncoderState, observations: jax.Array) -> jax.Array:
         network = self._network(observations.shape[1:])
         standardised = (observations - state.mean) / state.scale
-        return network.apply(state.params, standardised, method=AutoEncoderNetwork.encode)
+        # apply returns the method's output alone: nothing is mutable.
+        return cast(jax.Array, network.apply(state.params, standardised, method=AutoEncoderNetwork.encode))
 
     def reconstruction_loss(self, state: AutoEncoderState, observations: jax.Array, valid: jax.Array) -> float:
         """Mean squared error over the valid observations, in standardised units."""
@@ -190,8 +192,9 @@ def _compact(observations: jax.Array, valid: jax.Array) -> tuple[jax.Array, jax.
     return observations[order], jnp.arange(valid.shape[0]) < valid.sum()
 
 
-def _row_errors(network, params, standardised):
-    return ((network.apply(params, standardised) - standardised) ** 2).mean(axis=(1, 2))
+def _row_errors(network, params, standardised) -> jax.Array:
+    reconstruction = cast(jax.Array, network.apply(params, standardised))
+    return ((reconstruction - standardised) ** 2).mean(axis=(1, 2))
 
 
 def _masked_loss(network, params, standardised, mask):
@@ -201,7 +204,7 @@ def _masked_loss(network, params, standardised, mask):
 LOSS_BLOCK = 256  # rows per forward pass of the validation loss
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _training_functions(encoder: ConvAutoEncoder, observation_shape: tuple[int, int]):
     """The network, optimiser and jitted loss and epoch, built once per configuration."""
     network = encoder._network(observation_shape)

@@ -18,6 +18,9 @@ The callback never calls JAX: a jitted function called from inside a callback wa
 behind the computation that holds the callback, and the run deadlocks (docs/hang.md).
 """
 
+# mujoco's compiled bindings ship without complete type stubs.
+# pyright: reportAttributeAccessIssue=false
+
 from __future__ import annotations
 
 import atexit
@@ -30,7 +33,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.config import require_positive_integers
+from aurora_core.assembly.config import require_positive_integers
 from aurora_core.protocols import Controller, PyTree
 from aurora_core.records import Rollout
 from aurora_plugins.hexapod.model import (
@@ -58,7 +61,7 @@ TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY = slice(1, 4), slice(4, 8), sli
 PHYSICS_LOCK = threading.Lock()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def load_model():
     """pexod.xml as a MuJoCo model, with the position sensors of the six feet in LEGS order."""
     import mujoco
@@ -71,7 +74,7 @@ def load_model():
     return model
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def thread_pool(threads: int):
     """A persistent mujoco.rollout pool and one MjData per thread (closed at exit)."""
     import mujoco

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from aurora_core import rundir
+from aurora_core.runs import rundir
 
 
 @dataclass

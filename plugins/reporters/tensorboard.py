@@ -5,7 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from aurora_core import metrics, rundir
+from aurora_core.algorithm import metrics
+from aurora_core.runs import rundir
 
 
 @dataclass
@@ -41,7 +42,7 @@ class TensorBoardReporter:
 
     def _pictures(self, run) -> None:
         arrays = run.arrays()
-        for task in run.assembly.tasks:
+        for task in run.components.tasks:
             picture = metrics.grid_image(
                 arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
                 task.descriptor_low, task.descriptor_high, task.grid_shape,

@@ -129,7 +129,7 @@ def test_run_with_a_flag_and_an_option_that_disagree_exits_2():
 
 def test_run_help_has_one_flag_per_kind():
     result = runner.invoke(app, ["run", "--help"])
-    from aurora_core.kinds import KINDS
+    from aurora_core.host.kinds import KINDS
 
     for kind in KINDS:
         assert f"--{kind.key}" in result.output

@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from aurora_core import rundir
+from aurora_core.runs import rundir
 
 from .conftest import aurora
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from tensorboardX.proto import event_pb2
 
-from aurora_core import rundir
+from aurora_core.runs import rundir
 
 TINY_TOML = """
 iterations = 12
@@ -126,7 +126,7 @@ def test_run_refuses_an_existing_run_directory(tmp_path):
 def test_a_taken_run_directory_is_refused_before_anything_is_assembled(tmp_path, monkeypatch):
     # Assembling traces the evaluation (seconds on brax): a taken --out must not wait for it.
     from aurora_cli import running
-    from aurora_core.config import resolve_config
+    from aurora_core.assembly.config import resolve_config
     from aurora_core.errors import ConfigError
 
     def assemble(*args):

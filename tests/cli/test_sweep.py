@@ -11,7 +11,8 @@ import time
 import numpy as np
 import pytest
 
-from aurora_core import rundir, sweep
+from aurora_core.runs import rundir
+from aurora_core.studies import sweep
 
 from .conftest import TINY_RUN, TINY_SWEEP, aurora
 

@@ -2,11 +2,11 @@
 
 import pytest
 
-from aurora_core import rundir
 from aurora_core.assembly import assemble, build_reporters
-from aurora_core.config import resolve_config
-from aurora_core.registry import load_registry
-from aurora_core.runner import run
+from aurora_core.assembly.config import resolve_config
+from aurora_core.host.registry import load_registry
+from aurora_core.runs import rundir
+from aurora_core.runs.runner import run
 
 # mujoco compiles in seconds where brax takes a minute; the CLI tests cover brax runs.
 TINY = {

@@ -8,11 +8,11 @@ from pathlib import Path
 
 import jax
 
-from aurora_core import rundir
 from aurora_core.assembly import assemble, build_reporters
-from aurora_core.config import resolve_config
-from aurora_core.registry import load_registry
-from aurora_core.runner import run
+from aurora_core.assembly.config import resolve_config
+from aurora_core.host.registry import load_registry
+from aurora_core.runs import rundir
+from aurora_core.runs.runner import run
 
 simulator, out = sys.argv[1], Path(sys.argv[2])
 config = resolve_config(None, {

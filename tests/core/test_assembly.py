@@ -11,9 +11,9 @@ import pytest
 
 from aurora_core import hookimpl
 from aurora_core.assembly import assemble
-from aurora_core.config import resolve_config
+from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError, ContractError, DuplicateComponentError
-from aurora_core.registry import load_registry
+from aurora_core.host.registry import load_registry
 
 # The installable fixture's flawed components, used here in-process, without installing.
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "data" / "flawed-plugins"))
@@ -72,7 +72,7 @@ def test_the_runs_own_flawed_task_is_an_error_naming_its_plugin(flawed_registry,
 
 def test_flawed_tasks_the_run_does_not_use_are_skipped(flawed_registry):
     assembly = assembled(flawed_registry, components={"task": "nav", "descriptor": "mes"})
-    assert {t.name for t in assembly.tasks} == {"nav", "forw", "roll"}
+    assert {t.name for t in assembly.components.tasks} == {"nav", "forw", "roll"}
     assert len(assembly.skipped) == 4
     for name in ("wide", "crashing", "hollow", "misnamed"):
         assert sum(f"task '{name}'" in reason for reason in assembly.skipped) == 1
@@ -99,10 +99,10 @@ def test_a_contested_name_fails_only_when_used_and_a_qualified_name_picks_one():
     with pytest.raises(DuplicateComponentError, match="tasks:nav or throwaway-0:nav"):
         assembled(registry, components={"task": "nav", "descriptor": "mes"})
     others = assembled(registry, components={"task": "roll", "descriptor": "mes"})
-    assert {t.name for t in others.tasks} == {"forw", "roll"}
+    assert {t.name for t in others.components.tasks} == {"forw", "roll"}
     assert any("neither is evaluated" in reason for reason in others.skipped)
     ours = assembled(registry, components={"task": "throwaway-0:nav", "descriptor": "mes"})
-    assert isinstance(ours.task, WideTask) and ours.provenance["task"]["plugin"] == "throwaway-0"
+    assert isinstance(ours.components.task, WideTask) and ours.provenance["task"]["plugin"] == "throwaway-0"
 
 
 @pytest.fixture(scope="module")
@@ -112,12 +112,12 @@ def registry():
 
 def test_the_encoders_latent_dim_option_reaches_the_encoder_and_the_descriptor(registry):
     assembly = assembled(registry, options={**TINY["options"], "encoder": {"latent_dim": 7}})
-    assert assembly.encoder.latent_dim == 7 and assembly.descriptor.dimension == 7
+    assert assembly.components.encoder.latent_dim == 7 and assembly.components.descriptor.dimension == 7
 
 
 def test_the_containers_target_size_option_reaches_the_container(registry):
     assembly = assembled(registry, options={**TINY["options"], "container": {"target_size": 50}})
-    assert assembly.container.target_size == 50
+    assert assembly.components.container.target_size == 50
 
 
 def test_an_unknown_component_option_suggests_the_closest(registry):
@@ -127,14 +127,14 @@ def test_an_unknown_component_option_suggests_the_closest(registry):
 
 def test_a_run_without_an_encoder_records_none(registry):
     assembly = assembled(registry, components={"descriptor": "hc"})
-    assert assembly.encoder is None and assembly.provenance["encoder"] is None
+    assert assembly.components.encoder is None and assembly.provenance["encoder"] is None
     assert assembly.provenance["descriptor"]["distribution"] == "aurora-qd"
 
 
 def test_the_mlp_is_sized_from_the_simulator(registry):
     assembly = assembled(registry)
-    assert (assembly.controller.input_size, assembly.controller.output_size) == (24, 12)
-    assert assembly.controller.genotype_size == 308
+    assert (assembly.components.controller.input_size, assembly.components.controller.output_size) == (24, 12)
+    assert assembly.components.controller.genotype_size == 308
 
 
 def test_a_controller_that_does_not_fit_the_simulator_names_both():
@@ -153,7 +153,7 @@ def test_a_task_for_another_simulator_is_left_out_quietly(registry):
 
     registry = registry_with(plugin("task", "wheels", WheelTask))
     assembly = assembled(registry, components={"task": "nav", "descriptor": "mes"})
-    assert "wheels" not in {t.name for t in assembly.tasks} and assembly.skipped == ()
+    assert "wheels" not in {t.name for t in assembly.components.tasks} and assembly.skipped == ()
     with pytest.raises(ContractError, match="needs the rollout extras wheel_speeds.*records: joint_angles"):
         assembled(registry, components={"task": "wheels", "descriptor": "mes"})
 

@@ -4,8 +4,8 @@ import jax
 import numpy as np
 import pytest
 
-from aurora_core import checkpoint
 from aurora_core.errors import ConfigError
+from aurora_core.runs import checkpoint
 
 
 @pytest.fixture(scope="module")
@@ -49,14 +49,14 @@ def test_a_missing_checkpoint_says_the_directory_cannot_be_resumed(tmp_path):
 
 
 def test_a_checkpoint_of_other_components_does_not_fit(saved, registry):
+    from aurora_core.algorithm.engine import Engine
     from aurora_core.assembly import assemble
-    from aurora_core.config import resolve_config
-    from aurora_core.engine import Engine
+    from aurora_core.assembly.config import resolve_config
 
     from .conftest import TINY
 
     content = checkpoint.load(saved.run_dir)
     other = resolve_config(None, TINY, {"components": {"descriptor": "hc"}})
-    engine = Engine(assemble(other, registry), other.batch_size, 5)
+    engine = Engine(assemble(other, registry).components, other.batch_size, 5)
     with pytest.raises(ConfigError, match="does not fit this run's components"):
         checkpoint.restore_state(engine.state_template(), content["state"], saved.run_dir / "checkpoint.msgpack")

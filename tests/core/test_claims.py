@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aurora_core import claims
-from aurora_core.report import RunResult
+from aurora_core.studies import claims
+from aurora_core.studies.report import RunResult
 
 BUDGETS = (100, 200, 300)
 
@@ -105,7 +105,7 @@ def test_a_study_without_the_compared_containers_says_so():
 
 @pytest.mark.parametrize("containers", [list(VALUES), ["aurora-a"]])
 def test_figure_three_is_drawn_for_a_whole_study_and_for_one_container(tmp_path, containers):
-    from aurora_core.figures import budget_figure
+    from aurora_core.studies.figures import budget_figure
 
     budget_figure(study({c: VALUES[c] for c in containers}), tmp_path / "figure3.png")
     assert (tmp_path / "figure3.png").read_bytes()[:4] == b"\x89PNG"

@@ -1,6 +1,6 @@
 from pathlib import Path
 
-from aurora_core.compilation_cache import cache_directory
+from aurora_core.runs.compilation_cache import cache_directory
 
 
 def test_the_cache_defaults_to_the_user_cache_directory():

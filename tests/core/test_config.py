@@ -4,15 +4,15 @@ import dataclasses
 
 import pytest
 
-from aurora_core.config import (
+from aurora_core.assembly.config import (
     PRESETS,
-    Components,
+    ComponentNames,
     parse_option_assignments,
     read_config_file,
     resolve_config,
 )
 from aurora_core.errors import ConfigError
-from aurora_core.kinds import BY_KEY, KINDS
+from aurora_core.host.kinds import KINDS
 
 
 def test_flags_override_file_override_preset():
@@ -123,5 +123,5 @@ def test_preset_component_options_apply_only_to_the_component_they_name():
 
 
 def test_components_have_one_field_per_kind():
-    assert [f.name for f in dataclasses.fields(Components)] == [kind.key for kind in KINDS]
-    assert Components().sim == BY_KEY["sim"].default
+    assert [f.name for f in dataclasses.fields(ComponentNames)] == [kind.key for kind in KINDS]
+    assert all(getattr(ComponentNames(), kind.key) == kind.default for kind in KINDS)

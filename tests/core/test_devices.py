@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aurora_core import rundir
+from aurora_core.runs import rundir
 
 SCRIPT = Path(__file__).with_name("device_run.py")
 

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from aurora_core import rundir
 from aurora_core.assembly import assemble
-from aurora_core.config import resolve_config
+from aurora_core.assembly.config import resolve_config
+from aurora_core.runs import rundir
 
 from .conftest import TINY, tiny_run
 
@@ -26,7 +26,7 @@ def test_a_different_seed_gives_a_different_archive(registry, tiny_ae_run, tmp_p
 def test_feature_statistics_use_only_the_masked_rows_and_leave_flat_dimensions_unscaled():
     import jax.numpy as jnp
 
-    from aurora_core.engine import feature_statistics, standardised
+    from aurora_core.algorithm.standardisation import feature_statistics, standardised
 
     features = jnp.array([[1.0, 5.0], [3.0, 5.0], [100.0, -7.0]])
     mean, std = feature_statistics(features, jnp.array([True, True, False]))
@@ -56,10 +56,10 @@ def test_ae_archive_descriptors_are_standardised_latent_codes(tiny_ae_run):
 def test_offspring_are_standardised_with_the_statistics_of_the_container(registry, tiny_ae_run):
     import jax.numpy as jnp
 
-    from aurora_core.engine import Engine
+    from aurora_core.algorithm.engine import Engine
 
     config = resolve_config(None, TINY, {})
-    engine = Engine(assemble(config, registry), config.batch_size, 5)
+    engine = Engine(assemble(config, registry).components, config.batch_size, 5)
     population = engine.population(tiny_ae_run.state)
     evaluation = jax_tree_take(population.evaluation, 4)
     stored = np.asarray(population.evaluation.features)[np.asarray(population.occupied)]
@@ -82,10 +82,11 @@ def test_hand_coded_descriptors_reach_the_container_unstandardised(registry, tmp
 def test_replications_run_each_seed_as_its_own_run(registry):
     """Two seeds vmapped in one program, through a chunk, an encoder update and another
     chunk, end where each seed's own run ends."""
-    from aurora_core.engine import Engine, Replications
+    from aurora_core.algorithm.engine import Engine
+    from aurora_core.algorithm.replications import Replications
 
     config = resolve_config(None, TINY, {})
-    engine = Engine(assemble(config, registry), config.batch_size, 5)
+    engine = Engine(assemble(config, registry).components, config.batch_size, 5)
     replications = Replications(engine)
     states, _ = replications.init([0, 1])
     alone = [engine.init(seed)[0] for seed in (0, 1)]

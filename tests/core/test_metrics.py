@@ -1,6 +1,6 @@
 import numpy as np
 
-from aurora_core.metrics import coverage, coverage_curve, grid_cells, grid_image
+from aurora_core.algorithm.metrics import coverage, coverage_curve, grid_cells, grid_image
 
 
 def test_coverage_counts_cells_above_the_minimum_performance():

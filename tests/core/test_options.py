@@ -5,8 +5,8 @@ from dataclasses import dataclass
 import pytest
 
 from aurora_core.errors import ConfigError
-from aurora_core.kinds import BY_NAME
-from aurora_core.options import REQUIRED, checked_options, option_specs
+from aurora_core.host.kinds import BY_NAME
+from aurora_core.host.options import REQUIRED, checked_options, option_specs
 
 
 @dataclass(frozen=True)

@@ -1,13 +1,15 @@
 """The plugin host, exercised with throwaway plugins on fresh plugin managers."""
 
+import inspect
 from types import SimpleNamespace
 
 import pytest
 
-from aurora_core import hookimpl, hookspecs
-from aurora_core.kinds import KINDS
+from aurora_core import hookimpl
 from aurora_core.errors import DuplicateComponentError, UnknownComponentError
-from aurora_core.registry import load_registry
+from aurora_core.host import hookspecs
+from aurora_core.host.kinds import KINDS
+from aurora_core.host.registry import load_registry
 
 
 def make_plugin(**hooks):
@@ -137,5 +139,8 @@ def test_builtins_come_from_the_projects_own_entry_points():
 def test_there_is_one_documented_hook_per_kind():
     hooks = [name for name in vars(hookspecs) if name.startswith("register_")]
     assert hooks == [f"register_{kind.name}" for kind in KINDS]
-    for name in hooks:
-        assert getattr(hookspecs, name).__doc__.startswith("Add ")
+    for kind in KINDS:
+        hook = getattr(hookspecs, f"register_{kind.name}")
+        assert hook.__doc__ == f"Add {kind.name} factories: {kind.role}."
+        assert hasattr(hook, "aurora_spec")  # marked as a pluggy hookspec of the project
+        assert list(inspect.signature(hook).parameters) == ["registry"]

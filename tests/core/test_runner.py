@@ -9,12 +9,13 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from aurora_core import hookimpl, rundir
+from aurora_core import hookimpl
 from aurora_core.assembly import assemble, build_reporters
-from aurora_core.config import resolve_config
+from aurora_core.assembly.config import resolve_config
+from aurora_core.host.registry import load_registry
 from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, Population
-from aurora_core.registry import load_registry
-from aurora_core.runner import run
+from aurora_core.runs import rundir
+from aurora_core.runs.runner import run
 
 
 def test_run_directory_holds_the_contract(tiny_ae_run):
@@ -204,7 +205,7 @@ def test_a_reporter_raising_is_named(tmp_path):
 
 
 def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tmp_path):
-    from aurora_core import checkpoint
+    from aurora_core.runs import checkpoint
 
     config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("run-directory",)}})
     asked = []

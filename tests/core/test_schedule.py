@@ -1,4 +1,4 @@
-from aurora_core.schedule import encoder_update_iterations
+from aurora_core.algorithm.schedule import encoder_update_iterations
 
 
 def test_encoder_updates_at_10_30_60_100_150():

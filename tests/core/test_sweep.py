@@ -4,8 +4,9 @@ import json
 
 import pytest
 
-from aurora_core import checkpoint, sweep
 from aurora_core.errors import ConfigError
+from aurora_core.runs import checkpoint
+from aurora_core.studies import sweep
 
 SPEC = sweep.SweepSpec(("roll", "nav"), ("aurora", "hc"), (0, 1), ("--sim", "mujoco"))
 

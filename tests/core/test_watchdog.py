@@ -1,6 +1,6 @@
 import time
 
-from aurora_core.watchdog import Watchdog
+from aurora_core.runs.watchdog import Watchdog
 
 
 def test_watchdog_names_what_it_waits_for(tmp_path):

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from aurora_core import rundir
+from aurora_core.runs import rundir
 
 from .conftest import ROOT, pip
 

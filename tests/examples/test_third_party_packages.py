@@ -7,8 +7,8 @@ import sys
 import jax
 import pytest
 
-from aurora_core import rundir
-from aurora_core.registry import load_registry
+from aurora_core.host.registry import load_registry
+from aurora_core.runs import rundir
 from aurora_core.testing import check_encoder
 
 from .conftest import ROOT, uninstall

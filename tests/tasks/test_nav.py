@@ -1,10 +1,10 @@
 import jax.numpy as jnp
 import pytest
 
+from aurora_core.testing import check_task
 from aurora_tasks.nav import NavigationTask, desired_heading, orientation_error
 
 from .conftest import quaternion_about
-from aurora_core.testing import check_task
 
 
 @pytest.mark.parametrize(

@@ -5,11 +5,11 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from aurora_core.metrics import coverage
+from aurora_core.algorithm.metrics import coverage
+from aurora_core.testing import check_task
 from aurora_tasks.roll import HalfRollTask, half_roll_angles
 
 from .conftest import compose, quaternion_about, reference_half_roll_angles
-from aurora_core.testing import check_task
 
 X, Y, Z = (1, 0, 0), (0, 1, 0), (0, 0, 1)
 PI = np.pi

@@ -8,7 +8,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from aurora_core.contracts import check_action_scale
+from aurora_core.assembly.contracts import check_action_scale
 from aurora_core.errors import ConfigError, ContractError
 from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod

@@ -69,13 +69,13 @@ def test_engine_init_does_not_deadlock_on_the_host_callback():
     """The reproducer of the second hang of docs/hang.md: the engine's initial
     population at batch 64, dispatched asynchronously and then reduced. With the
     controller called from inside the callback it hung 2 runs in 3."""
+    from aurora_core.algorithm.engine import Engine
     from aurora_core.assembly import assemble
-    from aurora_core.config import resolve_config
-    from aurora_core.engine import Engine
-    from aurora_core.registry import load_registry
+    from aurora_core.assembly.config import resolve_config
+    from aurora_core.host.registry import load_registry
 
     config = resolve_config(None, {"components": {"sim": "mujoco", "descriptor": "hc"}}, {})
-    engine = Engine(assemble(config, load_registry()), config.batch_size, 5)
+    engine = Engine(assemble(config, load_registry()).components, config.batch_size, 5)
     for seed in (0, 1):
         state, _ = jax.block_until_ready(engine.init(seed))
         assert int(engine.population(state).size) > 0

@@ -1,6 +1,6 @@
 """Build a run's components by name and check that they fit together, before compiling.
 
-Every component is checked against its protocol's contract (aurora_core.contracts):
+Every component is checked against its protocol's contract (aurora_core.assembly.contracts):
 its options against its factory's, its declared attributes, and the shapes of one
 traced iteration. An installed task the run does not use is skipped with a warning
 when it fails; anything the run uses is an error naming its plugin.
@@ -13,22 +13,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from aurora_core import contracts
-from aurora_core.config import RunConfig
+from aurora_core.algorithm.components import Components
+from aurora_core.assembly import contracts
+from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import AuroraError, ContractError
-from aurora_core.kinds import BY_KEY, BY_NAME, KINDS
-from aurora_core.options import accepted_context, checked_options
-from aurora_core.protocols import (
-    Container,
-    Controller,
-    Descriptor,
-    Encoder,
-    Selector,
-    Simulator,
-    Task,
-    Variation,
-)
-from aurora_core.registry import ComponentEntry, Registry
+from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
+from aurora_core.host.options import accepted_context, checked_options
+from aurora_core.host.registry import ComponentEntry, Registry
 
 
 def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
@@ -47,23 +38,14 @@ def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class Assembly:
-    """The components of one run. Frozen and hashable, so jitted code may close over it."""
+    """A run's checked components and where they came from: who provided each
+    (config.json), how errors name each (by config key), and the installed tasks left
+    out, with why."""
 
-    simulator: Simulator
-    controller: Controller
-    task: Task
-    tasks: tuple[Task, ...]  # every installed task that passed its checks, the run's included
-    descriptor: Descriptor
-    encoder: Encoder | None
-    container: Container
-    selector: Selector
-    variation: Variation
-    # Who provided each component (config.json), how errors name each (by config key),
-    # and the installed tasks left out, with why. Not part of the computation, so not
-    # part of the hash.
-    provenance: Mapping[str, Any] = field(default_factory=dict, compare=False)
-    owners: Mapping[str, str] = field(default_factory=dict, compare=False)
-    skipped: tuple[str, ...] = field(default=(), compare=False)
+    components: Components
+    provenance: Mapping[str, Any] = field(default_factory=dict)
+    owners: Mapping[str, str] = field(default_factory=dict)
+    skipped: tuple[str, ...] = ()
 
 
 def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[str, Any] = {}) -> Any:
@@ -168,31 +150,26 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
     if descriptor.encoder is None:
         del owners["encoder"]  # the descriptor uses no encoder
-    assembly = Assembly(
+    components = Components(
         simulator=simulator,
         controller=controller,
         task=task,
         tasks=tuple(tasks),
         descriptor=descriptor,
-        encoder=descriptor.encoder,
         container=create("container", target_size=target_size),
         selector=create("selector"),
         variation=create("variation"),
-        owners=owners,
     )
-    failures = contracts.trace_evaluation(assembly, config.batch_size, task_owners)
+    failures = contracts.trace_evaluation(components, owners, config.batch_size, task_owners)
     provenance = {
         kind.key: [_provenance(e) for e in entries[kind.key]] if kind.multiple else _provenance(entries[kind.key])
         for kind in KINDS
     }
-    if assembly.encoder is None:
+    if components.encoder is None:
         provenance["encoder"] = None  # the descriptor uses no encoder
-    return dataclasses.replace(
-        assembly,
-        tasks=tuple(t for t in assembly.tasks if t.name not in failures),
-        provenance=provenance,
-        skipped=tuple(skipped) + tuple(str(error) for error in failures.values()),
-    )
+    checked = dataclasses.replace(components, tasks=tuple(t for t in components.tasks if t.name not in failures))
+    return Assembly(checked, provenance, owners,
+                    tuple(skipped) + tuple(str(error) for error in failures.values()))
 
 
 def build_reporters(config: RunConfig, registry: Registry) -> list[Any]:

@@ -1,10 +1,10 @@
-"""The paper's two figures, drawn with matplotlib from the runs of aurora_core.report.
+"""The paper's two figures, drawn with matplotlib from the runs of aurora_core.studies.report.
 
 Figure 1: the containers (columns) projected into each task's descriptor space (rows),
 coloured by that task's fitness; a hand-coded container of another task is grey.
 Figure 2: coverage given minimum performance per task, median and interquartile
 range over seeds; a dashed line where the total coverage is read.
-Figure 3: each claim's quantity against evaluations (aurora_core.claims), median and
+Figure 3: each claim's quantity against evaluations (aurora_core.studies.claims), median and
 interquartile band over seeds, the crossings of AURORA's line marked.
 """
 
@@ -15,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from aurora_core import metrics
-from aurora_core.report import HAND_CODED, Grid, RunResult
+from aurora_core.algorithm import metrics
+from aurora_core.algorithm.evolution import SUMMARY_PREFIX
+from aurora_core.studies.report import HAND_CODED, Grid, RunResult
 
 GREY = "0.6"
 
@@ -34,7 +35,7 @@ TITLES = {"aurora": "AURORA", "mes": "MeS"}
 
 
 def label(container: str) -> str:
-    """The paper's name of a container (``<variant>-<task>``): AURORA, MeS, HC-nav."""
+    """The paper's name of a container (``<variant>-<task>``): AURORA, MeS, HC-x."""
     variant, _, task = container.rpartition("-")
     return f"HC-{task}" if variant == HAND_CODED else TITLES.get(variant, variant)
 
@@ -81,7 +82,8 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
         image = None
         for col, column in enumerate(columns):
             ax, run = axes[row][col], shown[column]
-            ax.set_xticks([]), ax.set_yticks([])
+            ax.set_xticks([])
+            ax.set_yticks([])
             if row == 0:
                 ax.set_title(column_title(column))
             if col == 0:
@@ -97,7 +99,8 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
                     ax.scatter(clipped[:, 0], clipped[:, 1], s=2, c=GREY, linewidths=0)
                 else:
                     image = ax.scatter(clipped[:, 0], clipped[:, 1], s=2, c=fitness, linewidths=0, **colour_range)
-                ax.set_xlim(grid.low[0], grid.high[0]), ax.set_ylim(grid.low[1], grid.high[1])
+                ax.set_xlim(grid.low[0], grid.high[0])
+                ax.set_ylim(grid.low[1], grid.high[1])
             else:
                 best = metrics.best_fitness_grid(bd, fitness, grid.low, grid.high, grid.shape)
                 filled = np.isfinite(best)
@@ -150,7 +153,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
         else:
             curves[row["task"]][row["variant"]].setdefault(row["seed"], {})[row["f_min"]] = row["coverage"]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for ax, task in zip(axes[0], tasks):
+    for ax, task in zip(axes[0], tasks, strict=False):
         associated = sorted(curves[task])
         for index, container in enumerate(associated):
             per_seed = curves[task][container]
@@ -164,7 +167,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
             read_at = min(min(next(iter(curves[task][c].values()))) for c in associated)
             ax.axvline(read_at, color="k", linestyle="--", linewidth=1)
             others = [c for c in totals[task] if c not in curves[task] and c.startswith(f"{HAND_CODED}-")]
-            for marker, container in zip("osD^v<>p", sorted(others)):
+            for marker, container in zip("osD^v<>p", sorted(others), strict=False):
                 values = np.array(list(totals[task][container].values()), float)
                 low, median, high = np.percentile(values, [25, 50, 75])
                 ax.errorbar([read_at], [median], yerr=[[median - low], [high - median]], fmt=marker,
@@ -182,9 +185,9 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
 
 
 def budget_figure(runs: list[RunResult], path: Path) -> None:
-    """Figure 3: one panel per comparison of aurora_core.claims, the claim's container
+    """Figure 3: one panel per comparison of aurora_core.studies.claims, the claim's container
     first; an x where another container's median line crosses it."""
-    from aurora_core import claims
+    from aurora_core.studies import claims
 
     plt = _pyplot()
     panels = claims.comparisons(runs)
@@ -193,7 +196,7 @@ def budget_figure(runs: list[RunResult], path: Path) -> None:
     figure, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False,
                                 constrained_layout=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for ax, panel in zip(axes.flat, panels):
+    for ax, panel in zip(axes.flat, panels, strict=False):
         curves = [claims.container_curve(runs, container, panel.quantity) for container in panel.containers]
         for index, curve in enumerate(curves):
             if curve is None:
@@ -210,7 +213,7 @@ def budget_figure(runs: list[RunResult], path: Path) -> None:
         ax.set_title(f"claim {' & '.join(map(str, panel.claims))}: {panel.title}", fontsize=9)
         ax.set_xlabel("evaluations")
         ax.set_ylabel(panel.quantity.rpartition("/")[2].replace("_", " ") if panel.quantity.startswith(
-            claims.SUMMARY_PREFIX) else "cells covered")
+            SUMMARY_PREFIX) else "cells covered")
         ax.legend(fontsize=7)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)

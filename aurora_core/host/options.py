@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from aurora_core.errors import ConfigError, did_you_mean
-from aurora_core.kinds import Kind
+from aurora_core.host.kinds import Kind
 
 REQUIRED = inspect.Parameter.empty
 
@@ -140,7 +140,7 @@ def _conform(value: Any, annotation: Any) -> Any:
         if len(members) == 2 and members[1] is Ellipsis:
             return tuple(_conform(v, members[0]) for v in value)
         if members and len(members) == len(value):
-            return tuple(_conform(v, m) for v, m in zip(value, members))
+            return tuple(_conform(v, m) for v, m in zip(value, members, strict=False))
         if members:
             raise TypeError(annotation)
         return tuple(value)

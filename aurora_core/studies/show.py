@@ -6,11 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
-from aurora_core import rundir
 from aurora_core.assembly import build, controller_context
-from aurora_core.config import resolve_config
+from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError
-from aurora_core.registry import Registry
+from aurora_core.host.registry import Registry
+from aurora_core.runs import rundir
 
 
 def choose_genotype(source: Path, index: int | None, best: bool, task: str | None) -> tuple[np.ndarray, dict]:
@@ -37,7 +37,9 @@ def choose_genotype(source: Path, index: int | None, best: bool, task: str | Non
         index = int(np.argmax(archive[key]))
     index = 0 if index is None else index
     if not -len(genotypes) <= index < len(genotypes):
-        raise ConfigError(f"--index {index} is out of range: the archive holds {len(genotypes)} policies (0-{len(genotypes) - 1})")
+        raise ConfigError(
+            f"--index {index} is out of range: the archive holds {len(genotypes)} policies (0-{len(genotypes) - 1})"
+        )
     return genotypes[index], config
 
 

@@ -13,18 +13,25 @@ from pathlib import Path
 from typing import Any
 
 from aurora_core.errors import ConfigError, did_you_mean
-from aurora_core.kinds import BY_KEY, BY_NAME, KINDS
+from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 
 RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_settings}
 
-Components = dataclasses.make_dataclass(
-    "Components",
-    [(kind.key, tuple[str, ...] if kind.multiple else str, field(default=kind.default)) for kind in KINDS],
-    frozen=True,
-    namespace={"__doc__": "The component chosen for each kind, by registered name "
-                          "(`plugin:name` picks one of two providers)."},
-)
-Components.__module__ = __name__
+@dataclass(frozen=True)
+class ComponentNames:
+    """The component chosen for each kind, by registered name (`plugin:name` picks one
+    of two providers): one field per kind of aurora_core.host.kinds, with its default
+    (a test checks that they agree)."""
+
+    sim: str = "brax"
+    controller: str = "mlp"
+    task: str = "roll"
+    descriptor: str = "ae"
+    encoder: str = "conv-ae"
+    container: str = "unstructured"
+    selector: str = "uniform"
+    variation: str = "polynomial"
+    reporters: tuple[str, ...] = ("run-directory", "tensorboard", "progress")
 
 
 @dataclass(frozen=True)
@@ -32,7 +39,7 @@ class RunConfig:
     """Everything a run needs, resolved from preset, config file and flags."""
 
     preset: str = "quick"
-    components: Components = field(default_factory=Components)
+    components: ComponentNames = field(default_factory=ComponentNames)
     iterations: int = 100
     batch_size: int = 64
     target_size: int | None = None
@@ -58,7 +65,7 @@ PRESETS: dict[str, dict[str, Any]] = {
     # quick: 6,528 evaluations, about 2 minutes on the 2-core CPU with --sim mujoco and
     # 6 with brax (docs/benchmarks.md). Its size control is 4x the original's gain: at
     # the original's, l moves by at most ~1 % an iteration and a 100-iteration run ends
-    # before the container settles (HC-roll: 38 % over target; docs/deviations.md).
+    # before the container settles (one HC run ended 38 % over target; docs/deviations.md).
     # Its component options apply only while that component is the built-in one named,
     # so that a third-party container is not handed an option it does not have.
     "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000,
@@ -160,19 +167,21 @@ def resolve_config(
     chosen = preset or file_values.pop("preset", None) or "quick"
     file_values.pop("preset", None)
     if chosen not in PRESETS:
-        raise ConfigError(f"unknown preset {chosen!r}{did_you_mean(chosen, PRESETS)}; valid presets: {', '.join(PRESETS)}")
+        raise ConfigError(
+            f"unknown preset {chosen!r}{did_you_mean(chosen, PRESETS)}; valid presets: {', '.join(PRESETS)}"
+        )
 
     merged: dict[str, Any] = {"preset": chosen}
     layers = ((f"preset {chosen!r}", PRESETS[chosen]), ("the config file", file_values),
               ("the command line", flag_values))
-    components: dict[str, str] = {}
+    components: dict[str, Any] = {}
     for _, layer in layers:
         _check_keys("components", layer.get("components", {}) or {}, set(BY_KEY))
         components.update(layer.get("components", {}) or {})
     for key, value in components.items():
         if BY_KEY[key].multiple and isinstance(value, (list, tuple)):
             components[key] = tuple(value)
-    chosen_components = Components(**components)
+    chosen_components = ComponentNames(**components)
     options: dict[str, dict[str, Any]] = {}
     for where, layer in layers:
         layer = dict(layer)
@@ -233,11 +242,11 @@ def config_from_dict(data: Mapping[str, Any], where: str) -> RunConfig:
     ``where`` if it is not one."""
     try:
         values = {key: data[key] for key in TOP_LEVEL_KEYS | {"preset"} if key in data}
-        components = {
+        components: dict[str, Any] = {
             key: tuple(name) if BY_KEY[key].multiple else name
             for key, name in dict(data["components"]).items()
         }
-        config = RunConfig(**{**values, "components": Components(**components),
+        config = RunConfig(**{**values, "components": ComponentNames(**components),
                               "options": {k: dict(v) for k, v in dict(data.get("options", {})).items()}})
     except (KeyError, TypeError, ValueError) as error:
         raise ConfigError(f"{where} does not hold a run configuration: {error}") from None

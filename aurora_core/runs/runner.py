@@ -22,36 +22,23 @@ from typing import Any
 import jax
 import numpy as np
 
-from aurora_core import checkpoint, metrics
+from aurora_core.algorithm.components import Components
+from aurora_core.algorithm.engine import Engine, RunState, chunk_length
+from aurora_core.algorithm.evolution import (
+    ALL_COMPONENTS,
+    COUNTS,
+    ENCODER,
+    chunks,
+    make_record,
+    population_arrays,
+)
 from aurora_core.assembly import Assembly
-from aurora_core.config import RunConfig
-from aurora_core.engine import Engine, RunState, chunk_length
+from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import ComponentFailure, blamed
-from aurora_core.protocols import Reporter, SizeControlled, Summarised
+from aurora_core.protocols import Reporter, SizeControlled
 from aurora_core.records import Population
-from aurora_core.schedule import encoder_update_iterations
-from aurora_core.watchdog import Watchdog
-
-
-COUNTS = ("added", "replaced", "invalid")
-# A task's declared summaries are logged as summary/<task>/<name>.
-SUMMARY_PREFIX = "summary/"
-
-
-def population_arrays(population: Population) -> dict[str, np.ndarray]:
-    """The archive.npz arrays of the run-directory contract, occupied slots only."""
-    occupied = np.asarray(population.occupied)
-    arrays = {
-        "genotype": np.asarray(population.genotypes)[occupied],
-        "fitness": np.asarray(population.fitness)[occupied],
-        "descriptor": np.asarray(population.descriptors)[occupied],
-        "observation": np.asarray(population.evaluation.observation)[occupied],
-    }
-    for name, values in population.evaluation.task_descriptor.items():
-        arrays[f"task_bd/{name}"] = np.asarray(values)[occupied]
-    for name, values in population.evaluation.task_fitness.items():
-        arrays[f"task_fitness/{name}"] = np.asarray(values)[occupied]
-    return arrays
+from aurora_core.runs import checkpoint
+from aurora_core.runs.watchdog import Watchdog
 
 
 @dataclass
@@ -71,15 +58,25 @@ class Run:
     _arrays: tuple[int, dict[str, np.ndarray]] | None = None
 
     @property
+    def current_state(self) -> RunState:
+        if self.state is None:
+            raise RuntimeError("the run has no state before its initial population")
+        return self.state
+
+    @property
     def iteration(self) -> int:
-        return int(self.state.iteration)
+        return int(self.current_state.iteration)
+
+    @property
+    def components(self) -> Components:
+        return self.assembly.components
 
     @property
     def wall_s(self) -> float:
         return time.monotonic() - self.started
 
     def population(self) -> Population:
-        return self.engine.population(self.state)
+        return self.engine.population(self.current_state)
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The population's archive.npz arrays at the current iteration (computed once)."""
@@ -89,7 +86,7 @@ class Run:
 
     def description(self) -> dict[str, Any]:
         """config.json: the resolved configuration and who provided each component."""
-        container = self.assembly.container
+        container = self.components.container
         return {
             **self.config.to_dict(),
             "target_size_resolved": container.target_size if isinstance(container, SizeControlled) else None,
@@ -99,30 +96,8 @@ class Run:
         }
 
 
-def _record(run: Run, chunk_metrics: dict[str, int], extra: dict[str, Any]) -> dict[str, Any]:
-    arrays = run.arrays()
-    record: dict[str, Any] = {
-        "iteration": run.iteration,
-        "evaluations": int(run.state.evaluations),
-        "archive_size": len(arrays["fitness"]),
-    }
-    container = run.assembly.container
-    if isinstance(container, SizeControlled):
-        record["l"] = float(container.threshold(run.state.archive))
-    record["max_fitness"] = float(arrays["fitness"].max()) if len(arrays["fitness"]) else None
-    record.update(chunk_metrics)
-    for task in run.assembly.tasks:
-        descriptors, fitness = arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"]
-        record[f"coverage/{task.name}"] = metrics.coverage(
-            descriptors, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape,
-        )
-        if isinstance(task, Summarised):
-            for name, value in task.summaries(descriptors, fitness).items():
-                record[f"{SUMMARY_PREFIX}{task.name}/{name}"] = value
-    record.update(extra)
-    record["elapsed_s"] = round(run.wall_s, 3)
-    record["evals_per_s"] = round(record["evaluations"] / max(run.wall_s, 1e-9), 2)
-    return record
+def _record(run: Run, counts: dict[str, int], extra: dict[str, Any]) -> dict[str, Any]:
+    return make_record(run.engine, run.current_state, run.arrays(), counts, extra, run.wall_s)
 
 
 def run(
@@ -138,15 +113,16 @@ def run(
     loaded checkpoint (``resume``). ``stop_requested`` is asked after every chunk; True
     stops the run there as an interrupt. Reporters always get ``finish``, with
     ``interrupted`` True when the run was stopped or failed."""
-    engine = Engine(assembly, config.batch_size, chunk_length(config.log_every))
+    engine = Engine(assembly.components, config.batch_size, chunk_length(config.log_every))
     current = Run(config, assembly, engine, run_dir)
     own_watchdog = watchdog is None
     watchdog = watchdog or Watchdog()
-    schedule = set(encoder_update_iterations(config.iterations)) if engine.uses_encoder else set()
-    checkpointed_at = None
+    checkpointed_at = 0
+    every_component = f"one of the components ({', '.join(assembly.owners.values())})"
 
-    def wait(what, owner, function, *args):
-        """``function(*args)``, watched; a failure is blamed on ``owner``."""
+    def wait(what, blamed_on, function, *args):
+        """``function(*args)``, watched; a failure is blamed on the component(s) named."""
+        owner = assembly.owners.get("encoder", "the encoder") if blamed_on == ENCODER else every_component
         with watchdog.waiting(what), blamed(f"the run failed during {what}, in {owner}", ComponentFailure):
             return jax.block_until_ready(function(*args))
 
@@ -157,7 +133,7 @@ def run(
 
     def save_checkpoint():
         nonlocal checkpointed_at
-        checkpoint.save(run_dir, current.state, current.pending, config.to_dict())
+        checkpoint.save(run_dir, current.current_state, current.pending, config.to_dict())
         checkpointed_at = current.iteration
 
     def report(extra):
@@ -169,12 +145,11 @@ def run(
         if current.iteration - checkpointed_at >= config.checkpoint_every:
             save_checkpoint()
 
-    every_component = f"one of the components ({', '.join(assembly.owners.values())})"
     interrupted = True
     try:
         if resume is None:
             current.state, init_metrics = wait(
-                "the initial population (compiles the rollout)", every_component, engine.init, config.seed,
+                "the initial population (compiles the rollout)", ALL_COMPONENTS, engine.init, config.seed,
             )
             current.pending.update(init_metrics)
             checkpointed_at = 0
@@ -188,23 +163,12 @@ def run(
             current.resumed_from = checkpointed_at = current.iteration
             for reporter in reporters:
                 blame(reporter, "start", reporter.start, current)
-        while current.iteration < config.iterations:
-            steps = min(engine.chunk_length, config.iterations - current.iteration)
-            state = engine.ensure_room(current.state, steps)
-            first, last = current.iteration + 1, current.iteration + steps
-            state, chunk = wait(f"iterations {first}-{last}", every_component, engine.run_chunk, state, steps)
-            extra = {}
-            iteration = int(state.iteration)
-            if iteration in schedule:
-                state, extra = wait(
-                    f"encoder training at iteration {iteration}", assembly.owners["encoder"],
-                    engine.update_encoder, state, iteration == min(schedule),
-                )
-            current.state = state
-            for name, values in chunk.items():
-                current.pending[name] += int(np.asarray(values).sum())
-            if iteration % config.log_every == 0 or extra or iteration == config.iterations:
-                report(extra)
+        for chunk in chunks(engine, current.current_state, config.iterations, config.log_every, wait):
+            current.state = chunk.state
+            for name, value in chunk.counts.items():
+                current.pending[name] += value
+            if chunk.record_due:
+                report(chunk.extra)
             if stop_requested() and current.iteration < config.iterations:
                 raise KeyboardInterrupt
         interrupted = False

@@ -8,7 +8,7 @@ are the ones pre-registered in docs/reproduction.md:
 
 1. the hand-coded container of a task covers more of that task's grid than AURORA's;
 2. AURORA's container covers at least as much of its task's grid as MeS's;
-3. a task's summary (the half-roll counts): AURORA's container of that task has some,
+3. a task's declared summary (a count of some behaviour): AURORA's container of that task has some,
    the other tasks' hand-coded containers none (strict), or fewer (weak);
 4. in each task's grid, every other task's hand-coded container covers at most as
    much as that task's AURORA container.
@@ -24,10 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aurora_core.report import HAND_CODED, RunResult
+from aurora_core.algorithm.evolution import SUMMARY_PREFIX
+from aurora_core.studies.report import HAND_CODED, RunResult
 
 AURORA, MEAN_STREAMS = "aurora", "mes"
-SUMMARY_PREFIX = "summary/"
 CLAIMS = {
     1: "HC-x beats AURORA on x's grid",
     2: "AURORA covers at least as much as MeS",
@@ -159,18 +159,22 @@ def verdicts(runs: Sequence[RunResult]) -> list[tuple[int, dict[int | str, Verdi
         return curves[container, quantity]
 
     # A cell whose containers did not record its quantity cannot be read: left out.
-    cells = {claim: [cell for cell in claim_cells if curve(cell[1], cell[0]) and curve(cell[2], cell[0])]
-             for claim, claim_cells in cells.items()}
-    involved = [curve(c, q) for claim in cells.values() for q, a, b, _ in claim for c in (a, b)]
+    readable: dict[int | str, list[tuple[Curve, Curve, Callable[[float, float], bool]]]] = {}
+    for claim, claim_cells in cells.items():
+        readable[claim] = []
+        for quantity, first, second, rule in claim_cells:
+            one, other = curve(first, quantity), curve(second, quantity)
+            if one is not None and other is not None:
+                readable[claim].append((one, other, rule))
+    involved = [c for pairs in readable.values() for one, other, _ in pairs for c in (one, other)]
     if not involved:
         return []
-    budgets = sorted(set.intersection(*(set(c.evaluations.tolist()) for c in involved if c is not None)))
+    budgets = sorted(set.intersection(*(set(c.evaluations.tolist()) for c in involved)))
     table = []
     for budget in budgets:
-        row = {}
-        for claim, claim_cells in cells.items():
-            held = sum(rule(curve(a, q).at(budget), curve(b, q).at(budget)) for q, a, b, rule in claim_cells)
-            row[claim] = Verdict(claim, int(held), len(claim_cells))
+        row = {claim: Verdict(claim, sum(rule(one.at(budget), other.at(budget)) for one, other, rule in pairs),
+                              len(pairs))
+               for claim, pairs in readable.items()}
         table.append((budget, row))
     return table
 
@@ -186,7 +190,7 @@ def crossings(first: Curve, second: Curve) -> list[tuple[float, float]]:
     gap = a - b
     points = []
     nonzero = np.flatnonzero(gap)
-    for i, j in zip(nonzero[:-1], nonzero[1:]):
+    for i, j in zip(nonzero[:-1], nonzero[1:], strict=False):
         if gap[i] * gap[j] < 0:
             t = gap[i] / (gap[i] - gap[j])
             points.append((float(shared[i] + t * (shared[j] - shared[i])), float(a[i] + t * (a[j] - a[i]))))

@@ -32,8 +32,8 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from aurora_core import rundir
 from aurora_core.errors import ConfigError
+from aurora_core.runs import rundir
 
 SPEC, RUNS, LOGS, ABANDONED, LOCK, STOP = "sweep.json", "runs", "logs", "abandoned", ".lock", ".stop"
 STOP_POLL_S = 0.5
@@ -155,7 +155,7 @@ def _grows(stored: dict, given: dict) -> bool:
 
 def completed_iterations(run_dir: Path) -> int | None:
     """Iterations held by the run's checkpoint; None when it has none."""
-    from aurora_core import checkpoint
+    from aurora_core.runs import checkpoint
 
     if not checkpoint.checkpoint_path(run_dir).exists():
         return None
@@ -271,7 +271,8 @@ class LocalExecutor:
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
         """Each launch with its exit code as it ends (None: stopped before it finished)."""
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            futures = {pool.submit(run_aurora, l.arguments, l.log, l.stop_marker): l for l in launches}
+            futures = {pool.submit(run_aurora, launch.arguments, launch.log, launch.stop_marker): launch
+                       for launch in launches}
             for future in as_completed(futures):
                 yield futures[future], future.result()
 
@@ -287,11 +288,12 @@ class RayExecutor:
     def __init__(self, address: str | None, cpus_per_run: float = 1.0):
         try:
             import ray
+            from ray.exceptions import RayError
         except ImportError:
             raise ConfigError(
                 'the ray executor needs Ray: pip install "aurora-qd[ray]"'
             ) from None
-        self._ray = ray
+        self._ray, self._ray_error = ray, RayError
         if address is not None:
             _check_reachable(address)
         try:
@@ -304,14 +306,15 @@ class RayExecutor:
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
         ray = self._ray
-        pending = {self._remote.remote(list(l.arguments), l.log, l.stop_marker): l for l in launches}
+        pending = {self._remote.remote(list(launch.arguments), launch.log, launch.stop_marker): launch
+                   for launch in launches}
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
             for reference in done:
                 launch = pending.pop(reference)
                 try:
                     code = ray.get(reference)
-                except ray.exceptions.RayError:
+                except self._ray_error:
                     code = 1  # the task itself failed: its worker died or could not start
                 yield launch, code
 

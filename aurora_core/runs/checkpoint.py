@@ -27,7 +27,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from aurora_core import rundir
+from aurora_core.runs import rundir
 from aurora_core.errors import ConfigError
 
 FORMAT = 1
@@ -112,7 +112,7 @@ def resumed_config(run_dir: Path, flag_values: dict[str, Any]) -> tuple[Any, dic
     The settings are the run's own. A flag may repeat one of them, and ``iterations``
     may grow; any other flag that differs is an error naming both values.
     """
-    from aurora_core.config import config_from_dict
+    from aurora_core.assembly.config import config_from_dict
 
     content = load(run_dir)
     path = checkpoint_path(run_dir)

@@ -5,7 +5,7 @@
                     task_bd/<t>, task_fitness/<t> for every installed task t
     metrics.jsonl   one JSON object per logged iteration
     tb/             TensorBoard event files
-    checkpoint.msgpack  the whole run state, to resume from (aurora_core/checkpoint.py)
+    checkpoint.msgpack  the whole run state, to resume from (aurora_core/runs/checkpoint.py)
 
 Every file is written whole (to a temporary name, then renamed) or appended line by
 line, so a run killed at any moment leaves a readable directory behind.
@@ -104,7 +104,7 @@ def append_metrics(run_dir: Path, record: dict[str, Any]) -> None:
 def write_archive(run_dir: Path, arrays: dict[str, np.ndarray]) -> None:
     # Uncompressed: float genotypes and descriptors barely compress (8 % smaller at a
     # container of 5,000), and zlib took 0.76 of the 1.06 s a paper run's record costs.
-    replace_atomically(run_dir / ARCHIVE, lambda h: np.savez(h, **arrays))
+    replace_atomically(run_dir / ARCHIVE, lambda h: np.savez(h, allow_pickle=False, **arrays))
 
 
 def read_archive(run_dir: Path) -> dict[str, np.ndarray]:

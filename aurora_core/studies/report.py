@@ -3,7 +3,7 @@ its coverage given minimum performance in every task's grid (docs/experiments.md
 
 A run is found by its config.json and archive.npz. Its container is named
 ``<variant>-<task>`` after the descriptor it used and the task it optimised:
-``aurora-roll``, ``mes-nav``, ``hc-forw`` (HC-forw in the paper). Every policy is
+``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper). Every policy is
 scored by every installed task, so each container is projected into each task's grid
 from the archive alone, without simulating again.
 """
@@ -19,9 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core import metrics, rundir
+from aurora_core.algorithm import metrics
 from aurora_core.errors import ConfigError
-from aurora_core.sweep import ABANDONED, SPEC, VARIANT_DESCRIPTORS
+from aurora_core.runs import rundir
+from aurora_core.studies.sweep import ABANDONED, SPEC, VARIANT_DESCRIPTORS
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
 # Minimum performances per curve: the fitness range of the task's own containers.
@@ -145,7 +146,7 @@ def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[st
                          "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)})
             if task == run.task:
                 for f_min, value in zip(curves[task], metrics.coverage_curve(
-                        bd, fitness, grid.low, grid.high, grid.shape, curves[task])):
+                        bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=False):
                     rows.append({**base, "f_min": float(f_min), "coverage": value})
     return rows
 
@@ -158,8 +159,9 @@ def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
 
 
 def _csv_text(rows: list[dict[str, Any]]) -> str:
+    fields: list[str] = list(CSV_COLUMNS)
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
     return buffer.getvalue()
@@ -191,7 +193,7 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
 
 def write_report(source: Path, out: Path, registry) -> list[Path]:
     """coverage.csv, the three figures and summary.md for the runs at ``source``, in ``out``."""
-    from aurora_core import claims, figures
+    from aurora_core.studies import claims, figures
 
     runs = find_runs(source)
     grids = task_grids(runs, registry)

@@ -5,7 +5,7 @@ describe, add, control the size (when the container is size-controlled), and eve
 ``container_update_every`` iterations re-describe and re-add the whole container.
 Encoder training (on the host) re-encodes and rebuilds. All run state is one pytree,
 :class:`RunState`, PRNG key included. When these run, and what is written, is the
-runner's business (aurora_core/runner.py).
+runner's business (aurora_core/runs/runner.py).
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from aurora_core.assembly import Assembly
+from aurora_core.algorithm.components import Components
+from aurora_core.algorithm.standardisation import feature_statistics, standardised
 from aurora_core.protocols import Growable, SizeControlled
 from aurora_core.records import AddInfo, Evaluation, Population
 
@@ -45,25 +46,21 @@ class Engine:
     """One configured AURORA (or HC / MeS) run; hashable, so its methods jit with it static.
 
     ``init``, ``run_chunk`` and ``update_encoder`` return ``(state, metrics)`` and do no
-    I/O; the runner (aurora_core/runner.py) decides when to call them and hands what
+    I/O; the runner (aurora_core/runs/runner.py) decides when to call them and hands what
     they return to the reporters.
     """
 
-    assembly: Assembly
+    components: Components
     batch_size: int
     chunk_length: int
     container_update_every: int = CONTAINER_UPDATE_EVERY
 
     @property
     def uses_encoder(self) -> bool:
-        return self.assembly.encoder is not None
-
-    @property
-    def size_controlled(self) -> bool:
-        return isinstance(self.assembly.container, SizeControlled)
+        return self.components.encoder is not None
 
     def population(self, state: RunState) -> Population:
-        return self.assembly.container.population(state.archive)
+        return self.components.container.population(state.archive)
 
     # -- the maths (jit-safe) -------------------------------------------------
     def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
@@ -72,7 +69,7 @@ class Engine:
         return over_local_devices(self._evaluate_shard, genotypes.shape[0])(genotypes, encoder_state)
 
     def _evaluate_shard(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
-        a = self.assembly
+        a = self.components
         rollout = a.simulator.rollout(a.controller, a.controller.decode(genotypes))
         fitness, descriptors = {}, {}
         for task in a.tasks:
@@ -84,31 +81,31 @@ class Engine:
     def standardise(self, features: jax.Array, reference: jax.Array, mask: jax.Array) -> jax.Array:
         """The BDs of ``features``: standardised with the statistics of ``reference[mask]``
         when the descriptor asks for it (AURORA, as the original), else unchanged."""
-        if not self.assembly.descriptor.standardised:
+        if not self.components.descriptor.standardised:
             return features
         return standardised(features, *feature_statistics(reference, mask))
 
     def describe_offspring(self, evaluation: Evaluation, population: Population) -> jax.Array:
         """Offspring BDs, standardised over the container's current members (over the
         offspring themselves while the container holds fewer than two)."""
-        if not self.assembly.descriptor.standardised:
-            return evaluation.features
-        of_container = feature_statistics(population.evaluation.features, population.occupied)
-        of_offspring = feature_statistics(evaluation.features, evaluation.valid)
-        mean, std = (jnp.where(population.size >= 2, c, o) for c, o in zip(of_container, of_offspring))
-        return standardised(evaluation.features, mean, std)
+        if not self.components.descriptor.standardised:
+            return evaluation.cached_features
+        of_container = feature_statistics(population.evaluation.cached_features, population.occupied)
+        of_offspring = feature_statistics(evaluation.cached_features, evaluation.valid)
+        mean, std = (jnp.where(population.size >= 2, c, o) for c, o in zip(of_container, of_offspring, strict=True))
+        return standardised(evaluation.cached_features, mean, std)
 
     def describe_members(self, population: Population) -> jax.Array:
         """Every member's BD, from its cached features."""
-        features = population.evaluation.features
+        features = population.evaluation.cached_features
         return self.standardise(features, features, population.occupied)
 
     def rebuild(self, archive):
-        population = self.assembly.container.population(archive)
-        return self.assembly.container.rebuild(archive, self.describe_members(population), population.evaluation)
+        population = self.components.container.population(archive)
+        return self.components.container.rebuild(archive, self.describe_members(population), population.evaluation)
 
     def step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
-        a = self.assembly
+        a = self.components
         key, select_key, vary_key = jax.random.split(state.key, 3)
         population = self.population(state)
         parents = a.selector.select(select_key, population, self.batch_size)
@@ -116,7 +113,7 @@ class Engine:
         evaluation, fitness = self.evaluate(offspring, state.encoder)
         descriptors = self.describe_offspring(evaluation, population)
         archive, info = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
-        if self.size_controlled:
+        if isinstance(a.container, SizeControlled):
             archive = a.container.control_size(archive)
         iteration = state.iteration + 1
         archive = jax.lax.cond(
@@ -140,27 +137,25 @@ class Engine:
     @functools.partial(jax.jit, static_argnums=0)
     def _reencode_jit(self, population: Population, encoder_state):
         """Every member's evaluation with its features recomputed, and their BDs."""
-        features = self.assembly.descriptor.describe(population.evaluation, encoder_state)
+        features = self.components.descriptor.describe(population.evaluation, encoder_state)
         evaluation = population.evaluation.replace(features=features)
         return evaluation, self.describe_members(population.replace(evaluation=evaluation))
 
     @functools.partial(jax.jit, static_argnums=0)
     def _rebuild_jit(self, archive, descriptors, evaluation):
-        return self.assembly.container.rebuild(archive, descriptors, evaluation)
+        return self.components.container.rebuild(archive, descriptors, evaluation)
 
     @functools.partial(jax.jit, static_argnums=0)
     def _add_jit(self, archive, genotypes, descriptors, fitness, evaluation):
-        return self.assembly.container.add(archive, genotypes, descriptors, fitness, evaluation)
+        return self.components.container.add(archive, genotypes, descriptors, fitness, evaluation)
 
     # -- host-side events ---------------------------------------------------------
     def init(self, seed: int) -> tuple[RunState, dict[str, Any]]:
         """Evaluate 2 x batch random genotypes, set l from their spread, and add them."""
-        a = self.assembly
+        a = self.components
         key = jax.random.PRNGKey(seed)
         key, encoder_key = jax.random.split(key)
-        encoder_state = (
-            a.encoder.init(encoder_key, a.simulator.observation_shape) if self.uses_encoder else None
-        )
+        encoder_state = a.encoder.init(encoder_key, a.simulator.observation_shape) if a.encoder else None
         batches = []
         for _ in range(2):
             key, genotype_key = jax.random.split(key)
@@ -176,10 +171,10 @@ class Engine:
             a.controller.genotype_size, a.descriptor.dimension, batches[0][1], capacity
         )
         # The container is empty: the initial population is its own reference.
-        all_features = jnp.concatenate([b[1].features for b in batches])
+        all_features = jnp.concatenate([b[1].cached_features for b in batches])
         all_valid = jnp.concatenate([b[1].valid for b in batches])
         all_descriptors = self.standardise(all_features, all_features, all_valid)
-        if self.size_controlled:
+        if isinstance(a.container, SizeControlled):
             archive = a.container.calibrate(archive, all_descriptors, all_valid)
         metrics = {"added": 0, "replaced": 0, "invalid": int((~all_valid).sum())}
         for index, (genotypes, evaluation, fitness) in enumerate(batches):
@@ -196,11 +191,9 @@ class Engine:
     def state_template(self) -> RunState:
         """A RunState of this run's structure, to restore a checkpoint into; its values
         are placeholders, and nothing is compiled or simulated."""
-        a = self.assembly
+        a = self.components
         genotypes = jax.ShapeDtypeStruct((self.batch_size, a.controller.genotype_size), jnp.float32)
-        encoder_state = (
-            a.encoder.init(jax.random.PRNGKey(0), a.simulator.observation_shape) if self.uses_encoder else None
-        )
+        encoder_state = a.encoder.init(jax.random.PRNGKey(0), a.simulator.observation_shape) if a.encoder else None
         evaluation, _ = jax.eval_shape(self.evaluate, genotypes, encoder_state)
         archive = jax.eval_shape(
             lambda e: a.container.init(a.controller.genotype_size, a.descriptor.dimension, e, 1), evaluation
@@ -210,7 +203,9 @@ class Engine:
 
     def update_encoder(self, state: RunState, first: bool) -> tuple[RunState, dict[str, Any]]:
         """Retrain on the stored observations, re-encode everything, rebuild the container."""
-        a = self.assembly
+        a = self.components
+        if a.encoder is None:
+            raise ValueError("update_encoder needs a descriptor with an encoder")
         key, train_key = jax.random.split(state.key)
         archive, population = state.archive, self.population(state)
         size_before = int(population.size)
@@ -220,7 +215,7 @@ class Engine:
         evaluation, descriptors = self._reencode_jit(population, encoder_state)
         # l is recomputed at the first update only, as the original: the standardised
         # codes keep the scale of the descriptor space from one encoder to the next.
-        if first and self.size_controlled:
+        if first and isinstance(a.container, SizeControlled):
             archive = a.container.calibrate(archive, descriptors, population.occupied)
         archive = self._rebuild_jit(archive, descriptors, evaluation)
         state = state.replace(archive=archive, encoder=encoder_state, key=key)
@@ -229,7 +224,7 @@ class Engine:
     def ensure_room(self, state: RunState, iterations: int) -> RunState:
         """Grow a growable container before a chunk could fill it: no valid individual
         is ever turned away for lack of room."""
-        container = self.assembly.container
+        container = self.components.container
         if not isinstance(container, Growable):
             return state
         population = self.population(state)
@@ -237,67 +232,14 @@ class Engine:
         needed = int(population.size) + iterations * self.batch_size
         if needed <= capacity:
             return state
-        return state.replace(archive=container.grow(state.archive, max(needed, 2 * capacity)))
+        return self.grown(state, max(needed, 2 * capacity))
 
-
-# -- replications: several seeds of one configuration in one program -------------
-# Only the seed differs between replications, so they share the iteration count and
-# every schedule; the rest of the state gets a leading axis, one entry per seed.
-REPLICATED_AXES = RunState(archive=0, encoder=0, key=0, iteration=None, evaluations=None)
-
-
-@dataclass(frozen=True)
-class Replications:
-    """``engine`` run for several seeds at once: each chunk is the engine's step
-    vmapped over the seeds, so the simulator sees one batch of seeds x batch_size
-    (where the components allow vmapping; a GPU is mostly idle at batch 128). Encoder
-    updates and growth stay per seed, on the host. Each seed's results are those of
-    its own run, up to float rounding."""
-
-    engine: Engine
-
-    def init(self, seeds: list[int]) -> tuple[RunState, list[dict[str, Any]]]:
-        states, metrics = zip(*(self.engine.init(seed) for seed in seeds))
-        return self.stack(list(states)), list(metrics)
-
-    @functools.partial(jax.jit, static_argnums=(0, 2))
-    def run_chunk(self, states: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
-        """``length`` iterations of every seed; the metrics stacked [seeds, length] per name."""
-        def chunk(state):
-            return jax.lax.scan(lambda s, _: self.engine.step(s), state, None, length=length)
-
-        return jax.vmap(chunk, in_axes=(REPLICATED_AXES,), out_axes=(REPLICATED_AXES, 0))(states)
-
-    def update_encoder(self, states: RunState, first: bool) -> tuple[RunState, list[dict[str, Any]]]:
-        updated = [self.engine.update_encoder(state, first) for state in self.unstack(states)]
-        return self.stack([state for state, _ in updated]), [metrics for _, metrics in updated]
-
-    def ensure_room(self, states: RunState, iterations: int) -> RunState:
-        """Room for ``iterations`` more in every seed's container, all of one capacity."""
-        grown = [self.engine.ensure_room(state, iterations) for state in self.unstack(states)]
-        capacities = [self.engine.population(state).occupied.shape[0] for state in grown]
-        container = self.engine.assembly.container
-        return self.stack([
-            state if capacity == max(capacities) else state.replace(archive=container.grow(state.archive, max(capacities)))
-            for state, capacity in zip(grown, capacities)
-        ])
-
-    @staticmethod
-    def stack(states: list[RunState]) -> RunState:
-        iterations = {int(state.iteration) for state in states}
-        if len(iterations) != 1:
-            raise ValueError(f"replications must be at the same iteration, got {sorted(iterations)}")
-        stacked = jax.tree.map(lambda *leaves: jnp.stack(leaves), *states)
-        return stacked.replace(iteration=states[0].iteration, evaluations=states[0].evaluations)
-
-    @staticmethod
-    def unstack(states: RunState) -> list[RunState]:
-        count = jax.tree.leaves(states.key)[0].shape[0]
-        return [
-            jax.tree.map(lambda leaf: leaf[index], states.replace(iteration=None, evaluations=None)).replace(
-                iteration=states.iteration, evaluations=states.evaluations)
-            for index in range(count)
-        ]
+    def grown(self, state: RunState, capacity: int) -> RunState:
+        """The state with its container grown to ``capacity`` slots (if it can grow)."""
+        container = self.components.container
+        if not isinstance(container, Growable):
+            return state
+        return state.replace(archive=container.grow(state.archive, capacity))
 
 
 def over_local_devices(function: Callable, batch_size: int) -> Callable:
@@ -316,23 +258,6 @@ def over_local_devices(function: Callable, batch_size: int) -> Callable:
         function, mesh=mesh, in_specs=(PartitionSpec("batch"), PartitionSpec()),
         out_specs=PartitionSpec("batch"), check_vma=False,
     )
-
-
-def feature_statistics(features: jax.Array, mask: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """Per-dimension mean and standard deviation of ``features[mask]``.
-
-    No epsilon, as the original; a dimension with no spread at all (one member, or
-    identical codes) gets a deviation of 1, so it is centred and left unscaled.
-    """
-    weights = mask.astype(features.dtype)[:, None]
-    count = jnp.maximum(weights.sum(), 1.0)
-    mean = (features * weights).sum(0) / count
-    std = jnp.sqrt((((features - mean) * weights) ** 2).sum(0) / count)
-    return mean, jnp.where(std > 0, std, 1.0)
-
-
-def standardised(features: jax.Array, mean: jax.Array, std: jax.Array) -> jax.Array:
-    return (features - mean) / std
 
 
 def chunk_length(log_every: int, container_update_every: int = CONTAINER_UPDATE_EVERY) -> int:

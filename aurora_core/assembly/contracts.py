@@ -15,7 +15,8 @@ from typing import Any
 
 from aurora_core import protocols
 from aurora_core.errors import ContractError, blamed
-from aurora_core.kinds import BY_NAME
+from aurora_core.host.kinds import BY_NAME
+
 
 def protocol_members(protocol: type) -> list[str]:
     """The attributes and methods a protocol requires, in declaration order."""
@@ -69,7 +70,7 @@ def check_task_declaration(task: Any, registered_name: str, owner: str) -> None:
         )
     if not all(isinstance(n, int) and n >= 1 for n in grid):
         raise ContractError(f"{owner}: grid_shape must hold positive integers, got {grid}")
-    if not all(lo < hi for lo, hi in zip(low, high)):
+    if not all(lo < hi for lo, hi in zip(low, high, strict=False)):
         raise ContractError(f"{owner}: every descriptor_low must be below its descriptor_high, got {low} and {high}")
 
 
@@ -143,8 +144,9 @@ def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: i
         expect_shape(rollout.extras[name], (batch, *shape), owner, f"the extra {name!r}")
 
 
-def trace_evaluation(assembly: Any, batch: int, task_owners: Mapping[str, str]):
-    """Trace one iteration of ``assembly`` with ``jax.eval_shape`` and check every shape.
+def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
+    """Trace one iteration of ``components`` with ``jax.eval_shape`` and check every
+    shape; ``owners`` names each component (by config key) in the errors.
 
     Returns the error of each task other than the run's whose traced output does not
     fit, by task name; the caller skips those. Any other misfit raises.
@@ -154,7 +156,7 @@ def trace_evaluation(assembly: Any, batch: int, task_owners: Mapping[str, str]):
 
     from aurora_core.records import Evaluation
 
-    a, owners = assembly, assembly.owners
+    a = components
     genotype_size = a.controller.genotype_size
     key = jax.ShapeDtypeStruct((2,), jnp.uint32)
     genotypes = jax.ShapeDtypeStruct((batch, genotype_size), jnp.float32)

@@ -17,9 +17,9 @@ from typing import Any
 
 import pluggy
 
-from aurora_core import hookspecs
-from aurora_core.kinds import KINDS
 from aurora_core.errors import DuplicateComponentError, UnknownComponentError, did_you_mean
+from aurora_core.host import hookspecs
+from aurora_core.host.kinds import KINDS
 
 ENTRY_POINT_GROUP = "aurora"
 Factory = Callable[..., Any]
@@ -51,7 +51,7 @@ class ComponentEntry:
 
     @property
     def owner(self) -> str:
-        """How errors name it: ``task 'roll' from plugin 'tasks' (aurora-qd 0.1.0)``."""
+        """How errors name it: ``task 'walk' from plugin 'tasks' (aurora-qd 0.1.0)``."""
         return f"{self.kind} {self.name!r} from {self.provider}"
 
     def resolve_factory(self) -> Factory:

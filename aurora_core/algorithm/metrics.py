@@ -17,8 +17,8 @@ def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[flo
     its grid is drawn, not a filter, so a policy that walked past them still covers
     the border cell it is nearest to.
     """
-    low, high, shape = np.asarray(low, float), np.asarray(high, float), np.asarray(grid_shape)
-    scaled = (np.asarray(descriptors, float) - low) / (high - low) * shape
+    lower, upper, shape = np.asarray(low, float), np.asarray(high, float), np.asarray(grid_shape)
+    scaled = (np.asarray(descriptors, float) - lower) / (upper - lower) * shape
     return np.clip(np.floor(scaled), 0, shape - 1).astype(np.int64)
 
 
@@ -52,8 +52,9 @@ def nested_grid_position(descriptors: np.ndarray, low, high, grid_shape) -> tupl
     across, down = list(range(0, len(shape), 2)), list(range(1, len(shape), 2))
     width = int(np.prod([shape[a] for a in across]))
     height = int(np.prod([shape[a] for a in down])) if down else 1
-    column = np.ravel_multi_index(cells[:, across].T, [shape[a] for a in across])
-    row = np.ravel_multi_index(cells[:, down].T, [shape[a] for a in down]) if down else np.zeros(len(cells), int)
+    column = np.asarray(np.ravel_multi_index(tuple(cells[:, across].T), [shape[a] for a in across]))
+    row = (np.asarray(np.ravel_multi_index(tuple(cells[:, down].T), [shape[a] for a in down])) if down
+           else np.zeros(len(cells), int))
     return column, row, width, height
 
 

@@ -1,0 +1,145 @@
+"""The algorithm's loop: the engine's steps on their schedule, and the record of the
+container at each record point. No files: `aurora run` (aurora_core.runs.runner) and
+``aurora_core.evolve`` both drive this loop.
+
+A record is due after the initial population (iteration 0), at every ``log_every``
+iteration, after every encoder update and at the last iteration. The encoder is
+trained at the iterations of aurora_core.algorithm.schedule, and a growable container
+grows before a chunk could fill it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import jax
+import numpy as np
+
+from aurora_core.algorithm import metrics
+from aurora_core.algorithm.engine import Engine, RunState
+from aurora_core.algorithm.schedule import encoder_update_iterations
+from aurora_core.protocols import SizeControlled, Summarised
+from aurora_core.records import Population
+
+COUNTS = ("added", "replaced", "invalid")
+# A task's declared summaries are logged as summary/<task>/<name>.
+SUMMARY_PREFIX = "summary/"
+# Who a failure inside a step is blamed on: every component, or the encoder alone.
+ALL_COMPONENTS, ENCODER = "components", "encoder"
+
+# call(what, blamed_on, function, *args): runs one step of the loop. The runner's
+# watches the step and names the component a failure comes from.
+Call = Callable[..., Any]
+
+
+def direct_call(what: str, blamed_on: str, function: Callable[..., Any], *args: Any) -> Any:
+    """Run ``function(*args)`` to completion."""
+    return jax.block_until_ready(function(*args))
+
+
+def population_arrays(population: Population) -> dict[str, np.ndarray]:
+    """The archive.npz arrays of the run-directory contract, occupied slots only."""
+    occupied = np.asarray(population.occupied)
+    arrays = {
+        "genotype": np.asarray(population.genotypes)[occupied],
+        "fitness": np.asarray(population.fitness)[occupied],
+        "descriptor": np.asarray(population.descriptors)[occupied],
+        "observation": np.asarray(population.evaluation.observation)[occupied],
+    }
+    for name, values in population.evaluation.task_descriptor.items():
+        arrays[f"task_bd/{name}"] = np.asarray(values)[occupied]
+    for name, values in population.evaluation.task_fitness.items():
+        arrays[f"task_fitness/{name}"] = np.asarray(values)[occupied]
+    return arrays
+
+
+def make_record(engine: Engine, state: RunState, arrays: dict[str, np.ndarray], counts: dict[str, int],
+                extra: dict[str, Any], wall_s: float) -> dict[str, Any]:
+    """One record: the iteration and evaluation count, the container's size (and
+    threshold, when size-controlled), the counts since the last record, coverage in
+    every task's grid, every task's declared summaries, and ``extra``."""
+    components = engine.components
+    record: dict[str, Any] = {
+        "iteration": int(state.iteration),
+        "evaluations": int(state.evaluations),
+        "archive_size": len(arrays["fitness"]),
+    }
+    if isinstance(components.container, SizeControlled):
+        record["l"] = float(components.container.threshold(state.archive))
+    record["max_fitness"] = float(arrays["fitness"].max()) if len(arrays["fitness"]) else None
+    record.update(counts)
+    for task in components.tasks:
+        descriptors, fitness = arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"]
+        record[f"coverage/{task.name}"] = metrics.coverage(
+            descriptors, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape,
+        )
+        if isinstance(task, Summarised):
+            for name, value in task.summaries(descriptors, fitness).items():
+                record[f"{SUMMARY_PREFIX}{task.name}/{name}"] = value
+    record.update(extra)
+    record["elapsed_s"] = round(wall_s, 3)
+    record["evals_per_s"] = round(record["evaluations"] / max(wall_s, 1e-9), 2)
+    return record
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """What one chunk of iterations did: the state after it (and after the encoder
+    update due then), its summed counts, the encoder update's metrics, and whether a
+    record is due."""
+
+    state: RunState
+    counts: dict[str, int]
+    extra: dict[str, Any]
+    record_due: bool
+
+
+def chunks(engine: Engine, state: RunState, iterations: int, log_every: int,
+           call: Call = direct_call) -> Iterator[Chunk]:
+    """The engine's chunks from ``state`` to ``iterations``, the encoder trained on
+    schedule, the container grown before it could fill."""
+    schedule = set(encoder_update_iterations(iterations)) if engine.uses_encoder else set()
+    first_update = min(schedule, default=None)
+    while int(state.iteration) < iterations:
+        steps = min(engine.chunk_length, iterations - int(state.iteration))
+        state = engine.ensure_room(state, steps)
+        first, last = int(state.iteration) + 1, int(state.iteration) + steps
+        state, step_metrics = call(f"iterations {first}-{last}", ALL_COMPONENTS, engine.run_chunk, state, steps)
+        iteration = int(state.iteration)
+        extra: dict[str, Any] = {}
+        if iteration in schedule:
+            state, extra = call(f"encoder training at iteration {iteration}", ENCODER,
+                                engine.update_encoder, state, iteration == first_update)
+        counts = {name: int(np.asarray(values).sum()) for name, values in step_metrics.items()}
+        due = iteration % log_every == 0 or bool(extra) or iteration == iterations
+        yield Chunk(state, counts, extra, due)
+
+
+def evolution(engine: Engine, seed: int, iterations: int, log_every: int,
+              callback: Callable[[dict[str, Any]], None] | None = None,
+              call: Call = direct_call) -> tuple[RunState, list[dict[str, Any]]]:
+    """A whole run in memory: the initial population, then every chunk; the final
+    state and every record, each also handed to ``callback`` as it comes."""
+    started = time.monotonic()
+    records: list[dict[str, Any]] = []
+
+    def emit(state: RunState, counts: dict[str, int], extra: dict[str, Any]) -> None:
+        arrays = population_arrays(engine.population(state))
+        records.append(make_record(engine, state, arrays, counts, extra, time.monotonic() - started))
+        if callback is not None:
+            callback(records[-1])
+
+    state, initial = call("the initial population (compiles the rollout)", ALL_COMPONENTS, engine.init, seed)
+    emit(state, initial, {})
+    pending: dict[str, int] = dict.fromkeys(COUNTS, 0)
+    for chunk in chunks(engine, state, iterations, log_every, call):
+        state = chunk.state
+        for name, value in chunk.counts.items():
+            pending[name] += value
+        if chunk.record_due:
+            emit(state, pending, chunk.extra)
+            pending = dict.fromkeys(COUNTS, 0)
+    return state, records
