@@ -1,9 +1,65 @@
-"""aurora's core: protocols, the plugin host, configuration and the AURORA engine.
+"""aurora: unsupervised quality-diversity (AURORA) in JAX, with plugins.
 
-The core imports no concrete plugin; plugins import ``hookimpl`` from here.
+Plugin authors import ``hookimpl`` from here (free of jax). Researchers get the rest on
+first use, so ``import aurora_core`` stays light::
+
+    import aurora_core as aurora
+
+    components = aurora.build_components(sim="mujoco", task="roll", descriptor="ae")
+    result = aurora.evolve(components, iterations=100, batch_size=64)
+
+The names, and where they live, are listed in ``__all__`` and docs/python-api.md.
 """
 
-from aurora_core.host.hookspecs import hookimpl
+from __future__ import annotations
 
-__all__ = ["hookimpl"]
-__version__ = "0.1.0"
+import importlib
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.2.0"
+# The plugin API: the hooks, the protocols and the records. A change a plugin would
+# notice raises the minor version while it is 0.x; a plugin can require it with
+# `aurora-qd>=0.2,<0.3` or check PLUGIN_API_VERSION (docs/plugins.md, CHANGELOG.md).
+PLUGIN_API_VERSION = (0, 2)
+
+# name -> the module that defines it, imported when the name is first used.
+_LAZY = {
+    "hookimpl": "aurora_core.host.hookspecs",
+    "Components": "aurora_core.algorithm.components",
+    "build_components": "aurora_core.api",
+    "check_components": "aurora_core.api",
+    "evolve": "aurora_core.api",
+    "Result": "aurora_core.algorithm.result",
+    "load_run": "aurora_core.runs.results",
+    "coverage": "aurora_core.algorithm.metrics",
+    "Grid": "aurora_core.algorithm.metrics",
+    "RunConfig": "aurora_core.assembly.config",
+    "resolve_config": "aurora_core.assembly.config",
+    "load_registry": "aurora_core.host.registry",
+}
+__all__ = [
+    "PLUGIN_API_VERSION", "__version__", "hookimpl", "Components", "build_components", "check_components",
+    "evolve", "Result", "load_run", "coverage", "Grid", "RunConfig", "resolve_config", "load_registry",
+]
+
+if TYPE_CHECKING:
+    from aurora_core.algorithm.components import Components
+    from aurora_core.algorithm.metrics import Grid, coverage
+    from aurora_core.algorithm.result import Result
+    from aurora_core.api import build_components, check_components, evolve
+    from aurora_core.assembly.config import RunConfig, resolve_config
+    from aurora_core.host.hookspecs import hookimpl
+    from aurora_core.host.registry import load_registry
+    from aurora_core.runs.results import load_run
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'aurora_core' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

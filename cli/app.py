@@ -27,6 +27,25 @@ plugins_app = typer.Typer(help="Inspect the installed plugins.", no_args_is_help
 app.add_typer(plugins_app, name="plugins")
 
 
+def _print_version(asked: bool) -> None:
+    if asked:
+        from importlib import metadata
+
+        import aurora_core
+
+        api = ".".join(map(str, aurora_core.PLUGIN_API_VERSION))
+        typer.echo(f"aurora {metadata.version('aurora-qd')} (plugin API {api})")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(
+    version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
+                                          help="Print the version and exit.")] = False,
+) -> None:
+    """AURORA: unsupervised quality-diversity on a simulated hexapod."""
+
+
 def quiet_xla() -> None:
     """Hide XLA's C++ log lines unless AURORA_XLA_LOGS is set. Loading a program from
     the persistent compilation cache logs "Assume version compatibility" and, per

@@ -5,12 +5,16 @@ from __future__ import annotations
 
 import queue
 import signal
+import sys
 import threading
 from pathlib import Path
 
 from aurora_core.errors import AuroraError
 from aurora_core.host.registry import Registry
 from aurora_core.studies import sweep
+
+# Each run of a sweep is this command in its own process, with the run's arguments.
+RUN_COMMAND = (sys.executable, "-m", "aurora_cli.app", "run")
 
 
 def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, executor_name: str,
@@ -111,5 +115,5 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
 
 def _executor(name: str, jobs: int, address: str | None, cpus_per_run: float):
     if name == "ray":
-        return sweep.RayExecutor(address, cpus_per_run)
-    return sweep.LocalExecutor(jobs)
+        return sweep.RayExecutor(RUN_COMMAND, address, cpus_per_run)
+    return sweep.LocalExecutor(RUN_COMMAND, jobs)

@@ -3,8 +3,25 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A task's descriptor grid: its bounds and cells per axis."""
+
+    low: tuple[float, ...]
+    high: tuple[float, ...]
+    shape: tuple[int, ...]
+
+    @classmethod
+    def of(cls, task: Any) -> Grid:
+        """The grid a Task declares."""
+        return cls(tuple(map(float, task.descriptor_low)), tuple(map(float, task.descriptor_high)),
+                   tuple(map(int, task.grid_shape)))
 
 
 def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[float],

@@ -17,7 +17,8 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
-from aurora_core.studies.report import HAND_CODED, Grid, RunResult
+from aurora_core.algorithm.metrics import Grid
+from aurora_core.studies.report import HAND_CODED, RunResult
 
 GREY = "0.6"
 

@@ -20,8 +20,10 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
+from aurora_core.algorithm.metrics import Grid
 from aurora_core.errors import ConfigError
 from aurora_core.runs import rundir
+from aurora_core.runs.results import task_grid
 from aurora_core.studies.sweep import ABANDONED, SPEC, VARIANT_DESCRIPTORS
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
@@ -49,14 +51,6 @@ class RunResult:
     def tasks(self) -> list[str]:
         return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
 
-
-@dataclass(frozen=True)
-class Grid:
-    """A task's descriptor grid."""
-
-    low: tuple[float, ...]
-    high: tuple[float, ...]
-    shape: tuple[int, ...]
 
 
 def _variant_of(descriptor: str) -> str:
@@ -107,15 +101,9 @@ def _sweep_order(path: Path) -> dict[str, int]:
 def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
     """Each task's grid, from the installed task built as the runs built it: a run's own
     task with the run's task options, any other with its defaults."""
-    from aurora_core.assembly import build
-
     names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
-    grids = {}
-    for name in names:
-        options = next((run.task_options for run in runs if run.task == name), {})
-        task = build(registry.get("task", name), options)
-        grids[name] = Grid(tuple(task.descriptor_low), tuple(task.descriptor_high), tuple(task.grid_shape))
-    return grids
+    return {name: task_grid(registry, name, next((run.task_options for run in runs if run.task == name), {}))
+            for name in names}
 
 
 def thresholds(runs: list[RunResult], task: str) -> np.ndarray:

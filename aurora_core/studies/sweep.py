@@ -26,7 +26,6 @@ import json
 import shutil
 import signal
 import subprocess
-import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
@@ -231,9 +230,10 @@ def _stop_requests(marker: Path) -> int:
         return 0
 
 
-def run_aurora(arguments: Sequence[str], log: Path, stop_marker: Path) -> int | None:
-    """``aurora run ARGUMENTS`` in a new process, its output appended to ``log``: its exit
-    code, or None when a stop was requested (``request_stop``). Each request becomes a
+def run_process(command: Sequence[str], log: Path, stop_marker: Path) -> int | None:
+    """A run's command (the front end's run command and the run's arguments) in a new
+    process, its output appended to ``log``: its exit code, or None when a stop was
+    requested (``request_stop``). Each request becomes a
     SIGTERM to the run, which handles them as on a terminal. The run gets a session of
     its own, so that a Ctrl-C reaches the sweep alone."""
     if _stop_requests(stop_marker):
@@ -241,7 +241,7 @@ def run_aurora(arguments: Sequence[str], log: Path, stop_marker: Path) -> int | 
     log.parent.mkdir(parents=True, exist_ok=True)
     with open(log, "ab") as output:
         process = subprocess.Popen(
-            [sys.executable, "-m", "aurora_cli.app", "run", *arguments],
+            list(command),
             stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
         )
         signalled = 0
@@ -263,15 +263,16 @@ def run_aurora(arguments: Sequence[str], log: Path, stop_marker: Path) -> int | 
 class LocalExecutor:
     """Runs on this machine, ``jobs`` at a time."""
 
-    def __init__(self, jobs: int = 1):
+    def __init__(self, run_command: Sequence[str], jobs: int = 1):
         if jobs < 1:
             raise ConfigError(f"--jobs must be at least 1, got {jobs}")
-        self.jobs = jobs
+        self.run_command, self.jobs = tuple(run_command), jobs
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
         """Each launch with its exit code as it ends (None: stopped before it finished)."""
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            futures = {pool.submit(run_aurora, launch.arguments, launch.log, launch.stop_marker): launch
+            futures = {pool.submit(run_process, (*self.run_command, *launch.arguments), launch.log,
+                                   launch.stop_marker): launch
                        for launch in launches}
             for future in as_completed(futures):
                 yield futures[future], future.result()
@@ -285,7 +286,7 @@ class RayExecutor:
     instance when None). The sweep directory must be on storage that every node sees
     at the same path: the runs write there, and read their stop requests from there."""
 
-    def __init__(self, address: str | None, cpus_per_run: float = 1.0):
+    def __init__(self, run_command: Sequence[str], address: str | None, cpus_per_run: float = 1.0):
         try:
             import ray
             from ray.exceptions import RayError
@@ -302,11 +303,12 @@ class RayExecutor:
         except (ConnectionError, RuntimeError, ValueError) as error:
             where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
             raise ConfigError(f"cannot connect to {where}: {str(error).splitlines()[0]}") from None
-        self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_aurora)
+        self.run_command = tuple(run_command)
+        self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_process)
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
         ray = self._ray
-        pending = {self._remote.remote(list(launch.arguments), launch.log, launch.stop_marker): launch
+        pending = {self._remote.remote([*self.run_command, *launch.arguments], launch.log, launch.stop_marker): launch
                    for launch in launches}
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)

@@ -107,7 +107,7 @@ def test_the_latest_iteration_comes_from_the_metrics_lines(tmp_path):
 def test_a_ray_address_with_nothing_behind_it_fails_at_once(address, says):
     pytest.importorskip("ray")
     with pytest.raises(ConfigError, match=says):
-        sweep.RayExecutor(address)
+        sweep.RayExecutor(("true",), address)
 
 
 def test_stop_requests_are_counted_in_the_sweep_directory_and_cleared_by_the_next_start(tmp_path):
@@ -117,5 +117,5 @@ def test_stop_requests_are_counted_in_the_sweep_directory_and_cleared_by_the_nex
     assert not (tmp_path / ".stop").exists()
     sweep.request_stop(tmp_path)
     # A run not yet started when the stop came is not started at all.
-    assert sweep.run_aurora(launches[0].arguments, launches[0].log, launches[0].stop_marker) is None
+    assert sweep.run_process(("true", *launches[0].arguments), launches[0].log, launches[0].stop_marker) is None
     assert not launches[0].log.exists()

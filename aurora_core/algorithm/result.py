@@ -1,0 +1,64 @@
+"""What a run returns: its population as numpy arrays, its records, and the grids to
+measure it in. ``aurora_core.evolve`` returns one; ``aurora_core.load_run`` reads one
+from a run directory that `aurora run` wrote."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aurora_core.algorithm import metrics
+from aurora_core.algorithm.metrics import Grid
+
+
+@dataclass(frozen=True)
+class Result:
+    """A run's final population and its history.
+
+    ``population`` holds the arrays of the run directory's archive.npz, one row per
+    member: ``genotype``, ``fitness`` (the run's task), ``descriptor`` (the BDs the
+    container decided with), ``observation``, and ``task_bd/<task>`` and
+    ``task_fitness/<task>`` for every task that scored the policies. ``records`` are
+    the metrics.jsonl lines. ``grids`` are the tasks' descriptor grids.
+    """
+
+    population: Mapping[str, np.ndarray]
+    records: list[dict[str, Any]]
+    grids: Mapping[str, Grid]
+    task: str  # the task whose fitness the container used
+    state: Any = field(default=None, repr=False)  # the final RunState, for a run made in memory
+    run_dir: Path | None = None  # where it was read from, for a run read from disk
+
+    @property
+    def size(self) -> int:
+        """The number of members."""
+        return len(self.population["fitness"])
+
+    @property
+    def tasks(self) -> list[str]:
+        """Every task that scored the policies."""
+        return list(self.grids)
+
+    def coverage(self, task: str | None = None, min_fitness: float = -np.inf) -> int:
+        """Cells of ``task``'s grid (default: the run's task) holding a member whose
+        fitness in that task is above ``min_fitness`` (the paper's metric)."""
+        task = task or self.task
+        if task not in self.grids:
+            raise KeyError(f"no task {task!r} scored this run; its tasks: {', '.join(self.grids)}")
+        grid = self.grids[task]
+        return metrics.coverage(self.population[f"task_bd/{task}"], self.population[f"task_fitness/{task}"],
+                                grid.low, grid.high, grid.shape, min_fitness)
+
+    def history(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(iterations, values) of one metric over the records that hold it, for a plot:
+        ``result.history("coverage/roll")``, ``history("archive_size")``."""
+        rows = [(r["iteration"], r[name]) for r in self.records if r.get(name) is not None]
+        if not rows:
+            names = sorted({key for r in self.records for key in r})
+            raise KeyError(f"no record holds {name!r}; the records hold: {', '.join(names)}")
+        iterations, values = zip(*rows, strict=True)
+        return np.asarray(iterations), np.asarray(values)
