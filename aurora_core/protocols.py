@@ -7,7 +7,8 @@ the reporters run on the host; everything else runs inside ``jit``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
@@ -45,21 +46,28 @@ class Simulator(Protocol):
     # The largest action magnitude it uses: one number for every action, or a tuple of
     # one per action (a different range for each). The controller is scaled to it.
     action_scale: float | tuple[float, ...]
-    observation_shape: tuple[int, int]
+    observation_shape: tuple[int, int]  # (samples, streams) of Rollout.observation
     extras: Mapping[str, tuple[int, ...]]  # Rollout.extras: name -> per-episode shape
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout: ...
 
 
 @runtime_checkable
+class Renderable(Protocol):
+    """A simulator that renders one policy's episode as a self-contained HTML page (optional)."""
+
+    def render_html(self, controller: Controller, params: PyTree) -> str: ...
+
+
+@runtime_checkable
 class Task(Protocol):
     """Scores rollouts: a fitness [B] and a task descriptor [B, k] for each policy."""
 
-    name: str
+    name: str  # the name it is registered under
     needs: tuple[str, ...]  # the Rollout extras it reads
-    descriptor_low: tuple[float, ...]
-    descriptor_high: tuple[float, ...]
-    grid_shape: tuple[int, ...]
+    descriptor_low: tuple[float, ...]  # k lower bounds
+    descriptor_high: tuple[float, ...]  # k upper bounds
+    grid_shape: tuple[int, ...]  # k cell counts: the grid coverage is counted in
 
     def evaluate(self, rollout: Rollout) -> tuple[Array, Array]: ...
 
@@ -160,12 +168,41 @@ class Variation(Protocol):
     def vary(self, key: PRNGKey, parents: Array) -> Array: ...
 
 
+class RunView(Protocol):
+    """What a reporter sees of a run, read-only: its settings, components, directory and records."""
+
+    @property
+    def config(self) -> Any: ...  # the resolved RunConfig (aurora_core.assembly.config)
+
+    @property
+    def components(self) -> Any: ...  # the run's Components (aurora_core.algorithm.components)
+
+    @property
+    def run_dir(self) -> Path: ...
+
+    @property
+    def iteration(self) -> int: ...  # iterations completed
+
+    @property
+    def records(self) -> Sequence[Mapping[str, Any]]: ...  # every record so far
+
+    @property
+    def resumed_from(self) -> int | None: ...  # the checkpoint's iteration, for a resumed run
+
+    @property
+    def wall_s(self) -> float: ...
+
+    def arrays(self) -> Mapping[str, Any]: ...  # the population's archive.npz arrays now
+
+    def description(self) -> dict[str, Any]: ...  # config.json's content
+
+
 @runtime_checkable
 class Reporter(Protocol):
     """Receives a run's records and state as it goes, on the host: files, logs, progress."""
 
-    def start(self, run: Any) -> None: ...
+    def start(self, run: RunView) -> None: ...
 
-    def report(self, record: dict[str, Any], run: Any) -> None: ...
+    def report(self, record: dict[str, Any], run: RunView) -> None: ...
 
-    def finish(self, run: Any, interrupted: bool) -> None: ...
+    def finish(self, run: RunView, interrupted: bool) -> None: ...

@@ -16,6 +16,7 @@ from typing import Any
 from aurora_core.algorithm.components import Components
 from aurora_core.assembly import contracts
 from aurora_core.assembly.config import RunConfig
+from aurora_core.deprecation import deprecated
 from aurora_core.errors import AuroraError, ContractError
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
@@ -36,6 +37,9 @@ def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
     return entries
 
 
+COMPONENT_NAMES = (*(f.name for f in dataclasses.fields(Components)), "encoder")
+
+
 @dataclass(frozen=True)
 class Assembly:
     """A run's checked components and where they came from: who provided each
@@ -46,6 +50,14 @@ class Assembly:
     provenance: Mapping[str, Any] = field(default_factory=dict)
     owners: Mapping[str, str] = field(default_factory=dict)
     skipped: tuple[str, ...] = ()
+
+    def __getattr__(self, name: str) -> Any:
+        # aurora 0.1's Assembly held the components itself (run.assembly.tasks in a
+        # reporter): that form works through 0.2, with a warning.
+        if name in COMPONENT_NAMES:
+            deprecated(f"Assembly.{name}", f"assembly.components.{name} (or run.components.{name})", "0.2", "0.3")
+            return getattr(self.components, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
 
 def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[str, Any] = {}) -> Any:

@@ -29,7 +29,8 @@ def protocol_members(protocol: type) -> list[str]:
 
 
 # Protocols a component of a kind may implement as a whole, or not at all.
-OPTIONAL_PROTOCOLS = {"container": (protocols.SizeControlled, protocols.Growable)}
+OPTIONAL_PROTOCOLS = {"container": (protocols.SizeControlled, protocols.Growable),
+                      "simulator": (protocols.Renderable,), "task": (protocols.Summarised,)}
 
 
 def check_members(component: Any, kind: str, owner: str) -> None:

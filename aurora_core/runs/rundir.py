@@ -17,7 +17,7 @@ import contextlib
 import json
 import os
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -101,10 +101,11 @@ def append_metrics(run_dir: Path, record: dict[str, Any]) -> None:
         handle.flush()
 
 
-def write_archive(run_dir: Path, arrays: dict[str, np.ndarray]) -> None:
+def write_archive(run_dir: Path, arrays: Mapping[str, np.ndarray]) -> None:
     # Uncompressed: float genotypes and descriptors barely compress (8 % smaller at a
     # container of 5,000), and zlib took 0.76 of the 1.06 s a paper run's record costs.
-    replace_atomically(run_dir / ARCHIVE, lambda h: np.savez(h, allow_pickle=False, **arrays))
+    # numpy's stubs match **arrays against savez's allow_pickle (a keyword only numpy 2.x has).
+    replace_atomically(run_dir / ARCHIVE, lambda h: np.savez(h, **arrays))  # pyright: ignore[reportArgumentType]
 
 
 def read_archive(run_dir: Path) -> dict[str, np.ndarray]:

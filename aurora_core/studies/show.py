@@ -10,6 +10,7 @@ from aurora_core.assembly import build, controller_context
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError
 from aurora_core.host.registry import Registry
+from aurora_core.protocols import Renderable
 from aurora_core.runs import rundir
 
 
@@ -56,9 +57,9 @@ def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: s
     simulator = build(registry.get("simulator", config.components.sim), config.component_options("sim"))
     controller = build(registry.get("controller", config.components.controller),
                        config.component_options("controller"), controller_context(simulator))
-    if not hasattr(simulator, "render_html"):
+    if not isinstance(simulator, Renderable):
         raise ConfigError(
-            f"simulator {config.components.sim!r} cannot render episodes (it has no render_html); "
+            f"simulator {config.components.sim!r} cannot render episodes (it is not Renderable: no render_html); "
             "give --sim with a simulator of the same model that can"
         )
     if genotype.shape != (controller.genotype_size,):

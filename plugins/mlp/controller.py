@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
+from aurora_core.deprecation import deprecated
 from aurora_core.errors import ConfigError
 
 
@@ -31,6 +32,10 @@ class MLPController:
     @classmethod
     def sized_for(cls, simulator, **options) -> MLPController:
         """The MLP that fits ``simulator``, as a run builds it."""
+        if isinstance(simulator, type):  # aurora 0.1's form, when action_scale was a class attribute
+            deprecated("MLPController.sized_for(a simulator class)", "an instance: sized_for(Simulator(...))",
+                       "0.2", "0.3")
+            simulator = simulator()
         return cls(input_size=simulator.controller_input_size, output_size=simulator.action_size,
                    output_scale=simulator.action_scale, **options)
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from aurora_core.protocols import RunView
+
 
 @dataclass
 class ProgressReporter:
@@ -15,7 +17,7 @@ class ProgressReporter:
     _bar: Any = field(default=None, init=False)
     _loss: str = field(default="-", init=False)
 
-    def start(self, run) -> None:
+    def start(self, run: RunView) -> None:
         from rich.console import Console
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
@@ -29,7 +31,7 @@ class ProgressReporter:
         self._bar = self._progress.add_task("run", total=run.config.iterations, completed=run.iteration,
                                             size=0, l="-", loss="-")
 
-    def report(self, record, run) -> None:
+    def report(self, record: dict[str, Any], run: RunView) -> None:
         if record.get("encoder_loss") is not None:
             self._loss = f"{record['encoder_loss']:.4f}"
         self._progress.update(
@@ -37,7 +39,7 @@ class ProgressReporter:
             l=f"{record['l']:.3g}" if "l" in record else "-", loss=self._loss,
         )
 
-    def finish(self, run, interrupted: bool) -> None:
+    def finish(self, run: RunView, interrupted: bool) -> None:
         if self._progress is None:
             return
         self._progress.stop()

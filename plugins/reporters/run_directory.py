@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
+from aurora_core.protocols import RunView
 from aurora_core.runs import rundir
 
 
@@ -15,21 +17,21 @@ class RunDirectoryReporter:
 
     _saved_at: int | None = field(default=None, init=False)
 
-    def start(self, run) -> None:
+    def start(self, run: RunView) -> None:
         if run.resumed_from is not None:
             # Lines written after the checkpoint, before the run stopped, come again.
             rundir.keep_metrics_through(run.run_dir, run.resumed_from)
             self._saved_at = None
         rundir.write_config(run.run_dir, run.description())
 
-    def report(self, record, run) -> None:
+    def report(self, record: dict[str, Any], run: RunView) -> None:
         rundir.append_metrics(run.run_dir, record)
         self._save(run)
 
-    def finish(self, run, interrupted: bool) -> None:
+    def finish(self, run: RunView, interrupted: bool) -> None:
         if self._saved_at != run.iteration:
             self._save(run)
 
-    def _save(self, run) -> None:
+    def _save(self, run: RunView) -> None:
         rundir.write_archive(run.run_dir, run.arrays())
         self._saved_at = run.iteration

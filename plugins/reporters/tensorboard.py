@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from aurora_core.algorithm import metrics
+from aurora_core.protocols import RunView
 from aurora_core.runs import rundir
 
 
@@ -17,14 +18,14 @@ class TensorBoardReporter:
     _writer: Any = field(default=None, init=False)
     _pictured_at: int | None = field(default=None, init=False)
 
-    def start(self, run) -> None:
+    def start(self, run: RunView) -> None:
         from tensorboardX import SummaryWriter
 
         # A resumed run purges the steps past its checkpoint that the stopped run wrote.
         purge_step = None if run.resumed_from is None else run.resumed_from + 1
         self._writer = SummaryWriter(str(run.run_dir / rundir.TENSORBOARD), purge_step=purge_step)
 
-    def report(self, record, run) -> None:
+    def report(self, record: dict[str, Any], run: RunView) -> None:
         for name, value in record.items():
             if name != "iteration" and isinstance(value, (int, float)) and not isinstance(value, bool):
                 self._writer.add_scalar(name, value, record["iteration"])
@@ -33,14 +34,14 @@ class TensorBoardReporter:
         # On disk before the runner's checkpoint, so a kill loses no step a resume skips.
         self._writer.flush()
 
-    def finish(self, run, interrupted: bool) -> None:
+    def finish(self, run: RunView, interrupted: bool) -> None:
         if self._writer is None:
             return
         if self._pictured_at != run.iteration:
             self._pictures(run)
         self._writer.close()
 
-    def _pictures(self, run) -> None:
+    def _pictures(self, run: RunView) -> None:
         arrays = run.arrays()
         for task in run.components.tasks:
             picture = metrics.grid_image(

@@ -1,0 +1,20 @@
+"""The deprecation path of the plugin API: for one release, an old form keeps working
+and says, in one line, which module uses it and what to use instead (CHANGELOG.md)."""
+
+from __future__ import annotations
+
+import sys
+import warnings
+
+
+class AuroraDeprecationWarning(FutureWarning):
+    """An old form of aurora's plugin API, removed in a later release. A FutureWarning,
+    so that it shows by default to whoever runs the plugin."""
+
+
+def deprecated(old: str, new: str, since: str, removed_in: str, depth: int = 1) -> None:
+    """Warn that the caller ``depth`` frames above the one calling this uses ``old``."""
+    caller = sys._getframe(depth + 1)
+    module = caller.f_globals.get("__name__", "an unknown module")
+    warnings.warn(f"{module} uses {old}, deprecated since aurora {since} and removed in {removed_in}; "
+                  f"use {new}", AuroraDeprecationWarning, stacklevel=depth + 2)
