@@ -5,6 +5,11 @@ import os
 import jax
 import pytest
 
+from aurora_core.assembly import assemble, build_reporters
+from aurora_core.assembly.config import resolve_config
+from aurora_core.host.registry import load_registry
+from aurora_core.runs import rundir
+from aurora_core.runs.runner import run
 from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import HexapodEpisode
@@ -48,3 +53,27 @@ def short_rollout():
     pass the conformance kit's simulator check on the way."""
     genotypes = jax.random.uniform(jax.random.PRNGKey(3), (8, MLPController.sized_for(HexapodEpisode()).genotype_size))
     return check_simulator(MujocoHexapod(episode_steps=20), MLPController.sized_for(HexapodEpisode()), genotypes)
+
+
+# mujoco compiles in seconds where brax takes a minute; the CLI tests cover brax runs.
+TINY = {
+    "iterations": 20, "batch_size": 8, "log_every": 5, "target_size": 20,
+    "components": {"sim": "mujoco"},
+    "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
+}
+
+
+@pytest.fixture(scope="session")
+def registry():
+    return load_registry()
+
+
+def tiny_run(registry, out, **overrides):
+    config = resolve_config(None, TINY, overrides)
+    return run(config, assemble(config, registry), rundir.prepare_run_directory(out),
+               build_reporters(config, registry))
+
+
+@pytest.fixture(scope="session")
+def tiny_ae_run(registry, tmp_path_factory):
+    return tiny_run(registry, tmp_path_factory.mktemp("runs") / "ae")

@@ -122,3 +122,14 @@ def test_the_namespace_is_lazy_and_lists_what_it_offers():
     assert result.stdout.strip() == "[]", result.stderr
     with pytest.raises(AttributeError, match="no attribute 'evolv'"):
         aurora.evolv  # noqa: B018
+
+
+def test_every_public_name_is_documented_with_a_docstring():
+    from pathlib import Path
+
+    table = (Path(__file__).resolve().parents[2] / "docs" / "python-api.md").read_text()
+    for name in aurora.__all__:
+        assert f"| `{name}` |" in table, name
+        value = getattr(aurora, name)
+        if callable(value):
+            assert (value.__doc__ or "").strip(), name

@@ -52,8 +52,7 @@ def test_a_checkpoint_of_other_components_does_not_fit(saved, registry):
     from aurora_core.algorithm.engine import Engine
     from aurora_core.assembly import assemble
     from aurora_core.assembly.config import resolve_config
-
-    from .conftest import TINY
+    from tests.conftest import TINY
 
     content = checkpoint.load(saved.run_dir)
     other = resolve_config(None, TINY, {"components": {"descriptor": "hc"}})

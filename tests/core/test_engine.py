@@ -5,8 +5,7 @@ import numpy as np
 from aurora_core.assembly import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_core.runs import rundir
-
-from .conftest import TINY, tiny_run
+from tests.conftest import TINY, tiny_run
 
 
 def test_same_seed_and_config_give_the_same_archive(registry, tiny_ae_run, tmp_path):

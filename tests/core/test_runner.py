@@ -234,7 +234,7 @@ def half_rolls_by_hand(yaw_roll, fitness, threshold, cells_per_axis=50):
 
 
 def test_a_tasks_summaries_are_logged_at_every_record(registry, tmp_path):
-    from .conftest import TINY, tiny_run
+    from tests.conftest import TINY, tiny_run
 
     # A threshold inside the tiny run's fitness range (short episodes never reach the
     # back), so that both counts are neither zero nor everything.
