@@ -1,4 +1,4 @@
-"""Every Python block of docs/python-api.md and docs/quickstart.md runs, at tiny sizes.
+"""Every Python block of docs/python-api.md, docs/quickstart.md and the README runs, at tiny sizes.
 
 The blocks are the docs' own text; SHRINK turns their sizes down (fewer iterations, a
 smaller batch, 10-step episodes) and each of its replacements must still apply, so a
@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-DOCS = Path(__file__).resolve().parents[2] / "docs"
-FILES = ("python-api.md", "quickstart.md")
+ROOT = Path(__file__).resolve().parents[2]
+FILES = ("docs/python-api.md", "docs/quickstart.md", "README.md")
 TINY = {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 2}}
 SHRINK = {
     "iterations=100": "iterations=4",
@@ -25,7 +25,7 @@ SHRINK = {
 
 
 def blocks(name):
-    text = (DOCS / name).read_text()
+    text = (ROOT / name).read_text()
     return re.findall(r"```python\n(.*?)```", text, re.DOTALL)
 
 
@@ -41,7 +41,7 @@ def test_every_replacement_still_applies():
 
 
 def test_the_first_run_takes_at_most_ten_lines():
-    first = blocks("python-api.md")[0]
+    first = blocks("docs/python-api.md")[0]
     assert len([line for line in first.splitlines() if line.strip()]) <= 10
 
 
