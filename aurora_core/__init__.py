@@ -5,7 +5,7 @@ first use, so ``import aurora_core`` stays light::
 
     import aurora_core as aurora
 
-    components = aurora.build_components(sim="mujoco", task="roll", descriptor="ae")
+    components = aurora.build_components(sim="mujoco", descriptor="ae")
     result = aurora.evolve(components, iterations=100, batch_size=64)
 
 The names, and where they live, are listed in ``__all__`` and docs/python-api.md.

@@ -2,9 +2,9 @@
 
     import aurora_core as aurora
 
-    components = aurora.build_components(sim="mujoco", task="roll", descriptor="ae")
+    components = aurora.build_components(sim="mujoco", descriptor="ae")
     result = aurora.evolve(components, iterations=100, batch_size=64, seed=0)
-    result.coverage("roll"), result.size
+    result.coverage(), result.size  # in the run task's grid
 
 `aurora run` drives the same loop (aurora_core.algorithm.evolution) with the same
 engine, so the same settings and seed give the same archive (docs/python-api.md).

@@ -55,7 +55,7 @@ class Result:
 
     def history(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """(iterations, values) of one metric over the records that hold it, for a plot:
-        ``result.history("coverage/roll")``, ``history("archive_size")``."""
+        ``result.history("archive_size")``, ``history(f"coverage/{task}")``."""
         rows = [(r["iteration"], r[name]) for r in self.records if r.get(name) is not None]
         if not rows:
             names = sorted({key for r in self.records for key in r})
