@@ -1,5 +1,5 @@
-"""The thin runner: calls the engine's pure steps on schedule and hands each record to
-the reporters. The run directory, TensorBoard and the progress bar are reporters
+"""The thin runner: drives the algorithm's loop (aurora_core.algorithm.evolution, the
+same loop as ``aurora_core.evolve``) and hands each record to the reporters. The run directory, TensorBoard and the progress bar are reporters
 (``register_reporter``), and so is anything a third party adds.
 
 A record goes to the reporters after the initial population (iteration 0), at every
