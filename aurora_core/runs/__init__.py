@@ -1,0 +1,2 @@
+"""Runs on disk: the runner around the algorithm's loop, the run directory, checkpoints,
+the watchdog and the compilation cache."""
