@@ -27,8 +27,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from aurora_core.runs import rundir
 from aurora_core.errors import ConfigError
+from aurora_core.runs import rundir
 
 FORMAT = 1
 _DIGEST = 32
@@ -97,7 +97,8 @@ def restore_state(template: Any, state_dict: dict[str, Any], path: Path) -> Any:
         raise misfit(str(error)) from None
     if jax.tree.structure(restored) != jax.tree.structure(template):
         raise misfit("its state has another structure")
-    for expected, value in zip(jax.tree.leaves(template), jax.tree.leaves(restored)):
+    # The structures are equal (checked above), so the leaves pair up one to one.
+    for expected, value in zip(jax.tree.leaves(template), jax.tree.leaves(restored), strict=True):
         value = np.asarray(value)
         if value.dtype != np.dtype(expected.dtype) or value.shape[1:] != tuple(expected.shape[1:]) \
                 or value.ndim != len(expected.shape):

@@ -1,6 +1,7 @@
 """The thin runner: drives the algorithm's loop (aurora_core.algorithm.evolution, the
-same loop as ``aurora_core.evolve``) and hands each record to the reporters. The run directory, TensorBoard and the progress bar are reporters
-(``register_reporter``), and so is anything a third party adds.
+same loop as ``aurora_core.evolve``) and hands each record to the reporters. The run
+directory, TensorBoard and the progress bar are reporters (``register_reporter``), and
+so is anything a third party adds.
 
 A record goes to the reporters after the initial population (iteration 0), at every
 ``log_every`` iteration, after every encoder update and at the last iteration.
