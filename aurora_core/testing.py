@@ -53,7 +53,7 @@ def _finite_where(values: jax.Array, valid: jax.Array) -> bool:
 
 
 def _same(first: Any, second: Any) -> bool:
-    pairs = zip(jax.tree.leaves(first), jax.tree.leaves(second), strict=False)
+    pairs = zip(jax.tree.leaves(first), jax.tree.leaves(second), strict=True)
     return jax.tree.structure(first) == jax.tree.structure(second) and all(
         np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True) for a, b in pairs
     )
@@ -123,7 +123,7 @@ def check_task(task: Any, rollout: Rollout, registered_name: str | None = None) 
         _require(_finite_where(values, rollout.valid), owner, f"its {what} is not finite on a valid rollout")
     eager = task.evaluate(rollout)
     _require(
-        all(np.allclose(a, b, atol=1e-5, equal_nan=True) for a, b in zip(eager, (fitness, descriptor), strict=False)),
+        all(np.allclose(a, b, atol=1e-5, equal_nan=True) for a, b in zip(eager, (fitness, descriptor), strict=True)),
         owner, "evaluate gives other values under jit than eagerly",
     )
     if isinstance(task, Summarised):

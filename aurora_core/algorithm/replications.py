@@ -30,7 +30,7 @@ class Replications:
     engine: Engine
 
     def init(self, seeds: list[int]) -> tuple[RunState, list[dict[str, Any]]]:
-        states, metrics = zip(*(self.engine.init(seed) for seed in seeds), strict=False)
+        states, metrics = zip(*(self.engine.init(seed) for seed in seeds), strict=True)
         return self.stack(list(states)), list(metrics)
 
     @functools.partial(jax.jit, static_argnums=(0, 2))
@@ -58,7 +58,7 @@ class Replications:
         capacities = [self.engine.population(state).occupied.shape[0] for state in grown]
         return self.stack([
             state if capacity == max(capacities) else self.engine.grown(state, max(capacities))
-            for state, capacity in zip(grown, capacities, strict=False)
+            for state, capacity in zip(grown, capacities, strict=True)
         ])
 
     @staticmethod
@@ -74,6 +74,6 @@ class Replications:
         count = jax.tree.leaves(states.key)[0].shape[0]
         return [
             states.replace(**dict(zip(("archive", "encoder", "key"),
-                                      jax.tree.map(lambda leaf, i=index: leaf[i], _per_seed(states)), strict=False)))
+                                      jax.tree.map(lambda leaf, i=index: leaf[i], _per_seed(states)), strict=True)))
             for index in range(count)
         ]

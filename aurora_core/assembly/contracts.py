@@ -71,7 +71,7 @@ def check_task_declaration(task: Any, registered_name: str, owner: str) -> None:
         )
     if not all(isinstance(n, int) and n >= 1 for n in grid):
         raise ContractError(f"{owner}: grid_shape must hold positive integers, got {grid}")
-    if not all(lo < hi for lo, hi in zip(low, high, strict=False)):
+    if not all(lo < hi for lo, hi in zip(low, high, strict=True)):
         raise ContractError(f"{owner}: every descriptor_low must be below its descriptor_high, got {low} and {high}")
 
 

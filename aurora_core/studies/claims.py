@@ -190,7 +190,7 @@ def crossings(first: Curve, second: Curve) -> list[tuple[float, float]]:
     gap = a - b
     points = []
     nonzero = np.flatnonzero(gap)
-    for i, j in zip(nonzero[:-1], nonzero[1:], strict=False):
+    for i, j in zip(nonzero[:-1], nonzero[1:], strict=True):
         if gap[i] * gap[j] < 0:
             t = gap[i] / (gap[i] - gap[j])
             points.append((float(shared[i] + t * (shared[j] - shared[i])), float(a[i] + t * (a[j] - a[i]))))

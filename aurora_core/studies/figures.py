@@ -154,7 +154,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
         else:
             curves[row["task"]][row["variant"]].setdefault(row["seed"], {})[row["f_min"]] = row["coverage"]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for ax, task in zip(axes[0], tasks, strict=False):
+    for ax, task in zip(axes[0], tasks, strict=True):
         associated = sorted(curves[task])
         for index, container in enumerate(associated):
             per_seed = curves[task][container]

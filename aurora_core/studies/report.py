@@ -134,7 +134,7 @@ def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[st
                          "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)})
             if task == run.task:
                 for f_min, value in zip(curves[task], metrics.coverage_curve(
-                        bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=False):
+                        bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=True):
                     rows.append({**base, "f_min": float(f_min), "coverage": value})
     return rows
 
