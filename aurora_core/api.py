@@ -22,7 +22,7 @@ from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.result import Result
 from aurora_core.assembly import assemble, contracts
 from aurora_core.assembly.config import resolve_config
-from aurora_core.errors import ConfigError, ContractError, did_you_mean
+from aurora_core.errors import ConfigError, did_you_mean
 from aurora_core.host.kinds import BY_KEY, BY_NAME
 from aurora_core.host.registry import Registry, load_registry
 
@@ -74,14 +74,8 @@ def check_components(components: Components, batch_size: int) -> None:
     if components.encoder is not None:
         owners["encoder"] = _owner("encoder", components.encoder)
         contracts.check_members(components.encoder, "encoder", owners["encoder"])
-    simulator, controller = components.simulator, components.controller
-    contracts.check_action_scale(simulator, owners["sim"])
-    if (controller.input_size, controller.output_size) != (simulator.controller_input_size, simulator.action_size):
-        raise ContractError(
-            f"{owners['controller']} maps {controller.input_size} inputs to {controller.output_size} actions, "
-            f"but {owners['sim']} provides {simulator.controller_input_size} inputs and takes "
-            f"{simulator.action_size}; build it with MLPController.sized_for(simulator)"
-        )
+    contracts.check_action_scale(components.simulator, owners["sim"])
+    contracts.check_controller_fits(components.controller, components.simulator, owners)
     task_owners = {task.name: _owner("task", task) for task in components.tasks}
     failures = contracts.trace_evaluation(components, owners, batch_size, task_owners)
     if failures:

@@ -140,14 +140,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     simulator = create("sim")
     contracts.check_action_scale(simulator, owners["sim"])
     controller = create("controller", **controller_context(simulator))
-    if (controller.input_size, controller.output_size) != (
-        simulator.controller_input_size, simulator.action_size,
-    ):
-        raise ContractError(
-            f"{owners['controller']} maps {controller.input_size} inputs to "
-            f"{controller.output_size} actions, but {owners['sim']} provides "
-            f"{simulator.controller_input_size} inputs and takes {simulator.action_size} actions"
-        )
+    contracts.check_controller_fits(controller, simulator, owners)
     tasks, task_owners, skipped = _installed_tasks(config, registry, entries["task"], simulator)
     task = next(t for t in tasks if t.name == entries["task"].name)
     encoder = create("encoder", latent_dim=config.latent_dim)

@@ -89,6 +89,16 @@ def check_action_scale(simulator: Any, owner: str) -> tuple[float, ...]:
     return tuple(float(v) for v in values)
 
 
+def check_controller_fits(controller: Any, simulator: Any, owners: Mapping[str, str]) -> None:
+    """The controller maps the simulator's inputs to the simulator's actions."""
+    if (controller.input_size, controller.output_size) != (simulator.controller_input_size, simulator.action_size):
+        raise ContractError(
+            f"{owners['controller']} maps {controller.input_size} inputs to {controller.output_size} actions, "
+            f"but {owners['sim']} provides {simulator.controller_input_size} inputs and takes "
+            f"{simulator.action_size} actions; size it from the simulator (MLPController.sized_for(simulator))"
+        )
+
+
 def blamed_on(owner: str, doing: str) -> contextlib.AbstractContextManager[None]:
     """Turn any error raised by a plugin's code into one line that names the plugin."""
     return blamed(f"{owner} failed {doing}", ContractError)
