@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
 import jax
 from flax import struct
+
+if TYPE_CHECKING:
+    from aurora_core.algorithm.metrics import Grid
 
 # Add statuses, per candidate (AddInfo.status).
 REJECTED, ADDED, REPLACED = 0, 1, 2
@@ -74,3 +80,19 @@ class AddInfo(struct.PyTreeNode):
     @property
     def replaced(self) -> jax.Array:
         return (self.status == REPLACED).sum()
+
+
+@dataclass(frozen=True)
+class DescriptorSpace:
+    """What a container factory is told about the BDs it will hold (its
+    ``descriptor_space`` argument, as a controller is told the simulator's sizes).
+
+    ``grid`` is the grid the descriptor declares, if any: a hand-coded BD declares its
+    task's bounds and cells; MeS and AURORA's latent codes declare none.
+    ``standardised`` BDs are centred and scaled to unit deviation by the engine, so
+    their bounds are in standard deviations, and they move when the container does.
+    """
+
+    dimension: int
+    standardised: bool = False
+    grid: Grid | None = None

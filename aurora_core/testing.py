@@ -158,10 +158,12 @@ def check_encoder(encoder: Any, observations: jax.Array, valid: jax.Array | None
     _require(_same(codes, encode(trained, observations)), owner, "encode is not deterministic")
 
 
-def example_evaluation(batch: int = 32, samples: int = 5, streams: int = 3, seed: int = 0) -> Evaluation:
-    """A random Evaluation of one 2-D task ``"example"``, a quarter of it invalid."""
+def example_evaluation(batch: int = 32, samples: int = 5, streams: int = 3, seed: int = 0,
+                       descriptor_size: int = 2) -> Evaluation:
+    """A random Evaluation of one task ``"example"`` whose descriptors (and features)
+    are uniform in [0, 1]^descriptor_size, a quarter of it invalid."""
     keys = jax.random.split(jax.random.PRNGKey(seed), 3)
-    descriptor = jax.random.uniform(keys[0], (batch, 2))
+    descriptor = jax.random.uniform(keys[0], (batch, descriptor_size))
     return Evaluation(
         observation=jax.random.normal(keys[1], (batch, samples, streams)),
         task_fitness={"example": jax.random.normal(keys[2], (batch,))},
@@ -184,57 +186,61 @@ def check_descriptor(descriptor: Any, evaluation: Evaluation, encoder_state: Any
     return features
 
 
-def check_container(container: Any, genotype_size: int = 6, batch: int = 32, seed: int = 0) -> Any:
+def check_container(container: Any, genotype_size: int = 6, batch: int = 32, seed: int = 0,
+                    descriptor_size: int = 2) -> Any:
     """init and add (only valid candidates enter; AddInfo and the population agree),
     rebuild (no new members), then the optional protocols: size control (calibrate,
-    control_size, threshold) and growth (members kept). Returns the state."""
+    control_size, threshold) and growth (members kept), on descriptors uniform in
+    [0, 1]^descriptor_size. Returns the state."""
     owner = f"container {_name(container)}"
     contracts.check_members(container, "container", owner)
-    evaluation = example_evaluation(batch, seed=seed)
-    descriptors = evaluation.cached_features
-    genotypes = jax.random.uniform(jax.random.PRNGKey(seed + 1), (batch, genotype_size))
-    fitness = evaluation.task_fitness["example"]
-    state = container.init(genotype_size, descriptors.shape[1], evaluation, 4 * batch)
-    population_of, add_to, rebuild = container.population, container.add, container.rebuild
-    population = population_of(state)
-    contracts.check_population(population, genotype_size, descriptors.shape[1], owner)
-    _require(int(population.size) == 0, owner, f"starts with {int(population.size)} members")
-    controlled = container if isinstance(container, SizeControlled) else None
-    if controlled is not None:
-        state = jax.jit(controlled.calibrate)(state, descriptors, evaluation.valid)
-        threshold = float(controlled.threshold(state))
-        _require(np.isfinite(threshold) and threshold > 0, owner, f"calibrate set the threshold to {threshold}")
-    add = jax.jit(add_to)
-    state, info = add(state, genotypes, descriptors, fitness, evaluation)
-    contracts.check_add_info(info, batch, owner)
-    population = population_of(state)
-    size = int(population.size)
-    _require(1 <= size <= int(evaluation.valid.sum()), owner,
-             f"holds {size} members after adding {int(evaluation.valid.sum())} valid candidates")
-    _require(int(info.added) == size, owner, f"reports {int(info.added)} added but holds {size}")
-    status = np.asarray(info.status)
-    _require((status[~np.asarray(evaluation.valid)] == REJECTED).all(), owner,
-             "reports an invalid candidate as added or replacing")
-    members = np.asarray(population.genotypes)[np.asarray(population.occupied)]
-    valid_genotypes = np.asarray(genotypes)[np.asarray(evaluation.valid)]
-    _require(all((valid_genotypes == row).all(1).any() for row in members), owner,
-             "holds a genotype that was not a valid candidate")
-    invalid = evaluation.replace(valid=jnp.zeros_like(evaluation.valid))
-    _, refused = add(state, genotypes, descriptors + 100.0, fitness, invalid)
-    _require(int(refused.added) + int(refused.replaced) == 0, owner, "took in candidates flagged invalid")
-    rebuilt = population_of(jax.jit(rebuild)(state, population.descriptors, population.evaluation))
-    _require(1 <= int(rebuilt.size) <= size, owner, f"rebuild turned {size} members into {int(rebuilt.size)}")
-    if controlled is not None:
-        after = jax.jit(controlled.control_size)(state)
-        _require(jax.tree.structure(after) == jax.tree.structure(state), owner,
-                 "control_size changed the state's structure")
-    if isinstance(container, Growable):
-        capacity = population.occupied.shape[0]
-        grown = population_of(container.grow(state, 2 * capacity))
-        _require(grown.occupied.shape[0] == 2 * capacity, owner,
-                 f"grow to {2 * capacity} slots gave {grown.occupied.shape[0]}")
-        _require(int(grown.size) == size and np.array_equal(
-            np.asarray(grown.genotypes)[np.asarray(grown.occupied)], members), owner, "grow lost members")
+    # A plugin's own error (a grid laid for another dimension) is a contract failure naming it.
+    with contracts.blamed_on(owner, "in the container check"):
+        evaluation = example_evaluation(batch, seed=seed, descriptor_size=descriptor_size)
+        descriptors = evaluation.cached_features
+        genotypes = jax.random.uniform(jax.random.PRNGKey(seed + 1), (batch, genotype_size))
+        fitness = evaluation.task_fitness["example"]
+        state = container.init(genotype_size, descriptors.shape[1], evaluation, 4 * batch)
+        population_of, add_to, rebuild = container.population, container.add, container.rebuild
+        population = population_of(state)
+        contracts.check_population(population, genotype_size, descriptors.shape[1], owner)
+        _require(int(population.size) == 0, owner, f"starts with {int(population.size)} members")
+        controlled = container if isinstance(container, SizeControlled) else None
+        if controlled is not None:
+            state = jax.jit(controlled.calibrate)(state, descriptors, evaluation.valid)
+            threshold = float(controlled.threshold(state))
+            _require(np.isfinite(threshold) and threshold > 0, owner, f"calibrate set the threshold to {threshold}")
+        add = jax.jit(add_to)
+        state, info = add(state, genotypes, descriptors, fitness, evaluation)
+        contracts.check_add_info(info, batch, owner)
+        population = population_of(state)
+        size = int(population.size)
+        _require(1 <= size <= int(evaluation.valid.sum()), owner,
+                 f"holds {size} members after adding {int(evaluation.valid.sum())} valid candidates")
+        _require(int(info.added) == size, owner, f"reports {int(info.added)} added but holds {size}")
+        status = np.asarray(info.status)
+        _require((status[~np.asarray(evaluation.valid)] == REJECTED).all(), owner,
+                 "reports an invalid candidate as added or replacing")
+        members = np.asarray(population.genotypes)[np.asarray(population.occupied)]
+        valid_genotypes = np.asarray(genotypes)[np.asarray(evaluation.valid)]
+        _require(all((valid_genotypes == row).all(1).any() for row in members), owner,
+                 "holds a genotype that was not a valid candidate")
+        invalid = evaluation.replace(valid=jnp.zeros_like(evaluation.valid))
+        _, refused = add(state, genotypes, descriptors + 100.0, fitness, invalid)
+        _require(int(refused.added) + int(refused.replaced) == 0, owner, "took in candidates flagged invalid")
+        rebuilt = population_of(jax.jit(rebuild)(state, population.descriptors, population.evaluation))
+        _require(1 <= int(rebuilt.size) <= size, owner, f"rebuild turned {size} members into {int(rebuilt.size)}")
+        if controlled is not None:
+            after = jax.jit(controlled.control_size)(state)
+            _require(jax.tree.structure(after) == jax.tree.structure(state), owner,
+                     "control_size changed the state's structure")
+        if isinstance(container, Growable):
+            capacity = population.occupied.shape[0]
+            grown = population_of(container.grow(state, 2 * capacity))
+            _require(grown.occupied.shape[0] == 2 * capacity, owner,
+                     f"grow to {2 * capacity} slots gave {grown.occupied.shape[0]}")
+            _require(int(grown.size) == size and np.array_equal(
+                np.asarray(grown.genotypes)[np.asarray(grown.occupied)], members), owner, "grow lost members")
     return state
 
 

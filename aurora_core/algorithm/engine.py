@@ -59,6 +59,13 @@ class Engine:
     def uses_encoder(self) -> bool:
         return self.components.encoder is not None
 
+    @property
+    def keeps_observations(self) -> bool:
+        """Whether the container stores its members' observations: as the descriptor
+        says (``needs_member_observations``), else when it has an encoder to train."""
+        descriptor = self.components.descriptor
+        return bool(getattr(descriptor, "needs_member_observations", descriptor.encoder is not None))
+
     def population(self, state: RunState) -> Population:
         return self.components.container.population(state.archive)
 
@@ -76,7 +83,11 @@ class Engine:
             fitness[task.name], descriptors[task.name] = task.evaluate(rollout)
         evaluation = Evaluation(rollout.observation, fitness, descriptors, rollout.valid)
         features = a.descriptor.describe(evaluation, encoder_state)
-        return evaluation.replace(features=features), fitness[a.task.name]
+        evaluation = evaluation.replace(features=features)
+        if not self.keeps_observations:
+            # Only the container keeps the evaluation from here on: no time samples.
+            evaluation = evaluation.replace(observation=evaluation.observation[:, :0])
+        return evaluation, fitness[a.task.name]
 
     def standardise(self, features: jax.Array, reference: jax.Array, mask: jax.Array) -> jax.Array:
         """The BDs of ``features``: standardised with the statistics of ``reference[mask]``

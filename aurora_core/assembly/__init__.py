@@ -17,10 +17,11 @@ from aurora_core.algorithm.components import Components
 from aurora_core.assembly import contracts
 from aurora_core.assembly.config import RunConfig
 from aurora_core.deprecation import deprecated
-from aurora_core.errors import AuroraError, ContractError
+from aurora_core.errors import AuroraError, ConfigError, ContractError
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
 from aurora_core.host.registry import ComponentEntry, Registry
+from aurora_core.records import DescriptorSpace
 
 
 def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
@@ -77,6 +78,22 @@ def controller_context(simulator: Any) -> dict[str, Any]:
     """What a controller factory is told about the simulator it drives."""
     return {"input_size": simulator.controller_input_size, "output_size": simulator.action_size,
             "output_scale": simulator.action_scale}
+
+
+def container_settings(config: RunConfig, entry: ComponentEntry, task: Any) -> dict[str, Any]:
+    """The run settings the container's factory takes (the target size of a size-controlled
+    container); ConfigError for a setting the user gave to a container that has no use for it."""
+    with contracts.blamed_on(entry.owner, "to import its factory"):
+        factory = entry.resolve_factory()
+    target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
+    if accepted_context(factory, {"target_size": target_size}):
+        return {"target_size": target_size}
+    if config.target_size is not None and "target_size" not in config.preset_settings:
+        raise ConfigError(
+            f"target_size {config.target_size} (--target-size, or options.container.target_size) "
+            f"does not apply to {entry.owner}: it has no container-size control; leave it out"
+        )
+    return {}
 
 
 def _provenance(entry: ComponentEntry | None) -> dict[str, Any] | None:
@@ -152,7 +169,9 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     descriptor = create(
         "descriptor", task=task, encoder=encoder, observation_shape=simulator.observation_shape,
     )
-    target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
+    container_context = container_settings(config, entries["container"], task)
+    container_context["descriptor_space"] = DescriptorSpace(
+        descriptor.dimension, bool(descriptor.standardised), getattr(descriptor, "grid", None))
     if descriptor.encoder is None:
         del owners["encoder"]  # the descriptor uses no encoder
     components = Components(
@@ -161,7 +180,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         task=task,
         tasks=tuple(tasks),
         descriptor=descriptor,
-        container=create("container", target_size=target_size),
+        container=create("container", **container_context),
         selector=create("selector"),
         variation=create("variation"),
     )

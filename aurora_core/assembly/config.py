@@ -49,6 +49,10 @@ class RunConfig:
     checkpoint_every: int = 50
     out: str | None = None
     options: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    # The settings whose value is the preset's, not the config file's or a flag's: a
+    # preset's target_size is left out for a container without size control, a user's
+    # is an error there.
+    preset_settings: tuple[str, ...] = ()
 
     def resolved_target_size(self, task_default: int) -> int:
         return self.target_size if self.target_size is not None else task_default
@@ -75,7 +79,7 @@ PRESETS: dict[str, dict[str, Any]] = {
 POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every", "checkpoint_every")
 # The evaluation counter is a 32-bit integer on the device (jax's default).
 LARGEST_EVALUATION_COUNT = 2**31 - 1
-TOP_LEVEL_KEYS = {f.name for f in dataclasses.fields(RunConfig)} - {"preset"}
+TOP_LEVEL_KEYS = {f.name for f in dataclasses.fields(RunConfig)} - {"preset", "preset_settings"}
 
 
 def _check_keys(where: str, given: Mapping[str, Any], valid: set[str]) -> None:
@@ -172,6 +176,7 @@ def resolve_config(
         )
 
     merged: dict[str, Any] = {"preset": chosen}
+    set_by: dict[str, str] = {}
     layers = ((f"preset {chosen!r}", PRESETS[chosen]), ("the config file", file_values),
               ("the command line", flag_values))
     components: dict[str, Any] = {}
@@ -194,9 +199,12 @@ def resolve_config(
         for key, values in layer_options.items():
             options.setdefault(key, {}).update(values)
         merged.update(layer)
+        set_by.update(dict.fromkeys(layer, where))
     _check_keys("the configuration", {k: v for k, v in merged.items() if k != "preset"}, TOP_LEVEL_KEYS)
     options = {key: values for key, values in options.items() if values}
-    config = RunConfig(**{**merged, "components": chosen_components, "options": options})
+    from_preset = tuple(sorted(key for key, where in set_by.items() if where == layers[0][0]))
+    config = RunConfig(**{**merged, "components": chosen_components, "options": options,
+                          "preset_settings": from_preset})
     validate(config)
     return config
 
@@ -242,6 +250,7 @@ def config_from_dict(data: Mapping[str, Any], where: str) -> RunConfig:
     ``where`` if it is not one."""
     try:
         values = {key: data[key] for key in TOP_LEVEL_KEYS | {"preset"} if key in data}
+        values["preset_settings"] = tuple(data.get("preset_settings", ()))
         components: dict[str, Any] = {
             key: tuple(name) if BY_KEY[key].multiple else name
             for key, name in dict(data["components"]).items()

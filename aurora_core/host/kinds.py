@@ -38,7 +38,7 @@ KINDS: tuple[Kind, ...] = (
          "a learned map from observations to latent codes, used by the ae descriptor",
          run_settings=("latent_dim",)),
     Kind("container", "container", "Container", "unstructured", "where the population lives",
-         run_settings=("target_size",)),
+         context=("descriptor_space",), run_settings=("target_size",)),
     Kind("selector", "selector", "Selector", "uniform", "how parents are drawn from the container"),
     Kind("variation", "variation", "Variation", "polynomial",
          "how offspring genotypes are made from parents"),

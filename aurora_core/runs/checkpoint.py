@@ -97,14 +97,20 @@ def restore_state(template: Any, state_dict: dict[str, Any], path: Path) -> Any:
         raise misfit(str(error)) from None
     if jax.tree.structure(restored) != jax.tree.structure(template):
         raise misfit("its state has another structure")
-    # The structures are equal (checked above), so the leaves pair up one to one.
-    for expected, value in zip(jax.tree.leaves(template), jax.tree.leaves(restored), strict=True):
-        value = np.asarray(value)
+    def fitted(expected, value):
+        value = stored = np.asarray(value)
+        if value.ndim == len(expected.shape) and 0 in expected.shape[1:]:
+            # An axis this run keeps empty that an older one filled: the members'
+            # observations, which aurora 0.2 stored for descriptors that never read them.
+            value = value[(slice(None), *(slice(0, 0) if n == 0 else slice(None) for n in expected.shape[1:]))]
         if value.dtype != np.dtype(expected.dtype) or value.shape[1:] != tuple(expected.shape[1:]) \
                 or value.ndim != len(expected.shape):
-            raise misfit(f"an array of {value.dtype}{list(value.shape)} where this run has "
+            raise misfit(f"an array of {stored.dtype}{list(stored.shape)} where this run has "
                          f"{np.dtype(expected.dtype)}{list(expected.shape)}")
-    return jax.tree.map(jax.numpy.asarray, restored)
+        return jax.numpy.asarray(value)
+
+    # The structures are equal (checked above), so the leaves pair up one to one.
+    return jax.tree.map(fitted, template, restored)
 
 
 def resumed_config(run_dir: Path, flag_values: dict[str, Any]) -> tuple[Any, dict[str, Any]]:

@@ -12,6 +12,7 @@ from dataclasses import InitVar, dataclass
 
 import jax
 
+from aurora_core.algorithm.metrics import Grid
 from aurora_core.errors import ConfigError
 from aurora_core.protocols import Encoder, Task
 from aurora_core.records import Evaluation
@@ -29,9 +30,17 @@ class HandCodedDescriptor:
     def __post_init__(self, encoder, observation_shape) -> None:
         pass
 
+    # The container's members are never re-described from their observations.
+    needs_member_observations = False
+
     @property
     def dimension(self) -> int:
         return len(self.task.descriptor_low)
+
+    @property
+    def grid(self) -> Grid:
+        """Task x's grid: a grid container over HC-x uses it unless told otherwise."""
+        return Grid.of(self.task)
 
     def describe(self, evaluation: Evaluation, encoder_state) -> jax.Array:
         return evaluation.task_descriptor[self.task.name]
@@ -48,6 +57,9 @@ class MeanStreamsDescriptor:
 
     def __post_init__(self, task, encoder) -> None:
         pass
+
+    # The offspring's observations are averaged as they arrive; the members' are never read again.
+    needs_member_observations = False
 
     @property
     def dimension(self) -> int:
@@ -77,6 +89,9 @@ class LatentDescriptor:
     def __post_init__(self, task, observation_shape) -> None:
         if self.encoder is None:
             raise ConfigError(NO_ENCODER)
+
+    # The encoder trains on the members' observations and re-encodes them.
+    needs_member_observations = True
 
     @property
     def _encoder(self) -> Encoder:

@@ -59,3 +59,23 @@ def test_a_checkpoint_of_other_components_does_not_fit(saved, registry):
     engine = Engine(assemble(other, registry).components, other.batch_size, 5)
     with pytest.raises(ConfigError, match="does not fit this run's components"):
         checkpoint.restore_state(engine.state_template(), content["state"], saved.run_dir / "checkpoint.msgpack")
+
+
+def test_observations_an_older_checkpoint_stored_are_dropped_where_this_run_keeps_none(tmp_path):
+    import jax.numpy as jnp
+    import numpy as np
+
+    from aurora_core.records import Evaluation
+
+    def evaluation(samples):
+        return Evaluation(jnp.ones((4, samples, 3)), {"t": jnp.arange(4.0)}, {"t": jnp.zeros((4, 2))},
+                          jnp.ones(4, bool))
+
+    from flax import serialization
+
+    restored = checkpoint.restore_state(evaluation(0), serialization.to_state_dict(evaluation(5)), tmp_path / "c")
+    assert restored.observation.shape == (4, 0, 3)
+    assert np.asarray(restored.task_fitness["t"]).tolist() == [0, 1, 2, 3]
+    with pytest.raises(ConfigError, match=r"float32\[4, 5, 4\] where this run has float32\[4, 0, 3\]"):
+        wrong_streams = evaluation(5).replace(observation=jnp.ones((4, 5, 4)))
+        checkpoint.restore_state(evaluation(0), serialization.to_state_dict(wrong_streams), tmp_path / "c")
