@@ -20,7 +20,7 @@ from aurora_core.algorithm.engine import Engine, chunk_length
 from aurora_core.algorithm.evolution import evolution, population_arrays
 from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.result import Result
-from aurora_core.assembly import assemble, contracts
+from aurora_core.assembly import assemble, check_qualified_options, contracts
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError, did_you_mean
 from aurora_core.host.kinds import BY_KEY, BY_NAME
@@ -49,10 +49,11 @@ def build_components(preset: str = "quick", *, options: Mapping[str, Mapping[str
         valid = [key for key in BY_KEY if key != "reporters"] + list(SETTINGS)
         raise ConfigError(f"unknown setting {unknown[0]!r}{did_you_mean(unknown[0], valid)}; "
                           f"valid: {', '.join(valid)}")
-    config = resolve_config(preset, None, {
-        "components": names, "options": {key: dict(value) for key, value in (options or {}).items()}, **settings,
-    })
-    return assemble(config, registry or load_registry()).components
+    registry = registry or load_registry()
+    sections = {key: dict(value) for key, value in (options or {}).items()}
+    check_qualified_options(sections, registry)
+    config = resolve_config(preset, None, {"components": names, "options": sections, **settings})
+    return assemble(config, registry).components
 
 
 def _owner(key: str, component: Any) -> str:

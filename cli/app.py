@@ -186,7 +186,7 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
                 out, resume, config, preset, option, **components):
     """The configuration of ``aurora run`` with these parameters, and the checkpoint it
     resumes from (None for a new run); AuroraError for any bad value."""
-    from aurora_core.assembly import chosen_entries
+    from aurora_core.assembly import check_qualified_options, check_run_settings, chosen_entries
     from aurora_core.assembly.config import parse_option_assignments, read_config_file, resolve_config
     from aurora_core.host.kinds import BY_KEY
 
@@ -209,8 +209,12 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
         resolved, checkpoint = resumed_config(resume, {**flags, "preset": preset})
     else:
         file_values = read_config_file(config) if config is not None else None
+        for layer in (file_values or {}, flags):
+            sections = layer.get("options") or {}
+            check_qualified_options({k: v for k, v in sections.items() if isinstance(v, dict)}, registry)
         resolved = resolve_config(preset, file_values, flags)
     chosen_entries(resolved, registry)
+    check_run_settings(resolved, registry)
     return resolved, checkpoint
 
 
@@ -222,15 +226,19 @@ def sweep(
     variants: Annotated[str, typer.Option(
         help="Variants, comma-separated: aurora (AE descriptor), mes, hc (the run's task's hand-coded "
              "BD), or any installed descriptor's name.")] = "aurora,mes,hc",
-    seeds: Annotated[int, typer.Option(help="Replications per (task, variant): seeds 0 to N-1.")] = 3,
+    containers: Annotated[str, typer.Option(
+        help="Containers, comma-separated, each run with every variant: unstructured (AURORA's), "
+             "grid (MAP-Elites), or any installed container's name.")] = "unstructured",
+    seeds: Annotated[int, typer.Option(help="Replications per (task, variant, container): seeds 0 to N-1.")] = 3,
     executor: Annotated[str, typer.Option(help="local (this machine) or ray (a Ray cluster).")] = "local",
     jobs: Annotated[int, typer.Option(help="Runs at once with --executor local.")] = 1,
     address: Annotated[str | None, typer.Option(
         help="The Ray cluster's address with --executor ray (default: start a local Ray instance).")] = None,
     cpus_per_run: Annotated[float, typer.Option(help="CPUs Ray reserves for each run.")] = 1.0,
 ) -> None:
-    """Run every task x variant x seed, each an `aurora run` with the options that follow
-    (any `aurora run` option except --task, --descriptor, --seed, --out and --resume).
+    """Run every task x variant x container x seed, each an `aurora run` with the options
+    that follow (any `aurora run` option except --task, --descriptor, --container, --seed,
+    --out and --resume).
     Rerun the same command to continue a stopped sweep: finished runs are skipped,
     stopped ones resumed."""
     quiet_xla()
@@ -244,7 +252,8 @@ def sweep(
             raise AuroraError(f"unknown executor {executor!r}; valid executors: local, ray")
         if executor == "local" and address is not None:
             raise AuroraError("--address is for --executor ray")
-        spec = SweepSpec(_comma_list(tasks), _comma_list(variants), tuple(range(seeds)), run_options)
+        spec = SweepSpec(_comma_list(tasks), _comma_list(variants), tuple(range(seeds)), run_options,
+                         _comma_list(containers))
         from aurora_cli.sweeping import sweep_from_terminal
 
         sweep_from_terminal(spec, out, _load_registry(), executor, jobs=jobs, address=address,

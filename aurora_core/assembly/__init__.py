@@ -15,9 +15,9 @@ from typing import Any
 
 from aurora_core.algorithm.components import Components
 from aurora_core.assembly import contracts
-from aurora_core.assembly.config import RunConfig
+from aurora_core.assembly.config import RunConfig, qualified_names
 from aurora_core.deprecation import deprecated
-from aurora_core.errors import AuroraError, ConfigError, ContractError
+from aurora_core.errors import AuroraError, ConfigError, ContractError, did_you_mean
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
 from aurora_core.host.registry import ComponentEntry, Registry
@@ -80,20 +80,35 @@ def controller_context(simulator: Any) -> dict[str, Any]:
             "output_scale": simulator.action_scale}
 
 
-def container_settings(config: RunConfig, entry: ComponentEntry, task: Any) -> dict[str, Any]:
-    """The run settings the container's factory takes (the target size of a size-controlled
-    container); ConfigError for a setting the user gave to a container that has no use for it."""
+def _takes_target_size(entry: ComponentEntry) -> bool:
     with contracts.blamed_on(entry.owner, "to import its factory"):
         factory = entry.resolve_factory()
-    target_size = config.resolved_target_size(getattr(task, "default_target_size", 5000))
-    if accepted_context(factory, {"target_size": target_size}):
-        return {"target_size": target_size}
-    if config.target_size is not None and "target_size" not in config.preset_settings:
+    return bool(accepted_context(factory, {"target_size": 0}))
+
+
+def check_qualified_options(sections: Mapping[str, Mapping[str, Any]], registry: Registry) -> None:
+    """ConfigError for options qualified by a component name that is not installed
+    (``-o container.gird.cells=5``): they would be dropped without a word."""
+    for key, name in qualified_names({k: v for k, v in sections.items() if k in BY_KEY}):
+        kind = BY_KEY[key].name
+        if name not in registry.names(kind):
+            installed = registry.names(kind)
+            raise ConfigError(
+                f"options for {kind} {name!r} (options.{key}.{name}){did_you_mean(name, installed)}, but no "
+                f"{kind} of that name is installed; installed: {', '.join(installed)}"
+            )
+
+
+def check_run_settings(config: RunConfig, registry: Registry) -> None:
+    """ConfigError for a run setting the user gave to a component that has no use for it:
+    a target size for a container without size control. A preset's is left out quietly."""
+    entry = registry.get("container", config.components.container)
+    if config.target_size is not None and "target_size" not in config.preset_settings \
+            and not _takes_target_size(entry):
         raise ConfigError(
             f"target_size {config.target_size} (--target-size, or options.container.target_size) "
             f"does not apply to {entry.owner}: it has no container-size control; leave it out"
         )
-    return {}
 
 
 def _provenance(entry: ComponentEntry | None) -> dict[str, Any] | None:
@@ -169,9 +184,11 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     descriptor = create(
         "descriptor", task=task, encoder=encoder, observation_shape=simulator.observation_shape,
     )
-    container_context = container_settings(config, entries["container"], task)
-    container_context["descriptor_space"] = DescriptorSpace(
-        descriptor.dimension, bool(descriptor.standardised), getattr(descriptor, "grid", None))
+    check_run_settings(config, registry)
+    container_context: dict[str, Any] = {"descriptor_space": DescriptorSpace(
+        descriptor.dimension, bool(descriptor.standardised), getattr(descriptor, "grid", None))}
+    if _takes_target_size(entries["container"]):
+        container_context["target_size"] = config.resolved_target_size(getattr(task, "default_target_size", 5000))
     if descriptor.encoder is None:
         del owners["encoder"]  # the descriptor uses no encoder
     components = Components(

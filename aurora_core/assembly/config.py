@@ -70,10 +70,10 @@ PRESETS: dict[str, dict[str, Any]] = {
     # 6 with brax (docs/benchmarks.md). Its size control is 4x the original's gain: at
     # the original's, l moves by at most ~1 % an iteration and a 100-iteration run ends
     # before the container settles (one HC run ended 38 % over target; docs/deviations.md).
-    # Its component options apply only while that component is the built-in one named,
-    # so that a third-party container is not handed an option it does not have.
+    # Its options are qualified by the component they are for (-o container.unstructured.size_gain),
+    # so that another container is not handed an option it does not have.
     "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000,
-              "component_options": {("container", "unstructured"): {"size_gain": 0.1}}},
+              "options": {"container": {"unstructured": {"size_gain": 0.1}}}},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
 POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every", "checkpoint_every")
@@ -106,7 +106,9 @@ def read_config_file(path: Path) -> dict[str, Any]:
 
 
 def parse_option_assignments(assignments: list[str]) -> dict[str, dict[str, Any]]:
-    """``["encoder.latent_dim=7", ...]`` (``aurora run -o``) as options sections.
+    """``["encoder.latent_dim=7", "container.grid.cells=5", ...]`` (``aurora run -o``) as
+    options sections; ``KIND.NAME.OPTION`` is an option for component NAME only (a
+    nested section, as ``[options.container.grid]`` in a file).
 
     A value is read as a TOML value (7, 0.5, true, [1, 2], "text"); anything that is
     not one is taken as a plain string.
@@ -114,18 +116,42 @@ def parse_option_assignments(assignments: list[str]) -> dict[str, dict[str, Any]
     options: dict[str, dict[str, Any]] = {}
     for assignment in assignments:
         target, equals, text = assignment.partition("=")
-        section, dot, option = target.strip().partition(".")
-        if not equals or not dot or not option:
+        section, *names = (part.strip() for part in target.split("."))
+        if not equals or not 1 <= len(names) <= 2 or not all(names):
             raise ConfigError(
-                f"-o {assignment!r} must look like KIND.OPTION=VALUE, for example -o encoder.latent_dim=7"
+                f"-o {assignment!r} must look like KIND.OPTION=VALUE or KIND.NAME.OPTION=VALUE, for "
+                "example -o encoder.latent_dim=7 or -o container.grid.cells=5"
             )
         section = BY_NAME[section].key if section in BY_NAME else section
         try:
             value = tomllib.loads(f"value = {text.strip()}")["value"]
         except tomllib.TOMLDecodeError:
             value = text.strip()
-        options.setdefault(section, {})[option.strip()] = value
+        where = options.setdefault(section, {})
+        for name in names[:-1]:
+            where = where.setdefault(name, {})
+        where[names[-1]] = value
     return options
+
+
+def qualified_names(sections: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str]]:
+    """The (kind key, component name) of every component-qualified options section."""
+    return [(key, name) for key, values in sections.items() for name, value in values.items()
+            if isinstance(value, Mapping)]
+
+
+def _for_chosen(key: str, values: Mapping[str, Any], chosen: Any) -> dict[str, Any]:
+    """A layer's options of one kind: its plain ones, then those qualified by the name of
+    the component chosen (bare, without its plugin), which win; other names are dropped."""
+    names = {str(name).rpartition(":")[2] for name in (chosen if isinstance(chosen, tuple) else (chosen,))}
+    flat = {option: value for option, value in values.items() if not isinstance(value, Mapping)}
+    for name, qualified in values.items():
+        if isinstance(qualified, Mapping) and name in names:
+            nested = [option for option, value in qualified.items() if isinstance(value, Mapping)]
+            if nested:
+                raise ConfigError(f"options.{key}.{name}.{nested[0]} must be a single value")
+            flat.update(qualified)
+    return flat
 
 
 def _options_sections(where: str, sections: Any) -> dict[str, dict[str, Any]]:
@@ -191,10 +217,8 @@ def resolve_config(
     for where, layer in layers:
         layer = dict(layer)
         layer.pop("components", None)
-        layer_options = _options_sections(where, layer.pop("options", {}) or {})
-        for (key, component), values in layer.pop("component_options", {}).items():
-            if str(getattr(chosen_components, key)).rpartition(":")[2] == component:
-                layer_options.setdefault(key, {}).update(values)
+        layer_options = {key: _for_chosen(key, values, getattr(chosen_components, key))
+                         for key, values in _options_sections(where, layer.pop("options", {}) or {}).items()}
         _lift_run_settings(where, layer, layer_options)
         for key, values in layer_options.items():
             options.setdefault(key, {}).update(values)

@@ -36,20 +36,26 @@ TITLES = {"aurora": "AURORA", "mes": "MeS"}
 
 
 def label(container: str) -> str:
-    """The paper's name of a container (``<variant>-<task>``): AURORA, MeS, HC-x."""
+    """The paper's name of a container (``<variant>-<task>[@<container>]``): AURORA, MeS,
+    HC-x, with ``@grid`` (or another container) kept."""
+    container, at, box = container.partition("@")
     variant, _, task = container.rpartition("-")
-    return f"HC-{task}" if variant == HAND_CODED else TITLES.get(variant, variant)
+    return (f"HC-{task}" if variant == HAND_CODED else TITLES.get(variant, variant)) + at + box
 
 
 def column_title(column: str) -> str:
-    return label(column) if column.startswith(f"{HAND_CODED}-") else TITLES.get(column, column)
+    if column.startswith(f"{HAND_CODED}-"):
+        return label(column)
+    variant, at, box = column.partition("@")
+    return TITLES.get(variant, variant) + at + box
 
 
 def figure_columns(runs: list[RunResult], tasks: list[str]) -> list[str]:
-    """The paper's columns: one per variant (in a task's row, that variant's run of the
-    task), then one per hand-coded container HC-x."""
-    variants = list(dict.fromkeys(run.variant for run in runs if run.variant != HAND_CODED))
-    hand_coded = [f"{HAND_CODED}-{t}" for t in tasks if any(r.container == f"{HAND_CODED}-{t}" for r in runs)]
+    """The paper's columns: one per variant and container (in a task's row, its run of
+    the task), then one per hand-coded container HC-x (and container)."""
+    variants = list(dict.fromkeys(run.variant_label for run in runs if run.variant != HAND_CODED))
+    hand_coded = [c for t in tasks for c in dict.fromkeys(
+        r.container for r in runs if r.variant == HAND_CODED and r.task == t)]
     return variants + hand_coded
 
 
@@ -59,9 +65,9 @@ def shown_run(runs: list[RunResult], column: str, task: str) -> RunResult | None
     if column.startswith(f"{HAND_CODED}-"):
         candidates = [r for r in runs if r.container == column]
     else:
-        candidates = [r for r in runs if r.variant == column and r.task == task]
-        if not candidates and len({r.task for r in runs if r.variant == column}) == 1:
-            candidates = [r for r in runs if r.variant == column]
+        candidates = [r for r in runs if r.variant_label == column and r.task == task]
+        if not candidates and len({r.task for r in runs if r.variant_label == column}) == 1:
+            candidates = [r for r in runs if r.variant_label == column]
     return min(candidates, key=lambda r: r.seed) if candidates else None
 
 
@@ -140,8 +146,8 @@ def _caption_seed(runs: list[RunResult]) -> str:
     return f"each cell: the run of the lowest seed ({seeds[0]}) of {len(seeds)} seed(s)"
 
 
-def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> None:
-    """Figure 2, from coverage.csv's rows."""
+def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> dict[str, list[str]]:
+    """Figure 2, from coverage.csv's rows; returns each panel's legend labels, by task."""
     plt = _pyplot()
     tasks = list(grids)
     figure, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.6), squeeze=False,
@@ -154,6 +160,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
         else:
             curves[row["task"]][row["variant"]].setdefault(row["seed"], {})[row["f_min"]] = row["coverage"]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    legends: dict[str, list[str]] = {}
     for ax, task in zip(axes[0], tasks, strict=True):
         associated = sorted(curves[task])
         for index, container in enumerate(associated):
@@ -175,6 +182,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
                             color=GREY, markersize=5, capsize=3, alpha=0.9,
                             label=f"{label(container)} total ({len(values)})")
         ax.set_title(task)
+        legends[task] = list(ax.get_legend_handles_labels()[1])
         ax.set_xlabel("minimum performance $f_{min}$")
         ax.set_ylabel(f"cells of {'x'.join(map(str, grids[task].shape))}")
         if associated:
@@ -183,6 +191,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> Non
             ax.text(0.5, 0.5, "no run optimised this task", ha="center", va="center", transform=ax.transAxes)
     figure.savefig(path, dpi=120)
     plt.close(figure)
+    return legends
 
 
 def budget_figure(runs: list[RunResult], path: Path) -> None:

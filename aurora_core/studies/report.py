@@ -3,7 +3,9 @@ its coverage given minimum performance in every task's grid (docs/experiments.md
 
 A run is found by its config.json and archive.npz. Its container is named
 ``<variant>-<task>`` after the descriptor it used and the task it optimised:
-``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper). Every policy is
+``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper), and, for any
+container component but the default unstructured one, ``@<container>``
+(``hc-nav@grid``: MAP-Elites over nav's hand-coded BD). Every policy is
 scored by every installed task, so each container is projected into each task's grid
 from the archive alone, without simulating again.
 """
@@ -24,7 +26,7 @@ from aurora_core.algorithm.metrics import Grid
 from aurora_core.errors import ConfigError
 from aurora_core.runs import rundir
 from aurora_core.runs.results import task_grid
-from aurora_core.studies.sweep import ABANDONED, SPEC, VARIANT_DESCRIPTORS
+from aurora_core.studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, VARIANT_DESCRIPTORS, container_suffix
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
 # Minimum performances per curve: the fitness range of the task's own containers.
@@ -43,10 +45,17 @@ class RunResult:
     archive: dict[str, np.ndarray] = field(repr=False, compare=False)
     task_options: dict[str, Any] = field(default_factory=dict, compare=False)
     records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
+    container_name: str = DEFAULT_CONTAINER  # the registered name of the run's container component
+
+    @property
+    def variant_label(self) -> str:
+        """The variant and, unless it is the default, the container: ``aurora``, ``hc@grid``."""
+        return f"{self.variant}{container_suffix(self.container_name)}"
 
     @property
     def container(self) -> str:
-        return f"{self.variant}-{self.task}"
+        """What the report and the figures call the run's container: ``hc-nav``, ``hc-nav@grid``."""
+        return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
 
     def tasks(self) -> list[str]:
         return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
@@ -64,12 +73,13 @@ def read_run(run_dir: Path) -> RunResult:
         task = config["components"]["task"]["name"]
         descriptor = config["components"]["descriptor"]["name"]
         seed = int(config["seed"])
-    except (KeyError, TypeError, ValueError) as error:
+        container = (config["components"].get("container") or {}).get("name", DEFAULT_CONTAINER)
+    except (KeyError, TypeError, ValueError, AttributeError) as error:
         raise ConfigError(f"{str(Path(run_dir) / rundir.CONFIG)!r} is not a run's configuration: "
                           f"missing {error}") from None
     return RunResult(Path(run_dir), task.rpartition(":")[2], _variant_of(descriptor), seed,
                      rundir.read_archive(run_dir), dict(config.get("options", {}).get("task", {})),
-                     tuple(rundir.read_metrics(run_dir)))
+                     tuple(rundir.read_metrics(run_dir)), container.rpartition(":")[2])
 
 
 def find_runs(path: Path) -> list[RunResult]:
@@ -85,7 +95,7 @@ def find_runs(path: Path) -> list[RunResult]:
         raise ConfigError(f"{str(path)!r} holds no run directories (none has {rundir.CONFIG} and {rundir.ARCHIVE})")
     runs = [read_run(run_dir) for run_dir in found]
     order = _sweep_order(path)
-    return sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.seed))
+    return sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
 
 
 def _sweep_order(path: Path) -> dict[str, int]:

@@ -1,11 +1,12 @@
-"""Sweeps: every (task, variant, seed) of a study, each an ``aurora run`` of its own.
+"""Sweeps: every (task, variant, container, seed) of a study, each an ``aurora run`` of its own.
 
 The layout of a sweep directory (docs/experiments.md):
 
-    sweep.json              what the sweep is: tasks, variants, seeds, the run options;
-                            a rerun may add tasks, variants or seeds, never change them
-    runs/<task>-<variant>-<seed>/   one run directory each (docs/run-directory.md)
-    logs/<task>-<variant>-<seed>.log   each run's terminal output, appended on resume
+    sweep.json              what the sweep is: tasks, variants, containers, seeds, the run
+                            options; a rerun may add to the first four, never change them
+    runs/<task>-<variant>[@<container>]-<seed>/   one run directory each (docs/run-directory.md);
+                            the container is named unless it is the default, unstructured
+    logs/<name>.log         each run's terminal output, appended on resume
     abandoned/              run directories stopped before their first checkpoint
     .lock, .stop            held while a sweep runs; its stop requests, read by every run
 
@@ -31,6 +32,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from aurora_core.assembly.config import ComponentNames
 from aurora_core.errors import ConfigError
 from aurora_core.runs import rundir
 
@@ -39,8 +41,17 @@ STOP_POLL_S = 0.5
 # The paper's variants, by the descriptor each runs; any other variant is taken as a
 # descriptor's registered name, so a third-party descriptor joins a sweep as it is.
 VARIANT_DESCRIPTORS = {"aurora": "ae", "mes": "mes", "hc": "hc"}
+# The container a run is not named after: AURORA's, and every sweep's before containers were an axis.
+DEFAULT_CONTAINER = ComponentNames().container
 # The options a sweep sets for each run itself.
-OWNED_OPTIONS = ("--task", "--descriptor", "--seed", "--out", "--resume")
+OWNED_OPTIONS = ("--task", "--descriptor", "--container", "--seed", "--out", "--resume")
+AXES = ("tasks", "variants", "containers", "seeds")
+
+
+def container_suffix(container: str) -> str:
+    """``@<container>`` for any container but the default, in run names and report labels."""
+    bare = container.rpartition(":")[2]
+    return "" if bare == DEFAULT_CONTAINER else f"@{bare}"
 
 
 @dataclass(frozen=True)
@@ -50,10 +61,12 @@ class SweepRun:
     task: str
     variant: str
     seed: int
+    container: str = DEFAULT_CONTAINER
 
     @property
     def name(self) -> str:
-        return f"{self.task.rpartition(':')[2]}-{self.variant.rpartition(':')[2]}-{self.seed}"
+        return (f"{self.task.rpartition(':')[2]}-{self.variant.rpartition(':')[2]}"
+                f"{container_suffix(self.container)}-{self.seed}")
 
     @property
     def descriptor(self) -> str:
@@ -61,35 +74,41 @@ class SweepRun:
 
     def arguments(self, run_options: Sequence[str]) -> list[str]:
         """The ``aurora run`` arguments of a fresh start, without ``--out``."""
-        return ["--task", self.task, "--descriptor", self.descriptor, "--seed", str(self.seed), *run_options]
+        return ["--task", self.task, "--descriptor", self.descriptor, "--container", self.container,
+                "--seed", str(self.seed), *run_options]
 
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """What a sweep runs: every task x variant x seed, each with the same run options."""
+    """What a sweep runs: every task x variant x container x seed, each with the same run options."""
 
     tasks: tuple[str, ...]
     variants: tuple[str, ...]
     seeds: tuple[int, ...]
     run_options: tuple[str, ...] = ()
+    containers: tuple[str, ...] = (DEFAULT_CONTAINER,)
 
     def __post_init__(self):
-        for field_name in ("tasks", "variants", "seeds"):
+        for field_name in AXES:
             values = getattr(self, field_name)
             if not values:
                 raise ConfigError(f"a sweep needs at least one of --{field_name}")
             if len(set(values)) != len(values):
                 raise ConfigError(f"--{field_name} lists a value twice: {', '.join(map(str, values))}")
+        names = [container_suffix(c) for c in self.containers]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"--containers names one container twice: {', '.join(self.containers)}")
         for option in self.run_options:
             if option.split("=", 1)[0] in OWNED_OPTIONS:
                 raise ConfigError(
-                    f"{option} cannot be given to a sweep: it sets {', '.join(OWNED_OPTIONS[:4])} "
-                    "of each run itself (use --tasks, --variants, --seeds and --out)"
+                    f"{option} cannot be given to a sweep: it sets {', '.join(OWNED_OPTIONS[:5])} "
+                    "of each run itself (use --tasks, --variants, --containers, --seeds and --out)"
                 )
 
     @property
     def runs(self) -> list[SweepRun]:
-        return [SweepRun(t, v, s) for t in self.tasks for v in self.variants for s in self.seeds]
+        return [SweepRun(t, v, s, c) for t in self.tasks for v in self.variants for c in self.containers
+                for s in self.seeds]
 
     def to_dict(self) -> dict:
         return {key: list(value) for key, value in asdict(self).items()}
@@ -123,7 +142,7 @@ def open_sweep(out: Path, spec: SweepSpec) -> None:
         )
         raise ConfigError(
             f"{str(out)!r} holds another sweep ({differences}); rerun it with its own options to "
-            "continue it (it may grow by tasks, variants or seeds), or choose a new --out"
+            "continue it (it may grow by tasks, variants, containers or seeds), or choose a new --out"
         )
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ConfigError(
@@ -146,10 +165,12 @@ def locked(out: Path) -> contextlib.AbstractContextManager[None]:
 
 
 def _grows(stored: dict, given: dict) -> bool:
-    """Whether ``given`` is ``stored`` with more tasks, variants or seeds and the same run
-    options: every run already made stays part of the sweep."""
+    """Whether ``given`` is ``stored`` with more tasks, variants, containers or seeds and
+    the same run options: every run already made stays part of the sweep. A sweep made
+    before containers were an axis ran the default one."""
+    stored = {"containers": [DEFAULT_CONTAINER], **stored}
     return stored.get("run_options") == given["run_options"] and all(
-        set(stored.get(key, ())) <= set(given[key]) for key in ("tasks", "variants", "seeds"))
+        set(stored.get(key, ())) <= set(given[key]) for key in AXES)
 
 
 def completed_iterations(run_dir: Path) -> int | None:

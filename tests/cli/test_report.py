@@ -11,7 +11,7 @@ from aurora_tasks.forw import ForwardTask
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
 
-from .conftest import aurora
+from .conftest import TINY_RUN, aurora
 
 GRIDS = {task.name: task for task in (NavigationTask(), ForwardTask(), HalfRollTask())}
 
@@ -96,3 +96,69 @@ def test_one_run_is_reported_in_every_task(tiny_sweep, tmp_path):
     assert {r["task"] for r in rows if not r["f_min"]} == {"roll", "nav", "forw"}
     assert {r["variant"] for r in rows} == {"aurora-roll"}
     assert is_png(tmp_path / "one" / "figure1-containers.png")
+
+
+# The grid takes no target size, so the tiny runs' is qualified by the container it is for.
+_AT = TINY_RUN.index("--target-size")
+TWO_CONTAINERS_RUN = [*TINY_RUN[:_AT], "-o", f"container.unstructured.target_size={TINY_RUN[_AT + 1]}",
+                      *TINY_RUN[_AT + 2:]]
+GRID_OVER_LATENT_CODES = ["-o", "container.grid.low=-2", "-o", "container.grid.high=2", "-o", "container.grid.cells=2"]
+
+
+@pytest.fixture(scope="module")
+def two_containers(tmp_path_factory):
+    out = tmp_path_factory.mktemp("containers") / "sweep"
+    result = aurora("sweep", "--out", str(out), "--tasks", "nav", "--variants", "aurora,hc", "--containers",
+                    "unstructured,grid", "--seeds", "1", "--jobs", "2", *TWO_CONTAINERS_RUN, *GRID_OVER_LATENT_CODES)
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = out.parent / "report"
+    result = aurora("report", str(out), "--out", str(report))
+    assert result.returncode == 0, result.stderr[-3000:]
+    return out, report
+
+
+@pytest.mark.slow
+def test_a_sweep_over_two_containers_names_each_run_and_label_after_its_container(two_containers):
+    from aurora_core.runs import rundir
+
+    out, report = two_containers
+    names = {"nav-aurora-0": "unstructured", "nav-aurora@grid-0": "grid", "nav-hc-0": "unstructured",
+             "nav-hc@grid-0": "grid"}
+    assert sorted(p.name for p in (out / "runs").iterdir()) == sorted(names)
+    for name, container in names.items():
+        config = rundir.read_config(out / "runs" / name)
+        assert config["components"]["container"]["name"] == container
+        if container == "grid":
+            assert "target_size" not in config["options"].get("container", {})
+    with open(report / "coverage.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert {r["variant"] for r in rows} == {"aurora-nav", "aurora-nav@grid", "hc-nav", "hc-nav@grid"}
+    assert {r["run_dir"] for r in rows if r["variant"] == "hc-nav@grid"} == {str(out / "runs" / "nav-hc@grid-0")}
+    summary = (report / "summary.md").read_text()
+    assert "| hc-nav@grid | 1 |" in summary and "| hc-nav | 1 |" in summary
+    # A grid over HC-nav holds one member per nav cell it covers.
+    archive = rundir.read_archive(out / "runs" / "nav-hc@grid-0")
+    total = next(int(r["coverage"]) for r in rows if r["variant"] == "hc-nav@grid" and r["task"] == "nav"
+                 and not r["f_min"])
+    assert total == len(archive["fitness"])
+
+
+@pytest.mark.slow
+def test_figure_2_draws_each_variant_and_container_as_its_own_line(two_containers, tmp_path):
+    from aurora_core.host.registry import load_registry
+    from aurora_core.studies import figures, report
+
+    out, _ = two_containers
+    runs = report.find_runs(out)
+    grids = report.task_grids(runs, load_registry())
+    legends = figures.coverage_figure(report.coverage_rows(runs, grids), grids, tmp_path / "figure2.png")
+    assert sorted(label.rpartition(" (")[0] for label in legends["nav"]) == [
+        "AURORA", "AURORA@grid", "HC-nav", "HC-nav@grid"]
+
+
+def test_a_target_size_for_a_container_without_size_control_stops_the_sweep_before_it_starts(tmp_path):
+    result = aurora("sweep", "--out", str(tmp_path / "s"), "--tasks", "nav", "--variants", "hc", "--containers",
+                    "grid", "--seeds", "1", "--sim", "mujoco", "--target-size", "50")
+    assert result.returncode == 2
+    assert "run nav-hc@grid-0: target_size 50" in " ".join(result.stderr.split())
+    assert "Traceback" not in result.stderr and not (tmp_path / "s").exists()

@@ -21,12 +21,33 @@ def test_every_task_variant_and_seed_is_one_run_with_the_variants_descriptor():
     assert [r.name for r in runs[:3]] == ["roll-aurora-0", "roll-aurora-1", "roll-hc-0"]
     assert len(runs) == 8
     assert runs[0].arguments(SPEC.run_options) == [
-        "--task", "roll", "--descriptor", "ae", "--seed", "0", "--sim", "mujoco"]
+        "--task", "roll", "--descriptor", "ae", "--container", "unstructured", "--seed", "0", "--sim", "mujoco"]
     assert sweep.SweepRun("nav", "pca", 2).descriptor == "pca"  # a third-party descriptor as it is
+
+
+def test_containers_combine_with_variants_and_only_a_non_default_one_is_named():
+    spec = sweep.SweepSpec(("nav",), ("aurora", "hc"), (0,), containers=("unstructured", "grid"))
+    assert [r.name for r in spec.runs] == ["nav-aurora-0", "nav-aurora@grid-0", "nav-hc-0", "nav-hc@grid-0"]
+    assert spec.runs[3].arguments(())[:6] == ["--task", "nav", "--descriptor", "hc", "--container", "grid"]
+    assert sweep.SweepRun("nav", "hc", 0, "my-plugin:grid").name == "nav-hc@grid-0"
+
+
+def test_a_sweep_made_before_containers_were_an_axis_continues_and_may_grow_by_one(tmp_path):
+    before = {"tasks": ["nav"], "variants": ["hc"], "seeds": [0], "run_options": ["--sim", "mujoco"]}
+    (tmp_path / "sweep.json").write_text(json.dumps(before))
+    sweep.open_sweep(tmp_path, sweep.SweepSpec(("nav",), ("hc",), (0,), ("--sim", "mujoco")))
+    grown = sweep.SweepSpec(("nav",), ("hc",), (0,), ("--sim", "mujoco"), ("unstructured", "grid"))
+    sweep.open_sweep(tmp_path, grown)
+    assert json.loads((tmp_path / "sweep.json").read_text())["containers"] == ["unstructured", "grid"]
+    with pytest.raises(ConfigError, match="holds another sweep"):
+        sweep.open_sweep(tmp_path, sweep.SweepSpec(("nav",), ("hc",), (0,), ("--sim", "mujoco"), ("grid",)))
 
 
 @pytest.mark.parametrize("values, says", [
     (dict(tasks=()), "at least one of --tasks"),
+    (dict(containers=()), "at least one of --containers"),
+    (dict(containers=("grid", "other:grid")), "names one container twice"),
+    (dict(run_options=("--container", "grid")), "--container cannot be given to a sweep"),
     (dict(seeds=(0, 0)), "--seeds lists a value twice"),
     (dict(run_options=("--seed", "3")), "--seed cannot be given to a sweep"),
     (dict(run_options=("--out=x",)), "--out=x cannot be given to a sweep"),
