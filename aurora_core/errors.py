@@ -22,6 +22,13 @@ class ContractError(AuroraError):
 class ComponentFailure(AuroraError):  # noqa: N818  (a public name plugins may catch)
     """A component raised while the run was going; the message names it and its plugin."""
 
+    @property
+    def resumable(self) -> bool:
+        """Whether resuming could get past it: a resource that failed or ran out (a full
+        disk, memory, a lost device), not a bug, which a resume would meet again."""
+        cause = self.__cause__
+        return isinstance(cause, (OSError, MemoryError)) or "RESOURCE_EXHAUSTED" in str(cause)
+
 
 def did_you_mean(given: str, choices: Iterable[str]) -> str:
     """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing."""

@@ -33,6 +33,7 @@ def plugin_listing(registry: Registry) -> dict[str, list[dict[str, Any]]]:
             "distribution": failure.provider.distribution,
             "version": failure.provider.version,
             "error": failure.error,
+            "partly": failure.partly,
         }
         for failure in registry.broken
     ]
@@ -62,7 +63,9 @@ def render_plugin_table(listing: dict[str, list[dict[str, Any]]]) -> None:
         for column in ("plugin", "provider", "version", "error"):
             broken.add_column(column)
         for row in listing["broken"]:
-            broken.add_row(row["plugin"], row["distribution"] or "-", row["version"] or "-", row["error"])
+            error = f"partly broken (its other components are listed above): {row['error']}" if row["partly"] \
+                else row["error"]
+            broken.add_row(row["plugin"], row["distribution"] or "-", row["version"] or "-", error)
         console.print(broken)
 
 

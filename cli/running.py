@@ -6,7 +6,7 @@ import signal
 import traceback
 from pathlib import Path
 
-from aurora_core.assembly import assemble, build_reporters
+from aurora_core.assembly import assemble, build_reporters, reporter_owners
 from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import ComponentFailure
 from aurora_core.host.registry import Registry
@@ -48,6 +48,7 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
         rundir.refuse_taken_run_directory(out)
     assembly = assemble(config, registry)
     reporters = build_reporters(config, registry)
+    owners = reporter_owners(config, registry)
     console = Console(stderr=True)
     for reason in assembly.skipped:
         console.print(f"[yellow]warning:[/yellow] not evaluated: {reason}", soft_wrap=True, highlight=False)
@@ -64,7 +65,8 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
     stop = StopOnSignal(console)
     try:
         with rundir.in_use(run_dir):
-            run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop)
+            run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop,
+                reporter_owners=owners)
     except KeyboardInterrupt:
         console.print(
             f"interrupted: the archive so far is saved in {run_dir}; continue with "
@@ -73,6 +75,8 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
         raise SystemExit(130) from None
     except ComponentFailure as failure:
         (run_dir / "error.log").write_text("".join(traceback.format_exception(failure.__cause__ or failure)))
-        console.print(f"[red]error:[/red] {failure} (traceback in {run_dir / 'error.log'}; "
-                      f"continue with `aurora run --resume {run_dir}`)", soft_wrap=True, highlight=False)
+        then = (f"; once it is fixed, continue with `aurora run --resume {run_dir}`" if failure.resumable
+                else "; a resume would meet it again until that code is fixed")
+        console.print(f"[red]error:[/red] {failure} (traceback in {run_dir / 'error.log'}{then})",
+                      soft_wrap=True, highlight=False)
         raise SystemExit(1) from None

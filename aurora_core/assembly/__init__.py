@@ -216,3 +216,9 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
 def build_reporters(config: RunConfig, registry: Registry) -> list[Any]:
     """The run's reporters, in the order named (``components.reporters``)."""
     return [build(entry, {}) for entry in chosen_entries(config, registry)["reporters"]]
+
+
+def reporter_owners(config: RunConfig, registry: Registry) -> list[str]:
+    """How errors name the run's reporters, in ``build_reporters``' order:
+    ``reporter 'tensorboard' from plugin 'reporters' (aurora-qd 0.3.0)``."""
+    return [entry.owner for entry in chosen_entries(config, registry)["reporters"]]

@@ -63,14 +63,16 @@ class ComponentEntry:
 
 @dataclass(frozen=True)
 class BrokenPlugin:
-    """A plugin that failed to import or to register, with the error it raised."""
+    """A plugin that failed to import or to register, with the error it raised.
+    ``partly``: its other hooks worked, and their components are installed."""
 
     provider: Provider
     error: str
     details: str
+    partly: bool = False
 
     def __str__(self) -> str:
-        return f"{self.provider}: {self.error}"
+        return f"{self.provider}{' (partly broken)' if self.partly else ''}: {self.error}"
 
 
 class ComponentRegistrar:
@@ -187,16 +189,19 @@ def load_registry(
     for name, plugin in plugins:
         candidates.append((Provider(name), lambda plugin=plugin: plugin))
 
+    misspelled: dict[str, str] = {}
     for provider, load in candidates:
         try:
             manager.register(load(), name=provider.plugin)
-            _check_pending(manager, provider.plugin)
         except Exception as error:
             if manager.has_plugin(provider.plugin):
                 manager.unregister(name=provider.plugin)
             registry.broken.append(BrokenPlugin(provider, *_describe_failure(error)))
             continue
         providers[provider.plugin] = provider
+        unknown = _unknown_hooks(manager, provider.plugin)
+        if unknown:
+            misspelled[provider.plugin] = unknown
 
     for kind in KINDS:
         hook = getattr(manager.hook, f"register_{kind.name}")
@@ -210,21 +215,21 @@ def load_registry(
                 continue
             for entry in registrar.added:
                 registry._add(entry)
+    for plugin, error in misspelled.items():
+        provider = providers[plugin]
+        registered = any(entry.provider == provider for entry in registry.entries())
+        registry.broken.append(BrokenPlugin(provider, error, error, partly=registered))
     return registry
 
 
-def _check_pending(manager: pluggy.PluginManager, plugin_name: str) -> None:
-    """Reject a plugin whose hook implementations name hooks that do not exist."""
-    try:
-        manager.check_pending()
-    except pluggy.PluginValidationError:
-        known = [f"register_{k.name}" for k in KINDS]
-        unknown = [
-            impl_name for impl_name in dir(manager.get_plugin(plugin_name))
-            if impl_name.startswith("register_") and impl_name not in known
-        ] or ["an unknown hook"]
-        raise pluggy.PluginValidationError(
-            manager.get_plugin(plugin_name),
-            f"implements {', '.join(f'{name}{did_you_mean(name, known)}' for name in unknown)}, "
-            f"which is not a hook; the hooks are {', '.join(known)}",
-        ) from None
+def _unknown_hooks(manager: pluggy.PluginManager, plugin_name: str) -> str:
+    """What is wrong with a plugin's hook implementations that name no hook (a misspelled
+    ``register_tasks``), or "" if there are none. pluggy's ``check_pending`` finds the same;
+    here the plugin's other hooks are kept."""
+    known = [f"register_{k.name}" for k in KINDS]
+    unknown = [caller.name for caller in manager.get_hookcallers(manager.get_plugin(plugin_name)) or []
+               if caller.spec is None]
+    if not unknown:
+        return ""
+    return (f"implements {', '.join(f'{name}{did_you_mean(name, known)}' for name in unknown)}, "
+            f"which is not a hook; the hooks are {', '.join(known)}")

@@ -109,11 +109,13 @@ def run(
     watchdog: Watchdog | None = None,
     resume: dict[str, Any] | None = None,
     stop_requested: Callable[[], bool] = lambda: False,
+    reporter_owners: Sequence[str] | None = None,
 ) -> Run:
     """Run to ``config.iterations``, reporting as it goes, from the start or from a
     loaded checkpoint (``resume``). ``stop_requested`` is asked after every chunk; True
     stops the run there as an interrupt. Reporters always get ``finish``, with
-    ``interrupted`` True when the run was stopped or failed."""
+    ``interrupted`` True when the run was stopped or failed. A reporter that raises is
+    named by ``reporter_owners`` (aurora_core.assembly.reporter_owners), else by its class."""
     engine = Engine(assembly.components, config.batch_size, chunk_length(config.log_every))
     current = Run(config, assembly, engine, run_dir)
     own_watchdog = watchdog is None
@@ -127,8 +129,13 @@ def run(
         with watchdog.waiting(what), blamed(f"the run failed during {what}, in {owner}", ComponentFailure):
             return jax.block_until_ready(function(*args))
 
-    def blame(reporter, what, method, *args):
-        prefix = f"reporter {type(reporter).__name__} ({type(reporter).__module__}) failed in {what}"
+    owners = list(reporter_owners) if reporter_owners is not None else [
+        f"reporter {type(r).__name__} ({type(r).__module__})" for r in reporters]
+
+    named = list(zip(owners, reporters, strict=True))
+
+    def blame(owner, what, method, *args):
+        prefix = f"{owner} failed in {what}"
         with blamed(prefix, ComponentFailure):
             method(*args)
 
@@ -141,8 +148,8 @@ def run(
         record = _record(current, current.pending, extra)
         current.pending = dict.fromkeys(COUNTS, 0)
         current.records.append(record)
-        for reporter in reporters:
-            blame(reporter, "report", reporter.report, record, current)
+        for owner, reporter in named:
+            blame(owner, "report", reporter.report, record, current)
         if current.iteration - checkpointed_at >= config.checkpoint_every:
             save_checkpoint()
 
@@ -154,16 +161,16 @@ def run(
             )
             current.pending.update(init_metrics)
             checkpointed_at = 0
-            for reporter in reporters:
-                blame(reporter, "start", reporter.start, current)
+            for owner, reporter in named:
+                blame(owner, "start", reporter.start, current)
             report({})
         else:
             template = engine.state_template()
             current.state = checkpoint.restore_state(template, resume["state"], checkpoint.checkpoint_path(run_dir))
             current.pending = {name: int(resume["pending"].get(name, 0)) for name in COUNTS}
             current.resumed_from = checkpointed_at = current.iteration
-            for reporter in reporters:
-                blame(reporter, "start", reporter.start, current)
+            for owner, reporter in named:
+                blame(owner, "start", reporter.start, current)
         for chunk in chunks(engine, current.current_state, config.iterations, config.log_every, wait):
             current.state = chunk.state
             for name, value in chunk.counts.items():

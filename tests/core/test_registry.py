@@ -108,12 +108,24 @@ def test_plugin_raising_while_registering_is_recorded_and_others_survive():
     assert "registration exploded" in registry.broken[0].error
 
 
-def test_hook_with_unknown_name_is_rejected_by_check_pending():
-    plugin = make_plugin(register_robot=lambda registry: None)
+def test_hook_with_unknown_name_is_reported_and_the_plugin_s_other_hooks_are_kept():
+    def register_selector(registry):
+        registry.add("kept", lambda: None, summary="the correct hook of a plugin with a typo")
+
+    plugin = make_plugin(register_robot=lambda registry: None, register_selectors=lambda registry: None,
+                         register_selector=register_selector)
     registry = load_registry([("typo", plugin), ("good", selector_plugin())], entry_point_group=None)
-    assert registry.names("selector") == ["toy"]
-    assert registry.broken[0].provider.plugin == "typo"
-    assert "register_robot" in registry.broken[0].error
+    assert registry.names("selector") == ["kept", "toy"]
+    [broken] = registry.broken
+    assert broken.provider.plugin == "typo" and broken.partly
+    assert "register_robot" in broken.error and "register_selectors (did you mean 'register_selector'?)" in broken.error
+    assert "(partly broken)" in str(broken)
+
+
+def test_a_plugin_with_only_unknown_hooks_is_broken_not_partly():
+    registry = load_registry([("typo", make_plugin(register_robot=lambda registry: None))], entry_point_group=None)
+    [broken] = registry.broken
+    assert not broken.partly and "register_robot" in broken.error
 
 
 def test_each_load_uses_a_fresh_plugin_manager():

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from aurora_core import hookimpl
-from aurora_core.assembly import assemble, build_reporters
+from aurora_core.assembly import assemble, build_reporters, reporter_owners
 from aurora_core.assembly.config import resolve_config
 from aurora_core.host.registry import load_registry
 from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, Population
@@ -131,8 +131,8 @@ def test_a_container_with_only_the_core_protocol_runs_through_the_engine(tmp_pat
     from aurora_core.testing import check_container
 
     check_container(GridContainer())
-    registry = load_registry([("grid-plugin", throwaway("container", "grid", GridContainer))])
-    config = resolve_config(None, MUJOCO_TINY, {"components": {"container": "grid", "descriptor": "hc",
+    registry = load_registry([("grid-plugin", throwaway("container", "toy-grid", GridContainer))])
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"container": "toy-grid", "descriptor": "hc",
                                                                "reporters": ("run-directory",)}})
     result = run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
     records = rundir.read_metrics(tmp_path)
@@ -200,8 +200,26 @@ def test_a_reporter_raising_is_named(tmp_path):
 
     registry = load_registry([("broken-plugin", throwaway("reporter", "broken", Broken))])
     config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("broken",)}})
-    with pytest.raises(ComponentFailure, match=r"reporter Broken \(.*test_runner\) failed in report: OSError: disk full"):
-        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
+    with pytest.raises(ComponentFailure, match=r"^reporter 'broken' from plugin 'broken-plugin' failed in report: "
+                                               r"OSError: disk full$") as raised:
+        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry),
+            reporter_owners=reporter_owners(config, registry))
+    assert raised.value.resumable  # a full disk is past once space is freed
+
+
+def test_only_a_failure_of_resources_is_resumable():
+    from aurora_core.errors import ComponentFailure, blamed
+
+    def failure(error):
+        with pytest.raises(ComponentFailure) as raised, blamed("x", ComponentFailure):
+            raise error
+        return raised.value
+
+    assert failure(OSError(28, "No space left on device")).resumable
+    assert failure(MemoryError()).resumable
+    assert failure(RuntimeError("RESOURCE_EXHAUSTED: out of memory allocating 2 GB")).resumable
+    assert not failure(KeyError("fitness")).resumable
+    assert not failure(TypeError("unsupported operand")).resumable
 
 
 def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tmp_path):

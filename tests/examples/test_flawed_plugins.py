@@ -109,3 +109,16 @@ def test_a_run_that_picks_neither_contested_task_evaluates_neither(flawed_plugin
     assert result.returncode == 0, result.stderr[-3000:]
     assert "task 'roll' is registered by" in result.stderr
     assert "coverage/roll" not in rundir.read_metrics(out)[-1]
+
+
+@pytest.mark.slow
+def test_a_misspelled_hook_leaves_the_plugin_s_correct_ones_installed(flawed_plugins):
+    listing = aurora("plugins", "list", "--json")
+    assert listing.returncode == 0, listing.stderr
+    data = json.loads(listing.stdout)
+    assert any((c["kind"], c["name"], c["plugin"]) == ("selector", "kept-uniform", "misspelled-hook")
+               for c in data["components"])
+    [broken] = [b for b in data["broken"] if b["plugin"] == "misspelled-hook"]
+    assert broken["partly"] and "register_tasks" in broken["error"] and DISTRIBUTION == broken["distribution"]
+    table = aurora("plugins", "list")
+    assert "partly broken" in " ".join(table.stdout.split())
