@@ -210,8 +210,9 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
     else:
         file_values = read_config_file(config) if config is not None else None
         for layer in (file_values or {}, flags):
-            sections = layer.get("options") or {}
-            check_qualified_options({k: v for k, v in sections.items() if isinstance(v, dict)}, registry)
+            sections = layer.get("options")
+            if isinstance(sections, dict):
+                check_qualified_options({k: v for k, v in sections.items() if isinstance(v, dict)}, registry)
         resolved = resolve_config(preset, file_values, flags)
     chosen_entries(resolved, registry)
     check_run_settings(resolved, registry)

@@ -23,7 +23,7 @@ class Components:
     alone when left empty). Frozen and hashable, so jitted code may close over it.
 
     Build it by hand, as in QDax's examples, or by name with
-    ``aurora_core.components(...)``, which also checks it.
+    ``aurora_core.build_components(...)``, which also checks it.
     """
 
     simulator: Simulator

@@ -1,4 +1,5 @@
-"""Every Python block of docs/python-api.md, docs/quickstart.md and the README runs, at tiny sizes.
+"""Every Python block of docs/python-api.md, docs/quickstart.md, the README and docs/plugins.md
+(but its protocol listings) runs, at tiny sizes.
 
 The blocks are the docs' own text; SHRINK turns their sizes down (fewer iterations, a
 smaller batch, 10-step episodes) and each of its replacements must still apply, so a
@@ -11,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-FILES = ("docs/python-api.md", "docs/quickstart.md", "README.md")
+FILES = ("docs/python-api.md", "docs/quickstart.md", "README.md", "docs/plugins.md")
 TINY = {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 2}}
 SHRINK = {
     "iterations=100": "iterations=4",
@@ -25,8 +26,9 @@ SHRINK = {
 
 
 def blocks(name):
+    """The file's Python blocks; a block that lists a protocol (tests/docs/test_protocol_docs.py) is not code to run."""
     text = (ROOT / name).read_text()
-    return re.findall(r"```python\n(.*?)```", text, re.DOTALL)
+    return [block for block in re.findall(r"```python\n(.*?)```", text, re.DOTALL) if "(Protocol)" not in block]
 
 
 def shrunk(code):
