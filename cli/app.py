@@ -290,6 +290,9 @@ def report(
     from aurora_core.studies.report import write_report
 
     try:
+        from aurora_core.runs import rundir
+
+        rundir.check_writable_destination(out)
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
             raise AuroraError(f"{str(out)!r} already exists and is not empty; choose a new --out "
                               "so that no earlier report is overwritten")

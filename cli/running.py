@@ -44,6 +44,8 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
 
     names = config.components
     out = Path(config.out) if config.out else rundir.default_run_dir(names.task, names.descriptor)
+    rundir.check_writable_destination(out, "--resume" if checkpoint is not None else "--out",
+                                      create_parents=not config.out)
     if checkpoint is None:
         rundir.refuse_taken_run_directory(out)
     assembly = assemble(config, registry)
@@ -74,9 +76,13 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
         )
         raise SystemExit(130) from None
     except ComponentFailure as failure:
-        (run_dir / "error.log").write_text("".join(traceback.format_exception(failure.__cause__ or failure)))
-        then = (f"; once it is fixed, continue with `aurora run --resume {run_dir}`" if failure.resumable
+        log = run_dir / "error.log"
+        try:
+            log.write_text("".join(traceback.format_exception(failure.__cause__ or failure)))
+            where = f"traceback in {log}"
+        except OSError as error:
+            where = f"no traceback: {log} could not be written either ({error.strerror})"
+        then = (f"; once its cause is gone, continue with `aurora run --resume {run_dir}`" if failure.resumable
                 else "; a resume would meet it again until that code is fixed")
-        console.print(f"[red]error:[/red] {failure} (traceback in {run_dir / 'error.log'}{then})",
-                      soft_wrap=True, highlight=False)
+        console.print(f"[red]error:[/red] {failure} ({where}{then})", soft_wrap=True, highlight=False)
         raise SystemExit(1) from None

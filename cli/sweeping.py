@@ -26,6 +26,9 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
 
     from aurora_cli.app import resolve_run_arguments
 
+    from aurora_core.runs import rundir
+
+    rundir.check_writable_destination(out)
     iterations = {}
     for run in spec.runs:
         try:

@@ -21,7 +21,6 @@ from aurora_core.errors import AuroraError, ConfigError, ContractError, did_you_
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
 from aurora_core.host.registry import ComponentEntry, Registry
-from aurora_core.records import DescriptorSpace
 
 
 def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
@@ -184,6 +183,8 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     descriptor = create(
         "descriptor", task=task, encoder=encoder, observation_shape=simulator.observation_shape,
     )
+    from aurora_core.records import DescriptorSpace  # imports jax, which resolving a configuration needs not
+
     check_run_settings(config, registry)
     container_context: dict[str, Any] = {"descriptor_space": DescriptorSpace(
         descriptor.dimension, bool(descriptor.standardised), getattr(descriptor, "grid", None))}

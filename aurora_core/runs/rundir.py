@@ -51,6 +51,31 @@ def refuse_taken_run_directory(path: Path) -> None:
         )
 
 
+def check_writable_destination(path: Path, what: str = "--out", create_parents: bool = False) -> None:
+    """ConfigError naming ``path`` unless it can be written, checked before anything is
+    created or compiled: an existing directory that this process may write in, or a
+    new one whose parent is such a directory. With ``create_parents`` (the default
+    runs/ folder) missing parents are made; otherwise a missing parent is an error, since
+    it is more often a mistyped mount point than a wish."""
+    path = Path(path)
+    if path.exists():
+        if not path.is_dir():
+            raise ConfigError(f"{what} {str(path)!r} is a file, not a directory; choose a directory")
+        target = path
+    else:
+        target = path.parent
+        while create_parents and not target.exists() and target != target.parent:
+            target = target.parent
+        if not target.exists():
+            raise ConfigError(f"{what} {str(path)!r} is in a directory that does not exist ({str(target)!r}); "
+                              "create it first, or check the path")
+        if not target.is_dir():
+            raise ConfigError(f"{what} {str(path)!r} is below {str(target)!r}, which is a file, not a directory")
+    if not os.access(target, os.W_OK | os.X_OK):
+        raise ConfigError(f"{what} {str(path)!r} cannot be written: {str(target)!r} is read-only or not yours "
+                          "to write in; choose another directory")
+
+
 def prepare_run_directory(path: Path) -> Path:
     """Create ``path`` for a new run; refuse one that already holds anything."""
     refuse_taken_run_directory(path)
@@ -82,13 +107,35 @@ def in_use(path: Path) -> contextlib.AbstractContextManager[None]:
 
 def replace_atomically(path: Path, write) -> None:
     """Write ``path`` through a temporary file and a rename: readers see the old file or
-    the new one, never half of one."""
+    the new one, never half of one. A write that fails (a full disk) removes the
+    temporary file and raises an OSError naming ``path``."""
     temporary = path.with_name(f".{path.name}.partial")
-    with open(temporary, "wb") as handle:
-        write(handle)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(temporary, path)
+    try:
+        with open(temporary, "wb") as handle:
+            write(handle)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temporary, path)
+    except OSError as error:
+        temporary.unlink(missing_ok=True)
+        raise OSError(error.errno, error.strerror or str(error), str(path)) from error
+
+
+def append_line(path: Path, line: str) -> None:
+    """Append one line; a write that fails (a full disk) leaves the file as it was, so
+    no half line joins the next one, and raises an OSError naming ``path``."""
+    descriptor = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        size = os.lseek(descriptor, 0, os.SEEK_END)
+        data = line.encode() + b"\n"
+        try:
+            while data:  # unbuffered, so that nothing is left to flush once it fails
+                data = data[os.write(descriptor, data):]
+        except OSError as error:
+            os.ftruncate(descriptor, size)
+            raise OSError(error.errno, error.strerror or str(error), str(path)) from error
+    finally:
+        os.close(descriptor)
 
 
 def write_config(run_dir: Path, config: dict[str, Any]) -> None:
@@ -96,9 +143,7 @@ def write_config(run_dir: Path, config: dict[str, Any]) -> None:
 
 
 def append_metrics(run_dir: Path, record: dict[str, Any]) -> None:
-    with open(run_dir / METRICS, "a") as handle:
-        handle.write(json.dumps(record) + "\n")
-        handle.flush()
+    append_line(run_dir / METRICS, json.dumps(record))
 
 
 def write_archive(run_dir: Path, arrays: Mapping[str, np.ndarray]) -> None:

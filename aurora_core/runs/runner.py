@@ -14,6 +14,7 @@ resumed from it continues exactly where it stopped (docs/resume.md).
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -141,15 +142,23 @@ def run(
 
     def save_checkpoint():
         nonlocal checkpointed_at
-        checkpoint.save(run_dir, current.current_state, current.pending, config.to_dict())
+        with blamed("the run failed writing its checkpoint", ComponentFailure):
+            checkpoint.save(run_dir, current.current_state, current.pending, config.to_dict())
         checkpointed_at = current.iteration
 
+    # A checkpoint may only hold an iteration whose records every reporter has written:
+    # a resumed run writes the records after it, never the ones before.
+    unreported = False
+
     def report(extra):
+        nonlocal unreported
         record = _record(current, current.pending, extra)
         current.pending = dict.fromkeys(COUNTS, 0)
         current.records.append(record)
+        unreported = True
         for owner, reporter in named:
             blame(owner, "report", reporter.report, record, current)
+        unreported = False
         if current.iteration - checkpointed_at >= config.checkpoint_every:
             save_checkpoint()
 
@@ -181,11 +190,23 @@ def run(
                 raise KeyboardInterrupt
         interrupted = False
     finally:
+        # While a failure is on its way out, a second one on the way (the same full
+        # disk) must not hide it.
+        failing = sys.exc_info()[1] is not None
+
+        def closing(function, *args):
+            try:
+                function(*args)
+            except Exception:
+                if not failing:
+                    raise
+
         if current.state is not None:
-            if checkpointed_at != current.iteration or not checkpoint.checkpoint_path(run_dir).exists():
-                save_checkpoint()
-            for reporter in reporters:
-                reporter.finish(current, interrupted)
+            if not unreported and (checkpointed_at != current.iteration
+                                   or not checkpoint.checkpoint_path(run_dir).exists()):
+                closing(save_checkpoint)
+            for owner, reporter in named:
+                closing(blame, owner, "finish", reporter.finish, current, interrupted)
         if own_watchdog:
             watchdog.close()
     return current

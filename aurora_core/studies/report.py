@@ -5,7 +5,7 @@ A run is found by its config.json and archive.npz. Its container is named
 ``<variant>-<task>`` after the descriptor it used and the task it optimised:
 ``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper), and, for any
 container component but the default unstructured one, ``@<container>``
-(``hc-nav@grid``: MAP-Elites over nav's hand-coded BD). Every policy is
+(``hc-<task>@grid``: MAP-Elites over the task's hand-coded BD). Every policy is
 scored by every installed task, so each container is projected into each task's grid
 from the archive alone, without simulating again.
 """
@@ -54,7 +54,7 @@ class RunResult:
 
     @property
     def container(self) -> str:
-        """What the report and the figures call the run's container: ``hc-nav``, ``hc-nav@grid``."""
+        """What the report and the figures call the run's container: ``hc-<task>``, ``hc-<task>@grid``."""
         return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
 
     def tasks(self) -> list[str]:

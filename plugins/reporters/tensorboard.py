@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,14 +34,30 @@ class TensorBoardReporter:
         if "encoder_loss" in record:
             self._pictures(run)
         # On disk before the runner's checkpoint, so a kill loses no step a resume skips.
-        self._writer.flush()
+        with self._naming_failures(run):
+            self._writer.flush()
 
     def finish(self, run: RunView, interrupted: bool) -> None:
         if self._writer is None:
             return
         if self._pictured_at != run.iteration:
             self._pictures(run)
-        self._writer.close()
+        with self._naming_failures(run):
+            self._writer.close()
+
+    @contextlib.contextmanager
+    def _naming_failures(self, run: RunView) -> Iterator[None]:
+        """A failed write (a full disk) as an OSError naming the event files' directory.
+        The writer is given up: its pending events cannot be written, and tensorboardX
+        would otherwise retry the close at exit and print a traceback."""
+        try:
+            yield
+        except OSError as error:
+            event_writer = getattr(getattr(self._writer, "file_writer", None), "event_writer", None)
+            if event_writer is not None:
+                event_writer._closed = True
+            self._writer = None
+            raise OSError(error.errno, error.strerror or str(error), str(run.run_dir / rundir.TENSORBOARD)) from error
 
     def _pictures(self, run: RunView) -> None:
         arrays = run.arrays()

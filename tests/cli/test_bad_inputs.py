@@ -120,3 +120,46 @@ def test_a_bad_report_exits_2_naming_it(files, source, out, says):
     assert result.exit_code == 2, result.output
     assert says.replace("{tmp}", str(files)) in " ".join(result.output.split()), result.output
     assert (files / "taken" / "coverage.csv").read_text() == "precious"
+
+
+@pytest.fixture
+def read_only(tmp_path):
+    """A read-only file system (a tmpfs mounted ro, as root), else a directory without
+    write permission (which root could write anyway)."""
+    import os
+    import subprocess
+
+    mount = tmp_path / "read-only"
+    mount.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m,ro", "tmpfs", str(mount)],
+                      capture_output=True).returncode == 0:
+        yield mount
+        subprocess.run(["umount", "-l", str(mount)], capture_output=True)
+        return
+    if os.geteuid() == 0:
+        pytest.skip("cannot mount here, and root writes in any directory")
+    mount.chmod(0o555)
+    yield mount
+    mount.chmod(0o755)
+
+
+@pytest.mark.parametrize("where, says", [
+    ("{tmp}/a-file/run", "is below '{tmp}/a-file', which is a file"),
+    ("{tmp}/a-file", "is a file, not a directory"),
+    ("{tmp}/missing/deeper/run", "is in a directory that does not exist ('{tmp}/missing/deeper')"),
+    ("{read_only}/run", "cannot be written: '{read_only}' is read-only or not yours"),
+], ids=["parent-is-a-file", "out-is-a-file", "parent-missing", "read-only"])
+@pytest.mark.parametrize("command", ["run", "sweep", "report"])
+def test_an_output_directory_that_cannot_be_written_exits_2_before_anything_starts(
+        files, read_only, where, says, command):
+    (files / "a-file").write_text("not a directory")
+    out = where.format(tmp=files, read_only=read_only)
+    before = sorted(p.name for p in files.iterdir())
+    args = {"run": ["run", "--sim", "mujoco", "--out", out],
+            "sweep": ["sweep", "--out", out, "--sim", "mujoco"],
+            "report": ["report", str(files), "--out", out]}[command]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2, result.output
+    assert says.format(tmp=files, read_only=read_only) in " ".join(result.output.split()), result.output
+    assert "Traceback" not in result.output
+    assert sorted(p.name for p in files.iterdir()) == before
