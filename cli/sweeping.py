@@ -25,7 +25,6 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
     from aurora_cli.app import resolve_run_arguments
-
     from aurora_core.runs import rundir
 
     rundir.check_writable_destination(out)
