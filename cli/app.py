@@ -296,9 +296,11 @@ def report(
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
             raise AuroraError(f"{str(out)!r} already exists and is not empty; choose a new --out "
                               "so that no earlier report is overwritten")
-        written = write_report(source, out, _load_registry())
+        written, left_out = write_report(source, out, _load_registry())
     except AuroraError as error:
         fail(str(error))
+    for entry in left_out:
+        typer.echo(f"not reported: {entry}", err=True)
     for path in written:
         typer.echo(f"wrote {path}")
 

@@ -18,6 +18,7 @@ import json
 import os
 import time
 from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -103,6 +104,53 @@ def in_use(path: Path) -> contextlib.AbstractContextManager[None]:
     the first's files."""
     return held_alone(Path(path) / LOCK, f"run directory {str(path)!r} is in use by another aurora "
                                          "process; wait for it to end or stop it first")
+
+
+def held_by_another_process(run_dir: Path) -> bool:
+    """Whether a run (or a resume) is going in ``run_dir`` now: its lock is held. Asked
+    without creating anything, so a reader may ask about any directory."""
+    import fcntl
+
+    lock = Path(run_dir) / LOCK
+    try:
+        handle = open(lock, "rb")
+    except OSError:
+        return False
+    with handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(handle, fcntl.LOCK_UN)
+        return False
+
+
+@dataclass(frozen=True)
+class RunProgress:
+    """How far a run directory is: the iterations it was asked for, the iteration of its
+    last complete record, and whether a process is running it now."""
+
+    iterations: int
+    recorded: int
+    running: bool
+
+    @property
+    def finished(self) -> bool:
+        return not self.running and self.recorded >= self.iterations
+
+    def __str__(self) -> str:
+        state = "running" if self.running else "finished" if self.finished else "stopped"
+        return f"{state}, at iteration {self.recorded} of {self.iterations}"
+
+
+def progress(run_dir: Path) -> RunProgress:
+    """The run's progress from its config.json, metrics.jsonl and lock."""
+    records = read_metrics(run_dir)
+    try:
+        iterations = int(read_config(run_dir)["iterations"])
+    except (KeyError, TypeError, ValueError):
+        iterations = records[-1]["iteration"] if records else 0
+    return RunProgress(iterations, int(records[-1]["iteration"]) if records else 0, held_by_another_process(run_dir))
 
 
 def replace_atomically(path: Path, write) -> None:

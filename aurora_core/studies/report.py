@@ -82,20 +82,48 @@ def read_run(run_dir: Path) -> RunResult:
                      tuple(rundir.read_metrics(run_dir)), container.rpartition(":")[2])
 
 
-def find_runs(path: Path) -> list[RunResult]:
-    """The run at ``path``, or every run below it (a sweep directory), in a stable order."""
+@dataclass(frozen=True)
+class LeftOut:
+    """A run directory the report did not read: still running, or stopped before its end."""
+
+    run_dir: Path
+    progress: rundir.RunProgress
+
+    def __str__(self) -> str:
+        return f"{self.run_dir}: {self.progress}"
+
+
+def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
+    """The runs at ``path`` (a run directory, or every one below it, in a stable order),
+    read, and the ones left unread. Below a directory, only finished runs are read: a
+    running one's files are still changing, and a stopped one has another budget than
+    its sweep. A run directory given alone is read unless it is running."""
     path = Path(path)
     if not path.is_dir():
         raise ConfigError(f"{str(path)!r} is not a directory; give a run directory or a sweep directory")
     if (path / rundir.CONFIG).exists():
-        return [read_run(path)]
+        progress = rundir.progress(path)
+        if progress.running:
+            raise ConfigError(f"{str(path)!r} is {progress}; report it once it ends, or stop it first")
+        return [read_run(path)], []
     found = sorted(p.parent for p in path.rglob(rundir.ARCHIVE)
                    if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts)
-    if not found:
-        raise ConfigError(f"{str(path)!r} holds no run directories (none has {rundir.CONFIG} and {rundir.ARCHIVE})")
-    runs = [read_run(run_dir) for run_dir in found]
+    left_out = [LeftOut(run_dir, progress) for run_dir in found
+                if not (progress := rundir.progress(run_dir)).finished]
+    unread = {entry.run_dir for entry in left_out}
+    runs = [read_run(run_dir) for run_dir in found if run_dir not in unread]
+    if not runs:
+        detail = f"; not finished: {'; '.join(map(str, left_out))}" if left_out else ""
+        raise ConfigError(f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and "
+                          f"{rundir.ARCHIVE}){detail}")
     order = _sweep_order(path)
-    return sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
+    runs = sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
+    return runs, left_out
+
+
+def find_runs(path: Path) -> list[RunResult]:
+    """The runs ``survey`` reads at ``path``."""
+    return survey(path)[0]
 
 
 def _sweep_order(path: Path) -> dict[str, int]:
@@ -189,11 +217,19 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def write_report(source: Path, out: Path, registry) -> list[Path]:
-    """coverage.csv, the three figures and summary.md for the runs at ``source``, in ``out``."""
+def left_out_markdown(left_out: list[LeftOut]) -> str:
+    if not left_out:
+        return ""
+    lines = ["## Runs not reported", "", "Not finished when the report was made, so none of their numbers is above:", ""]
+    return "\n".join([*lines, *(f"- `{entry.run_dir}`: {entry.progress}" for entry in left_out), ""]) + "\n"
+
+
+def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
+    """coverage.csv, the three figures and summary.md for the finished runs at
+    ``source``, in ``out``; and the runs left out (running or stopped)."""
     from aurora_core.studies import claims, figures
 
-    runs = find_runs(source)
+    runs, left_out = survey(source)
     grids = task_grids(runs, registry)
     rows = coverage_rows(runs, grids)
     out.mkdir(parents=True, exist_ok=True)
@@ -203,6 +239,6 @@ def write_report(source: Path, out: Path, registry) -> list[Path]:
     figures.containers_figure(runs, grids, written[1])
     figures.coverage_figure(rows, grids, written[2])
     figures.budget_figure(runs, written[3])
-    summary = summary_markdown(rows) + "\n" + claims.verdict_markdown(runs)
+    summary = summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + left_out_markdown(left_out)
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
-    return written
+    return written, left_out

@@ -162,3 +162,45 @@ def test_a_target_size_for_a_container_without_size_control_stops_the_sweep_befo
     assert result.returncode == 2
     assert "run nav-hc@grid-0: target_size 50" in " ".join(result.stderr.split())
     assert "Traceback" not in result.stderr and not (tmp_path / "s").exists()
+
+
+@pytest.mark.slow
+def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_running_one(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from aurora_core.runs import rundir
+
+    out = tmp_path / "sweep"
+    longer = [("1500" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
+    sweep = ["sweep", "--out", str(out), "--tasks", "nav", "--variants", "hc", *longer]
+    first = aurora(*sweep, "--seeds", "1")
+    assert first.returncode == 0, first.stderr[-3000:]
+    process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *sweep, "--seeds", "2"],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    running = out / "runs" / "nav-hc-1"
+    try:
+        deadline = time.monotonic() + 300
+        while not (rundir.read_metrics(running) if running.exists() else []) or not rundir.held_by_another_process(running):
+            assert process.poll() is None, process.stderr.read()[-3000:] if process.stderr else ""
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+        result = aurora("report", str(out), "--out", str(tmp_path / "report"))
+        still_running = process.poll() is None
+    finally:
+        process.send_signal(signal.SIGTERM)
+        process.communicate(timeout=120)
+    assert still_running, "the second run ended before the report was made; the test proves nothing"
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "Traceback" not in result.stderr
+    assert f"not reported: {running}: running, at iteration" in " ".join(result.stderr.split())
+    with open(tmp_path / "report" / "coverage.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert {r["run_dir"] for r in rows} == {str(out / "runs" / "nav-hc-0")}
+    summary = (tmp_path / "report" / "summary.md").read_text()
+    assert "## Runs not reported" in summary and f"`{running}`: running, at iteration" in summary
+    # Stopped now: named as stopped, and still not read.
+    after = aurora("report", str(out), "--out", str(tmp_path / "after"))
+    assert after.returncode == 0 and f"{running}: stopped, at iteration" in " ".join(after.stderr.split())
