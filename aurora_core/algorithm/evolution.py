@@ -27,6 +27,8 @@ from aurora_core.records import Population
 COUNTS = ("added", "replaced", "invalid")
 # A task's declared summaries are logged as summary/<task>/<name>.
 SUMMARY_PREFIX = "summary/"
+# The record's measures of wall-clock time: they differ between two runs of one seed.
+WALL_CLOCK_KEYS = ("elapsed_s", "evals_per_s", "encoder_update_s")
 # Who a failure inside a step is blamed on: every component, or the encoder alone.
 ALL_COMPONENTS, ENCODER = "components", "encoder"
 
@@ -111,8 +113,10 @@ def chunks(engine: Engine, state: RunState, iterations: int, log_every: int,
         iteration = int(state.iteration)
         extra: dict[str, Any] = {}
         if iteration in schedule:
+            update_started = time.monotonic()
             state, extra = call(f"encoder training at iteration {iteration}", ENCODER,
                                 engine.update_encoder, state, iteration == first_update)
+            extra = {**extra, "encoder_update_s": round(time.monotonic() - update_started, 3)}
         counts = {name: int(np.asarray(values).sum()) for name, values in step_metrics.items()}
         due = iteration % log_every == 0 or bool(extra) or iteration == iterations
         yield Chunk(state, counts, extra, due)

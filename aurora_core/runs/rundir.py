@@ -112,11 +112,9 @@ def held_by_another_process(run_dir: Path) -> bool:
     import fcntl
 
     lock = Path(run_dir) / LOCK
-    try:
-        handle = open(lock, "rb")
-    except OSError:
+    if not lock.exists():
         return False
-    with handle:
+    with open(lock, "rb") as handle:
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

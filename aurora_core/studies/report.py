@@ -220,7 +220,8 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
 def left_out_markdown(left_out: list[LeftOut]) -> str:
     if not left_out:
         return ""
-    lines = ["## Runs not reported", "", "Not finished when the report was made, so none of their numbers is above:", ""]
+    lines = ["## Runs not reported", "",
+             "Not finished when the report was made, so none of their numbers is above:", ""]
     return "\n".join([*lines, *(f"- `{entry.run_dir}`: {entry.progress}" for entry in left_out), ""]) + "\n"
 
 

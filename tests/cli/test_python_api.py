@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import aurora_core as aurora
+from aurora_core.algorithm.evolution import WALL_CLOCK_KEYS
 
 
 @pytest.mark.slow
@@ -17,6 +18,6 @@ def test_evolve_gives_the_archive_of_the_cli_array_by_array(tiny_sweep):
     assert set(ours.population) == set(theirs.population)
     for name, values in theirs.population.items():
         np.testing.assert_array_equal(ours.population[name], values, err_msg=name)
-    timeless = [{k: v for k, v in r.items() if k not in ("elapsed_s", "evals_per_s")} for r in ours.records]
-    assert timeless == [{k: v for k, v in r.items() if k not in ("elapsed_s", "evals_per_s")}
+    timeless = [{k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in ours.records]
+    assert timeless == [{k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS}
                         for r in theirs.records]

@@ -13,6 +13,7 @@ import pytest
 from aurora_core.runs import rundir
 
 from .conftest import aurora
+from aurora_core.algorithm.evolution import WALL_CLOCK_KEYS
 
 TINY = ["--sim", "mujoco", "--descriptor", "ae", "--iterations", "24", "--batch-size", "8",
         "--target-size", "20", "--checkpoint-every", "2", "-o", "sim.episode_steps=10",
@@ -86,8 +87,8 @@ def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted
         np.testing.assert_array_equal(whole[name], resumed[name], err_msg=name)
     assert logged_iterations(out) == logged_iterations(uninterrupted) == [0] + list(range(2, 25, 2))
     for a, b in zip(rundir.read_metrics(uninterrupted), rundir.read_metrics(out)):
-        assert {k: v for k, v in a.items() if k not in ("elapsed_s", "evals_per_s")} == \
-               {k: v for k, v in b.items() if k not in ("elapsed_s", "evals_per_s")}
+        assert {k: v for k, v in a.items() if k not in WALL_CLOCK_KEYS} == \
+               {k: v for k, v in b.items() if k not in WALL_CLOCK_KEYS}
 
 
 @pytest.mark.slow

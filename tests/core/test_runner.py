@@ -41,6 +41,7 @@ def test_run_directory_holds_the_contract(tiny_ae_run):
                   "replaced", "invalid"):
         assert field in records[-1], field
     assert "encoder_loss" in records[2] and "encoder_loss" not in records[1]
+    assert records[2]["encoder_update_s"] > 0 and "encoder_update_s" not in records[1]
     assert records[2]["archive_size_before_update"] > 0
     assert records[0]["evaluations"] == 2 * 8 and records[0]["added"] > 0
     assert records[-1]["evaluations"] == 2 * 8 + 20 * 8
