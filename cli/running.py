@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import signal
 import traceback
 from pathlib import Path
@@ -12,6 +13,7 @@ from aurora_core.errors import ComponentFailure
 from aurora_core.host.registry import Registry
 from aurora_core.runs import compilation_cache, rundir
 from aurora_core.runs.runner import run
+from aurora_core.studies.sweep import PARENT_PID_VARIABLE
 
 
 class StopOnSignal:
@@ -24,6 +26,9 @@ class StopOnSignal:
         self.console, self.requested = console, False
         for number in (signal.SIGTERM, signal.SIGINT):
             signal.signal(number, self._handle)
+        # A run a sweep started also stops so when that process dies (aurora_core.studies.sweep).
+        parent = os.environ.get(PARENT_PID_VARIABLE, "")
+        self.parent = int(parent) if parent.isdigit() else None
 
     def _handle(self, signum, frame):
         if self.requested:
@@ -32,6 +37,10 @@ class StopOnSignal:
         self.console.print("stopping after the current iterations (again to stop at once)")
 
     def __call__(self) -> bool:
+        if not self.requested and self.parent is not None and os.getppid() != self.parent:
+            self.requested = True
+            self.console.print(f"stopping after the current iterations: the sweep process {self.parent} "
+                               "that started this run is gone")
         return self.requested
 
 

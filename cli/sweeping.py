@@ -64,7 +64,7 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
             TextColumn("{task.percentage:>3.0f}% of iterations"), TimeElapsedColumn(),
             TextColumn("eta"), TimeRemainingColumn(), console=console,
         )
-        done, failed, ended, reached = [], [], set(), dict(started_at)
+        done, failed, lost, ended, reached = [], [], [], set(), dict(started_at)
         # Ray's driver installs handlers of its own; the sweep's stop must win.
         previous = {number: signal.signal(number, signal.default_int_handler)
                     for number in (signal.SIGINT, signal.SIGTERM)}
@@ -85,13 +85,27 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
                         if launch not in ended:
                             reached[launch] = min(sweep.latest_iteration(launch.run_dir), launch.iterations)
                     if item:
-                        launch, code = item
+                        launch, outcome = item
                         ended.add(launch)
-                        if code is not None:
-                            (done if code == 0 else failed).append((launch, code))
+                        if isinstance(outcome, sweep.Lost):
+                            lost.append(launch)
+                            where = f" on node {outcome.node}" if outcome.node else ""
+                            progress.console.print(
+                                f"[yellow]lost:[/yellow] run {launch.run.name}{where} ({outcome.reason}); "
+                                "the other runs go on, and the same command continues it from its "
+                                "last checkpoint", soft_wrap=True, highlight=False)
+                        elif outcome == 0:
+                            done.append(launch)
+                        elif outcome is not None:
+                            failed.append(launch)
+                            progress.console.print(
+                                f"[red]failed:[/red] run {launch.run.name} exited with {outcome}: "
+                                f"{_last_error(launch.log)} (its output: {launch.log}); it is not retried",
+                                soft_wrap=True, highlight=False)
                     progress.update(
                         bar, completed=sum(reached[launch] - started_at[launch] for launch in launches),
-                        runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else ""),
+                        runs=f"{len(done)}/{len(launches)} runs" + (f", {len(failed)} failed" if failed else "")
+                        + (f", {len(lost)} lost" if lost else ""),
                     )
                 except KeyboardInterrupt:
                     if sweep.request_stop(out) == 1:
@@ -101,18 +115,32 @@ def sweep_from_terminal(spec: sweep.SweepSpec, out: Path, registry: Registry, ex
         for number, handler in previous.items():
             signal.signal(number, handler)
         executor.close()
-    for launch, code in failed:
-        console.print(f"[red]failed:[/red] run {launch.run.name} exited with {code}; its output is in "
-                      f"{launch.log}", soft_wrap=True, highlight=False)
-    unfinished = len(launches) - len(done) - len(failed)
+    for launch in failed:
+        console.print(f"[red]failed:[/red] run {launch.run.name}; its output is in {launch.log}",
+                      soft_wrap=True, highlight=False)
+    unfinished = len(launches) - len(done) - len(failed) - len(lost)
     if unfinished:
         console.print(f"stopped with {unfinished} runs unfinished; run the same command again to continue",
                       highlight=False)
         raise SystemExit(130)
-    if failed:
+    if lost:
+        console.print(f"{len(lost)} run(s) lost with their worker ({', '.join(launch.run.name for launch in lost)}); "
+                      "run the same command again to continue them from their last checkpoints",
+                      soft_wrap=True, highlight=False)
+    if failed or lost:
         raise SystemExit(1)
     console.print(f"done: {len(spec.runs)} runs in {out / sweep.RUNS}; `aurora report {out}` draws the "
                   "figures", highlight=False, soft_wrap=True)
+
+
+def _last_error(log: Path) -> str:
+    """The run's own one-line error (``error: ...``) from its log, or what the log ends with."""
+    try:
+        lines = [line.strip() for line in log.read_text(errors="replace").splitlines() if line.strip()]
+    except OSError:
+        return "its log cannot be read"
+    errors = [line for line in lines if line.startswith("error:")]
+    return (errors or lines or ["its log is empty"])[-1]
 
 
 def _executor(name: str, jobs: int, address: str | None, cpus_per_run: float):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 import shutil
 import signal
 import subprocess
@@ -251,19 +252,38 @@ def _stop_requests(marker: Path) -> int:
         return 0
 
 
+@dataclass(frozen=True)
+class Lost:
+    """A run whose process went with the machine or worker that ran it (not a failure of
+    the run's own code): the same sweep command continues it from its last checkpoint."""
+
+    reason: str
+    node: str | None = None
+
+
+# What a launch ended with: an exit code, None when stopped on request, or Lost.
+Outcome = int | None | Lost
+NODE_LINE = "[aurora sweep] on node "
+# Set for each run to the pid of the process that started it: a run whose parent is
+# gone (a killed sweep worker) stops at the end of its current chunk, with a checkpoint,
+# instead of writing its directory unseen (cli/running.py).
+PARENT_PID_VARIABLE = "AURORA_SWEEP_PARENT_PID"
+
+
 def run_process(command: Sequence[str], log: Path, stop_marker: Path) -> int | None:
     """A run's command (the front end's run command and the run's arguments) in a new
     process, its output appended to ``log``: its exit code, or None when a stop was
     requested (``request_stop``). Each request becomes a
     SIGTERM to the run, which handles them as on a terminal. The run gets a session of
-    its own, so that a Ctrl-C reaches the sweep alone."""
+    its own, so that a Ctrl-C reaches the sweep alone, and ends with the process that
+    started it."""
     if _stop_requests(stop_marker):
         return None
     log.parent.mkdir(parents=True, exist_ok=True)
     with open(log, "ab") as output:
         process = subprocess.Popen(
-            list(command),
-            stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+            list(command), stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            start_new_session=True, env={**os.environ, PARENT_PID_VARIABLE: str(os.getpid())},
         )
         signalled = 0
         try:
@@ -289,7 +309,7 @@ class LocalExecutor:
             raise ConfigError(f"--jobs must be at least 1, got {jobs}")
         self.run_command, self.jobs = tuple(run_command), jobs
 
-    def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
+    def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, Outcome]]:
         """Each launch with its exit code as it ends (None: stopped before it finished)."""
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
             futures = {pool.submit(run_process, (*self.run_command, *launch.arguments), launch.log,
@@ -325,9 +345,11 @@ class RayExecutor:
             where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
             raise ConfigError(f"cannot connect to {where}: {str(error).splitlines()[0]}") from None
         self.run_command = tuple(run_command)
-        self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_process)
+        # No retries by Ray: a run lost with its worker is the sweep's to continue, from
+        # its checkpoint, when the same command runs again.
+        self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_on_ray_node)
 
-    def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, int | None]]:
+    def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, Outcome]]:
         ray = self._ray
         pending = {self._remote.remote([*self.run_command, *launch.arguments], launch.log, launch.stop_marker): launch
                    for launch in launches}
@@ -336,13 +358,37 @@ class RayExecutor:
             for reference in done:
                 launch = pending.pop(reference)
                 try:
-                    code = ray.get(reference)
-                except self._ray_error:
-                    code = 1  # the task itself failed: its worker died or could not start
-                yield launch, code
+                    outcome: Outcome = ray.get(reference)
+                except self._ray_error as error:
+                    # The task itself failed: its worker or its node died, or it could not start.
+                    reason = (str(error).strip().splitlines() or [type(error).__name__])[0]
+                    outcome = Lost(f"{type(error).__name__}: {reason}", last_node(launch.log))
+                yield launch, outcome
 
     def close(self) -> None:
         self._ray.shutdown()
+
+
+def run_on_ray_node(command: Sequence[str], log: Path, stop_marker: Path) -> int | None:
+    """``run_process`` on a Ray worker, first naming the node and the worker's process in
+    the run's log, so that a run lost with its worker can be traced to where it ran."""
+    import ray
+
+    context = ray.get_runtime_context()
+    log.parent.mkdir(parents=True, exist_ok=True)
+    with open(log, "a") as output:
+        output.write(f"{NODE_LINE}{context.get_node_id()} ({ray.util.get_node_ip_address()}), "
+                     f"worker pid {os.getpid()}\n")
+    return run_process(command, log, stop_marker)
+
+
+def last_node(log: Path) -> str | None:
+    """The node the run's log says it last ran on, as ``run_on_ray_node`` wrote it."""
+    try:
+        lines = [line for line in log.read_text(errors="replace").splitlines() if line.startswith(NODE_LINE)]
+    except OSError:
+        return None
+    return lines[-1][len(NODE_LINE):].partition(", worker pid")[0] if lines else None
 
 
 def _check_reachable(address: str) -> None:

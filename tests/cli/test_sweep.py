@@ -2,11 +2,14 @@
 continues where it stopped, and the Ray executor gives the same archives."""
 
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -84,25 +87,40 @@ def free_port():
         return probe.getsockname()[1]
 
 
+def stop_cluster(temporary, environment):
+    """Stop this test's Ray processes only (``ray stop`` would stop every Ray process on the
+    machine): those whose command line names its own temporary directory."""
+    for signal_name in ("TERM", "KILL"):
+        subprocess.run(["pkill", f"-{signal_name}", "-f", str(temporary)], capture_output=True, env=environment)
+        time.sleep(2)
+
+
 @pytest.fixture(scope="module")
-def ray_cluster():
-    """A one-node Ray cluster on loopback, started the way a lab starts its head node."""
+def ray_cluster(tmp_path_factory):
+    """A Ray cluster on loopback, started the way a lab starts one: a head node and one
+    worker node, with a temporary directory of its own."""
     pytest.importorskip("ray")
     ray_command = os.path.join(os.path.dirname(sys.executable), "ray")
     port = free_port()
+    # A short path: Ray's socket names must fit in 107 bytes.
+    temporary = Path(tempfile.mkdtemp(prefix="ray-", dir="/tmp"))
     # Token authentication guards clusters reachable from a network; this one listens on
     # loopback only, inside the test.
     environment = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    common = ["--node-ip-address", "127.0.0.1", "--disable-usage-stats", "--temp-dir", str(temporary)]
     started = subprocess.run(
-        [ray_command, "start", "--head", "--port", str(port), "--node-ip-address", "127.0.0.1",
-         "--num-cpus", "2", "--include-dashboard=false", "--disable-usage-stats"],
-        capture_output=True, text=True, timeout=180, env=environment,
+        [ray_command, "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false",
+         *common], capture_output=True, text=True, timeout=180, env=environment,
     )
     assert started.returncode == 0, started.stderr[-3000:]
     try:
+        worker = subprocess.run([ray_command, "start", "--address", f"127.0.0.1:{port}", "--num-cpus", "1",
+                                 *common], capture_output=True, text=True, timeout=180, env=environment)
+        assert worker.returncode == 0, worker.stderr[-3000:]
         yield f"127.0.0.1:{port}", environment
     finally:
-        subprocess.run([ray_command, "stop", "--force"], capture_output=True, timeout=180, env=environment)
+        stop_cluster(temporary, environment)
+        shutil.rmtree(temporary, ignore_errors=True)
 
 
 @pytest.mark.slow
@@ -115,3 +133,42 @@ def test_the_ray_executor_gives_the_same_archives_as_the_local_one(tiny_sweep, r
     assert "2 to run (ray)" in result.stderr
     for name in ("roll-aurora-0", "roll-hc-0"):
         assert_same_archive(tiny_sweep / "runs" / name, out / "runs" / name)
+
+
+@pytest.mark.slow
+def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_command_ends_it(
+        tiny_sweep, ray_cluster, tmp_path):
+    address, environment = ray_cluster
+    out = tmp_path / "lost"
+    longer = [("60" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
+    command = [sys.executable, "-m", "aurora_cli.app", "sweep", "--out", str(out), "--tasks", "roll,nav",
+               "--variants", "hc", "--seeds", "1", "--executor", "ray", "--address", address, *longer]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment)
+    victim = out / "runs" / "roll-hc-0"
+    deadline = time.monotonic() + 300
+    while sweep.latest_iteration(victim) < 10 if victim.exists() else True:
+        assert process.poll() is None, process.stderr.read()[-3000:] if process.stderr else ""
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    log = (out / "logs" / "roll-hc-0.log").read_text()
+    node, worker_pid = log.split(sweep.NODE_LINE)[-1].split(", worker pid ")
+    os.kill(int(worker_pid), signal.SIGKILL)
+    stderr = process.communicate(timeout=300)[1]
+    said = " ".join(stderr.split())
+    assert process.returncode == 1, stderr[-3000:]
+    assert f"lost: run roll-hc-0 on node {node.split()[0]}" in said, said[-2000:]
+    assert "run the same command again to continue them" in said and "Traceback" not in stderr
+    assert sweep.completed_iterations(out / "runs" / "nav-hc-0") == 60  # the other run went on
+    stopped_at = sweep.completed_iterations(victim)
+    assert stopped_at is not None and stopped_at < 60  # it stopped with its worker, with a checkpoint
+
+    again = aurora(*command[3:], env=environment)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "1 finished already, 1 to run" in " ".join(again.stderr.split())
+    undisturbed = tmp_path / "undisturbed"
+    local = aurora("sweep", "--out", str(undisturbed), "--tasks", "roll,nav", "--variants", "hc", "--seeds", "1",
+                   "--jobs", "2", *longer)
+    assert local.returncode == 0, local.stderr[-3000:]
+    for name in ("roll-hc-0", "nav-hc-0"):
+        assert_same_archive(out / "runs" / name, undisturbed / "runs" / name)
+

@@ -122,3 +122,31 @@ def test_a_misspelled_hook_leaves_the_plugin_s_correct_ones_installed(flawed_plu
     assert broken["partly"] and "register_tasks" in broken["error"] and DISTRIBUTION == broken["distribution"]
     table = aurora("plugins", "list")
     assert "partly broken" in " ".join(table.stdout.split())
+
+
+@pytest.mark.slow
+def test_a_component_failing_mid_run_is_one_line_with_its_traceback_in_error_log_and_no_resume_hint(
+        flawed_plugins, tmp_path):
+    out = tmp_path / "run"
+    result = aurora("run", *TINY, "--iterations", "12", "--task", "nav", "--encoder", "crashing", "--out", str(out))
+    assert result.returncode == 1, result.stderr[-3000:]
+    assert "Traceback" not in result.stderr + result.stdout
+    [line] = [line for line in result.stderr.splitlines() if "error" in line.lower()]
+    assert "encoder 'crashing' from plugin 'crashing-encoder' (aurora-flawed-plugins" in line, line
+    assert "KeyError" in line and "a resume would meet it again" in line and "--resume" not in line, line
+    assert "KeyError: \"a bug in the encoder's training\"" in (out / "error.log").read_text()
+    assert rundir.read_metrics(out)[-1]["iteration"] == 5  # what ran before it is kept
+
+
+@pytest.mark.slow
+def test_a_sweep_reports_a_run_failing_in_its_own_code_at_once_and_does_not_retry_it(flawed_plugins, tmp_path):
+    out = tmp_path / "sweep"
+    result = subprocess.run([sys.executable, "-m", "aurora_cli.app", "sweep", "--out", str(out), "--tasks", "nav",
+                             "--variants", "aurora", "--seeds", "2", *TINY, "--iterations", "12",
+                             "--encoder", "crashing"], capture_output=True, text=True, timeout=600)
+    said = " ".join(result.stderr.split())
+    assert result.returncode == 1, result.stderr[-3000:]
+    assert said.count("failed: run nav-aurora-0 exited with 1: error: ") == 1, said
+    assert "KeyError" in said and "it is not retried" in said
+    for seed in (0, 1):
+        assert (out / "logs" / f"nav-aurora-{seed}.log").read_text().count("resuming") == 0
