@@ -1,6 +1,7 @@
 """`aurora sweep` end to end: every run finished, a rerun skips them, a stopped sweep
 continues where it stopped, and the Ray executor gives the same archives."""
 
+import contextlib
 import os
 import shutil
 import signal
@@ -87,12 +88,34 @@ def free_port():
         return probe.getsockname()[1]
 
 
-def stop_cluster(temporary, environment):
-    """Stop this test's Ray processes only (``ray stop`` would stop every Ray process on the
-    machine): those whose command line names its own temporary directory."""
-    for signal_name in ("TERM", "KILL"):
-        subprocess.run(["pkill", f"-{signal_name}", "-f", str(temporary)], capture_output=True, env=environment)
-        time.sleep(2)
+CLUSTER_MARK = "AURORA_TEST_RAY_CLUSTER"
+
+
+def cluster_processes(mark):
+    """The pids whose environment carries this cluster's mark: every process its
+    ``ray start`` commands started, whatever Ray renamed them to."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if f"{CLUSTER_MARK}={mark}".encode() in (entry / "environ").read_bytes().split(b"\0"):
+                    found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
+def stop_cluster(mark):
+    """Stop this test's Ray processes only: ``ray stop`` would stop every Ray process on
+    the machine, a lab's own cluster included."""
+    for number in (signal.SIGTERM, signal.SIGKILL):
+        for pid in cluster_processes(mark):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, number)
+        deadline = time.monotonic() + 10
+        while cluster_processes(mark) and time.monotonic() < deadline:
+            time.sleep(0.2)
+    assert cluster_processes(mark) == [], "the test's Ray processes outlived SIGKILL"
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +129,8 @@ def ray_cluster(tmp_path_factory):
     temporary = Path(tempfile.mkdtemp(prefix="ray-", dir="/tmp"))
     # Token authentication guards clusters reachable from a network; this one listens on
     # loopback only, inside the test.
-    environment = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    mark = temporary.name
+    environment = {**os.environ, "RAY_AUTH_MODE": "disabled", CLUSTER_MARK: mark}
     common = ["--node-ip-address", "127.0.0.1", "--disable-usage-stats", "--temp-dir", str(temporary)]
     started = subprocess.run(
         [ray_command, "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false",
@@ -119,7 +143,7 @@ def ray_cluster(tmp_path_factory):
         assert worker.returncode == 0, worker.stderr[-3000:]
         yield f"127.0.0.1:{port}", environment
     finally:
-        stop_cluster(temporary, environment)
+        stop_cluster(mark)
         shutil.rmtree(temporary, ignore_errors=True)
 
 
