@@ -40,7 +40,7 @@ class StopOnSignal:
         if not self.requested and self.parent is not None and os.getppid() != self.parent:
             self.requested = True
             self.console.print(f"stopping after the current iterations: the sweep process {self.parent} "
-                               "that started this run is gone")
+                               "that started this run is gone", soft_wrap=True, highlight=False)
         return self.requested
 
 

@@ -17,6 +17,21 @@ from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
 
+# Fixtures that compile a full-size rollout or run the engine end to end: pyproject.toml's
+# `slow` marker, applied to every test that uses one (directly or through another), so that
+# `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
+SLOW_FIXTURES = {
+    "batched_mlp_rollout", "random_policy_rollout", "tiny_ae_run", "tiny_sweep", "uninterrupted_run",
+    "scripted_rollouts", "upside_down_rollout", "page", "two_containers",
+}
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if SLOW_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.slow)
+
+
 @pytest.fixture(scope="session", autouse=True)
 def compilation_cache(tmp_path_factory):
     """The suite's ``aurora run`` subprocesses cache compiled programs here, not in the

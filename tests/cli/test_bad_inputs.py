@@ -30,6 +30,11 @@ CASES = [
     (["--task", "nope"], "unknown task 'nope'; installed tasks: forw,"),
     (["--sim", "bullet"], "unknown simulator 'bullet'"),
     (["--descriptor", "aee"], "unknown descriptor 'aee' (did you mean 'ae'?)"),
+    (["--controller", "mpl"], "unknown controller 'mpl' (did you mean 'mlp'?)"),
+    (["--encoder", "conv"], "unknown encoder 'conv'"),
+    (["--container", "gird"], "unknown container 'gird' (did you mean 'grid'?)"),
+    (["--selector", "uniformm"], "unknown selector 'uniformm' (did you mean 'uniform'?)"),
+    (["--variation", "gaussian"], "unknown variation 'gaussian'"),
     (["--reporters", "run-directory,tensorbord"], "unknown reporter 'tensorbord' (did you mean 'tensorboard'?)"),
     (["-o", "encoder.latent_dimm=7"], "unknown option encoder.latent_dimm (did you mean 'latent_dim'?)"),
     (["-o", "encoder.max_epochs=many"], "option encoder.max_epochs of encoder 'conv-ae'"),
@@ -60,6 +65,8 @@ def test_a_bad_input_exits_2_naming_it_and_writes_nothing(files, args, says):
     result = runner.invoke(app, ["run", *args, "--out", str(out)])
     assert result.exit_code == 2, result.output
     assert says in " ".join(result.output.split()), result.output
+    if "Invalid value" not in says:  # Typer's own usage errors are its boxed panel
+        assert len(result.output.strip().splitlines()) == 1, result.output
     assert "Traceback" not in result.output
     assert not out.exists()
     assert sorted(p.name for p in files.iterdir()) == before
@@ -110,7 +117,7 @@ def test_a_sweep_directory_of_another_sweep_or_of_anything_else_is_left_alone(tm
 
 @pytest.mark.parametrize("source, out, says", [
     ("absent", "report", "'{tmp}/absent' is not a directory"),
-    ("plain", "report", "holds no run directories"),
+    ("plain", "report", "holds no finished run directories"),
     ("plain", "taken", "'{tmp}/taken' already exists and is not empty"),
 ])
 def test_a_bad_report_exits_2_naming_it(files, source, out, says):
@@ -161,5 +168,6 @@ def test_an_output_directory_that_cannot_be_written_exits_2_before_anything_star
     result = runner.invoke(app, args)
     assert result.exit_code == 2, result.output
     assert says.format(tmp=files, read_only=read_only) in " ".join(result.output.split()), result.output
+    assert len(result.output.strip().splitlines()) == 1, result.output
     assert "Traceback" not in result.output
     assert sorted(p.name for p in files.iterdir()) == before

@@ -119,6 +119,10 @@ def tree_digest(directory):
     (["--task", "nav"], "--task 'nav' contradicts the resumed run's task 'roll'"),
     (["-o", "encoder.max_epochs=9"], "-o encoder.max_epochs=9 contradicts"),
     (["--config", "x.toml"], "give either --resume or --config"),
+    (["--batch-size", "16"], "--batch-size 16 contradicts the resumed run's batch_size 8"),
+    (["--preset", "paper"], "--preset 'paper' contradicts the resumed run's preset 'quick'"),
+    (["--out", "elsewhere"], "--out 'elsewhere' is not the resumed run's directory"),
+    (["--container", "grid"], "--container 'grid' contradicts the resumed run's container 'unstructured'"),
 ])
 def test_a_resume_that_contradicts_the_run_is_refused_and_touches_nothing(uninterrupted, flags, says):
     before = tree_digest(uninterrupted)

@@ -3,6 +3,7 @@ its errors."""
 
 import base64
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -56,12 +57,25 @@ def test_a_simulator_that_cannot_render_says_to_pick_another(tmp_path):
     assert not (tmp_path / "p.html").exists()
 
 
-@pytest.mark.slow
-def test_show_renders_a_genotype_file_to_html(page):
+def scene_of(page):
     encoded = re.search(r'atob\("([A-Za-z0-9+/=]+)"\)', page.read_text()).group(1)
-    scene = json.loads(zlib.decompress(base64.b64decode(encoded)))
+    return json.loads(zlib.decompress(base64.b64decode(encoded)))
+
+
+@pytest.mark.slow
+def test_show_renders_a_run_directory_s_policy_to_html(page):
+    scene = scene_of(page)
     assert "front_right_tibia" in scene["link_names"]
     assert len(scene["states"]["x"]) == 150  # one frame per control step
+
+
+@pytest.mark.slow
+def test_show_renders_a_genotype_file_to_the_same_episode(page, genotype_file, tmp_path):
+    """The .npy holds the run's genotypes (the same seed), so its policy 2 is the run's."""
+    out = tmp_path / "from-npy.html"
+    result = runner.invoke(app, ["show", str(genotype_file), "--index", "2", "--sim", "brax", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert scene_of(out)["states"] == scene_of(page)["states"]
 
 
 @pytest.mark.slow
@@ -86,10 +100,21 @@ def network_off(command):
     return [*command, "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=http://0.0.0.0:9"]
 
 
+def require_browser():
+    """Skip without Chromium, except in CI (``CI`` set), where .ci/run installs it: there a
+    missing browser is a failure, not a test quietly left out."""
+    if browser() is not None:
+        return
+    if os.environ.get("CI"):
+        pytest.fail("CI is set but no Chromium is installed; .ci/run installs it (apt-get install chromium)")
+    pytest.skip("no Chromium installed (Debian: apt-get install chromium; .ci/run installs it)")
+
+
 @pytest.mark.slow
-@pytest.mark.skipif(browser() is None, reason="no Chromium installed (Debian: apt-get install chromium; .ci/run installs it)")
 def test_the_page_shows_the_robot_in_a_browser_with_the_network_off(page, tmp_path):
     from matplotlib.image import imread
+
+    require_browser()
 
     shot = tmp_path / "shot.png"
     command = network_off([
@@ -129,3 +154,43 @@ def test_show_best_needs_a_run_directory(genotype_file, tmp_path):
 def test_show_rejects_what_is_not_a_run(tmp_path):
     result = runner.invoke(app, ["show", str(tmp_path), "--out", str(tmp_path / "z.html")])
     assert result.exit_code == 2 and "not a run directory" in result.output
+
+
+def one_error_line(result):
+    """The whole output is one line, ``error: ...``, and the exit code 2."""
+    assert result.exit_code == 2, result.output
+    lines = result.output.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.output
+    return lines[0]
+
+
+@pytest.fixture
+def sources(tmp_path):
+    """A run of 3 policies, a run whose archive is empty, a genotype file of the wrong
+    width, and a file that is neither."""
+    run = mujoco_run(tmp_path)
+    with np.load(run / "archive.npz") as data:
+        arrays = dict(data)
+    np.savez(run / "archive.npz", **arrays, **{"task_fitness/nav": np.array([0.1, 0.3, 0.2], np.float32)})
+    empty = tmp_path / "empty-run"
+    shutil.copytree(run, empty)
+    np.savez(empty / "archive.npz", genotype=np.zeros((0, 308), np.float32), fitness=np.zeros(0, np.float32))
+    np.save(tmp_path / "wide.npy", np.zeros((2, 10), np.float32))
+    (tmp_path / "notes.txt").write_text("not a policy")
+    return tmp_path, run, empty
+
+
+@pytest.mark.parametrize("args, says", [
+    (["{run}", "--index", "1", "--best"], "error: give either --index or --best, not both"),
+    (["{run}", "--best", "--task", "nope"], "error: unknown task 'nope' for --best; tasks in this archive: nav"),
+    (["{tmp}/notes.txt"], "is neither a run directory nor a genotype .npy file"),
+    (["{empty}"], "holds no policies"),
+    (["{tmp}/wide.npy"], "the genotype has shape (10,), but controller 'mlp' takes (308,)"),
+], ids=["index-and-best", "best-unknown-task", "neither-run-nor-npy", "empty-archive", "wrong-width"])
+def test_a_show_source_it_cannot_play_is_one_line_and_writes_nothing(sources, args, says):
+    tmp, run, empty = sources
+    out = tmp / "page.html"
+    args = [a.format(tmp=tmp, run=run, empty=empty) for a in args]
+    line = one_error_line(runner.invoke(app, ["show", *args, "--sim", "brax", "--out", str(out)]))
+    assert says in line, line
+    assert not out.exists()

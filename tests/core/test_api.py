@@ -49,6 +49,7 @@ def hand_result():
     return result, records
 
 
+@pytest.mark.slow
 def test_hand_built_and_named_components_give_the_same_archive(hand_result):
     named = aurora.evolve(by_name(), **SETTINGS)
     result, _ = hand_result

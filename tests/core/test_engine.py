@@ -1,3 +1,4 @@
+import pytest
 """The engine's maths on tiny runs: determinism and standardisation."""
 
 import numpy as np
@@ -72,12 +73,14 @@ def jax_tree_take(tree, count):
     return jax.tree.map(lambda x: x[:count], tree)
 
 
+@pytest.mark.slow
 def test_hand_coded_descriptors_reach_the_container_unstandardised(registry, tmp_path):
     report = tiny_run(registry, tmp_path / "hc", components={"descriptor": "hc"})
     archive = rundir.read_archive(report.run_dir)
     np.testing.assert_array_equal(archive["descriptor"], archive["task_bd/roll"])
 
 
+@pytest.mark.slow
 def test_replications_run_each_seed_as_its_own_run(registry):
     """Two seeds vmapped in one program, through a chunk, an encoder update and another
     chunk, end where each seed's own run ends."""

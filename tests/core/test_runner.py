@@ -128,6 +128,7 @@ MUJOCO_TINY = {
 }
 
 
+@pytest.mark.slow
 def test_a_container_with_only_the_core_protocol_runs_through_the_engine(tmp_path):
     from aurora_core.testing import check_container
 
@@ -144,6 +145,7 @@ def test_a_container_with_only_the_core_protocol_runs_through_the_engine(tmp_pat
     assert rundir.read_config(tmp_path)["target_size_resolved"] is None
 
 
+@pytest.mark.slow
 def test_a_third_party_reporter_registered_through_the_hook_gets_every_record(tmp_path):
     recorder = RecordingReporter()
     registry = load_registry([("recorder-plugin", throwaway("reporter", "recorder", lambda: recorder))])
@@ -156,6 +158,7 @@ def test_a_third_party_reporter_registered_through_the_hook_gets_every_record(tm
     assert [p.name for p in tmp_path.iterdir()] == ["checkpoint.msgpack"]
 
 
+@pytest.mark.slow
 def test_reporters_finish_when_the_run_is_interrupted(tmp_path):
     class Interrupting(RecordingReporter):
         def report(self, record, run):
@@ -174,6 +177,7 @@ def test_reporters_finish_when_the_run_is_interrupted(tmp_path):
     assert len(rundir.read_archive(tmp_path)["fitness"]) > 0  # the run directory saved on finish
 
 
+@pytest.mark.slow
 def test_a_component_raising_mid_run_is_named_with_its_plugin(tmp_path):
     from aurora_core.errors import ComponentFailure
     from aurora_plugins.encoders.conv_ae import ConvAutoEncoder
@@ -192,6 +196,7 @@ def test_a_component_raising_mid_run_is_named_with_its_plugin(tmp_path):
     assert rundir.read_metrics(tmp_path)[-1]["iteration"] == 5  # what ran before it is kept
 
 
+@pytest.mark.slow
 def test_a_reporter_raising_is_named(tmp_path):
     from aurora_core.errors import ComponentFailure
 
@@ -223,6 +228,7 @@ def test_only_a_failure_of_resources_is_resumable():
     assert not failure(TypeError("unsupported operand")).resumable
 
 
+@pytest.mark.slow
 def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tmp_path):
     from aurora_core.runs import checkpoint
 
@@ -252,6 +258,7 @@ def half_rolls_by_hand(yaw_roll, fitness, threshold, cells_per_axis=50):
     return count, len(cells)
 
 
+@pytest.mark.slow
 def test_a_tasks_summaries_are_logged_at_every_record(registry, tmp_path):
     from tests.conftest import TINY, tiny_run
 

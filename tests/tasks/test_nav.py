@@ -30,10 +30,10 @@ def test_navigation_evaluates_final_position_and_heading(make_rollout):
     assert float(fitness[0]) == pytest.approx(-jnp.pi / 2, abs=1e-5)
 
 
-def test_navigation_grid_is_50_by_50():
+def test_navigation_grid_is_50_by_50_cells_of_5_cm_over_plus_minus_1_25_m():
     task = NavigationTask()
     assert task.grid_shape == (50, 50)
-    assert task.descriptor_low == (-task.extent, -task.extent)
+    assert task.descriptor_low == (-1.25, -1.25) and task.descriptor_high == (1.25, 1.25)
 
 
 def test_passes_the_conformance_kit(short_rollout):

@@ -29,8 +29,8 @@ def test_tripod_gait_walks_forward_with_duty_factor_near_half(scripted_rollouts)
     assert bool(rollout.valid[0])
 
 
-def test_feet_do_not_sink_into_the_floor(scripted_rollouts):
-    # The lowest torso height while walking stays near the standing height.
+def test_the_torso_stays_near_its_standing_height_while_walking(scripted_rollouts):
+    # The feet's own heights are not in the record; the torso is what a sinking foot would pull down.
     height = np.asarray(scripted_rollouts["tripod"].extras["torso_position"][0, :, 2])
     assert height.min() > 0.09
 

@@ -1,0 +1,19 @@
+"""The `slow` marker means what pyproject.toml says: every test that uses a fixture which
+compiles a full-size rollout or runs the engine is marked, so `-m "not slow"` skips it."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_not_slow_leaves_out_every_test_of_a_slow_fixture():
+    listed = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", "not slow",
+                             "-p", "no:cacheprovider"], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert listed.returncode == 0, listed.stdout[-3000:] + listed.stderr[-3000:]
+    kept = [line for line in listed.stdout.splitlines() if "::" in line]
+    assert kept, listed.stdout[-2000:]
+    for known in ("test_checkpoint.py::test_a_run_ends_with_a_checkpoint_of_its_exact_state",
+                  "test_physics.py::test_record_shapes", "test_rollout.py::test_batch_128_rollout_in_scan"):
+        assert not any(known in line for line in kept), known
