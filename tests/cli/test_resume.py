@@ -161,3 +161,22 @@ def test_a_run_directory_in_use_by_another_process_is_refused(uninterrupted):
     assert result.returncode == 2, result.stderr[-2000:]
     assert "is in use by another aurora process" in " ".join(result.stderr.split())
     assert hashlib.sha256((uninterrupted / "archive.npz").read_bytes()).hexdigest() == before
+
+
+def test_a_run_directory_on_a_read_only_file_system_is_refused_before_anything_compiles(uninterrupted, tmp_path):
+    import shutil
+
+    mount = tmp_path / "read-only"
+    mount.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(mount)], capture_output=True).returncode:
+        pytest.skip("cannot mount a tmpfs here (it needs root)")
+    try:
+        shutil.copytree(uninterrupted, mount / "run")
+        subprocess.run(["mount", "-o", "remount,ro", str(mount)], check=True, capture_output=True)
+        result = aurora("run", "--resume", str(mount / "run"), "--iterations", "30")
+        assert result.returncode == 2, result.stderr[-2000:]
+        said = " ".join(result.stderr.split())
+        assert f"--resume '{mount / 'run'}' cannot be written" in said and "Traceback" not in result.stderr
+        assert "resuming" not in said  # refused before the run started
+    finally:
+        subprocess.run(["umount", "-l", str(mount)], capture_output=True)
