@@ -92,7 +92,9 @@ def component_details(registry: Registry, kind_name: str, name: str) -> dict[str
         ],
         "accepts_other_options": open_ended,
         "supplied_by_the_run": list(kind.context),
-        "run_settings": list(kind.run_settings),
+        # Only the settings this factory takes: a grid container has no target size.
+        "run_settings": [setting for setting in kind.run_settings
+                         if open_ended or any(spec.name == setting for spec in specs)],
         "options_section": f"[options.{kind.key}]",
     }
 
