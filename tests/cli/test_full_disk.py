@@ -5,6 +5,7 @@ uninterrupted run. On a real small file system: a tmpfs the test mounts (as root
 import errno
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -59,7 +60,12 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
         assert process.poll() is None, process.communicate()[1][-3000:]
         assert time.monotonic() < deadline
         time.sleep(0.02)
-    fill(small_disk)
+    # Held still while the disk fills, so that the run cannot end first on a busy machine.
+    os.kill(process.pid, signal.SIGSTOP)
+    try:
+        fill(small_disk)
+    finally:
+        os.kill(process.pid, signal.SIGCONT)
     stdout, stderr = process.communicate(timeout=300)
     assert process.returncode == 1, stderr[-3000:]
     assert "Traceback" not in stdout + stderr
