@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -19,6 +20,8 @@ class TensorBoardReporter:
 
     _writer: Any = field(default=None, init=False)
     _pictured_at: int | None = field(default=None, init=False)
+    _failure: OSError | None = field(default=None, init=False)  # of the writer's own thread
+    _previous_hook: Any = field(default=None, init=False)
 
     def start(self, run: RunView) -> None:
         from tensorboardX import SummaryWriter
@@ -26,8 +29,35 @@ class TensorBoardReporter:
         # A resumed run purges the steps past its checkpoint that the stopped run wrote.
         purge_step = None if run.resumed_from is None else run.resumed_from + 1
         self._writer = SummaryWriter(str(run.run_dir / rundir.TENSORBOARD), purge_step=purge_step)
+        self._catch_writer_thread_failures()
+
+    def _catch_writer_thread_failures(self) -> None:
+        """tensorboardX writes events from a thread of its own, where a full disk would
+        print a traceback; the failure is kept instead and raised, naming the event files'
+        directory, at the next record."""
+        self._previous_hook = threading.excepthook
+
+        def hook(args):
+            if not type(args.thread).__module__.startswith("tensorboardX"):
+                self._previous_hook(args)
+                return
+            if self._failure is None and isinstance(args.exc_value, OSError):
+                self._failure = args.exc_value
+            # No thread drains the queue any more: later events are dropped, and one the
+            # run is waiting to put is let in, so that nothing blocks on it.
+            event_writer = getattr(getattr(self._writer, "file_writer", None), "event_writer", None)
+            if event_writer is not None:
+                event_writer._closed = True
+                with contextlib.suppress(Exception):
+                    while True:
+                        event_writer._event_queue.get_nowait()
+
+        threading.excepthook = hook
 
     def report(self, record: dict[str, Any], run: RunView) -> None:
+        if self._failure is not None:
+            with self._naming_failures(run):
+                raise self._failure
         for name, value in record.items():
             if name != "iteration" and isinstance(value, (int, float)) and not isinstance(value, bool):
                 self._writer.add_scalar(name, value, record["iteration"])
@@ -43,7 +73,12 @@ class TensorBoardReporter:
         if self._pictured_at != run.iteration:
             self._pictures(run)
         with self._naming_failures(run):
+            if self._failure is not None:
+                raise self._failure
             self._writer.close()
+        # Closed cleanly, its thread is gone; after a failure the hook stays, for a thread
+        # that may still fail on its way out.
+        threading.excepthook = self._previous_hook
 
     @contextlib.contextmanager
     def _naming_failures(self, run: RunView) -> Iterator[None]:

@@ -68,7 +68,7 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
         os.kill(process.pid, signal.SIGCONT)
     stdout, stderr = process.communicate(timeout=300)
     assert process.returncode == 1, stderr[-3000:]
-    assert "Traceback" not in stdout + stderr
+    assert "Traceback" not in stdout + stderr, stderr[-4000:]
     errors = [line for line in stderr.splitlines() if "error" in line.lower()]
     assert len(errors) == 1, stderr
     assert "No space left on device" in errors[0] and str(run_dir) in errors[0], errors[0]
