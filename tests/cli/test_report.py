@@ -174,7 +174,7 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     from aurora_core.runs import rundir
 
     out = tmp_path / "sweep"
-    longer = [("1500" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
+    longer = [("1000" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
     sweep = ["sweep", "--out", str(out), "--tasks", "nav", "--variants", "hc", *longer]
     first = aurora(*sweep, "--seeds", "1")
     assert first.returncode == 0, first.stderr[-3000:]
