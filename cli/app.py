@@ -332,6 +332,21 @@ def show(
     typer.echo(f"wrote {out}")
 
 
+def reflowed(text: str) -> str:
+    """A docstring as paragraphs: its line breaks, kept as they are by Typer's help, joined,
+    so that the terminal wraps each paragraph at its own width."""
+    import inspect
+
+    paragraphs = inspect.cleandoc(text).split("\n\n")
+    return "\n\n".join(" ".join(paragraph.split()) for paragraph in paragraphs)
+
+
+for _typer_app in (app, plugins_app):
+    for _command in _typer_app.registered_commands:
+        if _command.help is None and _command.callback is not None and _command.callback.__doc__:
+            _command.help = reflowed(_command.callback.__doc__)
+
+
 def main() -> None:
     """Console-script entry point."""
     app()

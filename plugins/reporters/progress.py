@@ -5,28 +5,50 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from aurora_core.protocols import RunView
+from aurora_core.protocols import RunView, SizeControlled
+
+
+# The paper's names of the built-in descriptors; any other is shown by its registered name.
+VARIANT_TITLES = {"ae": "AURORA", "mes": "MeS"}
+
+
+def run_label(components: Any) -> str:
+    """What runs, as the paper and the report name it, and in which container:
+    ``AURORA · unstructured``, ``HC-nav · grid``, ``MeS · unstructured``."""
+    descriptor, task, container = (str(name).rpartition(":")[2] for name in
+                                   (components.descriptor, components.task, components.container))
+    variant = f"HC-{task}" if descriptor == "hc" else VARIANT_TITLES.get(descriptor, descriptor)
+    return f"{variant} · {container}"
 
 
 @dataclass
 class ProgressReporter:
-    """The iteration, ETA, archive size, l (for a size-controlled container) and the
-    latest encoder loss; then the run's time, size and coverage."""
+    """What runs and in which container, the iteration, ETA, archive size, l (for a
+    size-controlled container) and the latest encoder loss (for a run with an encoder);
+    then the run's time, size and coverage."""
 
     _progress: Any = field(default=None, init=False)
     _bar: Any = field(default=None, init=False)
     _loss: str = field(default="-", init=False)
 
+    def columns(self, run: RunView) -> tuple[Any, ...]:
+        from rich.markup import escape
+        from rich.progress import BarColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+        state = "archive {task.fields[size]}"
+        if isinstance(run.components.container, SizeControlled):
+            state += "  l {task.fields[l]}"
+        if run.components.encoder is not None:
+            state += "  loss {task.fields[loss]}"
+        return (TextColumn(f"[bold]{escape(run_label(run.config.components))}[/bold] "
+                           "{task.completed}/{task.total} it"), BarColumn(),
+                TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(), TextColumn(state))
+
     def start(self, run: RunView) -> None:
         from rich.console import Console
-        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+        from rich.progress import Progress
 
-        columns = (
-            TextColumn("[bold]AURORA[/bold] {task.completed}/{task.total} it"), BarColumn(),
-            TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(),
-            TextColumn("archive {task.fields[size]}  l {task.fields[l]}  loss {task.fields[loss]}"),
-        )
-        self._progress = Progress(*columns, console=Console(stderr=True))
+        self._progress = Progress(*self.columns(run), console=Console(stderr=True))
         self._progress.start()
         self._bar = self._progress.add_task("run", total=run.config.iterations, completed=run.iteration,
                                             size=0, l="-", loss="-")

@@ -168,3 +168,17 @@ def test_run_hides_xla_log_lines_before_jax_starts_unless_asked_for():
     chatty = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
                             env={**env, "TF_CPP_MIN_LOG_LEVEL": "0", "AURORA_XLA_LOGS": "1"})
     assert "LEVEL:0" in chatty.stdout
+
+
+def test_help_texts_are_reflowed_paragraphs_not_the_docstrings_line_breaks():
+    import os
+
+    from aurora_cli.app import app, plugins_app
+
+    for typer_app in (app, plugins_app):
+        for command in typer_app.registered_commands:
+            for paragraph in (command.help or "").split("\n\n"):
+                assert "\n" not in paragraph, (command.name, paragraph)
+    shown = subprocess.run([sys.executable, "-m", "aurora_cli.app", "--help"], capture_output=True, text=True,
+                           timeout=60, env={**os.environ, "COLUMNS": "120"})
+    assert "(PLUGIN:NAME picks one of two providers)" in shown.stdout, shown.stdout
