@@ -21,6 +21,10 @@ class ForwardTask:
     default_target_size: int = 5000
 
     @property
+    def descriptor_labels(self) -> tuple[str, ...]:
+        return tuple(f"duty factor, leg {leg + 1}" for leg in range(self.legs))
+
+    @property
     def descriptor_low(self) -> tuple[float, ...]:
         return (0.0,) * self.legs
 

@@ -43,6 +43,7 @@ class NavigationTask:
     extent: float = 1.25
     cells_per_axis: int = 50
     default_target_size: int = 1500
+    descriptor_labels: ClassVar[tuple[str, ...]] = ("final x (m)", "final y (m)")
 
     @property
     def descriptor_low(self) -> tuple[float, ...]:

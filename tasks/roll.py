@@ -56,6 +56,7 @@ class HalfRollTask:
     """b_T = final (yaw, roll); f = -|pitch_T + pi/2|: -pi upright, 0 on the back."""
 
     name: str = "roll"
+    descriptor_labels: ClassVar[tuple[str, ...]] = ("final yaw (rad)", "final roll (rad)")
     needs: ClassVar[tuple[str, ...]] = ("torso_quaternion",)
     cells_per_axis: int = 50
     default_target_size: int = 5000

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -16,12 +16,16 @@ class Grid:
     low: tuple[float, ...]
     high: tuple[float, ...]
     shape: tuple[int, ...]
+    # Each axis's name with its unit, as figures label it; not part of the grid itself.
+    labels: tuple[str, ...] = field(default=(), compare=False)
 
     @classmethod
     def of(cls, task: Any) -> Grid:
-        """The grid a Task declares."""
+        """The grid a Task declares, with the axis labels it declares (the optional
+        ``descriptor_labels``, one per axis)."""
+        labels = tuple(map(str, getattr(task, "descriptor_labels", ())))
         return cls(tuple(map(float, task.descriptor_low)), tuple(map(float, task.descriptor_high)),
-                   tuple(map(int, task.grid_shape)))
+                   tuple(map(int, task.grid_shape)), labels if len(labels) == len(task.grid_shape) else ())
 
 
 def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[float],

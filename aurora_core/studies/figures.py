@@ -10,6 +10,8 @@ interquartile band over seeds, the crossings of AURORA's line marked.
 
 from __future__ import annotations
 
+import os
+import textwrap
 from collections import defaultdict
 from pathlib import Path
 
@@ -92,9 +94,11 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
             ax.set_xticks([])
             ax.set_yticks([])
             if row == 0:
-                ax.set_title(column_title(column))
-            if col == 0:
-                ax.set_ylabel(task)
+                # Wrapped, so that a long name (a third party's container) is not cut off.
+                ax.set_title(textwrap.fill(column_title(column), 16), fontsize=9)
+            x_label, y_label = axis_labels(grid)
+            ax.set_xlabel(x_label, fontsize=7)
+            ax.set_ylabel(f"{task}\n{y_label}" if col == 0 else y_label, fontsize=7)
             if run is None:
                 ax.set_facecolor("0.95")
                 continue
@@ -108,6 +112,10 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
                     image = ax.scatter(clipped[:, 0], clipped[:, 1], s=2, c=fitness, linewidths=0, **colour_range)
                 ax.set_xlim(grid.low[0], grid.high[0])
                 ax.set_ylim(grid.low[1], grid.high[1])
+                # The bounds only, so that the units in the axis labels have a scale.
+                ax.set_xticks([grid.low[0], 0.5 * (grid.low[0] + grid.high[0]), grid.high[0]])
+                ax.set_yticks([grid.low[1], 0.5 * (grid.low[1] + grid.high[1]), grid.high[1]])
+                ax.tick_params(labelsize=6, length=2)
             else:
                 best = metrics.best_fitness_grid(bd, fitness, grid.low, grid.high, grid.shape)
                 filled = np.isfinite(best)
@@ -124,6 +132,20 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
     figure.suptitle(_caption_seed(runs), fontsize=9)
     figure.savefig(path, dpi=120)
     plt.close(figure)
+
+
+def axis_labels(grid: Grid) -> tuple[str, str]:
+    """The x and y labels of a grid's picture: its two axes, or for more axes the nested
+    ones drawn across (the even axes) and down (the odd ones), outermost first."""
+    names = grid.labels or tuple(f"axis {i + 1}" for i in range(len(grid.shape)))
+    if len(grid.shape) == 2:
+        return names[0], names[1]
+
+    def nested(axes: tuple[str, ...]) -> str:
+        shared = os.path.commonprefix(list(axes)) if len(axes) > 1 else ""
+        return textwrap.fill(f"{shared}{', '.join(a[len(shared):] for a in axes)} (nested, outermost first)", 34)
+
+    return nested(names[0::2]), nested(names[1::2])
 
 
 def _greyed(run: RunResult, task: str) -> bool:

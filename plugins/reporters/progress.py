@@ -7,7 +7,6 @@ from typing import Any
 
 from aurora_core.protocols import RunView, SizeControlled
 
-
 # The paper's names of the built-in descriptors; any other is shown by its registered name.
 VARIANT_TITLES = {"ae": "AURORA", "mes": "MeS"}
 

@@ -204,3 +204,15 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     # Stopped now: named as stopped, and still not read.
     after = aurora("report", str(out), "--out", str(tmp_path / "after"))
     assert after.returncode == 0 and f"{running}: stopped, at iteration" in " ".join(after.stderr.split())
+
+
+def test_figure_1_labels_each_task_s_axes_with_their_units():
+    from aurora_core.algorithm.metrics import Grid
+    from aurora_core.studies.figures import axis_labels
+
+    assert axis_labels(Grid.of(NavigationTask())) == ("final x (m)", "final y (m)")
+    assert axis_labels(Grid.of(HalfRollTask())) == ("final yaw (rad)", "final roll (rad)")
+    across, down = (" ".join(label.split()) for label in axis_labels(Grid.of(ForwardTask())))
+    assert across == "duty factor, leg 1, 3, 5 (nested, outermost first)"
+    assert down == "duty factor, leg 2, 4, 6 (nested, outermost first)"
+    assert axis_labels(Grid((0.0, 0.0), (1.0, 1.0), (2, 2))) == ("axis 1", "axis 2")  # a task that names none
