@@ -8,6 +8,8 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from aurora_core.algorithm import metrics
 from aurora_core.protocols import RunView
 from aurora_core.runs import rundir
@@ -61,6 +63,7 @@ class TensorBoardReporter:
         for name, value in record.items():
             if name != "iteration" and isinstance(value, (int, float)) and not isinstance(value, bool):
                 self._writer.add_scalar(name, value, record["iteration"])
+        self._coverage_curve(run, record["iteration"])
         if "encoder_loss" in record:
             self._pictures(run)
         # On disk before the runner's checkpoint, so a kill loses no step a resume skips.
@@ -103,3 +106,41 @@ class TensorBoardReporter:
             )
             self._writer.add_image(f"archive/{task.name}", picture, run.iteration, dataformats="HWC")
         self._pictured_at = run.iteration
+
+    def _coverage_curve(self, run: RunView, iteration: int) -> None:
+        """The run's task's coverage against minimum performance now, as a picture: the
+        curve of the paper's figure 2, from the lowest member fitness (the total
+        coverage) to the highest."""
+        task = run.components.task
+        arrays = run.arrays()
+        fitness, descriptors = arrays[f"task_fitness/{task.name}"], arrays[f"task_bd/{task.name}"]
+        finite = fitness[np.isfinite(fitness)]
+        if finite.size == 0:
+            return
+        low, high = float(finite.min()), float(finite.max())
+        thresholds = np.linspace(low - max(1e-6, 1e-3 * (high - low)), high, CURVE_POINTS)
+        curve = metrics.coverage_curve(descriptors, fitness, task.descriptor_low, task.descriptor_high,
+                                       task.grid_shape, thresholds)
+        self._writer.add_image(f"coverage_curve/{task.name}", curve_picture(thresholds, curve, task.name),
+                               iteration, dataformats="HWC")
+
+
+CURVE_POINTS = 41  # as many minimum performances as a report's curves
+
+
+def curve_picture(thresholds: np.ndarray, coverage: list[int], task: str) -> np.ndarray:
+    """A small line plot of coverage against minimum performance, as an [H, W, 3] uint8 image."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # drawn in memory: no display, no pyplot
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(4, 3), dpi=80)
+    canvas = FigureCanvasAgg(figure)
+    ax = figure.subplots()
+    ax.plot(thresholds, coverage, linewidth=2)
+    ax.set_xlabel("minimum performance $f_{min}$")
+    ax.set_ylabel(f"{task} cells covered")
+    ax.set_ylim(bottom=0)
+    figure.tight_layout()
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
+

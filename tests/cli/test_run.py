@@ -96,6 +96,9 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, star
     tags = {value.tag for event in events for value in event.summary.value}
     assert {"archive_size", "l", f"coverage/{task}", "evals_per_s"} <= tags
     assert {"archive/nav", "archive/forw", "archive/roll"} <= tags
+    curve_steps = [event.step for event in events for value in event.summary.value
+                   if value.tag == f"coverage_curve/{task}"]
+    assert sorted(curve_steps) == [r["iteration"] for r in rundir.read_metrics(out)]  # one at every record
     if descriptor == "ae":
         assert "encoder_loss" in tags
     if sim == "brax":  # jax caches only programs that took a second or more to compile
