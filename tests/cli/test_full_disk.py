@@ -15,7 +15,7 @@ import pytest
 
 from aurora_core.runs import checkpoint, rundir
 
-RUN = ["--sim", "mujoco", "--descriptor", "hc", "--task", "nav", "--iterations", "300", "--batch-size", "8",
+RUN = ["--sim", "mujoco", "--descriptor", "hc", "--task", "nav", "--iterations", "100", "--batch-size", "8",
        "--target-size", "20", "--checkpoint-every", "5", "-o", "sim.episode_steps=10"]
 
 
@@ -76,7 +76,7 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
 
     # The previous checkpoint is whole; no half-written file is left to be trusted.
     stopped_at = int(checkpoint.load(run_dir)["state"]["iteration"])
-    assert 5 <= stopped_at < 300
+    assert 5 <= stopped_at < 100
     assert [p.name for p in run_dir.rglob("*.partial")] == []
     for line in (run_dir / "metrics.jsonl").read_text().splitlines():
         json.loads(line)

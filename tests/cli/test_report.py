@@ -3,6 +3,7 @@ reads archive.npz itself, and the figures written, for a sweep and for one run."
 
 import csv
 import math
+import os
 
 import numpy as np
 import pytest
@@ -174,25 +175,28 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     from aurora_core.runs import rundir
 
     out = tmp_path / "sweep"
-    longer = [("1000" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN)]
-    sweep = ["sweep", "--out", str(out), "--tasks", "nav", "--variants", "hc", *longer]
+    sweep = ["sweep", "--out", str(out), "--tasks", "nav", "--variants", "hc", *TINY_RUN]
     first = aurora(*sweep, "--seeds", "1")
     assert first.returncode == 0, first.stderr[-3000:]
     process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *sweep, "--seeds", "2"],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     running = out / "runs" / "nav-hc-1"
+    deadline = time.monotonic() + 300
+    while not (rundir.read_metrics(running) if running.exists() else []) or not rundir.held_by_another_process(running):
+        assert process.poll() is None, process.stderr.read()[-3000:] if process.stderr else ""
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    # The run is held still (its process stopped) while the report reads the sweep, so
+    # that it is still running then, however fast it would end.
+    run_pids = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True).stdout.split()
+    for pid in run_pids:
+        os.kill(int(pid), signal.SIGSTOP)
     try:
-        deadline = time.monotonic() + 300
-        while not (rundir.read_metrics(running) if running.exists() else []) or not rundir.held_by_another_process(running):
-            assert process.poll() is None, process.stderr.read()[-3000:] if process.stderr else ""
-            assert time.monotonic() < deadline
-            time.sleep(0.05)
         result = aurora("report", str(out), "--out", str(tmp_path / "report"))
-        still_running = process.poll() is None
     finally:
-        process.send_signal(signal.SIGTERM)
-        process.communicate(timeout=120)
-    assert still_running, "the second run ended before the report was made; the test proves nothing"
+        for pid in run_pids:
+            os.kill(int(pid), signal.SIGCONT)
+    assert process.wait(timeout=300) == 0, process.stderr.read()[-3000:] if process.stderr else ""
     assert result.returncode == 0, result.stderr[-3000:]
     assert "Traceback" not in result.stderr
     assert f"not reported: {running}: running, at iteration" in " ".join(result.stderr.split())
@@ -201,9 +205,11 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     assert {r["run_dir"] for r in rows} == {str(out / "runs" / "nav-hc-0")}
     summary = (tmp_path / "report" / "summary.md").read_text()
     assert "## Runs not reported" in summary and f"`{running}`: running, at iteration" in summary
-    # Stopped now: named as stopped, and still not read.
+    # Finished now, it is reported.
     after = aurora("report", str(out), "--out", str(tmp_path / "after"))
-    assert after.returncode == 0 and f"{running}: stopped, at iteration" in " ".join(after.stderr.split())
+    assert after.returncode == 0 and "not reported" not in after.stderr
+    with open(tmp_path / "after" / "coverage.csv") as handle:
+        assert {r["run_dir"] for r in csv.DictReader(handle)} == {str(out / "runs" / n) for n in ("nav-hc-0", "nav-hc-1")}
 
 
 def test_figure_1_labels_each_task_s_axes_with_their_units():
