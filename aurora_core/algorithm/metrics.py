@@ -58,6 +58,22 @@ def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape
     return int(np.unique(np.ravel_multi_index(cells.T, tuple(grid_shape))).size)
 
 
+# Minimum performances per coverage curve (a report's figure 2, TensorBoard's picture).
+CURVE_POINTS = 41
+
+
+def minimum_performances(fitness: np.ndarray, points: int = CURVE_POINTS) -> np.ndarray:
+    """The f_min at which a coverage curve is read: from just below the lowest finite
+    fitness (where the curve reads the total coverage) to the highest (where it reaches
+    0); none when no fitness is finite."""
+    values = np.asarray(fitness, float)
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return np.zeros(0)
+    low, high = float(values.min()), float(values.max())
+    return np.linspace(low - max(1e-6, 1e-3 * (high - low)), high, points)
+
+
 def coverage_curve(descriptors, fitness, low, high, grid_shape, thresholds) -> list[int]:
     """Coverage for each minimum performance in ``thresholds`` (the paper's figure 2)."""
     return [coverage(descriptors, fitness, low, high, grid_shape, t) for t in thresholds]

@@ -29,8 +29,6 @@ from aurora_core.runs.results import task_grid
 from aurora_core.studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, VARIANT_DESCRIPTORS, container_suffix
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
-# Minimum performances per curve: the fitness range of the task's own containers.
-CURVE_POINTS = 41
 HAND_CODED = "hc"
 
 
@@ -148,14 +146,8 @@ def thresholds(runs: list[RunResult], task: str) -> np.ndarray:
     """The minimum performances of ``task``'s curves: from just below the lowest fitness
     of the task's own containers (where the curve reads the total coverage) to their
     highest (where it reaches 0)."""
-    values = np.concatenate([run.archive[f"task_fitness/{task}"] for run in runs if run.task == task]
-                            or [np.zeros(0)])
-    values = values[np.isfinite(values)]
-    if values.size == 0:
-        return np.zeros(0)
-    low, high = float(values.min()), float(values.max())
-    margin = max(1e-6, 1e-3 * (high - low))
-    return np.linspace(low - margin, high, CURVE_POINTS)
+    return metrics.minimum_performances(np.concatenate(
+        [run.archive[f"task_fitness/{task}"] for run in runs if run.task == task] or [np.zeros(0)]))
 
 
 def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[str, Any]]:

@@ -114,18 +114,13 @@ class TensorBoardReporter:
         task = run.components.task
         arrays = run.arrays()
         fitness, descriptors = arrays[f"task_fitness/{task.name}"], arrays[f"task_bd/{task.name}"]
-        finite = fitness[np.isfinite(fitness)]
-        if finite.size == 0:
+        thresholds = metrics.minimum_performances(fitness)
+        if thresholds.size == 0:
             return
-        low, high = float(finite.min()), float(finite.max())
-        thresholds = np.linspace(low - max(1e-6, 1e-3 * (high - low)), high, CURVE_POINTS)
         curve = metrics.coverage_curve(descriptors, fitness, task.descriptor_low, task.descriptor_high,
                                        task.grid_shape, thresholds)
         self._writer.add_image(f"coverage_curve/{task.name}", curve_picture(thresholds, curve, task.name),
                                iteration, dataformats="HWC")
-
-
-CURVE_POINTS = 41  # as many minimum performances as a report's curves
 
 
 def curve_picture(thresholds: np.ndarray, coverage: list[int], task: str) -> np.ndarray:
