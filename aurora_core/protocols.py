@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 if TYPE_CHECKING:
     import jax
 
-    from aurora_core.records import AddInfo, Evaluation, Population, Rollout
+    from aurora_core.records import AddInfo, EpisodeShapes, Evaluation, Population, Rollout
 
     Array = jax.Array
     PRNGKey = jax.Array
@@ -57,6 +57,13 @@ class Renderable(Protocol):
     """A simulator that renders one policy's episode as a self-contained HTML page (optional)."""
 
     def render_html(self, controller: Controller, params: PyTree) -> str: ...
+
+
+@runtime_checkable
+class Drawable(Protocol):
+    """A simulator that poses its body's solid shapes along a batch of episodes, for pictures and pages (optional)."""
+
+    def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes: ...
 
 
 @runtime_checkable

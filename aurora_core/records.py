@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import jax
+import numpy as np
 from flax import struct
 
 if TYPE_CHECKING:
@@ -96,3 +97,56 @@ class DescriptorSpace:
     dimension: int
     standardised: bool = False
     grid: Grid | None = None
+
+
+@dataclass(frozen=True)
+class EpisodeShapes:
+    """Where a body's solid shapes are at every frame of a batch of episodes (metres,
+    world frame, z up, the ground the plane z = 0): what a simulator that is
+    ``Drawable`` gives filmstrips and explorer pages to draw, with no renderer of its own.
+
+    A capsule is its two end points and a radius, a sphere its centre and radius, a box
+    its centre and its three half-edge vectors (each from the centre to a face)."""
+
+    frame_dt: float  # seconds between frames
+    capsules: np.ndarray  # [B, T, C, 2, 3] end points
+    capsule_radius: np.ndarray  # [C]
+    spheres: np.ndarray  # [B, T, S, 3] centres
+    sphere_radius: np.ndarray  # [S]
+    boxes: np.ndarray  # [B, T, K, 4, 3] centre, then the three half-edge vectors
+    path: np.ndarray  # [B, T, 2] where the body is over the ground (x, y), as its task sees it
+    # The same episodes' Rollout, from the very simulation drawn, so that tasks can score
+    # what a picture shows: a simulation run again can differ from the one evaluated
+    # during the run (docs/explore.md). None when the simulator does not give it.
+    rollout: Any = None
+
+    def __post_init__(self) -> None:
+        batch, frames = self.path.shape[:2]
+        for name, array, tail in (("capsules", self.capsules, (len(self.capsule_radius), 2, 3)),
+                                  ("spheres", self.spheres, (len(self.sphere_radius), 3)),
+                                  ("boxes", self.boxes, (self.boxes.shape[2], 4, 3))):
+            if array.shape != (batch, frames, *tail):
+                raise ValueError(f"EpisodeShapes.{name} has shape {array.shape}; expected {(batch, frames, *tail)}")
+
+    @property
+    def frames(self) -> int:
+        return int(self.path.shape[1])
+
+    def take(self, index) -> EpisodeShapes:
+        """The episodes at ``index`` (an integer array or slice), and every frame of them."""
+        rollout = None if self.rollout is None else jax.tree.map(lambda leaf: leaf[index], self.rollout)
+        return EpisodeShapes(self.frame_dt, self.capsules[index], self.capsule_radius, self.spheres[index],
+                             self.sphere_radius, self.boxes[index], self.path[index], rollout)
+
+    def every(self, step: int) -> EpisodeShapes:
+        """Every ``step``-th frame, from the first."""
+        kept = np.arange(0, self.frames, step)
+        return EpisodeShapes(self.frame_dt * step, self.capsules[:, kept], self.capsule_radius,
+                             self.spheres[:, kept], self.sphere_radius, self.boxes[:, kept], self.path[:, kept],
+                             self.rollout)
+
+    def frame_values(self) -> np.ndarray:
+        """[B, T, F] every frame's shapes flattened: capsules, then spheres, then boxes."""
+        batch, frames = self.path.shape[:2]
+        return np.concatenate([self.capsules.reshape(batch, frames, -1), self.spheres.reshape(batch, frames, -1),
+                               self.boxes.reshape(batch, frames, -1)], axis=-1)

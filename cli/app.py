@@ -305,31 +305,101 @@ def report(
         typer.echo(f"wrote {path}")
 
 
+def _check_new_file(path: Path, flag: str) -> None:
+    """An output file that can be written and overwrites nothing, checked before any work."""
+    import os
+
+    if path.exists():
+        raise AuroraError(f"{flag} {str(path)!r} already exists; choose another {flag}")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise AuroraError(f"{flag} {str(path)!r}: the directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise AuroraError(f"{flag} {str(path)!r}: the directory {str(parent)!r} is not writable")
+
+
 @app.command()
 def show(
     source: Annotated[Path, typer.Argument(help="A run directory, or a genotype .npy file.")],
-    out: Annotated[Path, typer.Option(help="HTML file to write.")],
-    index: Annotated[int | None, typer.Option(help="Which policy of the archive.")] = None,
+    out: Annotated[Path | None, typer.Option(
+        help="HTML file to write: the episode in an interactive 3-D viewer.")] = None,
+    png: Annotated[Path | None, typer.Option(
+        help="PNG file to write: a filmstrip of the episode, 8 frames from a fixed camera.")] = None,
+    paths: Annotated[Path | None, typer.Option(
+        help="PNG file to write: the torso paths of the chosen policies over --task's grid.")] = None,
+    index: Annotated[list[int] | None, typer.Option(
+        help="Which policy of the archive; repeat it to draw several paths with --paths.")] = None,
     best: Annotated[bool, typer.Option("--best", help="The fittest policy for --task.")] = False,
-    task: Annotated[Name, typer.Option(help="Task whose fitness --best uses (default: the run's).")] = None,
+    task: Annotated[Name, typer.Option(help="Task whose fitness --best uses and whose grid --paths draws "
+                                            "(default: the run's).")] = None,
     sim: Annotated[Name, typer.Option(
         help="Render with this simulator of the same robot instead of the run's (brax for a mujoco run).")] = None,
 ) -> None:
-    """Render one policy's episode to an interactive HTML viewer (brax.io.html)."""
+    """Show one policy's episode: an interactive HTML viewer (--out), a filmstrip (--png),
+    or the torso paths of several policies (--paths, with --index repeated)."""
     quiet_xla()
-    from aurora_core.studies.show import choose_genotype, render_policy
+    from aurora_core.studies import show as showing
 
+    indices = list(index or [])
     try:
-        if out.exists():
-            raise AuroraError(f"{str(out)!r} already exists; choose another --out")
-        if best and index is not None:
+        outputs = [(flag, path) for flag, path in (("--out", out), ("--png", png), ("--paths", paths)) if path]
+        if not outputs:
+            raise AuroraError("give --out PAGE.html, --png FILM.png or --paths PATHS.png (docs/cli.md)")
+        for flag, path in outputs:
+            _check_new_file(path, flag)
+        if best and indices and not paths:
             raise AuroraError("give either --index or --best, not both")
-        genotype, stored = choose_genotype(source, index, best, task)
-        page = render_policy(genotype, stored, _load_registry(), sim)
+        if len(indices) + best > 1 and (out or png):
+            raise AuroraError("--out and --png show one policy: give one --index (several are for --paths)")
+        genotypes, chosen, stored = showing.choose_genotypes(source, indices, best, task)
+        registry = _load_registry()
+        page = showing.render_policy(genotypes[0], stored, registry, sim) if out else None
+        components = showing.episode_components(stored, registry, sim) if (png or paths) else None
+        shapes = showing.episode_shapes(components, genotypes[:1]) if png and components else None
+        drawn = showing.replay(components, genotypes).paths if paths and components else None
     except AuroraError as error:
         fail(str(error))
-    out.write_text(page)
-    typer.echo(f"wrote {out}")
+    from aurora_core.studies import pictures
+
+    label = f"{source.name}" + (f", policy {chosen[0]}" if len(chosen) == 1 else "")
+    if out and page is not None:
+        out.write_text(page)
+        typer.echo(f"wrote {out}")
+    if png and shapes is not None:
+        pictures.filmstrip(shapes, png, title=label)
+        typer.echo(f"wrote {png}")
+        for line in showing.replay_fitness_lines(shapes, stored, chosen[0], source, registry):
+            typer.echo(line)
+    if paths and drawn is not None:
+        grid = showing.path_grid(stored, _load_registry(), task)
+        pictures.torso_paths(drawn, [f"policy {i}" for i in chosen], grid, paths, title=source.name)
+        typer.echo(f"wrote {paths}")
+
+
+@app.command()
+def explore(
+    source: Annotated[Path, typer.Argument(help="A run directory, or a sweep (any directory of runs).")],
+    out: Annotated[Path, typer.Option(help="HTML file to write: one self-contained, offline page.")],
+    sim: Annotated[Name, typer.Option(
+        help="Simulate the episodes with this simulator of the same robot (brax draws the hexapod; "
+             "a mujoco run's page has paths only without it).")] = None,
+    limit: Annotated[int, typer.Option(
+        help="Episodes kept per container; a larger one keeps the best of each cell of every grid.")] = 1500,
+) -> None:
+    """One offline page of every container of SOURCE in every task's grid: click a cell to
+    play its best policy in a 3-D view, with its numbers and the command that shows it
+    again (docs/explore.md)."""
+    quiet_xla()
+    from aurora_core.studies.explore import write_explorer
+
+    try:
+        _check_new_file(out, "--out")
+        data = write_explorer(source, out, _load_registry(), sim, limit)
+    except AuroraError as error:
+        fail(str(error))
+    kept = sum(len(c["episodes"]) for c in data["containers"])
+    typer.echo(f"wrote {out}: {len(data['containers'])} container(s), {kept} episodes, "
+               f"{out.stat().st_size / 1e6:.1f} MB")
 
 
 def reflowed(text: str) -> str:

@@ -22,7 +22,7 @@ from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 # `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
 SLOW_FIXTURES = {
     "batched_mlp_rollout", "random_policy_rollout", "tiny_ae_run", "tiny_sweep", "uninterrupted_run",
-    "scripted_rollouts", "upside_down_rollout", "page", "two_containers",
+    "scripted_rollouts", "upside_down_rollout", "page", "two_containers", "explorer_page",
 }
 
 

@@ -134,12 +134,23 @@ def _sweep_order(path: Path) -> dict[str, int]:
     return {task: index for index, task in enumerate(tasks)}
 
 
-def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
-    """Each task's grid, from the installed task built as the runs built it: a run's own
-    task with the run's task options, any other with its defaults."""
+def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
+    """Every task of the runs, with the options it is built with: a run's own task with
+    the run's task options, any other with its defaults."""
     names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
-    return {name: task_grid(registry, name, next((run.task_options for run in runs if run.task == name), {}))
-            for name in names}
+    return {name: next((run.task_options for run in runs if run.task == name), {}) for name in names}
+
+
+def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
+    """Each task's grid, from the installed task built as the runs built it."""
+    return {name: task_grid(registry, name, options) for name, options in _task_options(runs).items()}
+
+
+def built_tasks(runs: list[RunResult], registry) -> dict[str, Any]:
+    """Each task of the runs, built as the runs built it (task_grids' tasks)."""
+    from aurora_core.assembly import build
+
+    return {name: build(registry.get("task", name), options) for name, options in _task_options(runs).items()}
 
 
 def thresholds(runs: list[RunResult], task: str) -> np.ndarray:

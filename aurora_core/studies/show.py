@@ -3,19 +3,31 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 
+from aurora_core.algorithm.metrics import Grid
 from aurora_core.assembly import build, controller_context
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError
 from aurora_core.host.registry import Registry
-from aurora_core.protocols import Renderable
+from aurora_core.protocols import Drawable, Renderable
+from aurora_core.records import EpisodeShapes
 from aurora_core.runs import rundir
 
 
 def choose_genotype(source: Path, index: int | None, best: bool, task: str | None) -> tuple[np.ndarray, dict]:
     """The genotype to show and the stored configuration it ran under ({} for a file)."""
+    genotypes, indices, config = choose_genotypes(source, [] if index is None else [index], best, task)
+    return genotypes[0], config
+
+
+def choose_genotypes(source: Path, indices: list[int], best: bool,
+                     task: str | None) -> tuple[np.ndarray, list[int], dict]:
+    """The genotypes to show [k, G], their indices in the archive, and the stored
+    configuration they ran under ({} for a file): those at ``indices``, then the
+    fittest for ``task`` if ``best``; the first policy when neither is given."""
     if source.is_dir():
         if not (source / rundir.ARCHIVE).exists():
             raise ConfigError(f"{str(source)!r} is not a run directory: it has no {rundir.ARCHIVE}")
@@ -27,6 +39,12 @@ def choose_genotype(source: Path, index: int | None, best: bool, task: str | Non
         raise ConfigError(f"{str(source)!r} is neither a run directory nor a genotype .npy file")
     if len(genotypes) == 0:
         raise ConfigError(f"{str(source)!r} holds no policies")
+    chosen = list(indices)
+    for index in chosen:
+        if not -len(genotypes) <= index < len(genotypes):
+            raise ConfigError(
+                f"--index {index} is out of range: the archive holds {len(genotypes)} policies (0-{len(genotypes) - 1})"
+            )
     if best:
         if archive is None:
             raise ConfigError("--best needs a run directory, whose archive has the task fitness")
@@ -35,18 +53,21 @@ def choose_genotype(source: Path, index: int | None, best: bool, task: str | Non
         if key not in archive:
             known = sorted(k.split("/", 1)[1] for k in archive if k.startswith("task_fitness/"))
             raise ConfigError(f"unknown task {task!r} for --best; tasks in this archive: {', '.join(known)}")
-        index = int(np.argmax(archive[key]))
-    index = 0 if index is None else index
-    if not -len(genotypes) <= index < len(genotypes):
-        raise ConfigError(
-            f"--index {index} is out of range: the archive holds {len(genotypes)} policies (0-{len(genotypes) - 1})"
-        )
-    return genotypes[index], config
+        chosen.append(int(np.argmax(archive[key])))
+    chosen = [index % len(genotypes) for index in chosen or [0]]
+    return genotypes[chosen], chosen, config
 
 
-def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: str | None = None) -> str:
-    """HTML of the policy's episode, with the simulator and controller it was evolved
-    with, or with simulator ``sim`` of the same model (with its default options)."""
+class EpisodeComponents(NamedTuple):
+    simulator: Any
+    controller: Any
+    sim_name: str
+    controller_name: str
+
+
+def episode_components(stored: dict, registry: Registry, sim: str | None = None) -> EpisodeComponents:
+    """The simulator (and its name) and controller a policy was evolved with, or
+    simulator ``sim`` of the same model (with its default options) and the same controller."""
     stored_components, options = stored.get("components", {}), stored.get("options", {})
     components = {k: stored_components[k]["name"] for k in ("sim", "controller") if stored_components.get(k)}
     kept = ("controller",) if sim is not None else ("sim", "controller")
@@ -57,16 +78,94 @@ def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: s
     simulator = build(registry.get("simulator", config.components.sim), config.component_options("sim"))
     controller = build(registry.get("controller", config.components.controller),
                        config.component_options("controller"), controller_context(simulator))
-    if not isinstance(simulator, Renderable):
+    return EpisodeComponents(simulator, controller, config.components.sim, config.components.controller)
+
+
+def decoded(components: EpisodeComponents, genotypes: np.ndarray) -> Any:
+    """Controller parameters of genotypes [B, G] (or [G]), after checking their size."""
+    controller = components.controller
+    genotypes = np.asarray(genotypes, np.float32)
+    if genotypes.shape[-1:] != (controller.genotype_size,):
         raise ConfigError(
-            f"simulator {config.components.sim!r} cannot render episodes (it is not Renderable: no render_html); "
-            "give --sim with a simulator of the same model that can"
-        )
-    if genotype.shape != (controller.genotype_size,):
-        raise ConfigError(
-            f"the genotype has shape {genotype.shape}, but controller {config.components.controller!r} "
+            f"the genotype has shape {genotypes.shape[-1:]}, but controller {components.controller_name!r} "
             f"takes ({controller.genotype_size},)"
         )
     import jax.numpy as jnp
 
-    return simulator.render_html(controller, controller.decode(jnp.asarray(genotype, jnp.float32)))
+    return controller.decode(jnp.asarray(genotypes))
+
+
+def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: str | None = None) -> str:
+    """HTML of the policy's episode, with the simulator and controller it was evolved
+    with, or with simulator ``sim`` of the same model (with its default options)."""
+    components = episode_components(stored, registry, sim)
+    simulator, controller, sim_name, _ = components
+    if not isinstance(simulator, Renderable):
+        raise ConfigError(
+            f"simulator {sim_name!r} cannot render episodes (it is not Renderable: no render_html); "
+            "give --sim with a simulator of the same model that can"
+        )
+    return simulator.render_html(controller, decoded(components, genotype))
+
+
+def episode_shapes(components: EpisodeComponents, genotypes: np.ndarray) -> EpisodeShapes:
+    """The posed shapes of the genotypes' episodes [B, G], from a Drawable simulator."""
+    simulator, controller, sim_name, _ = components
+    if not isinstance(simulator, Drawable):
+        raise ConfigError(
+            f"simulator {sim_name!r} cannot draw its body (it is not Drawable: no episode_shapes); "
+            "give --sim with a simulator of the same model that can (brax, for the hexapod)"
+        )
+    return simulator.episode_shapes(controller, decoded(components, genotypes))
+
+
+class Replay(NamedTuple):
+    """Episodes simulated again: their shapes (a Drawable simulator's; else None), where
+    the body went [B, T, 2], and their Rollout from the same simulation (or None)."""
+
+    shapes: EpisodeShapes | None
+    paths: np.ndarray
+    rollout: Any
+
+
+def replay(components: EpisodeComponents, genotypes: np.ndarray) -> Replay:
+    """The genotypes' episodes [B, G] again: drawn when the simulator is Drawable, or else
+    their paths from the rollout extra it names in ``position_extra``."""
+    simulator, controller, sim_name, _ = components
+    if isinstance(simulator, Drawable):
+        shapes = episode_shapes(components, genotypes)
+        return Replay(shapes, shapes.path, shapes.rollout)
+    extra = getattr(simulator, "position_extra", None)
+    if extra is None or extra not in simulator.extras:
+        raise ConfigError(
+            f"simulator {sim_name!r} records no position to draw a path from (it is not Drawable "
+            "and names no position_extra); give --sim with a simulator of the same model that is"
+        )
+    rollout = simulator.rollout(controller, decoded(components, genotypes))
+    return Replay(None, np.asarray(rollout.extras[extra], float)[..., :2], rollout)
+
+
+def path_grid(stored: dict, registry: Registry, task: str | None) -> Grid | None:
+    """The grid paths are drawn over: ``task``'s, or the run's task's (with the run's
+    task options); none for a genotype file with no --task."""
+    from aurora_core.runs.results import task_grid
+
+    own = stored.get("components", {}).get("task", {}).get("name")
+    name = task or own
+    if name is None:
+        return None
+    options = stored.get("options", {}).get("task", {}) if name == own else {}
+    return task_grid(registry, name, dict(options))
+
+
+def replay_fitness_lines(shapes: EpisodeShapes, stored: dict, index: int, source: Path,
+                         registry: Registry) -> list[str]:
+    """What the drawn episode scores in the run's task beside what the archive holds: a
+    simulation run again can diverge from the run's own (docs/explore.md)."""
+    task = stored.get("components", {}).get("task", {}).get("name")
+    if task is None or shapes.rollout is None or not source.is_dir():
+        return []
+    built = build(registry.get("task", task), dict(stored.get("options", {}).get("task", {})))
+    again = float(np.asarray(built.evaluate(shapes.rollout)[0])[0])
+    archived = float(rundir.read_archive(source)[f"task_fitness/{task}"][index])
+    return [f"{task} fitness of the episode drawn: {again:.4g} (the archive holds {archived:.4g})"]

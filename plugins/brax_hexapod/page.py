@@ -16,13 +16,9 @@ import re
 import zlib
 from importlib import resources
 
+from aurora_core.studies.explore import CONTENT_SECURITY_POLICY
+
 BRAX_MODULES = ("animator", "selector", "system")
-# connect-src covers es-module-shims, which fetches the mapped modules itself in browsers
-# without import maps; data: and blob: are all it may fetch.
-CONTENT_SECURITY_POLICY = (
-    "default-src 'none'; script-src 'unsafe-inline' 'unsafe-eval' data: blob:; "
-    "connect-src data: blob:; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:"
-)
 
 
 def _bundled(name: str) -> str:
@@ -39,8 +35,15 @@ def _data_url(source: str) -> str:
     return "data:text/javascript;base64," + base64.b64encode(source.encode()).decode("ascii")
 
 
-def episode_page(system_json: str, title: str = "aurora show") -> str:
-    """The page for ``system_json``, what ``brax.io.json.dumps(sys, states)`` returns."""
+# Where the camera starts, relative to the robot's start, and how far it follows it (m):
+# Brax's own viewer opens 10 m away, where the 0.3 m hexapod is a few dozen pixels.
+CAMERA_START, FOLLOW_DISTANCE = (0.9, -0.9, 0.55), 1.3
+
+
+def episode_page(system_json: str, frame_dt: float, title: str = "aurora show") -> str:
+    """The page for ``system_json``, what ``brax.io.json.dumps(sys, states)`` returns,
+    with states ``frame_dt`` seconds apart (brax's viewer would play them one physics
+    step apart)."""
     imports = {
         "three": _data_url(_bundled("three.module.js")),
         "three/addons/controls/OrbitControls.js": _data_url(_bundled("OrbitControls.js")),
@@ -66,6 +69,7 @@ def episode_page(system_json: str, title: str = "aurora show") -> str:
 <script>
   var system = JSON.parse(new TextDecoder("utf-8").decode(
     pako.inflate(Uint8Array.from(atob("{system}"), function (c) {{ return c.charCodeAt(0); }}))));
+  system.opt.timestep = {frame_dt!r};
 </script>
 </head>
 <body>
@@ -73,6 +77,9 @@ def episode_page(system_json: str, title: str = "aurora show") -> str:
 <script type="module">
   import {{Viewer}} from 'viewer';
   window.viewer = new Viewer(document.getElementById("brax-viewer"), system);
+  window.viewer.camera.position.set({", ".join(map(str, CAMERA_START))});
+  window.viewer.camera.followDistance = {FOLLOW_DISTANCE};
+  window.viewer.controls.target.set(0, 0, 0.1);
 </script>
 </body>
 </html>

@@ -13,10 +13,11 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from aurora_core.errors import ConfigError
 from aurora_core.protocols import Controller, PyTree
-from aurora_core.records import Rollout
+from aurora_core.records import EpisodeShapes, Rollout
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
     LEGS,
@@ -57,6 +58,45 @@ def load_system(pipeline: str):
         with jax.ensure_compile_time_eval():
             system = mjcf.load(str(MODEL_PATH))
     return system
+
+
+GEOM_PLANE, GEOM_SPHERE, GEOM_CAPSULE, GEOM_BOX = 0, 2, 3, 6  # mujoco.mjtGeom
+
+
+def posed_shapes(system, positions: np.ndarray, rotations: np.ndarray, frame_dt: float,
+                 rollout: Rollout) -> EpisodeShapes:
+    """The system's geoms posed by its links' world transforms, positions [B, T, L, 3]
+    and quaternions (w, x, y, z) [B, T, L, 4], with the rollout of the same episodes.
+    The floor plane is left out: every drawing has its own ground. The path is the
+    torso position the tasks read (its free joint's), within a millimetre of the torso
+    link's frame."""
+    link_rotation = np.asarray(quaternion_to_matrix(jnp.asarray(rotations)))  # [B, T, L, 3, 3]
+    kinds, bodies = np.asarray(system.geom_type), np.asarray(system.geom_bodyid) - 1
+    sizes, offsets = np.asarray(system.geom_size, float), np.asarray(system.geom_pos, float)
+    local_rotation = np.asarray(quaternion_to_matrix(jnp.asarray(system.geom_quat)))  # [G, 3, 3]
+
+    def posed(kind):
+        chosen = np.flatnonzero((kinds == kind) & (bodies >= 0))
+        links = bodies[chosen]
+        rotation = link_rotation[:, :, links] @ local_rotation[chosen]  # [B, T, n, 3, 3]
+        centre = positions[:, :, links] + np.einsum("btnij,nj->btni", link_rotation[:, :, links], offsets[chosen])
+        return centre, rotation, sizes[chosen]
+
+    centre, rotation, size = posed(GEOM_CAPSULE)
+    half_axis = rotation[..., :, 2] * size[:, 1, None]  # a capsule lies along its local z
+    capsules = np.stack([centre - half_axis, centre + half_axis], axis=-2)
+    capsule_radius = size[:, 0]
+    spheres, _, sphere_size = posed(GEOM_SPHERE)
+    centre, rotation, size = posed(GEOM_BOX)
+    boxes = np.concatenate([centre[..., None, :], np.swapaxes(rotation, -1, -2) * size[:, :, None]], axis=-2)
+    return EpisodeShapes(frame_dt, capsules, capsule_radius, spheres, sphere_size[:, 0], boxes,
+                         np.asarray(rollout.extras["torso_position"], float)[..., :2], rollout)
+
+
+@functools.cache
+def _recorded_links(simulator: BraxHexapod, controller: Controller):
+    """Batched episodes' Rollout and link poses, [B, T, L, 3] and [B, T, L, 4], compiled once per pair."""
+    return jax.jit(jax.vmap(lambda p: simulator._simulate(controller, p, record_links=True)))
 
 
 @dataclass(frozen=True)
@@ -102,7 +142,14 @@ class BraxHexapod(HexapodEpisode):
             SimpleNamespace(x=Transform(pos=positions[t], rot=rotations[t]))
             for t in range(positions.shape[0])
         ]
-        return episode_page(brax_json.dumps(load_system(self.pipeline), frames))
+        return episode_page(brax_json.dumps(load_system(self.pipeline), frames), self.control_dt)
+
+    def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes:
+        """Every capsule, sphere and box of the robot at every control step of a batch of
+        episodes (batched params), for filmstrips and explorer pages."""
+        rollout, (positions, rotations) = _recorded_links(self, controller)(params)
+        return posed_shapes(load_system(self.pipeline), np.asarray(positions, float), np.asarray(rotations, float),
+                            self.control_dt, rollout)
 
     def _pipeline_module(self):
         with quiet_brax():

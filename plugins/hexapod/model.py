@@ -112,6 +112,8 @@ class HexapodEpisode:
     # The robot's, not settings: ClassVar keeps them out of the options.
     controller_input_size: ClassVar[int] = 2 * len(CONTROLLED_JOINTS)
     action_size: ClassVar[int] = len(CONTROLLED_JOINTS)
+    # The extra whose first two columns are where the body is over the ground: pictures draw its path.
+    position_extra: ClassVar[str] = "torso_position"
 
     def __post_init__(self) -> None:
         require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))

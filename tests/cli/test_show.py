@@ -131,6 +131,10 @@ def test_the_page_shows_the_robot_in_a_browser_with_the_network_off(page, tmp_pa
     coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
     assert coloured.sum() > 100, f"{coloured.sum()} coloured pixels: the robot is not drawn"
     assert (pixels.std(axis=(0, 1)) > 0.02).all()  # a scene, not a blank page
+    # Framed: the robot spans a good part of the view, not the few dozen pixels of Brax's
+    # default camera 10 m away.
+    columns = np.flatnonzero(coloured.any(axis=0))
+    assert columns.max() - columns.min() > 0.15 * pixels.shape[1], (columns.min(), columns.max())
 
 
 def test_show_rejects_an_index_out_of_range(genotype_file, tmp_path):
@@ -194,3 +198,43 @@ def test_a_show_source_it_cannot_play_is_one_line_and_writes_nothing(sources, ar
     line = one_error_line(runner.invoke(app, ["show", *args, "--sim", "brax", "--out", str(out)]))
     assert says in line, line
     assert not out.exists()
+
+
+@pytest.mark.slow
+def test_show_png_draws_a_filmstrip_of_the_episode(tmp_path):
+    from matplotlib.image import imread
+
+    film = tmp_path / "film.png"
+    result = runner.invoke(app, ["show", str(mujoco_run(tmp_path)), "--index", "1", "--sim", "brax",
+                                 "--png", str(film)])
+    assert result.exit_code == 0, result.output
+    pixels = imread(film)[..., :3]
+    coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
+    assert coloured.mean() > 0.01, "the robot is not drawn"
+
+
+def test_show_paths_draws_several_policies_from_the_run_s_own_simulator(tmp_path):
+    from matplotlib.image import imread
+
+    run = mujoco_run(tmp_path)
+    both, one = tmp_path / "both.png", tmp_path / "one.png"
+    for out, indices in ((both, ["0", "2"]), (one, ["0"])):
+        arguments = [a for i in indices for a in ("--index", i)]
+        result = runner.invoke(app, ["show", str(run), *arguments, "--task", "nav", "--paths", str(out)])
+        assert result.exit_code == 0, result.output
+    first, second = imread(both)[..., :3], imread(one)[..., :3]
+    assert np.abs(first - second).mean() > 0.0005  # the second path is drawn
+
+
+@pytest.mark.parametrize("args, says", [
+    ([], "give --out PAGE.html, --png FILM.png or --paths PATHS.png"),
+    (["--index", "0", "--index", "1", "--png", "{tmp}/f.png"], "--out and --png show one policy"),
+    (["--png", "{tmp}/no/such/dir/f.png"], "does not exist"),
+    (["--paths", "{tmp}/taken.png"], "already exists"),
+], ids=["no-output", "several-for-one", "missing-folder", "taken"])
+def test_show_asks_for_pictures_it_can_write(sources, args, says):
+    tmp, run, _ = sources
+    (tmp / "taken.png").write_text("keep me")
+    line = one_error_line(runner.invoke(app, ["show", str(run), *[a.format(tmp=tmp) for a in args]]))
+    assert says in line, line
+    assert (tmp / "taken.png").read_text() == "keep me" and not (tmp / "f.png").exists()

@@ -34,6 +34,8 @@ class MazeSimulator:
     radius: float = 6.0
     laser_range: float = 100.0
 
+    # The extra holding where the robot is, so pages and pictures draw its path.
+    position_extra: ClassVar[str] = "position"
     controller_input_size: ClassVar[int] = len(LASER_ANGLES) + 2
     action_size: ClassVar[int] = 2
     action_scale: ClassVar[float] = 5.0

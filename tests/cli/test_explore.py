@@ -1,0 +1,146 @@
+"""aurora explore: a run's containers in every task's grid, the episode behind a cell,
+in a real browser (the system's Chromium through Playwright) with the network off."""
+
+import json
+import os
+import re
+import shutil
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from aurora_cli.app import app
+from aurora_core.algorithm import metrics
+from aurora_core.runs import rundir
+from aurora_core.studies import report
+
+runner = CliRunner()
+
+
+def page_data(path):
+    text = path.read_text()
+    return json.loads(re.search(r'<script type="application/json" id="explorer-data">(.*?)</script>',
+                                text, re.S).group(1))
+
+
+@pytest.fixture(scope="module")
+def explorer_page(tiny_ae_run, tmp_path_factory, registry):
+    """The page of a tiny mujoco run, its episodes simulated again with brax, which can draw the hexapod."""
+    out = tmp_path_factory.mktemp("explore") / "page.html"
+    result = runner.invoke(app, ["explore", str(tiny_ae_run.run_dir), "--sim", "brax", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    return out, tiny_ae_run.run_dir
+
+
+def test_the_page_holds_every_policy_of_a_small_run_in_every_grid(explorer_page, registry):
+    out, run_dir = explorer_page
+    data, archive = page_data(out), rundir.read_archive(run_dir)
+    container = data["containers"][0]
+    size = len(archive["genotype"])
+    assert container["size"] == size and container["kept"] == f"all {size:,} policies"
+    assert container["episode"] == list(range(size)) and len(container["episodes"]) == size
+    grids = report.task_grids(report.find_runs(run_dir), registry)
+    for task, grid in grids.items():
+        cells = np.asarray(container["cells"][task])
+        assert len(set(cells[cells >= 0].tolist())) == metrics.coverage(
+            archive[f"task_bd/{task}"], archive[f"task_fitness/{task}"], grid.low, grid.high, grid.shape)
+        np.testing.assert_array_equal(np.asarray(container["fitness"][task], np.float32),
+                                      archive[f"task_fitness/{task}"])
+    assert data["layout"]["kind"] == "shapes" and data["replay"]["scored"] == size
+
+
+def test_the_page_asks_the_network_for_nothing(explorer_page):
+    text = explorer_page[0].read_text()
+    assert "default-src 'none'" in text
+    assert not re.search(r"""(src|href)=["']?(https?:)?//""", text)
+
+
+def test_explore_refuses_an_existing_page_and_a_bad_limit(explorer_page, tmp_path):
+    out, run_dir = explorer_page
+    before = out.read_bytes()
+    result = runner.invoke(app, ["explore", str(run_dir), "--out", str(out)])
+    assert result.exit_code == 2 and "already exists" in result.output and out.read_bytes() == before
+    result = runner.invoke(app, ["explore", str(run_dir), "--out", str(tmp_path / "p.html"), "--limit", "0"])
+    assert result.exit_code == 2 and "--limit must be at least 1, not 0" in result.output
+    assert not (tmp_path / "p.html").exists()
+    result = runner.invoke(app, ["explore", str(tmp_path), "--out", str(tmp_path / "p.html")])
+    assert result.exit_code == 2 and "holds no finished run directories" in result.output
+
+
+def chromium():
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def require_browser():
+    """Playwright's Python package and the system's Chromium; in CI (``CI`` set), where
+    .ci/run installs both, a missing one fails the test instead of skipping it."""
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        reason = "the playwright package is not installed (pip install -e '.[test]')"
+    else:
+        if chromium():
+            return
+        reason = "no Chromium installed (Debian: apt-get install chromium; .ci/run installs it)"
+    if os.environ.get("CI"):
+        pytest.fail(f"CI is set but {reason}")
+    pytest.skip(reason)
+
+
+def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_page, tmp_path, registry):
+    require_browser()
+    from matplotlib.image import imread
+    from playwright.sync_api import sync_playwright
+
+    out, run_dir = explorer_page
+    archive = rundir.read_archive(run_dir)
+    grids = report.task_grids(report.find_runs(run_dir), registry)
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium(), args=[
+            "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-first-run",
+            "--disable-background-networking", "--disable-component-update", "--disable-sync"])
+        context = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100})
+        requests = []
+        context.on("request", lambda request: requests.append(request.url))
+        page = context.new_page()
+        errors = []
+        page.on("pageerror", lambda error: errors.append(str(error)))
+        page.goto(out.as_uri())
+        page.wait_for_function("window.explorer && window.explorer.ready", timeout=30_000)
+        task = page.evaluate("explorer.state.task")
+        fitness, cells = archive[f"task_fitness/{task}"], page.evaluate(f"explorer.data.containers[0].cells.{task}")
+        width = page.evaluate(f"explorer.data.tasks.{task}.width")
+
+        # Click the cell of the fittest policy: the panel names it and the viewer draws the robot.
+        member = int(np.nanargmax(np.where(np.asarray(cells) >= 0, fitness, -np.inf)))
+        x, y = page.evaluate(f"explorer.cellCentre('left', {cells[member] % width}, {cells[member] // width})")
+        page.mouse.click(x, y)
+        page.wait_for_function("window.explorer.framesDrawn > 3", timeout=30_000)
+        assert page.evaluate("explorer.selected.member") == member
+        panel = page.inner_text("#policy")
+        assert f"policy {member} of {len(fitness)}" in panel
+        assert f"aurora show {run_dir} --index {member}" in panel
+        shot = tmp_path / "viewer.png"
+        page.locator("#viewer").screenshot(path=str(shot))
+        pixels = imread(shot)[..., :3]
+        # The sky and the floor are grey; the robot is the one coloured thing in the view.
+        coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
+        assert coloured.mean() > 0.02, f"{coloured.sum()} coloured pixels: the robot is not drawn (or is tiny)"
+
+        # Move the slider: the cells left are those whose best fitness is above the minimum.
+        counts = []
+        for position in (0, 400, 800):
+            page.evaluate(f"""(() => {{ const s = document.getElementById('min-fitness'); s.value = {position};
+                              s.dispatchEvent(new Event('input')); }})()""")
+            minimum = page.evaluate("explorer.threshold()")
+            shown = page.evaluate("explorer.shownCells('left')")
+            grid = grids[task]
+            expected = metrics.coverage(archive[f"task_bd/{task}"], fitness, grid.low, grid.high, grid.shape,
+                                        -np.inf if minimum is None else minimum)
+            assert shown == expected, (position, minimum)
+            counts.append(shown)
+        assert counts[0] > counts[2], counts
+        browser.close()
+    assert not errors, errors
+    assert all(url.startswith(("file:", "data:", "blob:")) for url in requests), requests

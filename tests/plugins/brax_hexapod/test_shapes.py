@@ -1,0 +1,39 @@
+"""The Brax hexapod's posed shapes: what filmstrips and explorer pages draw."""
+
+import jax
+import numpy as np
+import pytest
+
+from aurora_core.protocols import Drawable
+from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+from aurora_plugins.mlp.controller import MLPController
+from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
+
+
+def test_the_brax_hexapod_is_drawable_and_every_hexapod_names_its_position():
+    assert isinstance(BraxHexapod(), Drawable) and not isinstance(MujocoHexapod(), Drawable)
+    for simulator in (BraxHexapod(), MujocoHexapod()):
+        assert simulator.extras[simulator.position_extra][-1] == 3
+
+
+@pytest.mark.slow
+def test_the_shapes_are_the_robot_s_geometry_where_its_links_are():
+    simulator = BraxHexapod(episode_steps=5)
+    controller = MLPController(input_size=simulator.controller_input_size, output_size=simulator.action_size,
+                               output_scale=simulator.action_scale)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (2, controller.genotype_size))
+    shapes = simulator.episode_shapes(controller, controller.decode(genotypes))
+    assert shapes.capsules.shape == (2, 5, 18, 2, 3) and shapes.spheres.shape == (2, 5, 6, 3)
+    assert shapes.boxes.shape == (2, 5, 1, 4, 3) and shapes.frame_dt == pytest.approx(simulator.control_dt)
+    # The torso box has the model's half sizes, and its centre is where the path is.
+    np.testing.assert_allclose(np.linalg.norm(shapes.boxes[..., 0, 1:, :], axis=-1),
+                               np.broadcast_to([0.114, 0.0905, 0.021], (2, 5, 3)), atol=1e-5)
+    np.testing.assert_allclose(shapes.boxes[..., 0, 0, :2], shapes.path, atol=2e-3)
+    # Each foot sphere sits at an end of a tibia capsule, and every capsule keeps its length.
+    ends = shapes.capsules.reshape(2, 5, 36, 3)
+    distance = np.linalg.norm(ends[:, :, :, None] - shapes.spheres[:, :, None], axis=-1).min(axis=2)
+    assert distance.max() < 1e-4
+    lengths = np.linalg.norm(shapes.capsules[..., 1, :] - shapes.capsules[..., 0, :], axis=-1)
+    np.testing.assert_allclose(lengths, np.broadcast_to(lengths[0, 0], lengths.shape), atol=1e-4)
+    # The rollout of the very simulation drawn comes with it, for tasks to score; the path is its torso's.
+    np.testing.assert_allclose(np.asarray(shapes.rollout.extras["torso_position"])[..., :2], shapes.path)
