@@ -59,6 +59,23 @@ def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, t
 
 
 @pytest.mark.slow
+def test_the_explorer_draws_a_maze_run_s_paths_without_a_3d_view(maze_installed, tmp_path):
+    out, page = tmp_path / "maze-run", tmp_path / "maze.html"
+    assert aurora("run", "--sim", "maze", "--task", "maze", "--descriptor", "ae", *TINY, "--out",
+                  str(out)).returncode == 0
+    result = aurora("explore", str(out), "--out", str(page))
+    assert result.returncode == 0, result.stderr[-3000:]
+    text = page.read_text()
+    data = json.loads(text.split('id="explorer-data">', 1)[1].split("</script>", 1)[0])
+    container, size = data["containers"][0], len(rundir.read_archive(out)["genotype"])
+    assert data["layout"] == {"kind": "path", "frames": 200}  # the simulator's position extra, every step
+    assert len(container["episodes"]) == size and list(data["tasks"]) == ["maze"]
+    # Every replay is scored; simulated outside the run's compiled step, some diverge (docs/explore.md).
+    assert data["replay"]["scored"] == size and 0 < data["replay"]["agreeing"] <= size
+    assert "No 3-D view" in text
+
+
+@pytest.mark.slow
 def test_the_maze_components_pass_the_conformance_kit(maze_installed):
     script = (
         "import jax\n"
