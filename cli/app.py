@@ -355,8 +355,8 @@ def show(
         registry = _load_registry()
         page = showing.render_policy(genotypes[0], stored, registry, sim) if out else None
         components = showing.episode_components(stored, registry, sim) if (png or paths) else None
-        shapes = showing.episode_shapes(components, genotypes[:1]) if png and components else None
-        drawn = showing.replay(components, genotypes).paths if paths and components else None
+        shapes = showing.episode_shapes(components, genotypes[0]) if png and components else None
+        drawn = showing.episode_paths(components, genotypes) if paths and components else None
     except AuroraError as error:
         fail(str(error))
     from aurora_core.studies import pictures
@@ -372,7 +372,7 @@ def show(
             typer.echo(line)
     if paths and drawn is not None:
         grid = showing.path_grid(stored, _load_registry(), task)
-        pictures.torso_paths(drawn, [f"policy {i}" for i in chosen], grid, paths, title=source.name)
+        pictures.ground_paths(drawn, [f"policy {i}" for i in chosen], grid, paths, title=source.name)
         typer.echo(f"wrote {paths}")
 
 

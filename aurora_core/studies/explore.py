@@ -8,7 +8,7 @@ simulator's posed shapes (``Drawable``). For a simulator that cannot pose its bo
 the page keeps each policy's path over the ground instead (``position_extra``).
 
 Size: each kept episode is float16 frames, compressed once and base64-encoded, about
-20 KB for a 3 s hexapod episode at 25 frames per second. A container of more than
+18 KB for a 3 s episode of 25 shapes at 25 frames per second. A container of more than
 ``limit`` policies keeps the best policy of each filled cell of every task's grid
 (its union), the fittest first, up to ``limit``; the page says so above the grids.
 """
@@ -36,7 +36,6 @@ from aurora_core.studies import figures, report, show
 DEFAULT_LIMIT = 1500  # episodes kept per container: a quick run (about 1,000 policies) keeps all
 FRAME_INTERVAL = 0.04  # s between kept frames, at least: 25 frames per second
 PATH_POINTS = 200  # the most points a path keeps
-BATCH = 64  # episodes simulated at once; the last batch is padded, so one compilation serves all
 REPLAY_TOLERANCE = 0.01  # a replay whose run-task fitness is this close to the archive's reproduces it
 # The offline pages' policy (explorer and `aurora show`): no network request. connect-src
 # covers es-module-shims, which in browsers without import maps fetches the mapped
@@ -109,8 +108,8 @@ def _single(values: np.ndarray) -> list:
 
 
 class Episodes:
-    """Simulates the kept policies' episodes again with one simulator, in batches of
-    BATCH, encodes them for the page, and scores each replay with every task."""
+    """Simulates the kept policies' episodes again with one simulator (show.replay_batches),
+    encodes them for the page, and scores each replay with every task."""
 
     def __init__(self, components: show.EpisodeComponents, tasks: dict[str, Any]):
         self.components, self.tasks = components, tasks
@@ -122,11 +121,8 @@ class Episodes:
         payloads: list[str] = []
         replayed: dict[str, list] = {task: [] for task in self.tasks}
         layout: dict[str, Any] = {"kind": self.kind}
-        for start in range(0, len(genotypes), BATCH):
-            chunk = genotypes[start:start + BATCH]
-            count = len(chunk)
-            padded = np.concatenate([chunk, np.repeat(chunk[-1:], BATCH - count, axis=0)])
-            episodes = show.replay(self.components, padded)
+        for episodes in show.replay_batches(self.components, genotypes):
+            count = len(episodes.paths)
             if episodes.shapes is not None:
                 step = max(1, int(FRAME_INTERVAL / episodes.shapes.frame_dt + 1e-6))
                 kept = episodes.shapes.every(step)

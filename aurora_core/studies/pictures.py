@@ -1,6 +1,6 @@
 """Still pictures of behaviours for papers and READMEs, drawn with matplotlib from a
 ``Drawable`` simulator's shapes (records.EpisodeShapes): a filmstrip of one episode,
-and the torso paths of a few policies over a task's grid. No display is needed."""
+and the ground paths of a few policies' bodies over a task's grid. No display is needed."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import numpy as np
 from aurora_core.algorithm.metrics import Grid
 from aurora_core.records import EpisodeShapes
 
-BODY, LIMB, FOOT = (0.86, 0.52, 0.22), (0.55, 0.33, 0.18), (0.25, 0.25, 0.28)
+BOX, CAPSULE, SPHERE = (0.86, 0.52, 0.22), (0.55, 0.33, 0.18), (0.25, 0.25, 0.28)
 TOP = (0.98, 0.88, 0.45)  # a box's top face (its local +z), so upright and upside down differ
 LIGHT = np.array([0.4, -0.3, 0.87]) / np.linalg.norm([0.4, -0.3, 0.87])
 
@@ -84,7 +84,7 @@ def _draw_frame(ax, shapes: EpisodeShapes, episode: int, frame: int, camera: Cam
                 face = centre + sign * halves[axis] + np.array(
                     [s * others[0] + t * others[1] for s, t in ((1, 1), (1, -1), (-1, -1), (-1, 1))])
                 screen, depth = camera.project(face)
-                colour = TOP if (axis, sign) == (2, 1.0) else BODY
+                colour = TOP if (axis, sign) == (2, 1.0) else BOX
                 drawn.append((float(depth.mean()), "face",
                               (screen, 0.55 + 0.45 * max(0.0, float(normal @ LIGHT)), colour)))
         shadow_face = centre * flat + np.array([s * halves[0] + t * halves[1] for s, t in
@@ -94,15 +94,15 @@ def _draw_frame(ax, shapes: EpisodeShapes, episode: int, frame: int, camera: Cam
     for order, (_, kind, item) in enumerate(sorted(drawn, key=lambda entry: -entry[0])):
         if kind == "capsule":
             screen, radius = item
-            ax.plot(*screen.T, color=LIMB, linewidth=2 * radius * points_per_metre, solid_capstyle="round",
+            ax.plot(*screen.T, color=CAPSULE, linewidth=2 * radius * points_per_metre, solid_capstyle="round",
                     zorder=2 + order)
         elif kind == "sphere":
             screen, radius = item
-            ax.scatter(*screen, s=(2 * radius * points_per_metre) ** 2, color=FOOT, zorder=2 + order, linewidths=0)
+            ax.scatter(*screen, s=(2 * radius * points_per_metre) ** 2, color=SPHERE, zorder=2 + order, linewidths=0)
         else:
             screen, shade, colour = item
             ax.fill(*screen.T, color=tuple(shade * c for c in colour), zorder=2 + order, linewidth=0.3,
-                    edgecolor=tuple(0.6 * c for c in BODY))
+                    edgecolor=tuple(0.6 * c for c in BOX))
 
 
 def filmstrip(shapes: EpisodeShapes, path: Path, episode: int = 0, frames: int = 8, title: str = "",
@@ -136,17 +136,16 @@ def filmstrip(shapes: EpisodeShapes, path: Path, episode: int = 0, frames: int =
         ax.set_ylim(low[1], high[1])
         ax.set_aspect("equal")
         ax.set_title(f"t = {(frame + 1) * shapes.frame_dt:.2f} s", fontsize=9)
-    figure.suptitle(f"{title}{': ' if title else ''}the light face is the torso's top", fontsize=10)
+    figure.suptitle(f"{title}{': ' if title else ''}a box's light face is its top", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)
 
 
-def torso_paths(paths: np.ndarray, labels: Sequence[str], grid: Grid | None, path: Path,
+def ground_paths(paths: np.ndarray, labels: Sequence[str], grid: Grid | None, path: Path,
                 title: str = "") -> None:
     """Each episode's path over the ground ([B, T, 2], start to end), drawn over ``grid``'s cells when
-    the grid is two-dimensional (a task whose descriptor is where the body ends, such as
-    nav), as a PNG."""
+    the grid is two-dimensional (a task whose descriptor is where the body ends), as a PNG."""
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(5.2, 5.2))
     if grid is not None and len(grid.shape) == 2:

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NamedTuple
 
+import jax
 import numpy as np
 
 from aurora_core.algorithm.metrics import Grid
@@ -108,15 +110,11 @@ def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: s
     return simulator.render_html(controller, decoded(components, genotype))
 
 
-def episode_shapes(components: EpisodeComponents, genotypes: np.ndarray) -> EpisodeShapes:
-    """The posed shapes of the genotypes' episodes [B, G], from a Drawable simulator."""
-    simulator, controller, sim_name, _ = components
-    if not isinstance(simulator, Drawable):
-        raise ConfigError(
-            f"simulator {sim_name!r} cannot draw its body (it is not Drawable: no episode_shapes); "
-            "give --sim with a simulator of the same model that can (brax, for the hexapod)"
-        )
-    return simulator.episode_shapes(controller, decoded(components, genotypes))
+# Episodes are simulated again this many at a time, the last batch padded. A replay can
+# depend on the batch it was compiled for (docs/explore.md), so one batch size means a
+# policy replays the same way on an explorer page, in a filmstrip and in a path picture,
+# and every one of them shares one compilation.
+REPLAY_BATCH = 64
 
 
 class Replay(NamedTuple):
@@ -128,21 +126,54 @@ class Replay(NamedTuple):
     rollout: Any
 
 
-def replay(components: EpisodeComponents, genotypes: np.ndarray) -> Replay:
-    """The genotypes' episodes [B, G] again: drawn when the simulator is Drawable, or else
-    their paths from the rollout extra it names in ``position_extra``."""
-    simulator, controller, sim_name, _ = components
-    if isinstance(simulator, Drawable):
-        shapes = episode_shapes(components, genotypes)
-        return Replay(shapes, shapes.path, shapes.rollout)
-    extra = getattr(simulator, "position_extra", None)
-    if extra is None or extra not in simulator.extras:
+def _require_drawable(components: EpisodeComponents) -> None:
+    if not isinstance(components.simulator, Drawable):
         raise ConfigError(
-            f"simulator {sim_name!r} records no position to draw a path from (it is not Drawable "
+            f"simulator {components.sim_name!r} cannot draw its body (it is not Drawable: no episode_shapes); "
+            "give --sim with a simulator of the same model that can"
+        )
+
+
+def _position_extra(components: EpisodeComponents) -> str:
+    extra = getattr(components.simulator, "position_extra", None)
+    if extra is None or extra not in components.simulator.extras:
+        raise ConfigError(
+            f"simulator {components.sim_name!r} records no position to draw a path from (it is not Drawable "
             "and names no position_extra); give --sim with a simulator of the same model that is"
         )
-    rollout = simulator.rollout(controller, decoded(components, genotypes))
-    return Replay(None, np.asarray(rollout.extras[extra], float)[..., :2], rollout)
+    return extra
+
+
+def replay_batches(components: EpisodeComponents, genotypes: np.ndarray) -> Iterator[Replay]:
+    """The genotypes' episodes [B, G] again, REPLAY_BATCH at a time: drawn when the
+    simulator is Drawable, or else their paths from the rollout extra it names in
+    ``position_extra``."""
+    simulator, controller = components.simulator, components.controller
+    drawable = isinstance(simulator, Drawable)
+    extra = None if drawable else _position_extra(components)
+    for start in range(0, len(genotypes), REPLAY_BATCH):
+        chunk = np.asarray(genotypes[start:start + REPLAY_BATCH])
+        count = len(chunk)
+        padded = decoded(components, np.concatenate([chunk, np.repeat(chunk[-1:], REPLAY_BATCH - count, axis=0)]))
+        if drawable:
+            shapes = simulator.episode_shapes(controller, padded).take(slice(0, count))
+            yield Replay(shapes, shapes.path, shapes.rollout)
+        else:
+            rollout = jax.tree.map(lambda leaf, count=count: leaf[:count], simulator.rollout(controller, padded))
+            yield Replay(None, np.asarray(rollout.extras[extra], float)[..., :2], rollout)
+
+
+def episode_shapes(components: EpisodeComponents, genotype: np.ndarray) -> EpisodeShapes:
+    """The posed shapes of one genotype's episode [G] (a batch of one), from a Drawable simulator."""
+    _require_drawable(components)
+    shapes = next(replay_batches(components, np.asarray(genotype)[None])).shapes
+    assert shapes is not None
+    return shapes
+
+
+def episode_paths(components: EpisodeComponents, genotypes: np.ndarray) -> np.ndarray:
+    """[B, T, 2] where each of the genotypes' [B, G] bodies went over the ground."""
+    return np.concatenate([replay.paths for replay in replay_batches(components, genotypes)])
 
 
 def path_grid(stored: dict, registry: Registry, task: str | None) -> Grid | None:

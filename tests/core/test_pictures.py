@@ -70,12 +70,12 @@ def test_a_filmstrip_asks_for_a_possible_number_of_frames(tmp_path):
         pictures.filmstrip(walking_shapes(), tmp_path / "film.png", frames=20)
 
 
-def test_torso_paths_draw_each_path_over_the_grid(tmp_path):
+def test_ground_paths_draw_each_path_over_the_grid(tmp_path):
     shapes = walking_shapes()
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (10, 10), ("final x (m)", "final y (m)"))
     both, one = tmp_path / "both.png", tmp_path / "one.png"
-    pictures.torso_paths(shapes.path, ["a", "b"], grid, both)
-    pictures.torso_paths(shapes.path[:1], ["a"], grid, one)
+    pictures.ground_paths(shapes.path, ["a", "b"], grid, both)
+    pictures.ground_paths(shapes.path[:1], ["a"], grid, one)
     pixels, coloured = coloured_pixels(both)
     assert coloured.sum() > 200
     assert np.abs(pixels - coloured_pixels(one)[0]).mean() > 0.001

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from aurora_core.protocols import Drawable
+from aurora_core.studies.show import REPLAY_BATCH
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
@@ -18,13 +19,14 @@ def test_the_brax_hexapod_is_drawable_and_every_hexapod_names_its_position():
 
 @pytest.mark.slow
 def test_the_shapes_are_the_robot_s_geometry_where_its_links_are():
-    simulator = BraxHexapod(episode_steps=5)
-    controller = MLPController(input_size=simulator.controller_input_size, output_size=simulator.action_size,
-                               output_scale=simulator.action_scale)
-    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (2, controller.genotype_size))
-    shapes = simulator.episode_shapes(controller, controller.decode(genotypes))
+    # The default robot and controller at the replay batch: the compilation that explorer
+    # pages and filmstrips use, shared with their tests in one session.
+    simulator = BraxHexapod()
+    controller = MLPController.sized_for(simulator)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (REPLAY_BATCH, controller.genotype_size))
+    shapes = simulator.episode_shapes(controller, controller.decode(genotypes)).take(slice(0, 2)).every(30)
     assert shapes.capsules.shape == (2, 5, 18, 2, 3) and shapes.spheres.shape == (2, 5, 6, 3)
-    assert shapes.boxes.shape == (2, 5, 1, 4, 3) and shapes.frame_dt == pytest.approx(simulator.control_dt)
+    assert shapes.boxes.shape == (2, 5, 1, 4, 3) and shapes.frame_dt == pytest.approx(30 * simulator.control_dt)
     # The torso box has the model's half sizes, and its centre is where the path is.
     np.testing.assert_allclose(np.linalg.norm(shapes.boxes[..., 0, 1:, :], axis=-1),
                                np.broadcast_to([0.114, 0.0905, 0.021], (2, 5, 3)), atol=1e-5)
@@ -36,4 +38,4 @@ def test_the_shapes_are_the_robot_s_geometry_where_its_links_are():
     lengths = np.linalg.norm(shapes.capsules[..., 1, :] - shapes.capsules[..., 0, :], axis=-1)
     np.testing.assert_allclose(lengths, np.broadcast_to(lengths[0, 0], lengths.shape), atol=1e-4)
     # The rollout of the very simulation drawn comes with it, for tasks to score; the path is its torso's.
-    np.testing.assert_allclose(np.asarray(shapes.rollout.extras["torso_position"])[..., :2], shapes.path)
+    np.testing.assert_allclose(np.asarray(shapes.rollout.extras["torso_position"])[..., ::30, :2], shapes.path)
