@@ -155,7 +155,8 @@
 
   function frameAt(time) {  // the shapes' values at a time, between the two nearest frames
     const { values, width } = player.frames, frames = layout.frames;
-    const x = Math.min(time / layout.frame_dt, frames - 1), i = Math.min(Math.floor(x), frames - 2), f = x - i;
+    const x = Math.min(Math.max(time, 0) / layout.frame_dt, frames - 1);
+    const i = Math.max(0, Math.min(Math.floor(x), frames - 2)), f = x - i;
     const out = new Float32Array(width);
     for (let k = 0; k < width; k++) out[k] = values[i * width + k] * (1 - f) + values[(i + 1) * width + k] * f;
     return out;
@@ -281,7 +282,7 @@
     context.fillStyle = "#000"; context.fillRect(sx - 3, sy - 3, 6, 6);
     const duration = (layout.frames - 1) * (layout.frame_dt || 0);
     const at = time === undefined || !duration ? player.path.length - 1
-      : Math.min(player.path.length - 1, Math.round(time / layout.frame_dt));
+      : Math.max(0, Math.min(player.path.length - 1, Math.round(time / layout.frame_dt)));
     const [ex, ey] = to(player.path[at]);
     context.fillStyle = "#d62728"; context.beginPath(); context.arc(ex, ey, 4, 0, 2 * Math.PI); context.fill();
     context.fillStyle = "#555"; context.font = "11px sans-serif";
@@ -292,7 +293,8 @@
     requestAnimationFrame(animate);
     if (!player.frames) { if (layout.kind === "shapes") drawScene(0); return; }
     const duration = (layout.frames - 1) * layout.frame_dt;
-    const time = ((now - player.start) / 1000) % (duration + 0.5);
+    // A frame's timestamp can precede the click that started the episode: never before 0.
+    const time = Math.max(0, (now - player.start) / 1000) % (duration + 0.5);
     drawScene(Math.min(time, duration));
     drawPath(Math.min(time, duration));
     explorer.framesDrawn += 1;
