@@ -171,13 +171,18 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
                        "y_label": y_label.replace("\n", " "), "low": list(grid.low), "high": list(grid.high),
                        "nested": len(grid.shape) > 2}
     built_tasks = report.built_tasks(runs, registry)
-    renderers: dict[str, Episodes] = {}
+    # One renderer per simulator and controller (equal components, equal settings): runs
+    # of one sweep share it, runs with other options (amplitudes, say) get their own.
+    renderers: dict[tuple[Any, Any], Episodes] = {}
     containers: list[dict[str, Any]] = []
     layout = None
     for run in runs:
         config = rundir.read_config(run.run_dir)
         components = show.episode_components(config, registry, sim)
-        renderer = renderers.setdefault(components.sim_name, Episodes(components, built_tasks))
+        key = (components.simulator, components.controller)
+        if key not in renderers:
+            renderers[key] = Episodes(components, built_tasks)
+        renderer = renderers[key]
         kept = kept_policies(run, grids, limit)
         genotypes = np.asarray(run.archive["genotype"], np.float32)[kept.indices]
         payloads, replayed, run_layout = (renderer.render(genotypes) if len(genotypes)
