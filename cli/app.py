@@ -371,7 +371,7 @@ def show(
         for line in showing.replay_fitness_lines(shapes, stored, chosen[0], source, registry):
             typer.echo(line)
     if paths and drawn is not None:
-        grid = showing.path_grid(stored, _load_registry(), task)
+        grid = showing.path_grid(stored, registry, task)
         pictures.ground_paths(drawn, [f"policy {i}" for i in chosen], grid, paths, title=source.name)
         typer.echo(f"wrote {paths}")
 
