@@ -7,6 +7,12 @@ when the page is built and drawn by the page's own small renderer from the
 simulator's posed shapes (``Drawable``). For a simulator that cannot pose its body
 the page keeps each policy's path over the ground instead (``position_extra``).
 
+Replays can part from the run's own simulation (docs/explore.md). Where the run's
+archive holds its members' observations (AURORA) and the run's simulator names the
+observation's position columns (``position_observation_columns``), the page also
+keeps each episode's path as the run recorded it, and how far from its end the
+replay ended.
+
 Size: each kept episode is float16 frames, compressed once and base64-encoded, about
 18 KB for a 3 s episode of 25 shapes at 25 frames per second. A container of more than
 ``limit`` policies keeps the best policy of each filled cell of every task's grid
@@ -115,14 +121,17 @@ class Episodes:
         self.components, self.tasks = components, tasks
         self.kind = "shapes" if isinstance(components.simulator, Drawable) else "path"
 
-    def render(self, genotypes: np.ndarray) -> tuple[list[str], dict[str, list], dict[str, Any]]:
+    def render(self, genotypes: np.ndarray) -> tuple[list[str], dict[str, list], dict[str, Any], np.ndarray]:
         """Each episode encoded for the page, each task's fitness of each replay (None
-        where the simulator gave no rollout), and what the page needs to decode them."""
+        where the simulator gave no rollout), what the page needs to decode them, and
+        where each replay ended [G, 2]."""
         payloads: list[str] = []
         replayed: dict[str, list] = {task: [] for task in self.tasks}
         layout: dict[str, Any] = {"kind": self.kind}
+        ends: list[np.ndarray] = []
         for episodes in show.replay_batches(self.components, genotypes):
             count = len(episodes.paths)
+            ends.append(np.asarray(episodes.paths, float)[:, -1, :2])
             if episodes.shapes is not None:
                 step = max(1, int(FRAME_INTERVAL / episodes.shapes.frame_dt + 1e-6))
                 kept = episodes.shapes.every(step)
@@ -140,7 +149,19 @@ class Episodes:
                 scored = episodes.rollout is not None
                 fitness = np.asarray(built.evaluate(episodes.rollout)[0], float)[:count] if scored else None
                 replayed[task] += _single(fitness) if fitness is not None else [None] * count
-        return payloads, replayed, layout
+        return payloads, replayed, layout, np.concatenate(ends) if ends else np.zeros((0, 2))
+
+
+def recorded_paths(run: report.RunResult, run_simulator: Any, indices: np.ndarray) -> np.ndarray | None:
+    """The policies' paths over the ground [K, T, 2] as the run's own simulation recorded
+    them: the archive's observations, at the columns the run's simulator names in
+    ``position_observation_columns``. None where it names none or the archive holds no
+    observations (HC and MeS runs keep none)."""
+    columns = getattr(run_simulator, "position_observation_columns", None)
+    observation = run.archive.get("observation")
+    if columns is None or observation is None or observation.ndim != 3 or observation.shape[1] == 0:
+        return None
+    return np.asarray(observation, float)[indices][:, :, list(columns)]
 
 
 def replay_agreement(containers: list[dict[str, Any]], tolerance: float = REPLAY_TOLERANCE) -> tuple[int, int]:
@@ -174,6 +195,19 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
     # One renderer per simulator and controller (equal components, equal settings): runs
     # of one sweep share it, runs with other options (amplitudes, say) get their own.
     renderers: dict[tuple[Any, Any], Episodes] = {}
+    own_simulators: dict[str, Any] = {}
+
+    def own_simulator(config: dict) -> Any:
+        """The run's own simulator, which recorded its observations (None where it is not installed)."""
+        key = json.dumps([config.get("components", {}).get("sim"), config.get("options", {}).get("sim")],
+                         sort_keys=True)
+        if key not in own_simulators:
+            try:
+                own_simulators[key] = show.episode_components(config, registry, None).simulator
+            except ConfigError:
+                own_simulators[key] = None
+        return own_simulators[key]
+
     containers: list[dict[str, Any]] = []
     layout = None
     for run in runs:
@@ -185,8 +219,9 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
         renderer = renderers[key]
         kept = kept_policies(run, grids, limit)
         genotypes = np.asarray(run.archive["genotype"], np.float32)[kept.indices]
-        payloads, replayed, run_layout = (renderer.render(genotypes) if len(genotypes)
-                                          else ([], {task: [] for task in grids}, None))
+        payloads, replayed, run_layout, ends = (renderer.render(genotypes) if len(genotypes)
+                                                else ([], {task: [] for task in grids}, None, np.zeros((0, 2))))
+        recorded = recorded_paths(run, components.simulator if sim is None else own_simulator(config), kept.indices)
         if run_layout is not None:
             if layout is not None and run_layout["kind"] != layout["kind"]:
                 raise ConfigError("the runs' simulators draw episodes in different ways (shapes and paths); "
@@ -203,6 +238,9 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
             "fitness": {task: _single(run.archive[f"task_fitness/{task}"]) for task in grids},
             "descriptor": [_rounded(row) for row in np.asarray(run.archive["descriptor"], float)],
             "episode": episode.tolist(), "episodes": payloads, "replayed": replayed,
+            "recorded": [] if recorded is None else [_encoded(path) for path in recorded],
+            "recorded_points": 0 if recorded is None else int(recorded.shape[1]),
+            "apart": [] if recorded is None else _rounded(np.linalg.norm(ends - recorded[:, -1], axis=1)),
         })
     agreeing, scored = replay_agreement(containers)
     return {"source": str(source), "tasks": tasks, "containers": containers, "layout": layout or {"kind": "none"},

@@ -114,6 +114,8 @@ class HexapodEpisode:
     action_size: ClassVar[int] = len(CONTROLLED_JOINTS)
     # The extra whose first two columns are where the body is over the ground: pictures draw its path.
     position_extra: ClassVar[str] = "torso_position"
+    # The observation's columns of the same position (x, y): after the controlled joints.
+    position_observation_columns: ClassVar[tuple[int, int]] = (len(CONTROLLED_JOINTS), len(CONTROLLED_JOINTS) + 1)
 
     def __post_init__(self) -> None:
         require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))

@@ -1,10 +1,12 @@
 """aurora explore: a run's containers in every task's grid, the episode behind a cell,
 in a real browser (the system's Chromium through Playwright) with the network off."""
 
+import base64
 import json
 import os
 import re
 import shutil
+import zlib
 
 import numpy as np
 import pytest
@@ -48,6 +50,36 @@ def test_the_page_holds_every_policy_of_a_small_run_in_every_grid(explorer_page,
         np.testing.assert_array_equal(np.asarray(container["fitness"][task], np.float32),
                                       archive[f"task_fitness/{task}"])
     assert data["layout"]["kind"] == "shapes" and data["replay"]["scored"] == size
+
+
+def decoded(payload, columns):
+    return np.frombuffer(zlib.decompress(base64.b64decode(payload)), np.float16).astype(float).reshape(-1, columns)
+
+
+def test_the_page_keeps_the_path_the_run_recorded_beside_each_replay(explorer_page):
+    out, run_dir = explorer_page
+    container, archive = page_data(out)["containers"][0], rundir.read_archive(run_dir)
+    observation = archive["observation"]  # AURORA keeps its members' observations
+    assert container["recorded_points"] == observation.shape[1] > 0
+    for member, episode in enumerate(container["episode"]):
+        recorded = decoded(container["recorded"][episode], 2)
+        # The hexapod's observation: the 12 controlled joints, then the torso's x and y.
+        np.testing.assert_allclose(recorded, observation[member, :, 12:14], atol=1e-3, rtol=1e-3)
+    # The episodes are replayed with brax, the run was mujoco: they part, but by a measured amount.
+    apart = np.asarray(container["apart"], float)
+    assert len(apart) == len(container["episodes"]) and np.isfinite(apart).all() and (apart >= 0).all()
+
+
+def test_a_replay_by_the_run_s_own_simulator_ends_where_the_run_recorded(tiny_ae_run, tmp_path):
+    """A tiny run's episodes are 0.2 s: replays of mujoco by mujoco have not yet parted
+    (they agree to 0.05 mm for the first 0.4 s, docs/explore.md)."""
+    out = tmp_path / "own.html"
+    result = runner.invoke(app, ["explore", str(tiny_ae_run.run_dir), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    data = page_data(out)
+    assert data["layout"]["kind"] == "path"  # mujoco cannot draw its body
+    apart = np.asarray(data["containers"][0]["apart"], float)
+    assert len(apart) == data["containers"][0]["size"] and apart.max() < 1e-3, apart.max()
 
 
 def test_the_page_asks_the_network_for_nothing(explorer_page):
@@ -121,6 +153,9 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
         panel = page.inner_text("#policy")
         assert f"policy {member} of {len(fitness)}" in panel
         assert f"aurora show {run_dir} --index {member}" in panel
+        assert "the run's own path (dashed) ends" in panel
+        recorded = page.evaluate("explorer.selected.recorded")
+        np.testing.assert_allclose(recorded, archive["observation"][member, :, 12:14], atol=1e-3, rtol=1e-3)
         shot = tmp_path / "viewer.png"
         page.locator("#viewer").screenshot(path=str(shot))
         pixels = imread(shot)[..., :3]

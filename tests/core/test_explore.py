@@ -66,3 +66,18 @@ def test_replays_agree_when_their_run_task_fitness_is_within_the_tolerance():
     containers = [{"task": "a", "episode": [0, -1, 1], "fitness": {"a": [1.0, 2.0, 3.0]},
                    "replayed": {"a": [1.005, 2.5]}}]
     assert explore.replay_agreement(containers, tolerance=0.01) == (1, 2)
+
+
+class Recorder:
+    position_observation_columns = (1, 2)
+
+
+def test_recorded_paths_are_the_observation_s_position_columns_and_none_without_them():
+    run = container(size=6)
+    run.archive["observation"] = np.arange(6 * 4 * 3, dtype=float).reshape(6, 4, 3)
+    kept = np.array([4, 1])
+    paths = explore.recorded_paths(run, Recorder(), kept)
+    np.testing.assert_array_equal(paths, run.archive["observation"][[4, 1]][:, :, 1:3])
+    assert explore.recorded_paths(run, object(), kept) is None  # the simulator names no columns
+    run.archive["observation"] = np.zeros((6, 0, 3))  # HC and MeS keep no observations
+    assert explore.recorded_paths(run, Recorder(), kept) is None

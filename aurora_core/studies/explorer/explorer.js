@@ -108,7 +108,8 @@
   }
 
   // ---- the selected policy ---------------------------------------------------------
-  const player = { frames: null, path: null, start: 0, drawn: 0, azimuth: -60, elevation: 25, distance: 1.1 };
+  const player = { frames: null, path: null, recorded: null, start: 0, drawn: 0, azimuth: -60, elevation: 25,
+    distance: 1.1 };
 
   function describe(container, member) {
     const episode = container.episode[member];
@@ -126,6 +127,11 @@
       lines.push(`episode: not on this page, which keeps ${container.kept}`);
     } else {
       lines.push(`episode: simulated again with ${container.sim} when the page was built`);
+      if (container.recorded.length) {
+        const apart = container.apart[episode];
+        lines.push(`  the run's own path (dashed) ends ${apart === null ? "?" : (100 * apart).toFixed(1)} cm ` +
+          "from where this replay ends");
+      }
     }
     return lines.join("\n");
   }
@@ -136,11 +142,20 @@
     $("policy").textContent = describe(container, member);
     const episode = container.episode[member];
     explorer.selected.episode = episode;
-    if (episode < 0 || layout.kind === "none") { player.frames = null; player.path = null; return; }
+    if (episode < 0 || layout.kind === "none") {
+      player.frames = null; player.path = null; player.recorded = null; return;
+    }
     const values = await decode(container.episodes[episode]);
     const width = layout.kind === "shapes" ? 2 + 6 * layout.capsules + 3 * layout.spheres + 12 * layout.boxes : 2;
     player.frames = layout.kind === "shapes" ? { values: values, width: width } : null;
     player.path = Array.from({ length: layout.frames }, (_, t) => [values[t * width], values[t * width + 1]]);
+    if (container.recorded.length) {
+      const own = await decode(container.recorded[episode]);
+      player.recorded = Array.from({ length: container.recorded_points }, (_, t) => [own[2 * t], own[2 * t + 1]]);
+    } else {
+      player.recorded = null;
+    }
+    explorer.selected.recorded = player.recorded;
     player.start = performance.now();
     drawPath();
   }
@@ -264,7 +279,9 @@
     context.fillStyle = "#fff"; context.fillRect(0, 0, canvas.width, canvas.height);
     if (!player.path) return;
     let [x0, x1, y0, y1] = [-0.5, 0.5, -0.5, 0.5];
-    for (const [x, y] of player.path) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
+    for (const [x, y] of player.path.concat(player.recorded || [])) {
+      x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+    }
     const span = Math.max(x1 - x0, y1 - y0) * 1.1, cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
     const to = ([x, y]) => [canvas.width / 2 + (x - cx) / span * canvas.width, canvas.height / 2 - (y - cy) / span * canvas.height];
     context.strokeStyle = "#eee"; context.lineWidth = 1;
@@ -274,6 +291,11 @@
     }
     for (let g = Math.floor((cy - span) / step) * step; g < cy + span; g += step) {
       const [, py] = to([0, g]); context.beginPath(); context.moveTo(0, py); context.lineTo(canvas.width, py); context.stroke();
+    }
+    if (player.recorded) {  // the run's own path, under the replay's
+      context.strokeStyle = "#888"; context.lineWidth = 2; context.setLineDash([5, 4]); context.beginPath();
+      player.recorded.forEach((p, i) => { const [px, py] = to(p); i ? context.lineTo(px, py) : context.moveTo(px, py); });
+      context.stroke(); context.setLineDash([]);
     }
     context.strokeStyle = "#1f77b4"; context.lineWidth = 2; context.beginPath();
     player.path.forEach((p, i) => { const [px, py] = to(p); i ? context.lineTo(px, py) : context.moveTo(px, py); });
@@ -286,7 +308,8 @@
     const [ex, ey] = to(player.path[at]);
     context.fillStyle = "#d62728"; context.beginPath(); context.arc(ex, ey, 4, 0, 2 * Math.PI); context.fill();
     context.fillStyle = "#555"; context.font = "11px sans-serif";
-    context.fillText(`grid: ${step} m; square: start`, 6, canvas.height - 6);
+    context.fillText(`grid: ${step} m; square: start` + (player.recorded ? "; dashed: the run's own path" : ""),
+      6, canvas.height - 6);
   }
 
   function animate(now) {
@@ -340,6 +363,10 @@
     note(`The episodes are simulated again when the page is built. ${data.replay.agreeing} of ` +
       `${data.replay.scored} reproduce their run task's fitness to within ${data.replay.tolerance}; the others ` +
       "diverged from the run's own simulation (the panel gives both numbers).");
+  }
+  if (data.containers.some((c) => c.recorded.length)) {
+    note("Where a run kept its members' observations (AURORA), the path panel also draws, dashed, the path " +
+      "the run's own simulation recorded, and the panel says how far from its end the replay ended.");
   }
   if (layout.kind === "path") {
     viewer.classList.add("hidden");
