@@ -164,6 +164,15 @@ def recorded_paths(run: report.RunResult, run_simulator: Any, indices: np.ndarra
     return np.asarray(observation, float)[indices][:, :, list(columns)]
 
 
+def _run_simulator(config: dict, registry: Registry) -> Any:
+    """The simulator a run was evolved with, which recorded its observations; None where
+    it is not installed (its episodes are then replayed by ``--sim`` alone)."""
+    try:
+        return show.episode_components(config, registry, None).simulator
+    except ConfigError:
+        return None
+
+
 def replay_agreement(containers: list[dict[str, Any]], tolerance: float = REPLAY_TOLERANCE) -> tuple[int, int]:
     """How many kept episodes replayed their run task's fitness to within ``tolerance``,
     of how many were scored."""
@@ -195,19 +204,6 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
     # One renderer per simulator and controller (equal components, equal settings): runs
     # of one sweep share it, runs with other options (amplitudes, say) get their own.
     renderers: dict[tuple[Any, Any], Episodes] = {}
-    own_simulators: dict[str, Any] = {}
-
-    def own_simulator(config: dict) -> Any:
-        """The run's own simulator, which recorded its observations (None where it is not installed)."""
-        key = json.dumps([config.get("components", {}).get("sim"), config.get("options", {}).get("sim")],
-                         sort_keys=True)
-        if key not in own_simulators:
-            try:
-                own_simulators[key] = show.episode_components(config, registry, None).simulator
-            except ConfigError:
-                own_simulators[key] = None
-        return own_simulators[key]
-
     containers: list[dict[str, Any]] = []
     layout = None
     for run in runs:
@@ -221,7 +217,8 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
         genotypes = np.asarray(run.archive["genotype"], np.float32)[kept.indices]
         payloads, replayed, run_layout, ends = (renderer.render(genotypes) if len(genotypes)
                                                 else ([], {task: [] for task in grids}, None, np.zeros((0, 2))))
-        recorded = recorded_paths(run, components.simulator if sim is None else own_simulator(config), kept.indices)
+        recorded = recorded_paths(run, components.simulator if sim is None else _run_simulator(config, registry),
+                                  kept.indices)
         if run_layout is not None:
             if layout is not None and run_layout["kind"] != layout["kind"]:
                 raise ConfigError("the runs' simulators draw episodes in different ways (shapes and paths); "
