@@ -29,6 +29,7 @@ _LAZY = {
     "build_components": "aurora_core.api",
     "check_components": "aurora_core.api",
     "evolve": "aurora_core.api",
+    "reevaluate": "aurora_core.api",
     "Result": "aurora_core.algorithm.result",
     "load_run": "aurora_core.runs.results",
     "coverage": "aurora_core.algorithm.metrics",
@@ -39,14 +40,14 @@ _LAZY = {
 }
 __all__ = [
     "PLUGIN_API_VERSION", "__version__", "hookimpl", "Components", "build_components", "check_components",
-    "evolve", "Result", "load_run", "coverage", "Grid", "RunConfig", "resolve_config", "load_registry",
+    "evolve", "reevaluate", "Result", "load_run", "coverage", "Grid", "RunConfig", "resolve_config", "load_registry",
 ]
 
 if TYPE_CHECKING:
     from aurora_core.algorithm.components import Components
     from aurora_core.algorithm.metrics import Grid, coverage
     from aurora_core.algorithm.result import Result
-    from aurora_core.api import build_components, check_components, evolve
+    from aurora_core.api import build_components, check_components, evolve, reevaluate
     from aurora_core.assembly.config import RunConfig, resolve_config
     from aurora_core.host.hookspecs import hookimpl
     from aurora_core.host.registry import load_registry

@@ -99,4 +99,24 @@ def evolve(components: Components, *, iterations: int, batch_size: int, seed: in
     engine = Engine(components, batch_size, chunk_length(log_every))
     state, records = evolution(engine, seed, iterations, log_every, callback)
     grids = {task.name: Grid.of(task) for task in components.tasks}
-    return Result(population_arrays(engine.population(state)), records, grids, components.task.name, state=state)
+    return Result(population_arrays(engine.population(state)), records, grids, components.task.name, state=state,
+                  engine=engine)
+
+
+def reevaluate(result: Result, *, noise: Mapping[str, float] | None = None, samples: int = 1,
+               batch_size: int | None = None, limit: int | None = None, seed: int = 0,
+               registry: Registry | None = None) -> dict[str, Any]:
+    """Run a result's members again with the components that made it, as `aurora
+    reevaluate` does: exactly (no ``noise``), or ``samples`` times each under ``noise``
+    (name -> standard deviation: ``genotype``, ``actions``, or the simulator's own).
+    The summary per task (docs/reevaluation.md); a result read by ``load_run`` also
+    gets it written into its run directory."""
+    from aurora_core.runs.reevaluation import reevaluate_run, reevaluation
+
+    if result.engine is not None and result.state is not None:
+        return reevaluation(result.engine, result.state, dict(result.population), dict(noise or {}), samples,
+                            batch_size, limit, seed)[0]
+    if result.run_dir is not None:
+        return reevaluate_run(result.run_dir, registry or load_registry(), dict(noise or {}), samples,
+                              batch_size, limit, seed)
+    raise ConfigError("this Result has neither the engine that made it nor a run directory to rebuild it from")

@@ -67,6 +67,16 @@ class Drawable(Protocol):
 
 
 @runtime_checkable
+class Perturbable(Protocol):
+    """A simulator that rolls policies out from a noisy initial state, to re-evaluate under noise (optional)."""
+
+    # Each perturbation's name and the per-episode shape of its noise.
+    initial_state_noise: Mapping[str, tuple[int, ...]]
+
+    def perturbed_rollout(self, controller: Controller, params: PyTree, noise: Mapping[str, Array]) -> Rollout: ...
+
+
+@runtime_checkable
 class Task(Protocol):
     """Scores rollouts: a fitness [B] and a task descriptor [B, k] for each policy."""
 
@@ -77,6 +87,13 @@ class Task(Protocol):
     grid_shape: tuple[int, ...]  # k cell counts: the grid coverage is counted in
 
     def evaluate(self, rollout: Rollout) -> tuple[Array, Array]: ...
+
+
+@runtime_checkable
+class FitnessBounded(Protocol):
+    """A task that declares its lowest fitness, the offset of its QD-score (optional)."""
+
+    fitness_low: float
 
 
 @runtime_checkable

@@ -402,6 +402,68 @@ def explore(
                f"{out.stat().st_size / 1e6:.1f} MB")
 
 
+def _noise_assignments(values: list[str]) -> dict[str, float]:
+    scales: dict[str, float] = {}
+    for value in values:
+        name, equals, scale = value.partition("=")
+        try:
+            scales[name.strip()] = float(scale)
+        except ValueError:
+            raise AuroraError(f"--noise {value!r} is not NAME=SCALE with a number for SCALE "
+                              "(for example --noise genotype=1e-7)") from None
+        if not equals or not name.strip():
+            raise AuroraError(f"--noise {value!r} is not NAME=SCALE (for example --noise genotype=1e-7)")
+    return scales
+
+
+@app.command()
+def reevaluate(
+    run_dir: Annotated[Path, typer.Argument(help="A run directory.")],
+    samples: Annotated[int, typer.Option(help="Runs of each member, under --noise.")] = 1,
+    noise: Annotated[list[str] | None, typer.Option(
+        help="NAME=SCALE: Gaussian noise of standard deviation SCALE on genotype, actions or the "
+             "simulator's own (initial_joint_angles on the hexapods); repeat it to combine.")] = None,
+    batch_size: Annotated[int | None, typer.Option(help="Members evaluated at once (default: the run's batch).")] = None,
+    limit: Annotated[int | None, typer.Option(help="Re-evaluate only the first LIMIT members.")] = None,
+    seed: Annotated[int, typer.Option(help="Seed of the noise.")] = 0,
+) -> None:
+    """Run a container's members again with the run's own components. With no --noise, each
+    must give back its fitness, task descriptors and features bit for bit: the command says
+    how many do per task, and exits 1 when any does not. With --noise and --samples K, each
+    member runs K times, and the command gives per task the share of samples that stay in
+    their cell and the corrected coverage (docs/reevaluation.md). Both are written into
+    RUN_DIR/reevaluations/."""
+    quiet_xla()
+    from aurora_core.runs.reevaluation import reevaluate_run
+
+    try:
+        summary = reevaluate_run(run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples,
+                                 batch_size, limit, seed)
+    except AuroraError as error:
+        fail(str(error))
+    members, batch = summary["members"], summary["batch_size"]
+    if "exact" in summary:
+        typer.echo(f"{members} members re-evaluated exactly, {batch} at a time:")
+        for task, parts in summary["tasks"].items():
+            typer.echo(f"  {task}: fitness {parts['fitness']['identical']} of {members} identical "
+                       f"(largest difference {parts['fitness']['largest_difference']:.3g}), task descriptor "
+                       f"{parts['task_descriptor']['identical']} of {members} "
+                       f"(largest {parts['task_descriptor']['largest_difference']:.3g})")
+        features = summary["features"]
+        typer.echo(f"  features: {features['identical']} of {members} identical "
+                   f"(largest difference {features['largest_difference']:.3g})")
+        if not summary["exact"]:
+            typer.echo("not every member reproduced: the run's simulator is deterministic, so this is a fault "
+                       "(docs/reevaluation.md)", err=True)
+            raise typer.Exit(code=1)
+        return
+    scales = ", ".join(f"{name}={scale:g}" for name, scale in summary["perturbation"].items())
+    typer.echo(f"{members} members re-evaluated {summary['samples']} times each under {scales}:")
+    for task, part in summary["tasks"].items():
+        typer.echo(f"  {task}: mean stay {part['mean_stay']:.2f}; coverage {part['coverage'][0]}, corrected "
+                   f"{part['corrected_coverage'][0]}, reproducible cells {part['reproducible_coverage'][0]}")
+
+
 def reflowed(text: str) -> str:
     """A docstring as paragraphs: its line breaks, kept as they are by Typer's help, joined,
     so that the terminal wraps each paragraph at its own width."""

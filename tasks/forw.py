@@ -19,6 +19,9 @@ class ForwardTask:
     bins_per_leg: int = 5  # the duty-factor grid of Cully et al. (2014)
     legs: int = 6
     default_target_size: int = 5000
+    # Final x is unbounded; the QD-score counts it from 1.5 m behind the start, past
+    # the 1.02 m that no quick-preset policy exceeds in any direction (nav's extent).
+    fitness_low: float = -1.5
 
     @property
     def descriptor_labels(self) -> tuple[str, ...]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -43,6 +44,8 @@ class NavigationTask:
     extent: float = 1.25
     cells_per_axis: int = 50
     default_target_size: int = 1500
+    # The orientation error is an angle: never below -pi. The QD-score's offset.
+    fitness_low: float = -math.pi
     descriptor_labels: ClassVar[tuple[str, ...]] = ("final x (m)", "final y (m)")
 
     @property

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -63,6 +64,8 @@ class HalfRollTask:
     # A policy counts as a half-roll when its fitness is above this: its final pitch is
     # within 0.5 rad of -pi/2, on its back (the paper's half-roll claim).
     half_roll_fitness: float = -0.5
+    # -|pitch + pi/2| with pitch in [-pi, pi]: never below -3 pi / 2. The QD-score's offset.
+    fitness_low: float = -1.5 * math.pi
 
     @property
     def descriptor_low(self) -> tuple[float, ...]:

@@ -1,11 +1,14 @@
 """The AURORA algorithm: pure steps that return ``(state, metrics)``.
 
-The jitted step owns the maths: select, vary, roll out, score with every task,
-describe, add, control the size (when the container is size-controlled), and every
-``container_update_every`` iterations re-describe and re-add the whole container.
-Encoder training (on the host) re-encodes and rebuilds. All run state is one pytree,
-:class:`RunState`, PRNG key included. When these run, and what is written, is the
-runner's business (aurora_core/runs/runner.py).
+An iteration is three compiled programs: ``ask`` selects and varies, ``evaluate``
+rolls out, scores with every task and describes, and ``tell`` adds, controls the size
+(when the container is size-controlled) and every ``container_update_every``
+iterations re-describes and re-adds the whole container. ``evaluate`` is one program,
+the same for the run's offspring, its initial population and every replay of a
+member (``Engine.evaluate_jit``): a policy's fitness, task descriptors and features
+do not depend on where it was evaluated (docs/reevaluation.md). Encoder training (on
+the host) re-encodes and rebuilds. All run state is one pytree, :class:`RunState`,
+PRNG key included. When these run is aurora_core.algorithm.evolution's business.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import jax
 import jax.numpy as jnp
@@ -23,10 +26,19 @@ from flax import struct
 
 from aurora_core.algorithm.components import Components
 from aurora_core.algorithm.standardisation import feature_statistics, standardised
-from aurora_core.protocols import Growable, SizeControlled
-from aurora_core.records import AddInfo, Evaluation, Population
+from aurora_core.protocols import Controller, Growable, Perturbable, SizeControlled
+from aurora_core.records import AddInfo, Evaluation, Population, Rollout
 
 CONTAINER_UPDATE_EVERY = 10  # T_C of the paper
+# The fewest rows evaluated at once. XLA's CPU kernels round differently for small
+# batches (measured: brax rollouts and conv-encoder features of 5 or 8 rows differ
+# from those of 64, while 37, 64 and 128 rows agree), so a smaller batch is padded to
+# this many rows and a policy's evaluation is the same at any batch size.
+EVALUATED_ROWS = 64
+# The perturbations every run can have, whatever its simulator: Gaussian noise on the
+# genotype before decoding, and on every action the controller gives. A Perturbable
+# simulator adds its own, on the initial state.
+GENOTYPE_NOISE, ACTION_NOISE = "genotype", "actions"
 
 
 class RunState(struct.PyTreeNode):
@@ -46,8 +58,8 @@ class Engine:
     """One configured AURORA (or HC / MeS) run; hashable, so its methods jit with it static.
 
     ``init``, ``run_chunk`` and ``update_encoder`` return ``(state, metrics)`` and do no
-    I/O; the runner (aurora_core/runs/runner.py) decides when to call them and hands what
-    they return to the reporters.
+    I/O; aurora_core.algorithm.evolution decides when to call them, and the runner hands
+    what they return to the reporters.
     """
 
     components: Components
@@ -73,11 +85,17 @@ class Engine:
     def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         """Roll out genotypes [B, G]; score them with every task; compute their features.
         Spread over the local devices, one shard of the batch each."""
-        return over_local_devices(self._evaluate_shard, genotypes.shape[0])(genotypes, encoder_state)
+        return on_rows(lambda rows: over_local_devices(self._evaluate_shard, rows.shape[0])(rows, encoder_state),
+                       genotypes, EVALUATED_ROWS)
 
     def _evaluate_shard(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         a = self.components
-        rollout = a.simulator.rollout(a.controller, a.controller.decode(genotypes))
+        return self.scored(a.simulator.rollout(a.controller, a.controller.decode(genotypes)), encoder_state)
+
+    def scored(self, rollout: Rollout, encoder_state) -> tuple[Evaluation, jax.Array]:
+        """A batch's rollout scored by every task and described: its Evaluation, and
+        the run task's fitness."""
+        a = self.components
         fitness, descriptors = {}, {}
         for task in a.tasks:
             fitness[task.name], descriptors[task.name] = task.evaluate(rollout)
@@ -88,6 +106,35 @@ class Engine:
             # Only the container keeps the evaluation from here on: no time samples.
             evaluation = evaluation.replace(observation=evaluation.observation[:, :0])
         return evaluation, fitness[a.task.name]
+
+    @functools.partial(jax.jit, static_argnums=(0, 4))
+    def evaluate_perturbed_jit(self, genotypes: jax.Array, encoder_state, key: jax.Array,
+                               scales: tuple[tuple[str, float], ...]) -> tuple[Evaluation, jax.Array]:
+        """``evaluate`` under noise: ``scales`` pairs each perturbation's name with its
+        standard deviation (aurora_core.algorithm.reevaluation names them); ``key`` draws
+        the noise, independently per row."""
+        return on_rows(lambda rows: self._perturbed(rows, encoder_state, key, scales), genotypes, EVALUATED_ROWS)
+
+    def _perturbed(self, genotypes, encoder_state, key, scales) -> tuple[Evaluation, jax.Array]:
+        a = self.components
+        noise = dict(scales)
+        genotype_key, action_key, state_key = jax.random.split(key, 3)
+        if noise.get(GENOTYPE_NOISE):
+            genotypes = genotypes + noise[GENOTYPE_NOISE] * jax.random.normal(genotype_key, genotypes.shape)
+        params, controller = a.controller.decode(genotypes), cast(Controller, a.controller)
+        if noise.get(ACTION_NOISE):
+            controller = cast(Controller, NoisyActions(a.controller, float(noise[ACTION_NOISE])))
+            params = (params, jax.random.split(action_key, genotypes.shape[0]))
+        initial = {name: scale for name, scale in noise.items() if name not in (GENOTYPE_NOISE, ACTION_NOISE)}
+        if initial and isinstance(a.simulator, Perturbable):
+            shapes = a.simulator.initial_state_noise
+            drawn = {name: scale * jax.random.normal(jax.random.fold_in(state_key, index),
+                                                     (genotypes.shape[0], *shapes[name]))
+                     for index, (name, scale) in enumerate(sorted(initial.items()))}
+            rollout = a.simulator.perturbed_rollout(controller, params, drawn)
+        else:
+            rollout = a.simulator.rollout(controller, params)
+        return self.scored(rollout, encoder_state)
 
     def standardise(self, features: jax.Array, reference: jax.Array, mask: jax.Array) -> jax.Array:
         """The BDs of ``features``: standardised with the statistics of ``reference[mask]``
@@ -115,14 +162,19 @@ class Engine:
         population = self.components.container.population(archive)
         return self.components.container.rebuild(archive, self.describe_members(population), population.evaluation)
 
-    def step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
+    def ask(self, state: RunState) -> tuple[RunState, jax.Array]:
+        """Select parents and vary them: the state with its key advanced, and the
+        offspring genotypes [batch, G]."""
         a = self.components
         key, select_key, vary_key = jax.random.split(state.key, 3)
-        population = self.population(state)
-        parents = a.selector.select(select_key, population, self.batch_size)
-        offspring = a.variation.vary(vary_key, parents)
-        evaluation, fitness = self.evaluate(offspring, state.encoder)
-        descriptors = self.describe_offspring(evaluation, population)
+        parents = a.selector.select(select_key, self.population(state), self.batch_size)
+        return state.replace(key=key), a.variation.vary(vary_key, parents)
+
+    def tell(self, state: RunState, offspring: jax.Array, evaluation: Evaluation,
+             fitness: jax.Array) -> tuple[RunState, dict[str, jax.Array]]:
+        """Add evaluated offspring; control the size; rebuild every T_C iterations."""
+        a = self.components
+        descriptors = self.describe_offspring(evaluation, self.population(state))
         archive, info = a.container.add(state.archive, offspring, descriptors, fitness, evaluation)
         if isinstance(a.container, SizeControlled):
             archive = a.container.control_size(archive)
@@ -130,20 +182,36 @@ class Engine:
         archive = jax.lax.cond(
             iteration % self.container_update_every == 0, self.rebuild, lambda arc: arc, archive,
         )
-        state = state.replace(
-            archive=archive, key=key, iteration=iteration,
-            evaluations=state.evaluations + self.batch_size,
-        )
+        state = state.replace(archive=archive, iteration=iteration, evaluations=state.evaluations + self.batch_size)
         return state, _step_metrics(info, evaluation)
 
-    @functools.partial(jax.jit, static_argnums=(0, 2))
-    def run_chunk(self, state: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
-        """``length`` iterations; the metrics of each, stacked ([length] per name)."""
-        return jax.lax.scan(lambda s, _: self.step(s), state, None, length=length)
+    ask_jit = jax.jit(ask, static_argnums=0)
+    tell_jit = jax.jit(tell, static_argnums=0)
 
     @functools.partial(jax.jit, static_argnums=0)
-    def _evaluate_jit(self, genotypes, encoder_state):
+    def evaluate_jit(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
+        """``evaluate``, compiled: the one program that evaluates every policy of a run
+        (its initial population and offspring) and every replay of one."""
         return self.evaluate(genotypes, encoder_state)
+
+    def iteration_step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
+        """One iteration: ask, evaluate, tell, each its own compiled program."""
+        state, offspring = self.ask_jit(state)
+        evaluation, fitness = self.evaluate_jit(offspring, state.encoder)
+        return self.tell_jit(state, offspring, evaluation, fitness)
+
+    def run_chunk(self, state: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
+        """``length`` iterations; the metrics of each, stacked ([length] per name).
+
+        Not one fused program: evaluation inside a fused loop compiles to another
+        program than a replay's, and brax's results then differ from the replay's
+        (docs/reevaluation.md). The loop's three dispatches per iteration cost little
+        beside a rollout (docs/benchmarks.md)."""
+        steps = []
+        for _ in range(length):
+            state, metrics = self.iteration_step(state)
+            steps.append(metrics)
+        return state, {name: jnp.stack([m[name] for m in steps]) for name in steps[0]}
 
     @functools.partial(jax.jit, static_argnums=0)
     def _reencode_jit(self, population: Population, encoder_state):
@@ -173,7 +241,7 @@ class Engine:
             genotypes = jax.random.uniform(
                 genotype_key, (self.batch_size, a.controller.genotype_size)
             )
-            batches.append((genotypes, *self._evaluate_jit(genotypes, encoder_state)))
+            batches.append((genotypes, *self.evaluate_jit(genotypes, encoder_state)))
         # Room for a full chunk of accepted offspring beyond the default capacity, so
         # that ensure_room (and the recompilation a larger archive costs) stays rare.
         room = 2 * self.chunk_length * self.batch_size
@@ -269,6 +337,37 @@ def over_local_devices(function: Callable, batch_size: int) -> Callable:
         function, mesh=mesh, in_specs=(PartitionSpec("batch"), PartitionSpec()),
         out_specs=PartitionSpec("batch"), check_vma=False,
     )
+
+
+def on_rows(function: Callable, batch: Any, rows: int) -> Any:
+    """``function(batch)`` computed on at least ``rows`` rows: a smaller batch (every
+    leaf's leading axis) is padded with copies of its first row, and the result cut
+    back to the batch's own rows."""
+    size = jax.tree.leaves(batch)[0].shape[0]
+    if size >= rows:
+        return function(batch)
+    padded = jax.tree.map(
+        lambda leaf: jnp.concatenate([leaf, jnp.broadcast_to(leaf[:1], (rows - size, *leaf.shape[1:]))]), batch)
+    return jax.tree.map(lambda leaf: leaf[:size], function(padded))
+
+
+@dataclass(frozen=True)
+class NoisyActions:
+    """``controller`` whose every action gets Gaussian noise of ``scale``; its params
+    are the controller's and one PRNG key per episode, so each episode draws its own."""
+
+    controller: Any
+    scale: float
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.controller, name)
+
+    def act(self, params, inputs, t):
+        own, key = params
+        action = self.controller.act(own, inputs, t)
+        # The control step's index, from its time: every step draws anew.
+        step = jnp.round(jnp.asarray(t) * 1e4).astype(jnp.int32)
+        return action + self.scale * jax.random.normal(jax.random.fold_in(key, step), jnp.shape(action))
 
 
 def chunk_length(log_every: int, container_update_every: int = CONTAINER_UPDATE_EVERY) -> int:

@@ -21,7 +21,7 @@ import numpy as np
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.engine import Engine, RunState
 from aurora_core.algorithm.schedule import encoder_update_iterations
-from aurora_core.protocols import SizeControlled, Summarised
+from aurora_core.protocols import FitnessBounded, SizeControlled, Summarised
 from aurora_core.records import Population
 
 COUNTS = ("added", "replaced", "invalid")
@@ -75,9 +75,7 @@ def make_record(engine: Engine, state: RunState, arrays: dict[str, np.ndarray], 
     record.update(counts)
     for task in components.tasks:
         descriptors, fitness = arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"]
-        record[f"coverage/{task.name}"] = metrics.coverage(
-            descriptors, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape,
-        )
+        record.update(grid_metrics(task, descriptors, fitness))
         if isinstance(task, Summarised):
             for name, value in task.summaries(descriptors, fitness).items():
                 record[f"{SUMMARY_PREFIX}{task.name}/{name}"] = value
@@ -85,6 +83,24 @@ def make_record(engine: Engine, state: RunState, arrays: dict[str, np.ndarray], 
     record["elapsed_s"] = round(wall_s, 3)
     record["evals_per_s"] = round(record["evaluations"] / max(wall_s, 1e-9), 2)
     return record
+
+
+def grid_metrics(task: Any, descriptors: np.ndarray, fitness: np.ndarray) -> dict[str, float | int | None]:
+    """The standard QD metrics of a container in ``task``'s grid: coverage (cells, and
+    as a fraction of the grid), QD-score (offset by the task's ``fitness_low``, when it
+    declares one), and the best and mean fitness of its finite members."""
+    grid, name = (task.descriptor_low, task.descriptor_high, task.grid_shape), task.name
+    covered = metrics.coverage(descriptors, fitness, *grid)
+    finite = np.asarray(fitness, float)[np.isfinite(np.asarray(fitness, float))]
+    values: dict[str, float | int | None] = {
+        f"coverage/{task.name}": covered,
+        f"coverage_fraction/{task.name}": covered / metrics.cell_count(task.grid_shape),
+        f"best_fitness/{task.name}": float(finite.max()) if finite.size else None,
+        f"mean_fitness/{task.name}": float(finite.mean()) if finite.size else None,
+    }
+    if isinstance(task, FitnessBounded):
+        values[f"qd_score/{name}"] = metrics.qd_score(descriptors, fitness, *grid, float(task.fitness_low))
+    return values
 
 
 @dataclass(frozen=True)

@@ -58,6 +58,36 @@ def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape
     return int(np.unique(np.ravel_multi_index(cells.T, tuple(grid_shape))).size)
 
 
+def filled_cells_best(descriptors: np.ndarray, fitness: np.ndarray, low, high,
+                      grid_shape) -> np.ndarray:
+    """The best fitness of each filled cell (a 1-D array, one entry per filled cell),
+    counting only policies whose descriptor and fitness are finite."""
+    descriptors, fitness = np.asarray(descriptors, float), np.asarray(fitness, float)
+    keep = np.isfinite(fitness)
+    if descriptors.ndim == 2:
+        keep &= np.isfinite(descriptors).all(axis=1)
+    if not keep.any():
+        return np.zeros(0)
+    flat = np.ravel_multi_index(grid_cells(descriptors[keep], low, high, grid_shape).T, tuple(grid_shape))
+    best = np.full(int(np.prod(grid_shape)), -np.inf)
+    np.maximum.at(best, flat, fitness[keep])
+    return best[np.isfinite(best)]
+
+
+def qd_score(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape, offset: float) -> float:
+    """The QD-score of a container in a task's grid: the sum over filled cells of the
+    cell's best fitness minus ``offset`` (the task's declared lowest fitness), so that
+    every filled cell adds a positive amount, as QDax and pyribs offset theirs. A cell
+    whose best is at or below the offset adds nothing."""
+    best = filled_cells_best(descriptors, fitness, low, high, grid_shape)
+    return float(np.maximum(best - offset, 0.0).sum())
+
+
+def cell_count(grid_shape) -> int:
+    """How many cells a grid has: the most a coverage can reach."""
+    return int(np.prod(tuple(grid_shape)))
+
+
 # Minimum performances per coverage curve (a report's figure 2, TensorBoard's picture).
 CURVE_POINTS = 41
 

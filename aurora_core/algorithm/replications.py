@@ -20,12 +20,12 @@ def _per_seed(state: RunState) -> tuple[Any, Any, jax.Array]:
 
 @dataclass(frozen=True)
 class Replications:
-    """``engine`` run for several seeds at once: each chunk is the engine's step
-    vmapped over the seeds, so the simulator sees one batch of seeds x batch_size
-    (where the components allow vmapping; a GPU is mostly idle at batch 128). Encoder
-    updates and growth stay per seed, on the host. Each seed's results are those of
-    its own run, up to float rounding. The stacked state has a leading seed axis on
-    its archive, encoder and key, and one shared iteration and evaluation count."""
+    """``engine`` run for several seeds at once: selection, variation and adding are
+    vmapped over the seeds; evaluation is the engine's own program, per seed, so each
+    seed's members replay exactly. Encoder updates and growth stay per seed, on the
+    host. Each seed's results are those of its own run, up to float rounding. The
+    stacked state has a leading seed axis on its archive, encoder and key, and one
+    shared iteration and evaluation count."""
 
     engine: Engine
 
@@ -33,20 +33,51 @@ class Replications:
         states, metrics = zip(*(self.engine.init(seed) for seed in seeds), strict=True)
         return self.stack(list(states)), list(metrics)
 
-    @functools.partial(jax.jit, static_argnums=(0, 2))
     def run_chunk(self, states: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
-        """``length`` iterations of every seed; the metrics stacked [seeds, length] per name."""
-        def chunk(archive, encoder, key):
-            state = RunState(archive=archive, encoder=encoder, key=key, iteration=states.iteration,
-                             evaluations=states.evaluations)
-            final, metrics = jax.lax.scan(lambda s, _: self.engine.step(s), state, None, length=length)
-            return _per_seed(final), metrics
+        """``length`` iterations of every seed; the metrics stacked [seeds, length] per name.
 
-        (archive, encoder, key), metrics = jax.vmap(chunk)(*_per_seed(states))
-        return states.replace(
-            archive=archive, encoder=encoder, key=key, iteration=states.iteration + length,
-            evaluations=states.evaluations + length * self.engine.batch_size,
-        ), metrics
+        Selection, variation and adding run vmapped over the seeds; each seed's
+        offspring are evaluated by the engine's one evaluation program
+        (``Engine.evaluate_jit``), so that every member replays exactly, as in a run
+        of its own."""
+        steps = []
+        for _ in range(length):
+            states, offspring = self._ask(states)
+            evaluated = [self.engine.evaluate_jit(genotypes, encoder)
+                         for genotypes, encoder in zip(offspring, self._encoders(states), strict=True)]
+            evaluation, fitness = jax.tree.map(lambda *leaves: jnp.stack(leaves), *evaluated)
+            states, metrics = self._tell(states, offspring, evaluation, fitness)
+            steps.append(metrics)
+        return states, {name: jnp.stack([m[name] for m in steps], axis=1) for name in steps[0]}
+
+    def _encoders(self, states: RunState) -> list[Any]:
+        count = jax.tree.leaves(states.key)[0].shape[0]
+        return [jax.tree.map(lambda leaf, i=index: leaf[i], states.encoder) for index in range(count)]
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _ask(self, states: RunState) -> tuple[RunState, jax.Array]:
+        def ask(archive, encoder, key):
+            state, offspring = self.engine.ask(self._seed_state(states, archive, encoder, key))
+            return state.key, offspring
+
+        key, offspring = jax.vmap(ask)(*_per_seed(states))
+        return states.replace(key=key), offspring
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _tell(self, states: RunState, offspring, evaluation, fitness) -> tuple[RunState, dict[str, jax.Array]]:
+        def tell(archive, encoder, key, offspring, evaluation, fitness):
+            state, metrics = self.engine.tell(self._seed_state(states, archive, encoder, key),
+                                              offspring, evaluation, fitness)
+            return state.archive, metrics
+
+        archive, metrics = jax.vmap(tell)(*_per_seed(states), offspring, evaluation, fitness)
+        return states.replace(archive=archive, iteration=states.iteration + 1,
+                              evaluations=states.evaluations + self.engine.batch_size), metrics
+
+    @staticmethod
+    def _seed_state(states: RunState, archive, encoder, key) -> RunState:
+        return RunState(archive=archive, encoder=encoder, key=key, iteration=states.iteration,
+                        evaluations=states.evaluations)
 
     def update_encoder(self, states: RunState, first: bool) -> tuple[RunState, list[dict[str, Any]]]:
         updated = [self.engine.update_encoder(state, first) for state in self.unstack(states)]

@@ -32,6 +32,7 @@ class Result:
     task: str  # the task whose fitness the container used
     state: Any = field(default=None, repr=False)  # the final RunState, for a run made in memory
     run_dir: Path | None = None  # where it was read from, for a run read from disk
+    engine: Any = field(default=None, repr=False)  # the Engine that made it, for a run made in memory
 
     @property
     def size(self) -> int:

@@ -9,7 +9,7 @@ import io
 import logging
 import warnings
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -20,6 +20,7 @@ from aurora_core.protocols import Controller, PyTree
 from aurora_core.records import EpisodeShapes, Rollout
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
+    JOINT_COUNT,
     LEGS,
     MODEL_PATH,
     HexapodEpisode,
@@ -120,9 +121,18 @@ class BraxHexapod(HexapodEpisode):
     def control_dt(self) -> float:
         return float(load_system(self.pipeline).opt.timestep) * self.substeps
 
+    # Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
+    # the 18 joint angles of the start pose, in rad.
+    initial_state_noise: ClassVar[dict[str, tuple[int, ...]]] = {"initial_joint_angles": (JOINT_COUNT,)}
+
     def rollout(self, controller: Controller, params: PyTree) -> Rollout:
         simulate = functools.partial(self._simulate, controller, record_links=False)
         return jax.vmap(lambda p: simulate(p)[0])(params)
+
+    def perturbed_rollout(self, controller: Controller, params: PyTree, noise) -> Rollout:
+        """``rollout`` from start poses whose joint angles carry ``noise["initial_joint_angles"]`` [B, 18]."""
+        simulate = functools.partial(self._simulate, controller, record_links=False)
+        return jax.vmap(lambda p, n: simulate(p, joint_noise=n)[0])(params, noise["initial_joint_angles"])
 
     def render_html(self, controller: Controller, params: PyTree) -> str:
         """An interactive, self-contained page of one policy's episode in the Brax viewer
@@ -155,14 +165,17 @@ class BraxHexapod(HexapodEpisode):
         with quiet_brax():
             return importlib.import_module(f"brax.{self.pipeline}.pipeline")
 
-    def initial_state(self):
+    def initial_state(self, joint_noise: jax.Array | None = None):
         system = load_system(self.pipeline)
         q = system.init_q.at[2].set(self.start_height)
         if self.start_upside_down:
             q = q.at[3:7].set(jnp.array([0.0, 1.0, 0.0, 0.0]))  # half a turn about x
+        if joint_noise is not None:
+            q = q.at[7:].add(joint_noise)
         return self._pipeline_module().init(system, q, jnp.zeros(system.qd_size()))
 
-    def _simulate(self, controller: Controller, params: PyTree, record_links: bool):
+    def _simulate(self, controller: Controller, params: PyTree, record_links: bool,
+                  joint_noise: jax.Array | None = None):
         """One episode: its Rollout record, and every link's pose per control step if asked."""
         system = load_system(self.pipeline)
         pipeline = self._pipeline_module()
@@ -191,7 +204,7 @@ class BraxHexapod(HexapodEpisode):
             return state, (record, links)
 
         _, ((q, qd, position, quaternion, root_velocity, contacts), links) = jax.lax.scan(
-            control_step, self.initial_state(), jnp.arange(self.episode_steps)
+            control_step, self.initial_state(joint_noise), jnp.arange(self.episode_steps)
         )
         rollout = self.episode_record(
             q, qd, position, quaternion, contacts.reshape(-1, len(LEGS)),

@@ -28,6 +28,7 @@ import functools
 import os
 import threading
 from dataclasses import dataclass
+from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -123,11 +124,29 @@ class MujocoHexapod(HexapodEpisode):
         mujoco.mj_getState(model, data, state, spec)
         return state
 
-    def rollout(self, controller: Controller, params: PyTree) -> Rollout:
+    # Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
+    # the 18 joint angles of the start pose, in rad.
+    initial_state_noise: ClassVar[dict[str, tuple[int, ...]]] = {"initial_joint_angles": (JOINT_COUNT,)}
+
+    def perturbed_rollout(self, controller: Controller, params: PyTree, noise) -> Rollout:
+        """``rollout`` from start poses whose joint angles carry ``noise["initial_joint_angles"]`` [B, 18]."""
+        return self.rollout(controller, params, noise["initial_joint_angles"])
+
+    def _noisy_start(self, joint_noise: np.ndarray) -> np.ndarray:
+        """The start state's bits [B, 2n] with ``joint_noise`` [B, 18] on its joint angles."""
+        state = np.tile(self.initial_state(), (joint_noise.shape[0], 1))
+        state[:, JOINT_ANGLES] += np.asarray(joint_noise, np.float64)
+        return state.view(np.uint32)
+
+    def rollout(self, controller: Controller, params: PyTree, joint_noise: jax.Array | None = None) -> Rollout:
         batch = jax.tree.leaves(params)[0].shape[0]
         initial = np.tile(self.initial_state(), (batch, 1))
         angles = jnp.asarray(initial[:, JOINT_ANGLES], jnp.float32)
         velocities = jnp.asarray(initial[:, JOINT_VELOCITIES], jnp.float32)
+        start = jnp.asarray(initial.view(np.uint32))
+        if joint_noise is not None:
+            start = jax.pure_callback(self._noisy_start, jax.ShapeDtypeStruct(start.shape, jnp.uint32), joint_noise)
+            angles = angles + joint_noise
         shapes = (
             jax.ShapeDtypeStruct((batch, 2 * initial.shape[1]), jnp.uint32),  # the next state
             jax.ShapeDtypeStruct((batch, JOINT_COUNT), jnp.float32),  # q
@@ -150,7 +169,7 @@ class MujocoHexapod(HexapodEpisode):
             finite_action = jnp.all(jnp.isfinite(action), axis=1)
             return (state, record[0], record[1]), (*record, finite_action)
 
-        carry = (jnp.asarray(initial.view(np.uint32)), angles, velocities)
+        carry = (start, angles, velocities)
         _, records = jax.lax.scan(control_step, carry, jnp.arange(self.episode_steps))
         q, qd, position, quaternion, root_velocity, contacts, clock, finite_action = (
             jnp.moveaxis(r, 0, 1) for r in records

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from aurora_core.algorithm.metrics import coverage, coverage_curve, grid_cells, grid_image
 
@@ -61,3 +62,28 @@ def test_a_six_dimensional_grid_counts_each_of_its_cells_once():
     points = rng.uniform(size=(400, 6))
     distinct = {tuple(row) for row in np.floor(points * 5).astype(int)}
     assert coverage(points, np.zeros(400), (0,) * 6, (1,) * 6, (5,) * 6) == len(distinct)
+
+
+def test_the_recorded_qd_metrics_are_those_of_a_loop_over_the_archive(tiny_ae_run):
+    """QD-score, coverage as a fraction, best and mean fitness in the last record,
+    recomputed from archive.npz cell by cell with plain Python."""
+    import math
+
+    from aurora_core.runs import rundir
+
+    archive, record = rundir.read_archive(tiny_ae_run.run_dir), tiny_ae_run.records[-1]
+    for task in tiny_ae_run.components.tasks:
+        fitness = [float(f) for f in archive[f"task_fitness/{task.name}"]]
+        best: dict[tuple[int, ...], float] = {}
+        for point, value in zip(archive[f"task_bd/{task.name}"], fitness, strict=True):
+            cell = tuple(min(max(math.floor((float(x) - lo) / (hi - lo) * n), 0), n - 1)
+                         for x, lo, hi, n in zip(point, task.descriptor_low, task.descriptor_high, task.grid_shape,
+                                                 strict=True))
+            best[cell] = max(best.get(cell, -math.inf), value)
+        cells = math.prod(task.grid_shape)
+        assert record[f"coverage/{task.name}"] == len(best)
+        assert record[f"coverage_fraction/{task.name}"] == pytest.approx(len(best) / cells)
+        assert record[f"qd_score/{task.name}"] == pytest.approx(
+            sum(max(value - task.fitness_low, 0.0) for value in best.values()))
+        assert record[f"best_fitness/{task.name}"] == pytest.approx(max(fitness))
+        assert record[f"mean_fitness/{task.name}"] == pytest.approx(sum(fitness) / len(fitness))

@@ -1,0 +1,135 @@
+"""``aurora reevaluate``: a run directory's members run again, with the run's own
+components, exactly or under perturbation (aurora_core.algorithm.reevaluation), and
+what they gave written beside the run, in ``reevaluations/``."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aurora_core.algorithm import metrics
+from aurora_core.algorithm.engine import Engine, RunState, chunk_length
+from aurora_core.algorithm.reevaluation import (
+    Perturbation,
+    checked_perturbation,
+    exact_agreement,
+    grid_summary,
+    reevaluated,
+)
+from aurora_core.assembly import Assembly, assemble
+from aurora_core.assembly.config import config_from_dict
+from aurora_core.errors import ConfigError
+from aurora_core.host.registry import Registry
+from aurora_core.runs import checkpoint, rundir
+
+FOLDER = "reevaluations"
+
+
+@dataclass(frozen=True)
+class RunSetup:
+    """What re-evaluating a run needs: its components assembled from its checkpoint's
+    configuration, an engine at the run's batch size, and its final state."""
+
+    assembly: Assembly
+    engine: Engine
+    state: RunState
+    archive: dict[str, np.ndarray]
+
+
+def run_setup(run_dir: Path, registry: Registry) -> RunSetup:
+    """The run's components, engine and final state, from its checkpoint (which holds
+    the configuration it ran with and the encoder it ended with)."""
+    run_dir = Path(run_dir)
+    if not (run_dir / rundir.ARCHIVE).exists():
+        raise ConfigError(f"{str(run_dir)!r} is not a run directory: it has no {rundir.ARCHIVE}")
+    saved = checkpoint.load(run_dir)
+    config = config_from_dict(saved["config"], f"checkpoint {str(checkpoint.checkpoint_path(run_dir))!r}")
+    assembly = assemble(config, registry)
+    engine = Engine(assembly.components, config.batch_size, chunk_length(config.log_every))
+    state = checkpoint.restore_state(engine.state_template(), saved["state"], checkpoint.checkpoint_path(run_dir))
+    return RunSetup(assembly, engine, state, rundir.read_archive(run_dir))
+
+
+def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray],
+                 scales: dict[str, float] | None = None, samples: int = 1, batch_size: int | None = None,
+                 limit: int | None = None, seed: int = 0) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """Re-evaluate the first ``limit`` members of ``archive`` (all by default; the
+    archive.npz arrays of ``state``'s container), ``batch_size`` at a time (the run's
+    own by default): the summary, and under perturbation each member's stay and
+    fitness quartiles per task."""
+    perturbation = checked_perturbation(scales or {}, samples, engine.components.simulator)
+    if perturbation.exact and samples != 1:
+        raise ConfigError("--samples needs a perturbation (--noise NAME=SCALE): an exact replay repeats itself")
+    batch = engine.batch_size if batch_size is None else batch_size
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise ConfigError(f"--batch-size must be a positive integer, got {batch!r}")
+    count = len(archive["genotype"])
+    if limit is not None:
+        if isinstance(limit, bool) or not isinstance(limit, int) or limit < 1:
+            raise ConfigError(f"--limit must be a positive integer, got {limit!r}")
+        count = min(count, limit)
+    if count == 0:
+        raise ConfigError("the container holds no members to re-evaluate")
+    sampled = reevaluated(engine, archive["genotype"][:count], state.encoder, perturbation, batch, seed)
+    summary: dict[str, Any] = {"perturbation": dict(perturbation.scales), "samples": perturbation.samples,
+                               "batch_size": batch, "members": count, "seed": seed, "tasks": {}}
+    per_member: dict[str, np.ndarray] = {}
+    for task in engine.components.tasks:
+        fitness = archive[f"task_fitness/{task.name}"][:count]
+        descriptors = archive[f"task_bd/{task.name}"][:count]
+        if perturbation.exact:
+            summary["tasks"][task.name] = {
+                "fitness": exact_agreement(fitness, sampled.fitness[task.name][0]),
+                "task_descriptor": exact_agreement(descriptors, sampled.task_descriptor[task.name][0]),
+            }
+            continue
+        thresholds = metrics.minimum_performances(fitness)
+        summary["tasks"][task.name], members = grid_summary(
+            metrics.Grid.of(task), descriptors, fitness, sampled.task_descriptor[task.name],
+            sampled.fitness[task.name], thresholds)
+        per_member.update({f"{name}/{task.name}": values for name, values in members.items()})
+    if perturbation.exact:
+        population = engine.population(state)
+        features = np.asarray(population.evaluation.cached_features)[np.asarray(population.occupied)]
+        summary["features"] = exact_agreement(features[:count], sampled.features[0])
+        summary["exact"] = all(part["identical"] == part["members"] for task in summary["tasks"].values()
+                               for part in task.values()) and summary["features"]["identical"] == count
+    return summary, per_member
+
+
+def file_stem(summary: dict[str, Any]) -> str:
+    """The name a re-evaluation's files share in ``reevaluations/``."""
+    perturbation = Perturbation(summary["perturbation"], summary["samples"])
+    return f"{perturbation.label}-b{summary['batch_size']}"
+
+
+def reevaluate_run(run_dir: Path, registry: Registry, scales: dict[str, float] | None = None, samples: int = 1,
+                   batch_size: int | None = None, limit: int | None = None, seed: int = 0) -> dict[str, Any]:
+    """``reevaluation`` of a run directory's members with the run's own components;
+    writes ``reevaluations/<label>-b<batch>.json`` (the summary, returned) and, under
+    perturbation, ``.npz`` (per member)."""
+    setup = run_setup(run_dir, registry)
+    summary, per_member = reevaluation(setup.engine, setup.state, setup.archive, scales, samples, batch_size,
+                                       limit, seed)
+    summary = {"run": str(run_dir), **summary}
+    out = Path(run_dir) / FOLDER
+    out.mkdir(exist_ok=True)
+    stem = file_stem(summary)
+    rundir.replace_atomically(out / f"{stem}.json",
+                              lambda handle: handle.write(json.dumps(summary, indent=2).encode()))
+    if per_member:
+        def write(handle):
+            np.savez_compressed(handle, allow_pickle=False, **per_member)
+
+        rundir.replace_atomically(out / f"{stem}.npz", write)
+    return summary
+
+
+def read_summaries(run_dir: Path) -> list[dict[str, Any]]:
+    """Every re-evaluation summary written beside a run, oldest name first."""
+    folder = Path(run_dir) / FOLDER
+    return [json.loads(path.read_text()) for path in sorted(folder.glob("*.json"))] if folder.is_dir() else []
