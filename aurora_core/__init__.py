@@ -30,6 +30,8 @@ _LAZY = {
     "check_components": "aurora_core.api",
     "evolve": "aurora_core.api",
     "reevaluate": "aurora_core.api",
+    "iterate": "aurora_core.api",
+    "Step": "aurora_core.api",
     "Result": "aurora_core.algorithm.result",
     "load_run": "aurora_core.runs.results",
     "coverage": "aurora_core.algorithm.metrics",
@@ -40,14 +42,15 @@ _LAZY = {
 }
 __all__ = [
     "PLUGIN_API_VERSION", "__version__", "hookimpl", "Components", "build_components", "check_components",
-    "evolve", "reevaluate", "Result", "load_run", "coverage", "Grid", "RunConfig", "resolve_config", "load_registry",
+    "evolve", "iterate", "Step", "reevaluate",
+    "Result", "load_run", "coverage", "Grid", "RunConfig", "resolve_config", "load_registry",
 ]
 
 if TYPE_CHECKING:
     from aurora_core.algorithm.components import Components
     from aurora_core.algorithm.metrics import Grid, coverage
     from aurora_core.algorithm.result import Result
-    from aurora_core.api import build_components, check_components, evolve, reevaluate
+    from aurora_core.api import Step, build_components, check_components, evolve, iterate, reevaluate
     from aurora_core.assembly.config import RunConfig, resolve_config
     from aurora_core.host.hookspecs import hookimpl
     from aurora_core.host.registry import load_registry

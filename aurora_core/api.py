@@ -12,12 +12,14 @@ engine, so the same settings and seed give the same archive (docs/python-api.md)
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import dataclasses
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 from aurora_core.algorithm.components import Components
 from aurora_core.algorithm.engine import Engine, chunk_length
-from aurora_core.algorithm.evolution import evolution, population_arrays
+from aurora_core.algorithm.evolution import evolving, population_arrays
 from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.result import Result
 from aurora_core.assembly import assemble, check_qualified_options, contracts
@@ -47,13 +49,55 @@ def build_components(preset: str = "quick", *, options: Mapping[str, Mapping[str
     unknown = sorted(set(names_and_settings) - set(names) - set(settings))
     if unknown:
         valid = [key for key in BY_KEY if key != "reporters"] + list(SETTINGS)
-        raise ConfigError(f"unknown setting {unknown[0]!r}{did_you_mean(unknown[0], valid)}; "
+        raise ConfigError(f"unknown argument {unknown[0]!r} of build_components{suggestion(unknown[0], valid)}; "
                           f"valid: {', '.join(valid)}")
+    for key, value in names.items():
+        if not isinstance(value, str) and not (BY_KEY[key].multiple and isinstance(value, list | tuple)):
+            raise ConfigError(f"build_components({key}=...) takes a registered name, got {value!r}; "
+                              "put a component you built yourself into aurora.Components(...)")
+    require_positive_integers_of("build_components", {k: v for k, v in settings.items() if v is not None})
     registry = registry or load_registry()
     sections = {key: dict(value) for key, value in (options or {}).items()}
     check_qualified_options(sections, registry)
     config = resolve_config(preset, None, {"components": names, "options": sections, **settings})
     return assemble(config, registry).components
+
+
+def suggestion(given: str, valid: list[str]) -> str:
+    """`` (did you mean 'x'?)`` for the closest valid name, a prefix counting as close
+    (``simulator`` -> ``sim``); or nothing."""
+    close = did_you_mean(given, valid)
+    if close:
+        return close
+    prefixed = [name for name in valid if given.startswith(name) or name.startswith(given)]
+    return f" (did you mean {prefixed[0]!r}?)" if prefixed else ""
+
+
+def require_positive_integers_of(function: str, values: Mapping[str, Any]) -> None:
+    """A ConfigError naming the first of ``values`` that is not a positive integer."""
+    for name, value in values.items():
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ConfigError(f"{function}: {name} must be a positive integer, got {value!r}")
+
+
+def require_seed(function: str, seed: Any) -> None:
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ConfigError(f"{function}: seed must be an integer >= 0, got {seed!r}"
+                          + (f"; pass seed={int(seed)}" if isinstance(seed, str) and seed.isdigit() else ""))
+
+
+def check_slots(components: Components) -> None:
+    """Each slot of hand-built Components holds a component: not a class (pass an
+    instance), not a name (build_components takes names)."""
+    slots = [(field, getattr(components, field)) for field in COMPONENT_KINDS]
+    slots += [(f"tasks[{index}]", task) for index, task in enumerate(components.tasks)]
+    for field, value in slots:
+        if isinstance(value, type):
+            raise ConfigError(f"{field}={value.__name__} is a class; pass an instance, {value.__name__}(...)")
+        if isinstance(value, str):
+            key = "sim" if field == "simulator" else field
+            raise ConfigError(f"{field}={value!r} is a name, not a component; build components by name with "
+                              f"aurora.build_components({key}={value!r})")
 
 
 def _owner(key: str, component: Any) -> str:
@@ -63,8 +107,10 @@ def _owner(key: str, component: Any) -> str:
 def check_components(components: Components, batch_size: int) -> None:
     """The checks `aurora run` makes before compiling, on components built by hand:
     every protocol member present, the controller sized for the simulator, and one
-    iteration traced with every shape checked. Raises a ContractError that names the
-    component."""
+    iteration traced with every shape checked, and the encoder's training rehearsed on
+    a small batch. Raises a ContractError (or a ConfigError) that names the component."""
+    require_positive_integers_of("check_components", {"batch_size": batch_size})
+    check_slots(components)
     owners = {BY_NAME[kind].key: _owner(kind, getattr(components, field))
               for field, kind in COMPONENT_KINDS.items()}
     for field, kind in COMPONENT_KINDS.items():
@@ -81,26 +127,84 @@ def check_components(components: Components, batch_size: int) -> None:
     failures = contracts.trace_evaluation(components, owners, batch_size, task_owners)
     if failures:
         raise next(iter(failures.values()))
+    if components.encoder is not None:
+        contracts.check_training(components.encoder, components.simulator.observation_shape, owners["encoder"])
 
 
 def evolve(components: Components, *, iterations: int, batch_size: int, seed: int = 0, log_every: int = 10,
-           callback: Callable[[dict[str, Any]], None] | None = None, check: bool = True) -> Result:
+           callback: Callable[[dict[str, Any]], None] | None = None, check: bool = True,
+           init: Result | None = None) -> Result:
     """Run AURORA (or a baseline: the descriptor decides) in memory: the initial
     population, ``iterations`` iterations of ``batch_size`` offspring, the encoder
     trained on its schedule, the container grown and size-controlled. A record after
     the initial population, every ``log_every`` iterations, after each encoder update
     and at the end goes to ``callback`` as it comes, and into the result. ``check``
-    runs `aurora run`'s checks first (check_components). Nothing is written."""
-    for name, value in (("iterations", iterations), ("batch_size", batch_size), ("log_every", log_every)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ConfigError(f"{name} must be a positive integer, got {value!r}")
+    runs `aurora run`'s checks first (check_components). Nothing is written.
+
+    ``init`` continues a Result (of ``evolve``, or of ``load_run`` on a run with a
+    checkpoint) made with these components and batch size, up to ``iterations`` in
+    all, as `aurora run --resume --iterations` does: 6 iterations then ``evolve(...,
+    iterations=12, init=result)`` give the 12-iteration run's arrays."""
+    steps = list(iterate(components, iterations=iterations, batch_size=batch_size, seed=seed,
+                         log_every=log_every, check=check, init=init, callback=callback))
+    if not steps:  # init is already at ``iterations``
+        assert init is not None
+        return init
+    result = steps[-1].result()
+    previous = list(init.records) if init is not None else []
+    return dataclasses.replace(result, records=previous + [step.record for step in steps])
+
+
+@dataclass(frozen=True)
+class Step:
+    """One record of a run driven step by step (``iterate``), with the state it was
+    taken from; ``result()`` is the Result as it stands then."""
+
+    record: dict[str, Any]
+    state: Any
+    engine: Engine = dataclasses.field(repr=False)
+
+    def result(self) -> Result:
+        components = self.engine.components
+        grids = {task.name: Grid.of(task) for task in components.tasks}
+        return Result(population_arrays(self.engine.population(self.state)), [self.record], grids,
+                      components.task.name, state=self.state, engine=self.engine)
+
+
+def iterate(components: Components, *, iterations: int, batch_size: int, seed: int = 0, log_every: int = 10,
+            check: bool = True, init: Result | None = None,
+            callback: Callable[[dict[str, Any]], None] | None = None) -> Iterator[Step]:
+    """``evolve`` one record at a time: a Step after the initial population (unless
+    continuing ``init``), every ``log_every`` iterations, after each encoder update
+    and at the end. Stop whenever you like (``break``); continue later with
+    ``evolve(..., init=step.result())``."""
+    require_positive_integers_of("evolve", {"iterations": iterations, "batch_size": batch_size,
+                                            "log_every": log_every})
+    require_seed("evolve", seed)
     if check:
         check_components(components, batch_size)
     engine = Engine(components, batch_size, chunk_length(log_every))
-    state, records = evolution(engine, seed, iterations, log_every, callback)
-    grids = {task.name: Grid.of(task) for task in components.tasks}
-    return Result(population_arrays(engine.population(state)), records, grids, components.task.name, state=state,
-                  engine=engine)
+    state = None if init is None else continued_state(engine, init)
+    for reached, record in evolving(engine, seed, iterations, log_every, state=state):
+        if callback is not None:
+            callback(record)
+        yield Step(record, reached, engine)
+
+
+def continued_state(engine: Engine, init: Result) -> Any:
+    """The state to continue ``init`` from: its own, or its run directory's checkpoint."""
+    if init.engine is not None and init.engine.components != engine.components:
+        raise ConfigError("init= was made with other components; continue a Result with the components that made it")
+    if init.engine is not None and init.engine.batch_size != engine.batch_size:
+        raise ConfigError(f"init= was made at batch_size={init.engine.batch_size}; continue it at that batch size")
+    if init.state is not None:
+        return init.state
+    if init.run_dir is None:
+        raise ConfigError("init= holds no state to continue: give a Result of evolve, or load_run of a run directory")
+    from aurora_core.runs import checkpoint
+
+    saved = checkpoint.load(init.run_dir)
+    return checkpoint.restore_state(engine.state_template(), saved["state"], checkpoint.checkpoint_path(init.run_dir))
 
 
 def reevaluate(result: Result, *, noise: Mapping[str, float] | None = None, samples: int = 1,

@@ -148,10 +148,8 @@ def check_encoder(encoder: Any, observations: jax.Array, valid: jax.Array | None
     shape_note = f": [B, latent_dim] with latent_dim = {encoder.latent_dim}"
     contracts.expect_shape(codes, (batch, encoder.latent_dim), owner, "latent codes", shape_note)
     _require(np.isfinite(np.asarray(codes)).all(), owner, "latent codes are not finite")
+    contracts.check_training(encoder, tuple(observations.shape[1:]), owner, batch)
     trained, loss = encoder.train(state, observations, valid, train_key)
-    _require(np.isfinite(float(loss)), owner, f"train returned the loss {loss!r}")
-    _require(jax.tree.structure(trained) == jax.tree.structure(state), owner,
-             "train returned a state of another structure than init's")
     codes = encode(trained, observations)
     contracts.expect_shape(codes, (batch, encoder.latent_dim), owner, "latent codes after training", shape_note)
     _require(np.isfinite(np.asarray(codes)).all(), owner, "latent codes after training are not finite")

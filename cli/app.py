@@ -423,7 +423,8 @@ def reevaluate(
     noise: Annotated[list[str] | None, typer.Option(
         help="NAME=SCALE: Gaussian noise of standard deviation SCALE on genotype, actions or the "
              "simulator's own (initial_joint_angles on the hexapods); repeat it to combine.")] = None,
-    batch_size: Annotated[int | None, typer.Option(help="Members evaluated at once (default: the run's batch).")] = None,
+    batch_size: Annotated[int | None, typer.Option(
+        help="Members evaluated at once (default: the run's batch).")] = None,
     limit: Annotated[int | None, typer.Option(help="Re-evaluate only the first LIMIT members.")] = None,
     seed: Annotated[int, typer.Option(help="Seed of the noise.")] = 0,
 ) -> None:

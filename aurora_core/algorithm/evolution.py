@@ -122,7 +122,10 @@ def chunks(engine: Engine, state: RunState, iterations: int, log_every: int,
     schedule = set(encoder_update_iterations(iterations)) if engine.uses_encoder else set()
     first_update = min(schedule, default=None)
     while int(state.iteration) < iterations:
-        steps = min(engine.chunk_length, iterations - int(state.iteration))
+        # Chunks end on multiples of the chunk length, so that a run continued from any
+        # iteration meets its encoder updates and records where an unbroken run does.
+        done = int(state.iteration)
+        steps = min(engine.chunk_length - done % engine.chunk_length, iterations - done)
         state = engine.ensure_room(state, steps)
         first, last = int(state.iteration) + 1, int(state.iteration) + steps
         state, step_metrics = call(f"iterations {first}-{last}", ALL_COMPONENTS, engine.run_chunk, state, steps)
@@ -138,28 +141,42 @@ def chunks(engine: Engine, state: RunState, iterations: int, log_every: int,
         yield Chunk(state, counts, extra, due)
 
 
-def evolution(engine: Engine, seed: int, iterations: int, log_every: int,
-              callback: Callable[[dict[str, Any]], None] | None = None,
-              call: Call = direct_call) -> tuple[RunState, list[dict[str, Any]]]:
-    """A whole run in memory: the initial population, then every chunk; the final
-    state and every record, each also handed to ``callback`` as it comes."""
+def evolving(engine: Engine, seed: int, iterations: int, log_every: int, call: Call = direct_call,
+             state: RunState | None = None) -> Iterator[tuple[RunState, dict[str, Any]]]:
+    """The run's records as they come, each with the state it was taken from: the
+    initial population's (unless continuing from ``state``), then every due one up to
+    ``iterations`` in all."""
     started = time.monotonic()
-    records: list[dict[str, Any]] = []
 
-    def emit(state: RunState, counts: dict[str, int], extra: dict[str, Any]) -> None:
+    def record(state: RunState, counts: dict[str, int], extra: dict[str, Any]) -> dict[str, Any]:
         arrays = population_arrays(engine.population(state))
-        records.append(make_record(engine, state, arrays, counts, extra, time.monotonic() - started))
-        if callback is not None:
-            callback(records[-1])
+        return make_record(engine, state, arrays, counts, extra, time.monotonic() - started)
 
-    state, initial = call("the initial population (compiles the rollout)", ALL_COMPONENTS, engine.init, seed)
-    emit(state, initial, {})
+    if state is None:
+        first, initial = call("the initial population (compiles the rollout)", ALL_COMPONENTS, engine.init, seed)
+        yield first, record(first, initial, {})
+    else:
+        first = state
     pending: dict[str, int] = dict.fromkeys(COUNTS, 0)
-    for chunk in chunks(engine, state, iterations, log_every, call):
-        state = chunk.state
+    for chunk in chunks(engine, first, iterations, log_every, call):
         for name, value in chunk.counts.items():
             pending[name] += value
         if chunk.record_due:
-            emit(state, pending, chunk.extra)
+            yield chunk.state, record(chunk.state, pending, chunk.extra)
             pending = dict.fromkeys(COUNTS, 0)
-    return state, records
+
+
+def evolution(engine: Engine, seed: int, iterations: int, log_every: int,
+              callback: Callable[[dict[str, Any]], None] | None = None,
+              call: Call = direct_call, state: RunState | None = None) -> tuple[RunState, list[dict[str, Any]]]:
+    """A whole run in memory (or its continuation from ``state``): the final state and
+    every record, each also handed to ``callback`` as it comes."""
+    records: list[dict[str, Any]] = []
+    final = state
+    for reached, record in evolving(engine, seed, iterations, log_every, call, state):
+        final = reached
+        records.append(record)
+        if callback is not None:
+            callback(record)
+    assert final is not None
+    return final, records

@@ -19,6 +19,11 @@ class Grid:
     # Each axis's name with its unit, as figures label it; not part of the grid itself.
     labels: tuple[str, ...] = field(default=(), compare=False)
 
+    @property
+    def cells(self) -> int:
+        """How many cells the grid has."""
+        return int(np.prod(self.shape))
+
     @classmethod
     def of(cls, task: Any) -> Grid:
         """The grid a Task declares, with the axis labels it declares (the optional

@@ -44,13 +44,44 @@ class Result:
         """Every task that scored the policies."""
         return list(self.grids)
 
-    def coverage(self, task: str | None = None, min_fitness: float = -np.inf) -> int:
-        """Cells of ``task``'s grid (default: the run's task) holding a member whose
-        fitness in that task is above ``min_fitness`` (the paper's metric)."""
-        task = task or self.task
+    def cells(self, task: str | None = None) -> int:
+        """How many cells ``task``'s grid has (default: the run's task): the most
+        ``coverage`` can count."""
+        return self._grid(task or self.task).cells
+
+    def _grid(self, task: str) -> Grid:
         if task not in self.grids:
             raise KeyError(f"no task {task!r} scored this run; its tasks: {', '.join(self.grids)}")
-        grid = self.grids[task]
+        return self.grids[task]
+
+    def population_frame(self) -> Any:
+        """A pandas DataFrame, one row per member: ``fitness``, the BDs ``descriptor_0``...,
+        and per task ``task_fitness/<task>`` and ``task_bd/<task>_0``... (the genotypes
+        and observations stay in ``population``). Needs pandas (the tables extra)."""
+        pandas = _pandas()
+        columns: dict[str, np.ndarray] = {}
+        for name, values in self.population.items():
+            if name in ("genotype", "observation"):
+                continue
+            values = np.asarray(values)
+            if values.ndim == 1:
+                columns[name] = values
+            else:
+                for axis in range(values.shape[1]):
+                    columns[f"{name}_{axis}"] = values[:, axis]
+        return pandas.DataFrame(columns)
+
+    def records_frame(self) -> Any:
+        """A pandas DataFrame of the records, one row per record, indexed by iteration.
+        Needs pandas (the tables extra)."""
+        return _pandas().DataFrame(self.records).set_index("iteration")
+
+    def coverage(self, task: str | None = None, min_fitness: float = -np.inf) -> int:
+        """Cells of ``task``'s grid (default: the run's task) holding a member whose
+        fitness in that task is above ``min_fitness`` (the paper's metric); of
+        ``cells(task)`` in all."""
+        task = task or self.task
+        grid = self._grid(task)
         return metrics.coverage(self.population[f"task_bd/{task}"], self.population[f"task_fitness/{task}"],
                                 grid.low, grid.high, grid.shape, min_fitness)
 
@@ -63,3 +94,12 @@ class Result:
             raise KeyError(f"no record holds {name!r}; the records hold: {', '.join(names)}")
         iterations, values = zip(*rows, strict=True)
         return np.asarray(iterations), np.asarray(values)
+
+
+def _pandas() -> Any:
+    try:
+        import pandas
+    except ModuleNotFoundError:
+        raise ModuleNotFoundError(
+            "Result's frames need pandas, which is not installed: pip install 'aurora-qd[tables]'") from None
+    return pandas

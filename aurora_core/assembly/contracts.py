@@ -89,6 +89,33 @@ def check_action_scale(simulator: Any, owner: str) -> tuple[float, ...]:
     return tuple(float(v) for v in values)
 
 
+def check_training(encoder: Any, observation_shape: tuple[int, ...], owner: str, batch: int = 8) -> None:
+    """``encoder.train`` on a small batch of random observations returns ``(state, loss)``:
+    a state of init's structure and a finite scalar loss. Train runs on the host, not
+    traced, so only a call shows what it returns; a small one costs seconds where a
+    wrong return found at the first update costs the iterations before it."""
+    import jax
+    import jax.numpy as jnp
+    import numpy as np
+
+    key = jax.random.PRNGKey(0)
+    with blamed_on(owner, "to initialise"):
+        state = encoder.init(key, tuple(observation_shape))
+    observations = jax.random.normal(key, (batch, *observation_shape))
+    with blamed_on(owner, "to train on a batch of observations"):
+        returned = encoder.train(state, observations, jnp.ones(batch, bool), key)
+    expected = "Encoder.train must return (state, loss): the new state, of init's structure, and a finite scalar loss"
+    if not (isinstance(returned, tuple) and len(returned) == 2):
+        raise ContractError(f"{owner}'s train returned a {type(returned).__name__}, not a (state, loss) pair. "
+                            f"{expected}")
+    trained, loss = returned
+    if jax.tree.structure(trained) != jax.tree.structure(state):
+        raise ContractError(f"{owner}'s train returned a state of another structure than init's. {expected}")
+    loss_value = np.asarray(loss)
+    if loss_value.size != 1 or not np.isfinite(loss_value.astype(float)).all():
+        raise ContractError(f"{owner}'s train returned the loss {loss!r}. {expected}")
+
+
 def check_controller_fits(controller: Any, simulator: Any, owners: Mapping[str, str]) -> None:
     """The controller maps the simulator's inputs to the simulator's actions."""
     if (controller.input_size, controller.output_size) != (simulator.controller_input_size, simulator.action_size):

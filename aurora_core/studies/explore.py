@@ -147,7 +147,7 @@ class Episodes:
             payloads += [_encoded(values[i]) for i in range(count)]
             for task, built in self.tasks.items():
                 scored = episodes.rollout is not None
-                fitness = np.asarray(built.evaluate(episodes.rollout)[0], float)[:count] if scored else None
+                fitness = np.asarray(show.scored(built, episodes.rollout), float)[:count] if scored else None
                 replayed[task] += _single(fitness) if fitness is not None else [None] * count
         return payloads, replayed, layout, np.concatenate(ends) if ends else np.zeros((0, 2))
 

@@ -94,7 +94,9 @@ def decoded(components: EpisodeComponents, genotypes: np.ndarray) -> Any:
         )
     import jax.numpy as jnp
 
-    return controller.decode(jnp.asarray(genotypes))
+    # Compiled, as the run decodes: an eager decode rounds its multiply-adds apart, and
+    # about a third of the first-layer weights then differ from the run's by one step.
+    return jax.jit(controller.decode)(jnp.asarray(genotypes))
 
 
 def render_policy(genotype: np.ndarray, stored: dict, registry: Registry, sim: str | None = None) -> str:
@@ -189,6 +191,12 @@ def path_grid(stored: dict, registry: Registry, task: str | None) -> Grid | None
     return task_grid(registry, name, dict(options))
 
 
+def scored(task: Any, rollout: Any) -> np.ndarray:
+    """``task``'s fitness of a replay's rollout, computed inside a compiled function as
+    the run computes it (an eager one rounds apart in the last bit)."""
+    return np.asarray(jax.jit(lambda r: task.evaluate(r)[0])(rollout))
+
+
 def replay_fitness_lines(shapes: EpisodeShapes, stored: dict, index: int, source: Path,
                          registry: Registry) -> list[str]:
     """What the drawn episode scores in the run's task beside what the archive holds: a
@@ -197,6 +205,6 @@ def replay_fitness_lines(shapes: EpisodeShapes, stored: dict, index: int, source
     if task is None or shapes.rollout is None or not source.is_dir():
         return []
     built = build(registry.get("task", task), dict(stored.get("options", {}).get("task", {})))
-    again = float(np.asarray(built.evaluate(shapes.rollout)[0])[0])
+    again = float(np.asarray(scored(built, shapes.rollout))[0])
     archived = float(rundir.read_archive(source)[f"task_fitness/{task}"][index])
     return [f"{task} fitness of the episode drawn: {again:.4g} (the archive holds {archived:.4g})"]

@@ -99,7 +99,8 @@ def test_a_hand_built_component_that_does_not_fit_is_named():
 
 
 @pytest.mark.parametrize(("call", "message"), [
-    (lambda: aurora.build_components(simulator="mujoco"), "unknown setting 'simulator'.*valid: sim, controller"),
+    (lambda: aurora.build_components(simulator="mujoco"),
+     r"unknown argument 'simulator' of build_components \(did you mean 'sim'\?\); valid: sim, controller"),
     (lambda: aurora.build_components(sim="mujocoo"), "mujocoo"),
     (lambda: aurora.evolve(by_hand(), iterations=0, batch_size=8), "iterations must be a positive integer, got 0"),
 ])
