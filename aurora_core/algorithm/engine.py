@@ -194,10 +194,21 @@ class Engine:
         (its initial population and offspring) and every replay of one."""
         return self.evaluate(genotypes, encoder_state)
 
+    def evaluate_batch(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
+        """``evaluate_jit`` of a batch given at least EVALUATED_ROWS rows (a smaller one
+        is padded here, before the call, and cut back), so that the run and its replays
+        of any batch up to 64 call one compiled program."""
+        size = genotypes.shape[0]
+        if size >= EVALUATED_ROWS:
+            return self.evaluate_jit(genotypes, encoder_state)
+        padding = jnp.broadcast_to(genotypes[:1], (EVALUATED_ROWS - size, *genotypes.shape[1:]))
+        result = self.evaluate_jit(jnp.concatenate([genotypes, padding]), encoder_state)
+        return jax.tree.map(lambda leaf: leaf[:size], result)
+
     def iteration_step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
         """One iteration: ask, evaluate, tell, each its own compiled program."""
         state, offspring = self.ask_jit(state)
-        evaluation, fitness = self.evaluate_jit(offspring, state.encoder)
+        evaluation, fitness = self.evaluate_batch(offspring, state.encoder)
         return self.tell_jit(state, offspring, evaluation, fitness)
 
     def run_chunk(self, state: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
@@ -241,7 +252,7 @@ class Engine:
             genotypes = jax.random.uniform(
                 genotype_key, (self.batch_size, a.controller.genotype_size)
             )
-            batches.append((genotypes, *self.evaluate_jit(genotypes, encoder_state)))
+            batches.append((genotypes, *self.evaluate_batch(genotypes, encoder_state)))
         # Room for a full chunk of accepted offspring beyond the default capacity, so
         # that ensure_room (and the recompilation a larger archive costs) stays rare.
         room = 2 * self.chunk_length * self.batch_size
