@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
+from aurora_core.studies import statistics
 from aurora_core.studies.report import HAND_CODED, RunResult
 
 AURORA, MEAN_STREAMS = "aurora", "mes"
@@ -35,6 +36,10 @@ CLAIMS = {
     "3 weak": "AURORA finds more than HC-x",
     4: "off-task HC covers at most AURORA's",
 }
+# Claim 3 read like for like (not one of the paper's claims): AURORA's containers of
+# every task against the hand-coded container of the same task, whose fitness they
+# share, and the summary's own task's AURORA against its MeS and HC containers.
+LIKE_FOR_LIKE = "3 like for like"
 
 
 @dataclass(frozen=True)
@@ -144,6 +149,13 @@ def _cells(runs: Sequence[RunResult]) -> dict[int | str, list[tuple[str, str, st
                 cells["3 weak"].append((key, aurora, other, lambda a, b: a > b))
         for other in off_task:
             cells[4].append((coverage, other, aurora, lambda a, b: a <= b))
+    cells[LIKE_FOR_LIKE] = []
+    for task in tasks:
+        for key in _summaries(runs, task):
+            pairs = [(f"{AURORA}-{t}", f"{HAND_CODED}-{t}") for t in tasks if t != task]
+            pairs += [(f"{AURORA}-{task}", f"{MEAN_STREAMS}-{task}"), (f"{AURORA}-{task}", f"{HAND_CODED}-{task}")]
+            cells[LIKE_FOR_LIKE] += [(key, first, second, lambda a, b: a > b) for first, second in pairs
+                                     if {first, second} <= present]
     return cells
 
 
@@ -161,6 +173,8 @@ def verdicts(runs: Sequence[RunResult]) -> list[tuple[int, dict[int | str, Verdi
     # A cell whose containers did not record its quantity cannot be read: left out.
     readable: dict[int | str, list[tuple[Curve, Curve, Callable[[float, float], bool]]]] = {}
     for claim, claim_cells in cells.items():
+        if claim not in CLAIMS:
+            continue
         readable[claim] = []
         for quantity, first, second, rule in claim_cells:
             one, other = curve(first, quantity), curve(second, quantity)
@@ -211,3 +225,99 @@ def verdict_markdown(runs: Sequence[RunResult]) -> str:
         lines.append(f"| {budget:,} | " + " | ".join(row[claim].text for claim in CLAIMS) + " |")
     lines.append("")
     return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class CellTest:
+    """One cell of a claim at the study's final budget: each container's value per
+    seed, whether the rule holds on their medians, the two-sided Mann-Whitney p (and
+    Holm-corrected across the claim's cells) and A12 (first against second)."""
+
+    claim: int | str
+    quantity: str
+    first: str
+    second: str
+    first_values: tuple[float, ...]
+    second_values: tuple[float, ...]
+    holds: bool
+    p: float
+    p_holm: float
+    a12: float
+
+    @property
+    def reading(self) -> str:
+        """``holds`` or ``fails``, and whether the difference is significant."""
+        significant = "significantly" if self.p_holm < statistics.ALPHA else "not significantly"
+        return f"{'holds' if self.holds else 'fails'} {significant}"
+
+
+def _values_at(runs: Sequence[RunResult], container: str, quantity: str, budget: int) -> tuple[float, ...]:
+    """Per seed, in seed order, ``container``'s ``quantity`` at ``budget`` evaluations."""
+    values = []
+    for run in sorted((r for r in runs if r.container == container), key=lambda r: r.seed):
+        at = [float(r[quantity]) for r in run.records if int(r["evaluations"]) == budget and quantity in r]
+        if at:
+            values.append(at[-1])
+    return tuple(values)
+
+
+def final_tests(runs: Sequence[RunResult]) -> tuple[int | None, list[CellTest]]:
+    """Every cell of every claim (and claim 3 like for like) at the last evaluation
+    count all the compared runs recorded, tested; None and [] when none can be read."""
+    table = verdicts(runs)
+    if not table:
+        return None, []
+    budget = table[-1][0]
+    tests: list[CellTest] = []
+    for claim, claim_cells in _cells(runs).items():
+        found = []
+        for quantity, first, second, rule in claim_cells:
+            a, b = _values_at(runs, first, quantity, budget), _values_at(runs, second, quantity, budget)
+            if a and b:
+                holds = bool(rule(statistics.median_iqr(a)[1], statistics.median_iqr(b)[1]))
+                found.append((quantity, first, second, a, b, holds, statistics.mann_whitney(a, b)))
+        adjusted = statistics.holm([cell[-1] for cell in found])
+        tests += [CellTest(claim, quantity, first, second, a, b, holds, p, corrected, statistics.a12(a, b))
+                  for (quantity, first, second, a, b, holds, p), corrected in zip(found, adjusted, strict=True)]
+    return budget, tests
+
+
+def _median_text(values: Sequence[float]) -> str:
+    low, median, high = statistics.median_iqr(values)
+    return f"{median:g} [{low:g}, {high:g}]"
+
+
+def tests_markdown(runs: Sequence[RunResult]) -> str:
+    """summary.md's section: each claim's cells at the final budget, with their tests."""
+    budget, tests = final_tests(runs)
+    lines = ["## Each claim's cells at the final budget, tested", ""]
+    if budget is None:
+        return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
+    lines += [f"At {budget:,} evaluations. Median [first quartile, third] over seeds; p is the two-sided "
+              "Mann-Whitney U test's, Holm-corrected across each claim's cells; A12 is the first "
+              f"container's against the second; a cell is significant at corrected p < {statistics.ALPHA} "
+              "(docs/experiments.md).", "",
+              "| claim | quantity | first | median [IQR] | second | median [IQR] | holds on medians | p | "
+              "Holm p | A12 | reading |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for test in tests:
+        lines.append(f"| {test.claim} | {test.quantity} | {test.first} | {_median_text(test.first_values)} | "
+                     f"{test.second} | {_median_text(test.second_values)} | {'yes' if test.holds else 'no'} | "
+                     f"{test.p:.3g} | {test.p_holm:.3g} | {test.a12:.2f} | {test.reading} |")
+    return "\n".join([*lines, ""])
+
+
+TESTS_COLUMNS = ("claim", "quantity", "first", "second", "seeds_first", "seeds_second", "first_values",
+                 "second_values", "first_median", "second_median", "holds", "p", "p_holm", "a12", "reading")
+
+
+def tests_rows(runs: Sequence[RunResult]) -> list[dict[str, object]]:
+    """claims.csv: one row per tested cell, with every seed's value."""
+    budget, tests = final_tests(runs)
+    return [{"claim": t.claim, "quantity": t.quantity, "first": t.first, "second": t.second,
+             "seeds_first": len(t.first_values), "seeds_second": len(t.second_values),
+             "first_values": ";".join(repr(v) for v in t.first_values),
+             "second_values": ";".join(repr(v) for v in t.second_values),
+             "first_median": statistics.median_iqr(t.first_values)[1],
+             "second_median": statistics.median_iqr(t.second_values)[1],
+             "holds": t.holds, "p": repr(t.p), "p_holm": repr(t.p_holm), "a12": repr(t.a12), "reading": t.reading}
+            for t in tests]

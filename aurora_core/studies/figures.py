@@ -168,6 +168,11 @@ def _caption_seed(runs: list[RunResult]) -> str:
     return f"each cell: the run of the lowest seed ({seeds[0]}) of {len(seeds)} seed(s)"
 
 
+def own_task(container: str) -> str:
+    """The task a container (``<variant>-<task>[@<container>]``) optimised."""
+    return container.split("-", 1)[-1].split("@", 1)[0]
+
+
 def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> dict[str, list[str]]:
     """Figure 2, from coverage.csv's rows; returns each panel's legend labels, by task."""
     plt = _pyplot()
@@ -177,6 +182,8 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> dic
     curves = defaultdict(lambda: defaultdict(dict))  # task -> container -> seed -> {f_min: coverage}
     totals = defaultdict(lambda: defaultdict(dict))  # task -> container -> seed -> coverage
     for row in rows:
+        if own_task(row["variant"]) != row["task"]:
+            continue  # the paper's figure 2 shows each task's own containers; coverage.csv has all
         if row["f_min"] is None:
             totals[row["task"]][row["variant"]][row["seed"]] = row["coverage"]
         else:

@@ -163,8 +163,8 @@ def thresholds(runs: list[RunResult], task: str) -> np.ndarray:
 
 def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[str, Any]]:
     """The rows of coverage.csv: for every run and every task, the total coverage
-    (``f_min`` None), and, in the task the run optimised, the coverage at each of that
-    task's minimum performances."""
+    (``f_min`` None) and the coverage at each of that task's minimum performances, in
+    the task the run optimised and in every other (off-task) grid alike."""
     curves = {task: thresholds(runs, task) for task in grids}
     rows = []
     for run in runs:
@@ -173,10 +173,9 @@ def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[st
             base = {"task": task, "variant": run.container, "seed": run.seed, "run_dir": str(run.run_dir)}
             rows.append({**base, "f_min": None,
                          "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)})
-            if task == run.task:
-                for f_min, value in zip(curves[task], metrics.coverage_curve(
-                        bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=True):
-                    rows.append({**base, "f_min": float(f_min), "coverage": value})
+            for f_min, value in zip(curves[task], metrics.coverage_curve(
+                    bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=True):
+                rows.append({**base, "f_min": float(f_min), "coverage": value})
     return rows
 
 
@@ -228,8 +227,43 @@ def left_out_markdown(left_out: list[LeftOut]) -> str:
     return "\n".join([*lines, *(f"- `{entry.run_dir}`: {entry.progress}" for entry in left_out), ""]) + "\n"
 
 
+RECORD_COLUMNS = ("container", "seed", "run_dir", "iteration", "evaluations", "archive_size", "grid",
+                  "coverage", "qd_score", "best_fitness", "mean_fitness", "summaries")
+
+
+def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
+    """The rows of records.csv: per run, record and task grid, what the record logged:
+    the coverage, QD-score, best and mean fitness in that grid, the container's size,
+    and the grid's task's declared summaries (``name=value;...``: the half-rolls and
+    their cells, in every container, on-task or not)."""
+    rows = []
+    for run in runs:
+        for record in run.records:
+            grids = [key.split("/", 1)[1] for key in record if key.startswith("coverage/")]
+            for grid in grids:
+                prefix = f"summary/{grid}/"
+                summaries = ";".join(f"{key[len(prefix):]}={record[key]}" for key in record if key.startswith(prefix))
+                rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
+                             "iteration": record["iteration"], "evaluations": record["evaluations"],
+                             "archive_size": record["archive_size"], "grid": grid,
+                             "coverage": record[f"coverage/{grid}"], "qd_score": record.get(f"qd_score/{grid}", ""),
+                             "best_fitness": record.get(f"best_fitness/{grid}", ""),
+                             "mean_fitness": record.get(f"mean_fitness/{grid}", ""), "summaries": summaries})
+    return rows
+
+
+def write_rows(rows: list[dict[str, Any]], columns: tuple[str, ...], path: Path) -> None:
+    """A CSV of ``rows`` with ``columns``, written atomically (None as an empty field)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(columns), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({key: "" if value is None else value for key, value in row.items()} for row in rows)
+    rundir.replace_atomically(path, lambda handle: handle.write(buffer.getvalue().encode()))
+
+
 def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
-    """coverage.csv, the three figures and summary.md for the finished runs at
+    """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
+    cells, tested), the three figures and summary.md for the finished runs at
     ``source``, in ``out``; and the runs left out (running or stopped)."""
     from aurora_core.studies import claims, figures
 
@@ -238,11 +272,14 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     rows = coverage_rows(runs, grids)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / "coverage.csv", out / "figure1-containers.png", out / "figure2-coverage.png",
-               out / "figure3-budget.png", out / "summary.md"]
+               out / "figure3-budget.png", out / "summary.md", out / "records.csv", out / "claims.csv"]
     write_csv(rows, written[0])
+    write_rows(record_rows(runs), RECORD_COLUMNS, written[5])
+    write_rows(claims.tests_rows(runs), claims.TESTS_COLUMNS, written[6])
     figures.containers_figure(runs, grids, written[1])
     figures.coverage_figure(rows, grids, written[2])
     figures.budget_figure(runs, written[3])
-    summary = summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + left_out_markdown(left_out)
+    summary = (summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + claims.tests_markdown(runs)
+               + "\n" + left_out_markdown(left_out))
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
     return written, left_out
