@@ -85,7 +85,7 @@ def filled(engine: Engine, filler: Engine, size: int) -> RunState:
     while int(archive.size) < size:
         key, genotype_key = jax.random.split(key)
         genotypes = jax.random.uniform(genotype_key, (engine.batch_size, engine.components.controller.genotype_size))
-        evaluation, fitness = filler._evaluate_jit(genotypes, state.encoder)
+        evaluation, fitness = filler.evaluate_jit(genotypes, state.encoder)
         archive = add(archive, genotypes, evaluation, fitness)
     return state.replace(archive=archive.replace(threshold=threshold))
 
@@ -96,7 +96,7 @@ def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
     select_vary = jax.jit(lambda key, population: a.variation.vary(
         jax.random.split(key)[1], a.selector.select(key, population, engine.batch_size)))
     _, select_vary_s, offspring = timed(select_vary, key, population, repeats=repeats)
-    _, evaluation_s, (evaluation, fitness) = timed(engine._evaluate_jit, offspring, state.encoder, repeats=repeats)
+    _, evaluation_s, (evaluation, fitness) = timed(engine.evaluate_jit, offspring, state.encoder, repeats=repeats)
     add = jax.jit(lambda archive, offspring, evaluation, fitness: a.container.add(
         archive, offspring, engine.describe_offspring(evaluation, a.container.population(archive)),
         fitness, evaluation))

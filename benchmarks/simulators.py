@@ -73,7 +73,7 @@ def speed(name: str, batch: int, repeats: int, registry) -> dict:
     assembly = assemble(config, registry)
     engine = Engine(assembly.components, batch, 5)
     encoder_state = assembly.components.encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
-    _, evaluation_s, _ = timed(engine._evaluate_jit, genotypes, encoder_state, repeats=repeats)
+    _, evaluation_s, _ = timed(engine.evaluate_jit, genotypes, encoder_state, repeats=repeats)
     stepping_s = raw_stepping(name, batch, repeats)
     return {
         "simulator": name, "batch": batch, "compile_s": round(compile_s, 2),

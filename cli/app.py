@@ -463,6 +463,8 @@ def reevaluate(
     for task, part in summary["tasks"].items():
         typer.echo(f"  {task}: mean stay {part['mean_stay']:.2f}; coverage {part['coverage'][0]}, corrected "
                    f"{part['corrected_coverage'][0]}, reproducible cells {part['reproducible_coverage'][0]}")
+        for name, value in part.get("summaries", {}).items():
+            typer.echo(f"    {name.replace('_', ' ')}: {value}, corrected {part['corrected_summaries'][name]}")
 
 
 def reflowed(text: str) -> str:

@@ -24,6 +24,7 @@ from aurora_core.assembly import Assembly, assemble
 from aurora_core.assembly.config import config_from_dict
 from aurora_core.errors import ConfigError
 from aurora_core.host.registry import Registry
+from aurora_core.protocols import Summarised
 from aurora_core.runs import checkpoint, rundir
 
 FOLDER = "reevaluations"
@@ -91,6 +92,10 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
         summary["tasks"][task.name], members = grid_summary(
             metrics.Grid.of(task), descriptors, fitness, sampled.task_descriptor[task.name],
             sampled.fitness[task.name], thresholds)
+        if isinstance(task, Summarised):  # the half-rolls, raw and corrected
+            summary["tasks"][task.name]["summaries"] = dict(task.summaries(descriptors, fitness))
+            summary["tasks"][task.name]["corrected_summaries"] = dict(
+                task.summaries(members["descriptor_median"], members["fitness_median"]))
         per_member.update({f"{name}/{task.name}": values for name, values in members.items()})
     if perturbation.exact:
         population = engine.population(state)
