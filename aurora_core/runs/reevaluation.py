@@ -92,7 +92,7 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
         summary["tasks"][task.name], members = grid_summary(
             metrics.Grid.of(task), descriptors, fitness, sampled.task_descriptor[task.name],
             sampled.fitness[task.name], thresholds)
-        if isinstance(task, Summarised):  # the half-rolls, raw and corrected
+        if isinstance(task, Summarised):  # its declared summaries, raw and corrected
             summary["tasks"][task.name]["summaries"] = dict(task.summaries(descriptors, fitness))
             summary["tasks"][task.name]["corrected_summaries"] = dict(
                 task.summaries(members["descriptor_median"], members["fitness_median"]))

@@ -234,8 +234,8 @@ RECORD_COLUMNS = ("container", "seed", "run_dir", "iteration", "evaluations", "a
 def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
     """The rows of records.csv: per run, record and task grid, what the record logged:
     the coverage, QD-score, best and mean fitness in that grid, the container's size,
-    and the grid's task's declared summaries (``name=value;...``: the half-rolls and
-    their cells, in every container, on-task or not)."""
+    and the grid's task's declared summaries (``name=value;...``, in every container,
+    on-task or not)."""
     rows = []
     for run in runs:
         for record in run.records:

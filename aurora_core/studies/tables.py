@@ -31,7 +31,7 @@ def number(value: float) -> str:
 
 
 def container_label(container: str) -> str:
-    """``aurora-nav`` -> ``AURORA-nav``."""
+    """``aurora-<task>`` -> ``AURORA-<task>``; likewise MeS and HC."""
     variant, _, rest = container.partition("-")
     return f"{LABELS.get(variant, variant)}-{rest}"
 
