@@ -10,6 +10,7 @@ import jax
 import jax.numpy as jnp
 
 from aurora_core.algorithm.engine import Engine, RunState
+from aurora_core.errors import ConfigError
 
 
 def _per_seed(state: RunState) -> tuple[Any, Any, jax.Array]:
@@ -30,6 +31,12 @@ class Replications:
     engine: Engine
 
     def init(self, seeds: list[int]) -> tuple[RunState, list[dict[str, Any]]]:
+        """Each seed's initial population, stacked; a ConfigError names a seed that is
+        not an integer >= 0, and an empty or repeated list, before anything compiles."""
+        seeds = list(seeds)
+        bad = [seed for seed in seeds if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0]
+        if bad or not seeds or len(set(seeds)) != len(seeds):
+            raise ConfigError(f"Replications.init: seeds must be distinct integers >= 0, got {seeds!r}")
         states, metrics = zip(*(self.engine.init(seed) for seed in seeds), strict=True)
         return self.stack(list(states)), list(metrics)
 

@@ -173,3 +173,13 @@ def test_frames_without_pandas_say_how_to_install_it(mes_components, monkeypatch
 def test_unknown_build_components_arguments_suggest_the_closest():
     with pytest.raises(AuroraError, match=r"'batchsize' of build_components \(did you mean 'batch_size'\?\)"):
         aurora.build_components(batchsize=8)
+
+
+@pytest.mark.parametrize("seeds", [["0", 1], [0, 0], [], [-1]])
+def test_replications_name_bad_seeds_before_compiling(mes_components, seeds):
+    from aurora_core.algorithm.engine import Engine
+    from aurora_core.algorithm.replications import Replications
+
+    with pytest.raises(ConfigError) as raised:
+        Replications(Engine(mes_components, 8, 5)).init(seeds)
+    assert one_line(raised.value) == f"Replications.init: seeds must be distinct integers >= 0, got {seeds!r}"
