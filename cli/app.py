@@ -381,8 +381,8 @@ def explore(
     source: Annotated[Path, typer.Argument(help="A run directory, or a sweep (any directory of runs).")],
     out: Annotated[Path, typer.Option(help="HTML file to write: one self-contained, offline page.")],
     sim: Annotated[Name, typer.Option(
-        help="Simulate the episodes with this simulator of the same robot (brax draws the hexapod; "
-             "a mujoco run's page has paths only without it).")] = None,
+        help="Replay the episodes with this simulator of the same robot instead of each run's own "
+             "(a cross-simulator replay, labelled as such on the page).")] = None,
     limit: Annotated[int, typer.Option(
         help="Episodes kept per container; a larger one keeps the best of each cell of every grid.")] = 1500,
 ) -> None:

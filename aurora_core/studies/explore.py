@@ -173,10 +173,11 @@ def _run_simulator(config: dict, registry: Registry) -> Any:
         return None
 
 
-def replay_agreement(containers: list[dict[str, Any]], tolerance: float = REPLAY_TOLERANCE) -> tuple[int, int]:
-    """How many kept episodes replayed their run task's fitness to within ``tolerance``,
-    of how many were scored."""
-    agreeing = scored = 0
+def replay_agreement(containers: list[dict[str, Any]],
+                     tolerance: float = REPLAY_TOLERANCE) -> tuple[int, int, int]:
+    """How many kept episodes replayed their run task's fitness bit for bit (as float32),
+    how many to within ``tolerance``, and how many were scored."""
+    identical = agreeing = scored = 0
     for container in containers:
         task, kept = container["task"], [i for i, e in enumerate(container["episode"]) if e >= 0]
         for member in kept:
@@ -186,7 +187,8 @@ def replay_agreement(containers: list[dict[str, Any]], tolerance: float = REPLAY
                 continue
             scored += 1
             agreeing += abs(again - stored) <= tolerance
-    return agreeing, scored
+            identical += bool(np.float32(again) == np.float32(stored))
+    return identical, agreeing, scored
 
 
 def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Registry, sim: str | None,
@@ -239,10 +241,11 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
             "recorded_points": 0 if recorded is None else int(recorded.shape[1]),
             "apart": [] if recorded is None else _rounded(np.linalg.norm(ends - recorded[:, -1], axis=1)),
         })
-    agreeing, scored = replay_agreement(containers)
+    identical, agreeing, scored = replay_agreement(containers)
     return {"source": str(source), "tasks": tasks, "containers": containers, "layout": layout or {"kind": "none"},
-            "limit": limit, "sim": sim, "replay": {"agreeing": agreeing, "scored": scored,
-                                                   "tolerance": REPLAY_TOLERANCE}}
+            "limit": limit, "sim": sim, "replay": {"identical": identical, "agreeing": agreeing, "scored": scored,
+                                                   "tolerance": REPLAY_TOLERANCE,
+                                                   "own_simulator": sim is None}}
 
 
 def _bundled(name: str) -> str:

@@ -207,4 +207,7 @@ def replay_fitness_lines(shapes: EpisodeShapes, stored: dict, index: int, source
     built = build(registry.get("task", task), dict(stored.get("options", {}).get("task", {})))
     again = float(np.asarray(scored(built, shapes.rollout))[0])
     archived = float(rundir.read_archive(source)[f"task_fitness/{task}"][index])
-    return [f"{task} fitness of the episode drawn: {again:.4g} (the archive holds {archived:.4g})"]
+    if again == archived:
+        return [f"{task} fitness of the episode drawn: {again!r}, the archive's, bit for bit"]
+    return [f"{task} fitness of the episode drawn: {again!r}; the archive holds {archived!r} "
+            f"(apart by {abs(again - archived):.3g}: this replay is not the run's own simulation, docs/explore.md)"]

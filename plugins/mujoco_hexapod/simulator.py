@@ -36,7 +36,7 @@ import numpy as np
 
 from aurora_core.assembly.config import require_positive_integers
 from aurora_core.protocols import Controller, PyTree
-from aurora_core.records import Rollout
+from aurora_core.records import EpisodeShapes, Rollout
 from aurora_plugins.hexapod.model import (
     JOINT_COUNT,
     LEGS,
@@ -48,6 +48,7 @@ from aurora_plugins.hexapod.model import (
     joint_targets,
     servo_velocity,
 )
+from aurora_plugins.hexapod.shapes import posed_shapes
 
 # mjSTATE_FULLPHYSICS is time, qpos (torso position 3, quaternion 4, joints 18), qvel
 # (torso 6, joints 18): the state that mujoco.rollout takes and returns.
@@ -181,6 +182,30 @@ class MujocoHexapod(HexapodEpisode):
         valid &= finite_action.all(axis=1) & not_reset
         contacts = contacts.reshape(batch, self.episode_steps * self.substeps, len(LEGS))
         return self.episode_record(q, qd, position, quaternion, contacts, valid)
+
+    def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes:
+        """Every capsule, sphere and box of the robot at every control step of a batch of
+        episodes (batched params), posed from this simulation's own record: each
+        frame's torso pose and joint angles, through MuJoCo's forward kinematics."""
+        import mujoco
+
+        rollout = jax.jit(self.rollout, static_argnums=0)(controller, params)
+        position = np.asarray(rollout.extras["torso_position"], np.float64)
+        quaternion = np.asarray(rollout.extras["torso_quaternion"], np.float64)
+        joints = np.asarray(rollout.extras["joint_angles"], np.float64)
+        model = load_model()
+        data = mujoco.MjData(model)
+        batch, frames = position.shape[:2]
+        links = model.nbody - 1  # every body but the world
+        positions, rotations = np.zeros((batch, frames, links, 3)), np.zeros((batch, frames, links, 4))
+        for episode in range(batch):
+            for frame in range(frames):
+                data.qpos[:] = np.concatenate([position[episode, frame], quaternion[episode, frame],
+                                               joints[episode, frame]])
+                mujoco.mj_kinematics(model, data)
+                positions[episode, frame] = data.xpos[1:]
+                rotations[episode, frame] = data.xquat[1:]
+        return posed_shapes(model, positions, rotations, self.control_dt, rollout)
 
     def _physics_step(self, state_bits: np.ndarray, action: np.ndarray):
         """One control step of every episode, on the host: ``substeps`` physics steps.

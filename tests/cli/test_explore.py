@@ -179,3 +179,22 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
         browser.close()
     assert not errors, errors
     assert all(url.startswith(("file:", "data:", "blob:")) for url in requests), requests
+
+
+def test_a_mujoco_run_is_drawn_by_mujoco_and_every_replay_is_its_own_bit_for_bit(tiny_ae_run, tmp_path):
+    """No --sim: the run's own simulator draws it (the mujoco hexapod is Drawable), and
+    every kept episode's run-task fitness is the archive's, to the last bit."""
+    out = tmp_path / "own.html"
+    result = runner.invoke(app, ["explore", str(tiny_ae_run.run_dir), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    data = page_data(out)
+    size = len(rundir.read_archive(tiny_ae_run.run_dir)["genotype"])
+    assert data["layout"]["kind"] == "shapes"
+    assert data["replay"] == {"identical": size, "agreeing": size, "scored": size, "tolerance": 0.01,
+                              "own_simulator": True}
+
+
+def test_a_cross_simulator_replay_is_labelled_as_one(explorer_page):
+    out, _ = explorer_page
+    assert page_data(out)["replay"]["own_simulator"] is False
+    assert "a cross-simulator replay: not the runs' own simulation" in out.read_text()

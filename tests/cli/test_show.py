@@ -238,3 +238,12 @@ def test_show_asks_for_pictures_it_can_write(sources, args, says):
     line = one_error_line(runner.invoke(app, ["show", str(run), *[a.format(tmp=tmp) for a in args]]))
     assert says in line, line
     assert (tmp / "taken.png").read_text() == "keep me" and not (tmp / "f.png").exists()
+
+
+def test_a_mujoco_runs_filmstrip_is_drawn_by_mujoco_with_the_archives_fitness(tiny_ae_run, tmp_path):
+    png = tmp_path / "film.png"
+    result = runner.invoke(app, ["show", str(tiny_ae_run.run_dir), "--index", "3", "--png", str(png)])
+    assert result.exit_code == 0, result.output
+    archived = float(np.load(tiny_ae_run.run_dir / "archive.npz")["task_fitness/roll"][3])
+    assert f"roll fitness of the episode drawn: {archived!r}, the archive's, bit for bit" in result.output
+    assert png.stat().st_size > 10_000

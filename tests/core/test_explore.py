@@ -62,10 +62,10 @@ def test_a_limit_below_the_cells_keeps_the_fittest_of_the_best():
     assert "the fittest 5 of those" in kept.rule
 
 
-def test_replays_agree_when_their_run_task_fitness_is_within_the_tolerance():
-    containers = [{"task": "a", "episode": [0, -1, 1], "fitness": {"a": [1.0, 2.0, 3.0]},
-                   "replayed": {"a": [1.005, 2.5]}}]
-    assert explore.replay_agreement(containers, tolerance=0.01) == (1, 2)
+def test_replays_agree_bit_for_bit_or_within_the_tolerance():
+    containers = [{"task": "a", "episode": [0, -1, 1, 2], "fitness": {"a": [1.0, 2.0, 3.0, 0.1]},
+                   "replayed": {"a": [1.005, 2.5, 0.1]}}]
+    assert explore.replay_agreement(containers, tolerance=0.01) == (1, 2, 3)
 
 
 class Recorder:

@@ -360,9 +360,11 @@
     "in the chosen task; the slider hides the cells whose best fitness is at or below the minimum performance.");
   for (const c of data.containers) note(`${c.label}, seed ${c.seed}: episodes of ${c.kept}`);
   if (data.replay.scored) {
-    note(`The episodes are simulated again when the page is built. ${data.replay.agreeing} of ` +
-      `${data.replay.scored} reproduce their run task's fitness to within ${data.replay.tolerance}; the others ` +
-      "diverged from the run's own simulation (the panel gives both numbers).");
+    const by = data.replay.own_simulator ? "by each run's own simulator and evaluation program"
+      : `by --sim ${data.sim}, a cross-simulator replay: not the runs' own simulation`;
+    note(`The episodes are simulated again when the page is built, ${by}. ${data.replay.identical} of ` +
+      `${data.replay.scored} reproduce their run task's fitness bit for bit, ${data.replay.agreeing} to within ` +
+      `${data.replay.tolerance}; the panel gives both numbers.`);
   }
   if (data.containers.some((c) => c.recorded.length)) {
     note("Where a run kept its members' observations (AURORA), the path panel also draws, dashed, the path " +

@@ -1,0 +1,43 @@
+"""The hexapod's solid shapes posed along episodes, for pictures and pages: what both
+simulators' ``Drawable.episode_shapes`` return, from one model's geoms (a brax System
+and a MuJoCo MjModel name them alike)."""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+import numpy as np
+
+from aurora_core.records import EpisodeShapes, Rollout
+from aurora_plugins.hexapod.rotations import quaternion_to_matrix
+
+GEOM_PLANE, GEOM_SPHERE, GEOM_CAPSULE, GEOM_BOX = 0, 2, 3, 6  # mujoco.mjtGeom
+
+
+def posed_shapes(system, positions: np.ndarray, rotations: np.ndarray, frame_dt: float,
+                 rollout: Rollout) -> EpisodeShapes:
+    """The system's geoms posed by its links' world transforms, positions [B, T, L, 3]
+    and quaternions (w, x, y, z) [B, T, L, 4], with the rollout of the same episodes.
+    The floor plane is left out: every drawing has its own ground. The path is the
+    torso position the tasks read (its free joint's), within a millimetre of the torso
+    link's frame."""
+    link_rotation = np.asarray(quaternion_to_matrix(jnp.asarray(rotations)))  # [B, T, L, 3, 3]
+    kinds, bodies = np.asarray(system.geom_type), np.asarray(system.geom_bodyid) - 1
+    sizes, offsets = np.asarray(system.geom_size, float), np.asarray(system.geom_pos, float)
+    local_rotation = np.asarray(quaternion_to_matrix(jnp.asarray(system.geom_quat)))  # [G, 3, 3]
+
+    def posed(kind):
+        chosen = np.flatnonzero((kinds == kind) & (bodies >= 0))
+        links = bodies[chosen]
+        rotation = link_rotation[:, :, links] @ local_rotation[chosen]  # [B, T, n, 3, 3]
+        centre = positions[:, :, links] + np.einsum("btnij,nj->btni", link_rotation[:, :, links], offsets[chosen])
+        return centre, rotation, sizes[chosen]
+
+    centre, rotation, size = posed(GEOM_CAPSULE)
+    half_axis = rotation[..., :, 2] * size[:, 1, None]  # a capsule lies along its local z
+    capsules = np.stack([centre - half_axis, centre + half_axis], axis=-2)
+    capsule_radius = size[:, 0]
+    spheres, _, sphere_size = posed(GEOM_SPHERE)
+    centre, rotation, size = posed(GEOM_BOX)
+    boxes = np.concatenate([centre[..., None, :], np.swapaxes(rotation, -1, -2) * size[:, :, None]], axis=-2)
+    return EpisodeShapes(frame_dt, capsules, capsule_radius, spheres, sphere_size[:, 0], boxes,
+                         np.asarray(rollout.extras["torso_position"], float)[..., :2], rollout)
