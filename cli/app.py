@@ -461,8 +461,8 @@ def reevaluate(
     scales = ", ".join(f"{name}={scale:g}" for name, scale in summary["perturbation"].items())
     typer.echo(f"{members} members re-evaluated {summary['samples']} times each under {scales}:")
     for task, part in summary["tasks"].items():
-        typer.echo(f"  {task}: mean stay {part['mean_stay']:.2f}; coverage {part['coverage'][0]}, corrected "
-                   f"{part['corrected_coverage'][0]}, reproducible cells {part['reproducible_coverage'][0]}")
+        typer.echo(f"  {task}: mean stay {part['mean_stay']:.2f}; coverage {part['total']}, corrected "
+                   f"{part['corrected_total']}, reproducible cells {part['reproducible_total']}")
         for name, value in part.get("summaries", {}).items():
             typer.echo(f"    {name.replace('_', ' ')}: {value}, corrected {part['corrected_summaries'][name]}")
 

@@ -150,6 +150,11 @@ def grid_summary(grid: metrics.Grid, descriptors: np.ndarray, fitness: np.ndarra
         "corrected_coverage": metrics.coverage_curve(median_descriptor, quartiles[1], *bounds, thresholds),
         "reproducible_coverage": metrics.coverage_curve(descriptors[reproducible], fitness[reproducible],
                                                         *bounds, thresholds),
+        # At every fitness (the curves' first point is just below the raw container's
+        # lowest, which a member's median can fall under).
+        "total": metrics.coverage(descriptors, fitness, *bounds),
+        "corrected_total": metrics.coverage(median_descriptor, quartiles[1], *bounds),
+        "reproducible_total": metrics.coverage(descriptors[reproducible], fitness[reproducible], *bounds),
     }
     members = {"stay": stay, "fitness_q1": quartiles[0], "fitness_median": quartiles[1],
                "fitness_q3": quartiles[2], "descriptor_median": median_descriptor}

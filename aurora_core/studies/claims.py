@@ -287,10 +287,10 @@ def _median_text(values: Sequence[float]) -> str:
     return f"{median:g} [{low:g}, {high:g}]"
 
 
-def tests_markdown(runs: Sequence[RunResult]) -> str:
+def tests_markdown(runs: Sequence[RunResult], heading: str = "Each claim's cells at the final budget, tested") -> str:
     """summary.md's section: each claim's cells at the final budget, with their tests."""
     budget, tests = final_tests(runs)
-    lines = ["## Each claim's cells at the final budget, tested", ""]
+    lines = [f"## {heading}", ""]
     if budget is None:
         return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
     lines += [f"At {budget:,} evaluations. Median [first quartile, third] over seeds; p is the two-sided "

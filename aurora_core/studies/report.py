@@ -261,6 +261,67 @@ def write_rows(rows: list[dict[str, Any]], columns: tuple[str, ...], path: Path)
     rundir.replace_atomically(path, lambda handle: handle.write(buffer.getvalue().encode()))
 
 
+REEVALUATION_COLUMNS = ("container", "seed", "run_dir", "perturbation", "samples", "members", "grid",
+                        "coverage", "corrected_coverage", "reproducible_coverage", "mean_stay", "summaries",
+                        "corrected_summaries")
+
+
+def noisy_reevaluations(run: RunResult) -> dict[str, dict[str, Any]]:
+    """The run's re-evaluations under perturbation (``aurora reevaluate --noise``), by
+    their file's label (``genotype=1e-07-k8-b64``), every member re-evaluated."""
+    from aurora_core.runs.reevaluation import file_stem, read_summaries
+
+    size = len(run.archive["fitness"])
+    return {file_stem(summary): summary for summary in read_summaries(run.run_dir)
+            if summary.get("perturbation") and summary.get("members") == size}
+
+
+def _pairs(values: dict[str, Any]) -> str:
+    return ";".join(f"{name}={value}" for name, value in values.items())
+
+
+def reevaluation_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
+    """The rows of reevaluation.csv: per run, re-evaluation and grid, the raw, corrected
+    and reproducible total coverage, the mean stay, and the declared summaries raw and
+    corrected (docs/reevaluation.md)."""
+    rows = []
+    for run in runs:
+        for label, summary in noisy_reevaluations(run).items():
+            for grid, part in summary["tasks"].items():
+                rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
+                             "perturbation": label, "samples": summary["samples"], "members": summary["members"],
+                             "grid": grid, "coverage": part["total"],
+                             "corrected_coverage": part["corrected_total"],
+                             "reproducible_coverage": part["reproducible_total"],
+                             "mean_stay": part["mean_stay"], "summaries": _pairs(part.get("summaries", {})),
+                             "corrected_summaries": _pairs(part.get("corrected_summaries", {}))})
+    return rows
+
+
+def corrected_runs(runs: list[RunResult], label: str) -> list[RunResult]:
+    """The runs re-evaluated under ``label``, each with one final record that holds its
+    corrected container's coverage and summaries in place of its own: what the claims
+    are read on again under perturbation."""
+    from dataclasses import replace
+
+    corrected = []
+    for run in runs:
+        summary = noisy_reevaluations(run).get(label)
+        if summary is None or not run.records:
+            continue
+        record = dict(run.records[-1])
+        for grid, part in summary["tasks"].items():
+            record[f"coverage/{grid}"] = part["corrected_total"]
+            for name, value in part.get("corrected_summaries", {}).items():
+                record[f"summary/{grid}/{name}"] = value
+        corrected.append(replace(run, records=(record,)))
+    return corrected
+
+
+def reevaluation_labels(runs: list[RunResult]) -> list[str]:
+    return sorted({label for run in runs for label in noisy_reevaluations(run)})
+
+
 def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
     """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
     cells, tested), the three figures and summary.md for the finished runs at
@@ -281,5 +342,15 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     figures.budget_figure(runs, written[3])
     summary = (summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + claims.tests_markdown(runs)
                + "\n" + left_out_markdown(left_out))
+    reevaluated = reevaluation_rows(runs)
+    if reevaluated:
+        written.append(out / "reevaluation.csv")
+        write_rows(reevaluated, REEVALUATION_COLUMNS, written[-1])
+        for label in reevaluation_labels(runs):
+            corrected = corrected_runs(runs, label)
+            written.append(out / f"claims-corrected-{label}.csv")
+            write_rows(claims.tests_rows(corrected), claims.TESTS_COLUMNS, written[-1])
+            summary += "\n" + claims.tests_markdown(corrected, f"Each claim's cells on the corrected coverage, "
+                                                                 f"under {label} ({len(corrected)} runs)")
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
     return written, left_out

@@ -87,3 +87,44 @@ def test_summary_and_records_carry_the_tests_and_every_record(statistics_report,
             assert float(row["qd_score"]) == pytest.approx(logged[-1][f"qd_score/{row['grid']}"])
         roll = next(r for r in last if r["grid"] == "roll")
         assert f"half_rolls={logged[-1]['summary/roll/half_rolls']}" in roll["summaries"]
+
+
+def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_coverage(tiny_sweep, tmp_path, registry):
+    import shutil
+
+    from aurora_core.algorithm import metrics
+    from aurora_core.runs.reevaluation import reevaluate_run
+
+    sweep = tmp_path / "sweep"
+    shutil.copytree(tiny_sweep, sweep)
+    runs = sorted((sweep / "runs").iterdir())
+    for run_dir in runs:
+        reevaluate_run(run_dir, registry, {"genotype": 1e-3}, samples=2)
+    out = tmp_path / "report"
+    result = aurora("report", str(sweep), "--out", str(out))
+    assert result.returncode == 0, result.stderr[-3000:]
+    with open(out / "reevaluation.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 3 * len(runs) and {row["perturbation"] for row in rows} == {"genotype=0.001-k2-b8"}
+    grids = {row["grid"] for row in rows}
+    for row in rows:
+        members = np.load(f"{row['run_dir']}/reevaluations/genotype=0.001-k2-b8.npz")
+        archive = np.load(f"{row['run_dir']}/archive.npz")
+        grid = row["grid"]
+        bounds = {"nav": ((-1.25, -1.25), (1.25, 1.25), (50, 50))}.get(grid)
+        if bounds is None:
+            continue  # nav's grid is written out here; the others are checked through the claims file below
+        assert int(row["corrected_coverage"]) == metrics.coverage(
+            members[f"descriptor_median/{grid}"], members[f"fitness_median/{grid}"], *bounds)
+        assert int(row["coverage"]) == metrics.coverage(archive[f"task_bd/{grid}"], archive[f"task_fitness/{grid}"],
+                                                        *bounds)
+    assert grids == {"nav", "roll", "forw"}
+    with open(out / "claims-corrected-genotype=0.001-k2-b8.csv") as handle:
+        corrected = list(csv.DictReader(handle))
+    by_run = {(row["container"], row["grid"]): float(row["corrected_coverage"]) for row in rows}
+    for cell in corrected:
+        if cell["quantity"].startswith("coverage/"):
+            grid = cell["quantity"].split("/")[1]
+            assert float(cell["first_values"]) == by_run[(cell["first"], grid)]
+    assert "Each claim's cells on the corrected coverage, under genotype=0.001-k2-b8 (4 runs)" in \
+        (out / "summary.md").read_text()

@@ -135,6 +135,9 @@ def test_the_stay_and_the_corrected_coverage_are_those_of_a_loop_over_members():
     assert summary["reproducible_coverage"] == reproducible
     assert summary["coverage"] == [len({cell(descriptors[i]) for i in range(30) if fitness[i] > t})
                                    for t in thresholds]
+    assert summary["total"] == summary["coverage"][0]  # the first threshold is -inf here
+    assert summary["corrected_total"] == corrected[0]
+    assert summary["reproducible_total"] == reproducible[0]
 
 
 def test_a_result_made_in_memory_and_one_read_from_disk_reevaluate_exactly(tiny_ae_run, registry):
