@@ -56,21 +56,26 @@ def test_every_number_of_coverage_csv_is_recomputed_from_the_archives(sweep_repo
 
 
 @pytest.mark.slow
-def test_each_run_has_a_total_in_every_task_and_a_curve_in_its_own(sweep_report):
+def test_each_run_has_a_total_and_a_curve_in_every_task(sweep_report):
     _, rows = sweep_report
     assert list(rows[0]) == ["task", "variant", "seed", "run_dir", "f_min", "coverage"]
     totals = {(r["variant"], r["task"]) for r in rows if r["f_min"] == ""}
     containers = {"aurora-roll", "hc-roll", "aurora-nav", "hc-nav"}
     assert totals == {(c, t) for c in containers for t in ("roll", "nav", "forw")}
     curves = {(r["variant"], r["task"]) for r in rows if r["f_min"] != ""}
-    assert curves == {(c, c.split("-")[1]) for c in containers}
+    # Off-task containers have their curves too, in every grid whose task's own
+    # containers set the minimum performances (forw has none in this sweep).
+    assert curves == {(c, t) for c in containers for t in ("roll", "nav")}
     for container, task in curves:
         curve = [r for r in rows if (r["variant"], r["task"]) == (container, task) and r["f_min"]]
         total = next(int(r["coverage"]) for r in rows if (r["variant"], r["task"]) == (container, task)
                      and not r["f_min"])
         coverage = [int(r["coverage"]) for r in sorted(curve, key=lambda r: float(r["f_min"]))]
-        assert coverage[0] == total and coverage[-1] == 0  # read at the dashed line, down to none
-        assert all(a >= b for a, b in zip(coverage, coverage[1:]))
+        assert len(coverage) == 41 and all(a >= b for a, b in zip(coverage, coverage[1:]))
+        if container.split("-")[1] == task:  # the task's own: read at the dashed line, down to none
+            assert coverage[0] == total and coverage[-1] == 0
+        else:  # another task's thresholds: at most the total
+            assert coverage[0] <= total
 
 
 def is_png(path):
