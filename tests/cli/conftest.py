@@ -38,3 +38,13 @@ def three_seed_sweep(tmp_path_factory):
     result = aurora("sweep", "--out", str(out), *THREE_SEED_SWEEP, "--jobs", "2", *short)
     assert result.returncode == 0, result.stderr[-3000:]
     return out
+
+
+def reported(sweep, out, table):
+    """`aurora report SWEEP --out OUT`, and the rows of its CSV ``table``."""
+    import csv
+
+    result = aurora("report", str(sweep), "--out", str(out))
+    assert result.returncode == 0, result.stderr[-3000:]
+    with open(out / table) as handle:
+        return out, list(csv.DictReader(handle))

@@ -12,7 +12,7 @@ from aurora_tasks.forw import ForwardTask
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
 
-from .conftest import TINY_RUN, aurora
+from .conftest import TINY_RUN, aurora, reported
 
 GRIDS = {task.name: task for task in (NavigationTask(), ForwardTask(), HalfRollTask())}
 
@@ -33,11 +33,7 @@ def plain_coverage(descriptors, fitness, task, f_min):
 
 @pytest.fixture(scope="module")
 def sweep_report(tiny_sweep, tmp_path_factory):
-    out = tmp_path_factory.mktemp("report") / "figures"
-    result = aurora("report", str(tiny_sweep), "--out", str(out))
-    assert result.returncode == 0, result.stderr[-3000:]
-    with open(out / "coverage.csv") as handle:
-        return out, list(csv.DictReader(handle))
+    return reported(tiny_sweep, tmp_path_factory.mktemp("report") / "figures", "coverage.csv")
 
 
 @pytest.mark.slow

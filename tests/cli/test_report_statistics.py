@@ -9,16 +9,12 @@ import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
-from tests.cli.conftest import aurora
+from tests.cli.conftest import aurora, reported
 
 
 @pytest.fixture(scope="module")
 def statistics_report(three_seed_sweep, tmp_path_factory):
-    out = tmp_path_factory.mktemp("report") / "three-seeds"
-    result = aurora("report", str(three_seed_sweep), "--out", str(out))
-    assert result.returncode == 0, result.stderr[-3000:]
-    with open(out / "claims.csv") as handle:
-        return out, list(csv.DictReader(handle))
+    return reported(three_seed_sweep, tmp_path_factory.mktemp("report") / "three-seeds", "claims.csv")
 
 
 def final_value(sweep, container, seed, quantity):
