@@ -70,18 +70,6 @@ def test_the_page_keeps_the_path_the_run_recorded_beside_each_replay(explorer_pa
     assert len(apart) == len(container["episodes"]) and np.isfinite(apart).all() and (apart >= 0).all()
 
 
-def test_a_replay_by_the_run_s_own_simulator_ends_where_the_run_recorded(tiny_ae_run, tmp_path):
-    """A tiny run's episodes are 0.2 s: replays of mujoco by mujoco have not yet parted
-    (they agree to 0.05 mm for the first 0.4 s, docs/explore.md)."""
-    out = tmp_path / "own.html"
-    result = runner.invoke(app, ["explore", str(tiny_ae_run.run_dir), "--out", str(out)])
-    assert result.exit_code == 0, result.output
-    data = page_data(out)
-    assert data["layout"]["kind"] == "path"  # mujoco cannot draw its body
-    apart = np.asarray(data["containers"][0]["apart"], float)
-    assert len(apart) == data["containers"][0]["size"] and apart.max() < 1e-3, apart.max()
-
-
 def test_the_page_asks_the_network_for_nothing(explorer_page):
     text = explorer_page[0].read_text()
     assert "default-src 'none'" in text
@@ -182,8 +170,9 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
 
 
 def test_a_mujoco_run_is_drawn_by_mujoco_and_every_replay_is_its_own_bit_for_bit(tiny_ae_run, tmp_path):
-    """No --sim: the run's own simulator draws it (the mujoco hexapod is Drawable), and
-    every kept episode's run-task fitness is the archive's, to the last bit."""
+    """No --sim: the run's own simulator draws it (the mujoco hexapod is Drawable), every
+    kept episode's run-task fitness is the archive's to the last bit, and each replay
+    ends where the run recorded."""
     out = tmp_path / "own.html"
     result = runner.invoke(app, ["explore", str(tiny_ae_run.run_dir), "--out", str(out)])
     assert result.exit_code == 0, result.output
@@ -192,6 +181,8 @@ def test_a_mujoco_run_is_drawn_by_mujoco_and_every_replay_is_its_own_bit_for_bit
     assert data["layout"]["kind"] == "shapes"
     assert data["replay"] == {"identical": size, "agreeing": size, "scored": size, "tolerance": 0.01,
                               "own_simulator": True}
+    apart = np.asarray(data["containers"][0]["apart"], float)
+    assert len(apart) == size and apart.max() < 1e-6, apart.max()
 
 
 def test_a_cross_simulator_replay_is_labelled_as_one(explorer_page):

@@ -1,4 +1,5 @@
-"""The Brax hexapod's posed shapes: what filmstrips and explorer pages draw."""
+"""Both hexapods' posed shapes (plugins/hexapod/shapes.py): what filmstrips and
+explorer pages draw, each from its own simulation."""
 
 import jax
 import numpy as np
@@ -11,17 +12,17 @@ from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
 
-def test_the_brax_hexapod_is_drawable_and_every_hexapod_names_its_position():
-    assert isinstance(BraxHexapod(), Drawable) and not isinstance(MujocoHexapod(), Drawable)
+def test_both_hexapods_are_drawable_and_name_their_position():
     for simulator in (BraxHexapod(), MujocoHexapod()):
+        assert isinstance(simulator, Drawable)
         assert simulator.extras[simulator.position_extra][-1] == 3
 
 
 @pytest.mark.slow
-def test_the_shapes_are_the_robot_s_geometry_where_its_links_are():
+@pytest.mark.parametrize("simulator", [BraxHexapod(), MujocoHexapod(threads=1)], ids=["brax", "mujoco"])
+def test_the_shapes_are_the_robot_s_geometry_where_its_links_are(simulator):
     # The default robot and controller at the replay batch: the compilation that explorer
     # pages and filmstrips use, shared with their tests in one session.
-    simulator = BraxHexapod()
     controller = MLPController.sized_for(simulator)
     genotypes = jax.random.uniform(jax.random.PRNGKey(3), (REPLAY_BATCH, controller.genotype_size))
     shapes = simulator.episode_shapes(controller, controller.decode(genotypes)).take(slice(0, 2)).every(30)
