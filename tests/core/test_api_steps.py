@@ -183,3 +183,12 @@ def test_replications_name_bad_seeds_before_compiling(mes_components, seeds):
     with pytest.raises(ConfigError) as raised:
         Replications(Engine(mes_components, 8, 5)).init(seeds)
     assert one_line(raised.value) == f"Replications.init: seeds must be distinct integers >= 0, got {seeds!r}"
+
+
+def test_a_run_read_from_disk_continues_from_its_checkpoint(tiny_ae_run):
+    loaded = aurora.load_run(tiny_ae_run.run_dir)
+    components = aurora.build_components(sim="mujoco", batch_size=8, target_size=20,
+                                         options={"sim": EPISODE, "encoder": {"max_epochs": 3}})
+    continued = aurora.evolve(components, iterations=25, batch_size=8, log_every=5, init=loaded)
+    assert [r["iteration"] for r in continued.records][-2:] == [20, 25]
+    assert continued.records[-1]["evaluations"] == loaded.records[-1]["evaluations"] + 5 * 8
