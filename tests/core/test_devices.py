@@ -39,8 +39,10 @@ def test_two_devices_give_the_same_archive_as_one_on_mujoco(tmp_path):
 
 @pytest.mark.slow
 def test_two_devices_make_the_same_decisions_on_brax(tmp_path):
-    # XLA's CPU kernels round differently for another batch size (4 episodes per device
-    # against 8), about 1e-6 m after 10 steps, so brax agrees to float32 rounding.
+    # Each device evaluates half the padded batch (32 rows against 64 on one device), and
+    # XLA's CPU kernels may round another batch size differently (measured before the
+    # padding: about 1e-6 m after 10 steps at 4 against 8), so brax agrees to float32
+    # rounding, not bit for bit.
     one, two = run_on_one_and_two_devices("brax", tmp_path)
     np.testing.assert_array_equal(one["genotype"], two["genotype"])
     for name in one:
