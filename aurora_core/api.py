@@ -24,7 +24,7 @@ from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.result import Result
 from aurora_core.assembly import assemble, check_qualified_options, contracts
 from aurora_core.assembly.config import resolve_config
-from aurora_core.errors import ConfigError, did_you_mean
+from aurora_core.errors import ConfigError, did_you_mean, require_positive_integer
 from aurora_core.host.kinds import BY_KEY, BY_NAME
 from aurora_core.host.registry import Registry, load_registry
 
@@ -76,8 +76,7 @@ def suggestion(given: str, valid: list[str]) -> str:
 def require_positive_integers_of(function: str, values: Mapping[str, Any]) -> None:
     """A ConfigError naming the first of ``values`` that is not a positive integer."""
     for name, value in values.items():
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ConfigError(f"{function}: {name} must be a positive integer, got {value!r}")
+        require_positive_integer(f"{function}: {name}", value)
 
 
 def require_seed(function: str, seed: Any) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import difflib
 from collections.abc import Iterable, Iterator
+from typing import Any
 
 
 class AuroraError(Exception):
@@ -75,3 +76,10 @@ class DuplicateComponentError(AuroraError):
             f"{kind} {name!r} is registered by {' and by '.join(providers)}; "
             f"choose one with its qualified name ({choices}), or uninstall one of them"
         )
+
+
+def require_positive_integer(name: str, value: Any) -> None:
+    """A ConfigError, ``NAME must be a positive integer, got VALUE``, unless ``value``
+    is an int >= 1 (a bool is not one)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ConfigError(f"{name} must be a positive integer, got {value!r}")

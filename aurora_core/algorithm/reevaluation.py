@@ -20,7 +20,7 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.engine import ACTION_NOISE, EVALUATED_ROWS, GENOTYPE_NOISE, Engine
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, require_positive_integer
 from aurora_core.protocols import Perturbable
 
 
@@ -61,8 +61,7 @@ def checked_perturbation(scales: Mapping[str, float], samples: int, simulator) -
             raise ConfigError(f"unknown perturbation {name!r}; this run's simulator can perturb: {', '.join(valid)}")
         if not (isinstance(scale, int | float) and np.isfinite(scale) and scale >= 0):
             raise ConfigError(f"perturbation {name}={scale!r} must be a finite number >= 0")
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-        raise ConfigError(f"--samples must be a positive integer, got {samples!r}")
+    require_positive_integer("--samples", samples)
     return Perturbation(dict(scales), samples)
 
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from aurora_core.errors import ConfigError, did_you_mean
+from aurora_core.errors import ConfigError, did_you_mean, require_positive_integer
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 
 RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_settings}
@@ -236,9 +236,7 @@ def resolve_config(
 def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
     """Raise ConfigError for the first attribute of ``source`` that is not an integer >= 1."""
     for name in names:
-        value = getattr(source, name)
-        if not isinstance(value, int) or isinstance(value, bool) or value < 1:
-            raise ConfigError(f"{name} must be a positive integer, got {value!r}")
+        require_positive_integer(name, getattr(source, name))
 
 
 def validate(config: RunConfig) -> None:

@@ -22,7 +22,7 @@ from aurora_core.algorithm.reevaluation import (
 )
 from aurora_core.assembly import Assembly, assemble
 from aurora_core.assembly.config import config_from_dict
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, require_positive_integer
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import Summarised
 from aurora_core.runs import checkpoint, rundir
@@ -66,12 +66,10 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
     if perturbation.exact and samples != 1:
         raise ConfigError("--samples needs a perturbation (--noise NAME=SCALE): an exact replay repeats itself")
     batch = engine.batch_size if batch_size is None else batch_size
-    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
-        raise ConfigError(f"--batch-size must be a positive integer, got {batch!r}")
+    require_positive_integer("--batch-size", batch)
     count = len(archive["genotype"])
     if limit is not None:
-        if isinstance(limit, bool) or not isinstance(limit, int) or limit < 1:
-            raise ConfigError(f"--limit must be a positive integer, got {limit!r}")
+        require_positive_integer("--limit", limit)
         count = min(count, limit)
     if count == 0:
         raise ConfigError("the container holds no members to re-evaluate")
