@@ -198,12 +198,7 @@ class Engine:
         """``evaluate_jit`` of a batch given at least EVALUATED_ROWS rows (a smaller one
         is padded here, before the call, and cut back), so that the run and its replays
         of any batch up to 64 call one compiled program."""
-        size = genotypes.shape[0]
-        if size >= EVALUATED_ROWS:
-            return self.evaluate_jit(genotypes, encoder_state)
-        padding = jnp.broadcast_to(genotypes[:1], (EVALUATED_ROWS - size, *genotypes.shape[1:]))
-        result = self.evaluate_jit(jnp.concatenate([genotypes, padding]), encoder_state)
-        return jax.tree.map(lambda leaf: leaf[:size], result)
+        return on_rows(lambda rows: self.evaluate_jit(rows, encoder_state), genotypes, EVALUATED_ROWS)
 
     def iteration_step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
         """One iteration: ask, evaluate, tell, each its own compiled program."""

@@ -19,7 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.engine import ACTION_NOISE, EVALUATED_ROWS, GENOTYPE_NOISE, Engine
+from aurora_core.algorithm.engine import ACTION_NOISE, GENOTYPE_NOISE, Engine
 from aurora_core.errors import ConfigError, require_positive_integer
 from aurora_core.protocols import Perturbable
 
@@ -78,11 +78,10 @@ class Sampled:
 def reevaluated(engine: Engine, genotypes: np.ndarray, encoder_state, perturbation: Perturbation,
                 batch_size: int, seed: int = 0) -> Sampled:
     """Every genotype [N, G] run ``perturbation.samples`` times, ``batch_size`` at a
-    time (each batch padded with copies of its first row to ``batch_size`` rows, and to
-    at least EVALUATED_ROWS, which the engine pads to anyway: one compiled program
-    serves every batch of a re-evaluation, and every batch size up to 64)."""
+    time (the last batch padded with copies of its first row, so that one compiled
+    program serves every batch of a re-evaluation; the engine pads further to
+    EVALUATED_ROWS, and the exact replay of any batch up to 64 is the run's own program)."""
     genotypes = np.asarray(genotypes, np.float32)
-    rows_evaluated = max(batch_size, EVALUATED_ROWS)
     count = len(genotypes)
     samples: list[tuple[dict, dict, np.ndarray]] = []
     for sample in range(perturbation.samples):
@@ -91,9 +90,9 @@ def reevaluated(engine: Engine, genotypes: np.ndarray, encoder_state, perturbati
         features: list[np.ndarray] = []
         for start in range(0, count, batch_size):
             rows = genotypes[start:start + batch_size]
-            padded = np.concatenate([rows, np.repeat(rows[:1], rows_evaluated - len(rows), axis=0)])
+            padded = np.concatenate([rows, np.repeat(rows[:1], batch_size - len(rows), axis=0)])
             if perturbation.exact:
-                evaluation, _ = engine.evaluate_jit(jnp.asarray(padded), encoder_state)
+                evaluation, _ = engine.evaluate_batch(jnp.asarray(padded), encoder_state)
             else:
                 key = jax.random.fold_in(jax.random.fold_in(jax.random.PRNGKey(seed), sample), start)
                 evaluation, _ = engine.evaluate_perturbed_jit(jnp.asarray(padded), encoder_state, key,

@@ -266,27 +266,32 @@ REEVALUATION_COLUMNS = ("container", "seed", "run_dir", "perturbation", "samples
                         "corrected_summaries")
 
 
-def noisy_reevaluations(run: RunResult) -> dict[str, dict[str, Any]]:
-    """The run's re-evaluations under perturbation (``aurora reevaluate --noise``), by
-    their file's label (``genotype=1e-07-k8-b64``), every member re-evaluated."""
+# Per run directory, its re-evaluations under perturbation by their file's label.
+Reevaluations = dict[Path, dict[str, dict[str, Any]]]
+
+
+def noisy_reevaluations(runs: list[RunResult]) -> Reevaluations:
+    """Each run's re-evaluations under perturbation (``aurora reevaluate --noise``), by
+    their file's label (``genotype=1e-07-k8-b64``), every member re-evaluated; read
+    once per report."""
     from aurora_core.runs.reevaluation import file_stem, read_summaries
 
-    size = len(run.archive["fitness"])
-    return {file_stem(summary): summary for summary in read_summaries(run.run_dir)
-            if summary.get("perturbation") and summary.get("members") == size}
+    return {run.run_dir: {file_stem(summary): summary for summary in read_summaries(run.run_dir)
+                          if summary.get("perturbation") and summary.get("members") == len(run.archive["fitness"])}
+            for run in runs}
 
 
 def _pairs(values: dict[str, Any]) -> str:
     return ";".join(f"{name}={value}" for name, value in values.items())
 
 
-def reevaluation_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
+def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[str, Any]]:
     """The rows of reevaluation.csv: per run, re-evaluation and grid, the raw, corrected
     and reproducible total coverage, the mean stay, and the declared summaries raw and
     corrected (docs/reevaluation.md)."""
     rows = []
     for run in runs:
-        for label, summary in noisy_reevaluations(run).items():
+        for label, summary in found[run.run_dir].items():
             for grid, part in summary["tasks"].items():
                 rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
                              "perturbation": label, "samples": summary["samples"], "members": summary["members"],
@@ -298,7 +303,7 @@ def reevaluation_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
     return rows
 
 
-def corrected_runs(runs: list[RunResult], label: str) -> list[RunResult]:
+def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> list[RunResult]:
     """The runs re-evaluated under ``label``, each with one final record that holds its
     corrected container's coverage and summaries in place of its own: what the claims
     are read on again under perturbation."""
@@ -306,7 +311,7 @@ def corrected_runs(runs: list[RunResult], label: str) -> list[RunResult]:
 
     corrected = []
     for run in runs:
-        summary = noisy_reevaluations(run).get(label)
+        summary = found[run.run_dir].get(label)
         if summary is None or not run.records:
             continue
         record = dict(run.records[-1])
@@ -316,10 +321,6 @@ def corrected_runs(runs: list[RunResult], label: str) -> list[RunResult]:
                 record[f"summary/{grid}/{name}"] = value
         corrected.append(replace(run, records=(record,)))
     return corrected
-
-
-def reevaluation_labels(runs: list[RunResult]) -> list[str]:
-    return sorted({label for run in runs for label in noisy_reevaluations(run)})
 
 
 def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
@@ -342,12 +343,13 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     figures.budget_figure(runs, written[3])
     summary = (summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + claims.tests_markdown(runs)
                + "\n" + left_out_markdown(left_out))
-    reevaluated = reevaluation_rows(runs)
+    found = noisy_reevaluations(runs)
+    reevaluated = reevaluation_rows(runs, found)
     if reevaluated:
         written.append(out / "reevaluation.csv")
         write_rows(reevaluated, REEVALUATION_COLUMNS, written[-1])
-        for label in reevaluation_labels(runs):
-            corrected = corrected_runs(runs, label)
+        for label in sorted({label for per_run in found.values() for label in per_run}):
+            corrected = corrected_runs(runs, found, label)
             written.append(out / f"claims-corrected-{label}.csv")
             write_rows(claims.tests_rows(corrected), claims.TESTS_COLUMNS, written[-1])
             summary += "\n" + claims.tests_markdown(corrected, f"Each claim's cells on the corrected coverage, "
