@@ -144,14 +144,15 @@ def evolve(components: Components, *, iterations: int, batch_size: int, seed: in
     checkpoint) made with these components and batch size, up to ``iterations`` in
     all, as `aurora run --resume --iterations` does: 6 iterations then ``evolve(...,
     iterations=12, init=result)`` give the 12-iteration run's arrays."""
-    steps = list(iterate(components, iterations=iterations, batch_size=batch_size, seed=seed,
-                         log_every=log_every, check=check, init=init, callback=callback))
-    if not steps:  # init is already at ``iterations``
+    records = list(init.records) if init is not None else []
+    last = None  # only the last step's state is kept: each holds a whole container
+    for last in iterate(components, iterations=iterations, batch_size=batch_size, seed=seed,
+                        log_every=log_every, check=check, init=init, callback=callback):
+        records.append(last.record)
+    if last is None:  # init is already at ``iterations``
         assert init is not None
         return init
-    result = steps[-1].result()
-    previous = list(init.records) if init is not None else []
-    return dataclasses.replace(result, records=previous + [step.record for step in steps])
+    return dataclasses.replace(last.result(), records=records)
 
 
 @dataclass(frozen=True)
