@@ -21,6 +21,7 @@ from aurora_core.algorithm.components import Components
 from aurora_core.algorithm.engine import Engine, chunk_length
 from aurora_core.algorithm.evolution import evolving, population_arrays
 from aurora_core.algorithm.metrics import Grid
+from aurora_core.algorithm.reevaluation import search_sampling
 from aurora_core.algorithm.result import Result
 from aurora_core.assembly import assemble, check_qualified_options, contracts
 from aurora_core.assembly.config import resolve_config
@@ -132,7 +133,7 @@ def check_components(components: Components, batch_size: int) -> None:
 
 def evolve(components: Components, *, iterations: int, batch_size: int, seed: int = 0, log_every: int = 10,
            callback: Callable[[dict[str, Any]], None] | None = None, check: bool = True,
-           init: Result | None = None) -> Result:
+           init: Result | None = None, samples: int = 1, noise: Mapping[str, float] | None = None) -> Result:
     """Run AURORA (or a baseline: the descriptor decides) in memory: the initial
     population, ``iterations`` iterations of ``batch_size`` offspring, the encoder
     trained on its schedule, the container grown and size-controlled. A record after
@@ -143,11 +144,16 @@ def evolve(components: Components, *, iterations: int, batch_size: int, seed: in
     ``init`` continues a Result (of ``evolve``, or of ``load_run`` on a run with a
     checkpoint) made with these components and batch size, up to ``iterations`` in
     all, as `aurora run --resume --iterations` does: 6 iterations then ``evolve(...,
-    iterations=12, init=result)`` give the 12-iteration run's arrays."""
+    iterations=12, init=result)`` give the 12-iteration run's arrays.
+
+    ``samples`` and ``noise`` search under noise, as `aurora run --samples K --noise
+    NAME=SCALE`: each policy is evaluated K times, and the container sees the medians
+    (docs/reevaluation.md)."""
     records = list(init.records) if init is not None else []
     last = None  # only the last step's state is kept: each holds a whole container
     for last in iterate(components, iterations=iterations, batch_size=batch_size, seed=seed,
-                        log_every=log_every, check=check, init=init, callback=callback):
+                        log_every=log_every, check=check, init=init, callback=callback,
+                        samples=samples, noise=noise):
         records.append(last.record)
     if last is None:  # init is already at ``iterations``
         assert init is not None
@@ -173,17 +179,19 @@ class Step:
 
 def iterate(components: Components, *, iterations: int, batch_size: int, seed: int = 0, log_every: int = 10,
             check: bool = True, init: Result | None = None,
-            callback: Callable[[dict[str, Any]], None] | None = None) -> Iterator[Step]:
+            callback: Callable[[dict[str, Any]], None] | None = None, samples: int = 1,
+            noise: Mapping[str, float] | None = None) -> Iterator[Step]:
     """``evolve`` one record at a time: a Step after the initial population (unless
     continuing ``init``), every ``log_every`` iterations, after each encoder update
     and at the end. Stop whenever you like (``break``); continue later with
     ``evolve(..., init=step.result())``."""
     require_positive_integers_of("evolve", {"iterations": iterations, "batch_size": batch_size,
-                                            "log_every": log_every})
+                                            "log_every": log_every, "samples": samples})
     require_seed("evolve", seed)
+    sampling = search_sampling(dict(noise or {}), samples, components.simulator)
     if check:
         check_components(components, batch_size)
-    engine = Engine(components, batch_size, chunk_length(log_every))
+    engine = Engine(components, batch_size, chunk_length(log_every), sampling=sampling)
     state = None if init is None else continued_state(engine, init)
     for reached, record in evolving(engine, seed, iterations, log_every, state=state):
         if callback is not None:
@@ -197,6 +205,8 @@ def continued_state(engine: Engine, init: Result) -> Any:
         raise ConfigError("init= was made with other components; continue a Result with the components that made it")
     if init.engine is not None and init.engine.batch_size != engine.batch_size:
         raise ConfigError(f"init= was made at batch_size={init.engine.batch_size}; continue it at that batch size")
+    if init.engine is not None and init.engine.sampling != engine.sampling:
+        raise ConfigError("init= was made with other samples or noise; continue a Result with its own")
     if init.state is not None:
         return init.state
     if init.run_dir is None:

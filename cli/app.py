@@ -154,6 +154,11 @@ def run(
              "only --iterations may grow (docs/resume.md).")] = None,
     config: Annotated[Path | None, typer.Option(help="TOML file of run settings.")] = None,
     preset: Annotated[Name, typer.Option(help="quick (default) or paper.")] = None,
+    samples: Annotated[int | None, typer.Option(
+        help="Search under noise: evaluate each policy K times under --noise; the container sees the "
+             "medians (default 1; docs/reevaluation.md).")] = None,
+    noise: Annotated[list[str] | None, typer.Option(
+        help="NAME=SCALE: the noise of the search, as `aurora reevaluate --noise` (repeatable).")] = None,
     option: Annotated[list[str] | None, typer.Option(
         "-o", "--option", metavar="KIND.OPTION=VALUE",
         help="Set one component option, e.g. -o encoder.latent_dim=7 (repeatable; "
@@ -169,7 +174,8 @@ def run(
         resolved, checkpoint = resolve_run(
             registry, iterations=iterations, batch_size=batch_size, target_size=target_size,
             latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, out=out,
-            resume=resume, config=config, preset=preset, option=option, **components,
+            resume=resume, config=config, preset=preset, option=option, samples=samples,
+            noise=None if noise is None else _noise_assignments(noise), **components,
         )
         from aurora_cli.running import run_from_terminal
 
@@ -183,7 +189,7 @@ def _comma_list(value: str) -> tuple[str, ...]:
 
 
 def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, seed, checkpoint_every,
-                out, resume, config, preset, option, **components):
+                out, resume, config, preset, option, samples=None, noise=None, **components):
     """The configuration of ``aurora run`` with these parameters, and the checkpoint it
     resumes from (None for a new run); AuroraError for any bad value."""
     from aurora_core.assembly import check_qualified_options, check_run_settings, chosen_entries
@@ -196,7 +202,7 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
     }
     flags = dict(
         iterations=iterations, batch_size=batch_size, target_size=target_size,
-        latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every,
+        latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, samples=samples, noise=noise,
         out=None if out is None else str(out), components=chosen,
         options=parse_option_assignments(option or []),
     )

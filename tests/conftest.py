@@ -21,7 +21,7 @@ from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 # `slow` marker, applied to every test that uses one (directly or through another), so that
 # `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
 SLOW_FIXTURES = {
-    "batched_mlp_rollout", "random_policy_rollout", "tiny_ae_run", "tiny_sweep", "uninterrupted_run",
+    "batched_mlp_rollout", "random_policy_rollout", "tiny_ae_run", "sampling_run", "tiny_sweep", "uninterrupted_run",
     "scripted_rollouts", "upside_down_rollout", "page", "two_containers", "explorer_page",
 }
 

@@ -39,6 +39,20 @@ EVALUATED_ROWS = 64
 # genotype before decoding, and on every action the controller gives. A Perturbable
 # simulator adds its own, on the initial state.
 GENOTYPE_NOISE, ACTION_NOISE = "genotype", "actions"
+# What a sampling run folds into its key to draw its evaluation noise: the key's own
+# stream (selection, variation, training) stays what it is at one sample.
+NOISE_STREAM = 0x5A
+
+
+@dataclass(frozen=True)
+class Sampling:
+    """Search under noise, the *sampling* approach of Flageat & Cully (2023): each
+    policy the run evaluates runs ``samples`` times under ``scales`` (each perturbation's
+    name and standard deviation), and the container sees the medians of its fitness,
+    task descriptors and features (``medians_of_samples``)."""
+
+    samples: int
+    scales: tuple[tuple[str, float], ...]
 
 
 class RunState(struct.PyTreeNode):
@@ -66,6 +80,11 @@ class Engine:
     batch_size: int
     chunk_length: int
     container_update_every: int = CONTAINER_UPDATE_EVERY
+    sampling: Sampling | None = None
+
+    @property
+    def evaluations_per_policy(self) -> int:
+        return 1 if self.sampling is None else self.sampling.samples
 
     @property
     def uses_encoder(self) -> bool:
@@ -182,7 +201,8 @@ class Engine:
         archive = jax.lax.cond(
             iteration % self.container_update_every == 0, self.rebuild, lambda arc: arc, archive,
         )
-        state = state.replace(archive=archive, iteration=iteration, evaluations=state.evaluations + self.batch_size)
+        evaluations = state.evaluations + self.batch_size * self.evaluations_per_policy
+        state = state.replace(archive=archive, iteration=iteration, evaluations=evaluations)
         return state, _step_metrics(info, evaluation)
 
     ask_jit = jax.jit(ask, static_argnums=0)
@@ -194,6 +214,23 @@ class Engine:
         (its initial population and offspring) and every replay of one."""
         return self.evaluate(genotypes, encoder_state)
 
+    @functools.partial(jax.jit, static_argnums=0)
+    def evaluate_sampled_jit(self, genotypes: jax.Array, encoder_state, key: jax.Array) -> tuple[Evaluation, jax.Array]:
+        """A sampling run's evaluation: each genotype [B, G] run K times under the
+        run's noise (``key`` draws it), reduced to one Evaluation per genotype."""
+        sampling = cast(Sampling, self.sampling)
+        rows = jnp.tile(genotypes, (sampling.samples, 1))  # [K * B, G], sample-major
+        evaluation, _ = on_rows(lambda r: self._perturbed(r, encoder_state, key, sampling.scales), rows, EVALUATED_ROWS)
+        evaluation = medians_of_samples(evaluation, sampling.samples)
+        return evaluation, evaluation.task_fitness[self.components.task.name]
+
+    def evaluate_own(self, genotypes: jax.Array, encoder_state, key: jax.Array) -> tuple[Evaluation, jax.Array]:
+        """How the run evaluates the policies it makes: ``evaluate_batch``, or with
+        ``sampling`` the medians of noisy samples drawn from ``key``."""
+        if self.sampling is None:
+            return self.evaluate_batch(genotypes, encoder_state)
+        return self.evaluate_sampled_jit(genotypes, encoder_state, jax.random.fold_in(key, NOISE_STREAM))
+
     def evaluate_batch(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         """``evaluate_jit`` of a batch given at least EVALUATED_ROWS rows (a smaller one
         is padded here, before the call, and cut back), so that the run and its replays
@@ -203,7 +240,7 @@ class Engine:
     def iteration_step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
         """One iteration: ask, evaluate, tell, each its own compiled program."""
         state, offspring = self.ask_jit(state)
-        evaluation, fitness = self.evaluate_batch(offspring, state.encoder)
+        evaluation, fitness = self.evaluate_own(offspring, state.encoder, state.key)
         return self.tell_jit(state, offspring, evaluation, fitness)
 
     def run_chunk(self, state: RunState, length: int) -> tuple[RunState, dict[str, jax.Array]]:
@@ -247,7 +284,7 @@ class Engine:
             genotypes = jax.random.uniform(
                 genotype_key, (self.batch_size, a.controller.genotype_size)
             )
-            batches.append((genotypes, *self.evaluate_batch(genotypes, encoder_state)))
+            batches.append((genotypes, *self.evaluate_own(genotypes, encoder_state, genotype_key)))
         # Room for a full chunk of accepted offspring beyond the default capacity, so
         # that ensure_room (and the recompilation a larger archive costs) stays rare.
         room = 2 * self.chunk_length * self.batch_size
@@ -269,7 +306,7 @@ class Engine:
             metrics["replaced"] += int(info.replaced)
         state = RunState(
             archive=archive, encoder=encoder_state, key=key,
-            iteration=jnp.int32(0), evaluations=jnp.int32(2 * self.batch_size),
+            iteration=jnp.int32(0), evaluations=jnp.int32(2 * self.batch_size * self.evaluations_per_policy),
         )
         return state, metrics
 
@@ -374,6 +411,32 @@ class NoisyActions:
         # The control step's index, from its time: every step draws anew.
         step = jnp.round(jnp.asarray(t) * 1e4).astype(jnp.int32)
         return action + self.scale * jax.random.normal(jax.random.fold_in(key, step), jnp.shape(action))
+
+
+def medians_of_samples(evaluation: Evaluation, samples: int) -> Evaluation:
+    """K samples of B policies (rows sample-major, [K * B, ...]) as one Evaluation of B:
+    the median fitness and task descriptor per task and the median features, valid
+    when every sample is. Each policy keeps the observation of its sample whose
+    features lie nearest the median features (the *medoid*): an encoder retrained
+    later re-describes the policy from that sample."""
+
+    def per_sample(leaf: jax.Array) -> jax.Array:
+        return leaf.reshape(samples, leaf.shape[0] // samples, *leaf.shape[1:])
+
+    def median(leaf: jax.Array) -> jax.Array:
+        return jnp.median(per_sample(leaf), axis=0)
+
+    features = per_sample(evaluation.cached_features)
+    median_features = jnp.median(features, axis=0)
+    medoid = jnp.argmin(((features - median_features) ** 2).reshape(samples, features.shape[1], -1).sum(-1), axis=0)
+    observation = per_sample(evaluation.observation)
+    return Evaluation(
+        observation=jnp.take_along_axis(observation, medoid[None, :, None, None], axis=0)[0],
+        task_fitness={name: median(value) for name, value in evaluation.task_fitness.items()},
+        task_descriptor={name: median(value) for name, value in evaluation.task_descriptor.items()},
+        valid=per_sample(evaluation.valid).all(axis=0),
+        features=median_features,
+    )
 
 
 def chunk_length(log_every: int, container_update_every: int = CONTAINER_UPDATE_EVERY) -> int:

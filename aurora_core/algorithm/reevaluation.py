@@ -19,7 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.engine import ACTION_NOISE, GENOTYPE_NOISE, Engine
+from aurora_core.algorithm.engine import ACTION_NOISE, GENOTYPE_NOISE, Engine, Sampling
 from aurora_core.errors import ConfigError, require_positive_integer
 from aurora_core.protocols import Perturbable
 
@@ -63,6 +63,17 @@ def checked_perturbation(scales: Mapping[str, float], samples: int, simulator) -
             raise ConfigError(f"perturbation {name}={scale!r} must be a finite number >= 0")
     require_positive_integer("--samples", samples)
     return Perturbation(dict(scales), samples)
+
+
+def search_sampling(scales: Mapping[str, float], samples: int, simulator) -> Sampling | None:
+    """A run's search under noise (``Engine.sampling``), or None for one noiseless
+    evaluation per policy; ConfigError for a perturbation ``simulator`` cannot make."""
+    if samples == 1 and not any(scales.values()):
+        return None
+    perturbation = checked_perturbation(scales, samples, simulator)
+    if perturbation.exact:
+        raise ConfigError(f"samples = {samples} needs noise (NAME=SCALE): noiseless samples are all the same")
+    return Sampling(perturbation.samples, perturbation.static())
 
 
 @dataclass(frozen=True)

@@ -50,6 +50,9 @@ class Assembly:
     provenance: Mapping[str, Any] = field(default_factory=dict)
     owners: Mapping[str, str] = field(default_factory=dict)
     skipped: tuple[str, ...] = ()
+    # The run's search under noise (config samples and noise), checked against its
+    # simulator; None when each policy is evaluated once, without noise.
+    sampling: Any = None
 
     def __getattr__(self, name: str) -> Any:
         # aurora 0.1's Assembly held the components itself (run.assembly.tasks in a
@@ -202,6 +205,9 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         selector=create("selector"),
         variation=create("variation"),
     )
+    from aurora_core.algorithm.reevaluation import search_sampling
+
+    sampling = search_sampling(config.noise, config.samples, simulator)
     failures = contracts.trace_evaluation(components, owners, config.batch_size, task_owners)
     provenance = {
         kind.key: [_provenance(e) for e in entries[kind.key]] if kind.multiple else _provenance(entries[kind.key])
@@ -211,7 +217,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         provenance["encoder"] = None  # the descriptor uses no encoder
     checked = dataclasses.replace(components, tasks=tuple(t for t in components.tasks if t.name not in failures))
     return Assembly(checked, provenance, owners,
-                    tuple(skipped) + tuple(str(error) for error in failures.values()))
+                    tuple(skipped) + tuple(str(error) for error in failures.values()), sampling)
 
 
 def build_reporters(config: RunConfig, registry: Registry) -> list[Any]:

@@ -6,6 +6,7 @@ Everything here is validated before anything is compiled, and imports no jax.
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -47,6 +48,10 @@ class RunConfig:
     seed: int = 0
     log_every: int = 10
     checkpoint_every: int = 50
+    # Search under noise (docs/reevaluation.md): each policy evaluated ``samples``
+    # times under ``noise`` (a perturbation's name -> its standard deviation).
+    samples: int = 1
+    noise: Mapping[str, float] = field(default_factory=dict)
     out: str | None = None
     options: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     # The settings whose value is the preset's, not the config file's or a flag's: a
@@ -76,7 +81,7 @@ PRESETS: dict[str, dict[str, Any]] = {
               "options": {"container": {"unstructured": {"size_gain": 0.1}}}},
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
-POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every", "checkpoint_every")
+POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every", "checkpoint_every", "samples")
 # The evaluation counter is a 32-bit integer on the device (jax's default).
 LARGEST_EVALUATION_COUNT = 2**31 - 1
 TOP_LEVEL_KEYS = {f.name for f in dataclasses.fields(RunConfig)} - {"preset", "preset_settings"}
@@ -242,13 +247,20 @@ def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
 def validate(config: RunConfig) -> None:
     """Raise ConfigError naming the first invalid value and what would be valid."""
     require_positive_integers(config, POSITIVE_INTEGERS)
-    evaluations = (config.iterations + 2) * config.batch_size
+    evaluations = (config.iterations + 2) * config.batch_size * config.samples
     if evaluations > LARGEST_EVALUATION_COUNT:
         raise ConfigError(
-            f"iterations {config.iterations} x batch_size {config.batch_size} makes {evaluations:,} "
-            f"evaluations, more than the counter holds ({LARGEST_EVALUATION_COUNT:,}); "
-            "lower --iterations or --batch-size"
+            f"iterations {config.iterations} x batch_size {config.batch_size} x samples {config.samples} "
+            f"makes {evaluations:,} evaluations, more than the counter holds ({LARGEST_EVALUATION_COUNT:,}); "
+            "lower --iterations, --batch-size or --samples"
         )
+    if not isinstance(config.noise, Mapping) or not all(
+            isinstance(name, str) and isinstance(scale, int | float) and not isinstance(scale, bool)
+            and math.isfinite(scale) and scale >= 0 for name, scale in config.noise.items()):
+        raise ConfigError(f"noise must map perturbation names to numbers >= 0, got {config.noise!r}")
+    if config.samples > 1 and not any(config.noise.values()):
+        raise ConfigError(f"samples = {config.samples} needs noise (--noise NAME=SCALE): "
+                          "noiseless samples of a policy are all the same")
     if config.target_size is not None and (
         not isinstance(config.target_size, int) or config.target_size < 2
     ):
@@ -277,6 +289,8 @@ def config_from_dict(data: Mapping[str, Any], where: str) -> RunConfig:
             key: tuple(name) if BY_KEY[key].multiple else name
             for key, name in dict(data["components"]).items()
         }
+        if "noise" in values:
+            values["noise"] = dict(values["noise"])
         config = RunConfig(**{**values, "components": ComponentNames(**components),
                               "options": {k: dict(v) for k, v in dict(data.get("options", {})).items()}})
     except (KeyError, TypeError, ValueError) as error:

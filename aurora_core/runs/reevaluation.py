@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.engine import Engine, RunState, chunk_length
+from aurora_core.algorithm.engine import Engine, RunState
 from aurora_core.algorithm.reevaluation import (
     Perturbation,
     checked_perturbation,
@@ -26,6 +26,7 @@ from aurora_core.errors import ConfigError, require_positive_integer
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import Summarised
 from aurora_core.runs import checkpoint, rundir
+from aurora_core.runs.runner import engine_for
 
 FOLDER = "reevaluations"
 
@@ -50,7 +51,7 @@ def run_setup(run_dir: Path, registry: Registry) -> RunSetup:
     saved = checkpoint.load(run_dir)
     config = config_from_dict(saved["config"], f"checkpoint {str(checkpoint.checkpoint_path(run_dir))!r}")
     assembly = assemble(config, registry)
-    engine = Engine(assembly.components, config.batch_size, chunk_length(config.log_every))
+    engine = engine_for(config, assembly)
     state = checkpoint.restore_state(engine.state_template(), saved["state"], checkpoint.checkpoint_path(run_dir))
     return RunSetup(assembly, engine, state, rundir.read_archive(run_dir))
 
@@ -65,6 +66,11 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
     perturbation = checked_perturbation(scales or {}, samples, engine.components.simulator)
     if perturbation.exact and samples != 1:
         raise ConfigError("--samples needs a perturbation (--noise NAME=SCALE): an exact replay repeats itself")
+    if perturbation.exact and engine.sampling is not None:
+        searched = ", ".join(f"{name}={scale:g}" for name, scale in engine.sampling.scales)
+        raise ConfigError(
+            f"this run searched under noise ({engine.sampling.samples} samples, {searched}): its members hold "
+            "medians of noisy samples, which no exact replay gives back; re-evaluate it with --noise and --samples")
     batch = engine.batch_size if batch_size is None else batch_size
     require_positive_integer("--batch-size", batch)
     count = len(archive["genotype"])

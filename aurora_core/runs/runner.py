@@ -102,6 +102,12 @@ def _record(run: Run, counts: dict[str, int], extra: dict[str, Any]) -> dict[str
     return make_record(run.engine, run.current_state, run.arrays(), counts, extra, run.wall_s)
 
 
+def engine_for(config: RunConfig, assembly: Assembly) -> Engine:
+    """The Engine that runs ``config`` with ``assembly``'s components."""
+    return Engine(assembly.components, config.batch_size, chunk_length(config.log_every),
+                  sampling=assembly.sampling)
+
+
 def run(
     config: RunConfig,
     assembly: Assembly,
@@ -117,7 +123,7 @@ def run(
     stops the run there as an interrupt. Reporters always get ``finish``, with
     ``interrupted`` True when the run was stopped or failed. A reporter that raises is
     named by ``reporter_owners`` (aurora_core.assembly.reporter_owners), else by its class."""
-    engine = Engine(assembly.components, config.batch_size, chunk_length(config.log_every))
+    engine = engine_for(config, assembly)
     current = Run(config, assembly, engine, run_dir)
     own_watchdog = watchdog is None
     watchdog = watchdog or Watchdog()
