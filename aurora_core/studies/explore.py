@@ -2,7 +2,8 @@
 container to the behaviour behind it (docs/explore.md).
 
 The page holds every container of a run or a sweep in every task's grid (the
-projection of figure 1), and the episodes of the policies it keeps, simulated again
+projection of figure 1), coloured by fitness or, where the run was re-evaluated under
+noise, by how often each cell's member stays in it; and the episodes of the policies it keeps, simulated again
 when the page is built and drawn by the page's own small renderer from the
 simulator's posed shapes (``Drawable``). For a simulator that cannot pose its body
 the page keeps each policy's path over the ground instead (``position_extra``).
@@ -93,6 +94,36 @@ def grid_positions(run: report.RunResult, task: str, grid: Grid) -> np.ndarray:
     column, row, width, _ = metrics.nested_grid_position(np.where(finite[:, None], bd, 0.0), grid.low, grid.high,
                                                          grid.shape)
     return np.where(finite, row * width + column, -1)
+
+
+def member_spread(run: report.RunResult, tasks: list[str]) -> dict[str, Any]:
+    """Each of the run's noisy re-evaluations (``aurora reevaluate --noise``), by label:
+    its sample count and, per task, each member's stay and fitness quartiles (None for
+    the members past a ``--limit``), so the page can colour cells by reproducibility
+    and show a member's spread."""
+    from aurora_core.runs.reevaluation import FOLDER, file_stem, read_summaries
+
+    size, spread = len(run.archive["fitness"]), {}
+    for summary in read_summaries(run.run_dir):
+        label = file_stem(summary)
+        path = Path(run.run_dir) / FOLDER / f"{label}.npz"
+        if not summary.get("perturbation") or not path.exists():
+            continue
+        with np.load(path) as members:
+            arrays = {key: members[key] for key in members.files}
+        count = summary["members"]
+        spread[label] = {"samples": summary["samples"], "members": count,
+                         **{name: {task: _padded(arrays[f"{name}/{task}"], size) for task in tasks
+                                   if f"stay/{task}" in arrays}
+                            for name in ("stay", "fitness_q1", "fitness_median", "fitness_q3")}}
+    return spread
+
+
+def _padded(values: np.ndarray, size: int) -> list:
+    """``values`` of the first members, to 3 digits, with None for the rest of ``size``."""
+    full = np.full(size, np.nan)
+    full[: len(values)] = values
+    return _rounded(full, 3)
 
 
 def _encoded(values: np.ndarray) -> str:
@@ -240,6 +271,7 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
             "recorded": [] if recorded is None else [_encoded(path) for path in recorded],
             "recorded_points": 0 if recorded is None else int(recorded.shape[1]),
             "apart": [] if recorded is None else _rounded(np.linalg.norm(ends - recorded[:, -1], axis=1)),
+            "spread": member_spread(run, list(grids)),
         })
     identical, agreeing, scored = replay_agreement(containers)
     return {"source": str(source), "tasks": tasks, "containers": containers, "layout": layout or {"kind": "none"},

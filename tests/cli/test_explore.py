@@ -189,3 +189,64 @@ def test_a_cross_simulator_replay_is_labelled_as_one(explorer_page):
     out, _ = explorer_page
     assert page_data(out)["replay"]["own_simulator"] is False
     assert "a cross-simulator replay: not the runs' own simulation" in out.read_text()
+
+
+def test_a_run_re_evaluated_under_noise_colours_cells_by_stay_and_shows_the_spread(tiny_ae_run, tmp_path):
+    run_dir = tmp_path / "noisy"
+    shutil.copytree(tiny_ae_run.run_dir, run_dir)
+    reevaluated = runner.invoke(app, ["reevaluate", str(run_dir), "--samples", "2", "--noise", "genotype=1e-3",
+                                      "--limit", "6"])
+    assert reevaluated.exit_code == 0, reevaluated.output
+    out = tmp_path / "page.html"
+    result = runner.invoke(app, ["explore", str(run_dir), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    container = page_data(out)["containers"][0]
+    label = "genotype=0.001-k2-b8"
+    spread = container["spread"][label]
+    members = np.load(run_dir / "reevaluations" / f"{label}.npz")
+    assert spread["samples"] == 2 and spread["members"] == 6
+    for task, stay in spread["stay"].items():
+        np.testing.assert_allclose(stay[:6], members[f"stay/{task}"], atol=5e-3)
+        assert stay[6:] == [None] * (container["size"] - 6)
+        np.testing.assert_allclose(spread["fitness_median"][task][:6], members[f"fitness_median/{task}"], rtol=1e-2)
+
+    require_browser()
+    from playwright.sync_api import sync_playwright
+
+    task = "nav"
+    cells, fitness = container["cells"][task], container["fitness"][task]
+    best: dict[int, int] = {}
+    for member, (cell, value) in enumerate(zip(cells, fitness, strict=True)):
+        if cell >= 0 and value is not None and (cell not in best or value > fitness[best[cell]]):
+            best[cell] = member
+    reevaluated_member = min(m for m in best.values() if m < 6)
+    other = max(best.values())
+    assert other >= 6
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium(), args=["--no-sandbox", "--no-first-run"])
+        page = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100}).new_page()
+        errors = []
+        page.on("pageerror", lambda error: errors.append(str(error)))
+        page.goto(out.as_uri())
+        page.wait_for_function("window.explorer && window.explorer.ready", timeout=30_000)
+        page.select_option("#task", task)
+        page.select_option("#colour", label)
+        width = page.evaluate(f"explorer.data.tasks.{task}.width")
+
+        def pixel(member):
+            x, y = page.evaluate(f"explorer.cellCentre('left', {cells[member] % width}, {cells[member] // width})")
+            box = page.evaluate("(() => { const b = document.getElementById('grid-left').getBoundingClientRect(); "
+                                "return [b.left, b.top]; })()")
+            colour = page.evaluate(f"Array.from(document.getElementById('grid-left').getContext('2d')"
+                                   f".getImageData({int(x - box[0])}, {int(y - box[1])}, 1, 1).data)")
+            return (x, y), colour[:3]
+
+        _, grey = pixel(other)
+        assert grey == [204, 204, 204]  # not re-evaluated
+        centre, coloured = pixel(reevaluated_member)
+        assert coloured != [204, 204, 204]
+        page.mouse.click(*centre)
+        panel = page.inner_text("#policy")
+        assert f"under {label} (2 samples)" in panel
+        browser.close()
+    assert not errors, errors

@@ -33,7 +33,9 @@
 
   // ---- the grids -------------------------------------------------------------------
   const taskNames = Object.keys(data.tasks);
-  const state = { task: taskNames[0], left: 0, right: data.containers.length > 1 ? 1 : -1, slider: 0 };
+  const state = { task: taskNames[0], left: 0, right: data.containers.length > 1 ? 1 : -1, slider: 0, colour: "" };
+  // The noisy re-evaluations some container has: the cells can be coloured by their stay.
+  const spreadLabels = [...new Set(data.containers.flatMap((c) => Object.keys(c.spread)))].sort();
 
   function fitnessRange(task) {
     let low = Infinity, high = -Infinity;
@@ -77,9 +79,13 @@
     context.fillStyle = "#fff"; context.fillRect(0, 0, canvas.width, canvas.height);
     const [low, high] = fitnessRange(state.task);
     const best = bestPerCell(container, state.task, threshold());
+    const spread = state.colour ? container.spread[state.colour] : undefined;
     for (const [cell, member] of best) {
       const column = cell % task.width, row = Math.floor(cell / task.width);
-      context.fillStyle = viridis((container.fitness[state.task][member] - low) / (high - low || 1));
+      const stay = spread && spread.stay[state.task] ? spread.stay[state.task][member] : null;
+      // By stay, a cell whose member was not re-evaluated this way is grey.
+      context.fillStyle = state.colour ? (stay === null || stay === undefined ? "#ccc" : viridis(stay))
+        : viridis((container.fitness[state.task][member] - low) / (high - low || 1));
       context.fillRect(column * size, (task.height - 1 - row) * size, size, size);
     }
     context.strokeStyle = "#bbb"; context.strokeRect(0.5, 0.5, canvas.width - 1, canvas.height - 1);
@@ -122,6 +128,17 @@
       lines.push(`  ${task.padEnd(10)} ${stored.padStart(14)}${again}`);
     }
     lines.push(`descriptor (${container.descriptor[member].length}): [${container.descriptor[member].join(", ")}]`);
+    for (const [label, spread] of Object.entries(container.spread)) {
+      if (member >= spread.members) continue;
+      lines.push(`under ${label} (${spread.samples} samples): stays in its cell / fitness median [q1, q3]`);
+      for (const task of taskNames) {
+        if (!spread.stay[task]) continue;
+        const stay = spread.stay[task][member];
+        lines.push(`  ${task.padEnd(10)} ${stay === null ? "?" : (100 * stay).toFixed(0) + " %"}`.padEnd(20) +
+          ` ${number(spread.fitness_median[task][member])} [${number(spread.fitness_q1[task][member])}, ` +
+          `${number(spread.fitness_q3[task][member])}]`);
+      }
+    }
     lines.push(`run: ${container.run_dir}`, "reproduce:", "  " + container.command.replace("INDEX", String(member)));
     if (container.episode[member] < 0) {
       lines.push(`episode: not on this page, which keeps ${container.kept}`);
@@ -332,6 +349,9 @@
   taskNames.forEach((t) => $("task").add(new Option(t, t)));
   fillSelect($("left"), false); fillSelect($("right"), true);
   $("left").value = String(state.left); $("right").value = String(state.right);
+  spreadLabels.forEach((label) => $("colour").add(new Option(`stay under ${label}`, label)));
+  $("colour").disabled = !spreadLabels.length;
+  $("colour").addEventListener("change", (e) => { state.colour = e.target.value; redraw(); });
   $("task").addEventListener("change", (e) => { state.task = e.target.value; redraw(); });
   $("left").addEventListener("change", (e) => { state.left = Number(e.target.value); redraw(); });
   $("right").addEventListener("change", (e) => { state.right = Number(e.target.value); redraw(); });
@@ -359,6 +379,11 @@
   note(`source: ${data.source}; ${data.containers.length} container(s). Cells are coloured by the best fitness ` +
     "in the chosen task; the slider hides the cells whose best fitness is at or below the minimum performance.");
   for (const c of data.containers) note(`${c.label}, seed ${c.seed}: episodes of ${c.kept}`);
+  if (spreadLabels.length) {
+    note("colour: stay colours a cell by the share of its member's noisy re-evaluations (aurora reevaluate " +
+      "--noise) that land in that cell, 0 (purple) to 1 (yellow); grey: not re-evaluated. The policy panel " +
+      "gives each re-evaluated member's spread.");
+  }
   if (data.replay.scored) {
     const by = data.replay.own_simulator ? "by each run's own simulator and evaluation program"
       : `by --sim ${data.sim}, a cross-simulator replay: not the runs' own simulation`;
