@@ -57,6 +57,11 @@ if TYPE_CHECKING:
     from aurora_core.runs.results import load_run
 
 
+# The module paths that 0.2 and 0.3 moved import from their old place through 0.3
+# (aurora_core.moved_modules).
+importlib.import_module("aurora_core.moved_modules").install()
+
+
 def __getattr__(name: str) -> Any:
     if name not in _LAZY:
         raise AttributeError(f"module 'aurora_core' has no attribute {name!r}")

@@ -23,7 +23,8 @@ from aurora_core.algorithm.evolution import evolving, population_arrays
 from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.reevaluation import search_sampling
 from aurora_core.algorithm.result import Result
-from aurora_core.assembly import assemble, check_qualified_options, contracts
+from aurora_core.assembly import contracts
+from aurora_core.assembly.building import assemble, check_qualified_options
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError, did_you_mean, require_positive_integer
 from aurora_core.host.kinds import BY_KEY, BY_NAME
@@ -124,7 +125,7 @@ def check_components(components: Components, batch_size: int) -> None:
     contracts.check_action_scale(components.simulator, owners["sim"])
     contracts.check_controller_fits(components.controller, components.simulator, owners)
     task_owners = {task.name: _owner("task", task) for task in components.tasks}
-    failures = contracts.trace_evaluation(components, owners, batch_size, task_owners)
+    failures = contracts.trace_iteration(components, owners, batch_size, task_owners)
     if failures:
         raise next(iter(failures.values()))
     if components.encoder is not None:
@@ -228,7 +229,7 @@ def reevaluate(result: Result, *, noise: Mapping[str, float] | None = None, samp
     from aurora_core.runs.reevaluation import reevaluate_run, reevaluation
 
     if result.engine is not None and result.state is not None:
-        return reevaluation(result.engine, result.state, dict(result.population), dict(noise or {}), samples,
+        return reevaluation(result.engine, result.state, dict(result.arrays), dict(noise or {}), samples,
                             batch_size, limit, seed)[0]
     if result.run_dir is not None:
         return reevaluate_run(result.run_dir, registry or load_registry(), dict(noise or {}), samples,

@@ -83,3 +83,15 @@ def require_positive_integer(name: str, value: Any) -> None:
     is an int >= 1 (a bool is not one)."""
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
         raise ConfigError(f"{name} must be a positive integer, got {value!r}")
+
+
+def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
+    """``require_positive_integer`` for each attribute of ``source`` named (a component's
+    options, in its ``__post_init__``): the first that is not an int >= 1 raises."""
+    for name in names:
+        require_positive_integer(name, getattr(source, name))
+
+
+def bare_name(name: str) -> str:
+    """A component's name without the plugin that qualifies it: ``mine:roll`` -> ``roll``."""
+    return str(name).rpartition(":")[2]

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 if TYPE_CHECKING:
     import jax
 
+    from aurora_core.algorithm.metrics import Grid
     from aurora_core.records import AddInfo, EpisodeShapes, Evaluation, Population, Rollout
 
     Array = jax.Array
@@ -52,9 +53,19 @@ class Simulator(Protocol):
     def rollout(self, controller: Controller, params: PyTree) -> Rollout: ...
 
 
+# The policy every offline page carries (a Renderable's, the explorer's, `aurora show`'s):
+# no network request. connect-src covers es-module-shims, which in browsers without
+# import maps fetches the mapped modules itself; data: and blob: are all it may fetch.
+CONTENT_SECURITY_POLICY = (
+    "default-src 'none'; script-src 'unsafe-inline' 'unsafe-eval' data: blob:; "
+    "connect-src data: blob:; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:"
+)
+
+
 @runtime_checkable
 class Renderable(Protocol):
-    """A simulator that renders one policy's episode as a self-contained HTML page (optional)."""
+    """A simulator that renders one policy's episode as a self-contained HTML page (optional),
+    which carries ``CONTENT_SECURITY_POLICY``."""
 
     def render_html(self, controller: Controller, params: PyTree) -> str: ...
 
@@ -64,6 +75,22 @@ class Drawable(Protocol):
     """A simulator that poses its body's solid shapes along a batch of episodes, for pictures and pages (optional)."""
 
     def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes: ...
+
+
+@runtime_checkable
+class Positioned(Protocol):
+    """A simulator that names the Rollout extra holding the body's ground position [B, T, 2 or more] (optional)."""
+
+    # Pages without a Drawable body draw each policy's path from it.
+    position_extra: str
+
+
+@runtime_checkable
+class PositionObserved(Protocol):
+    """A simulator whose observation holds the body's ground position, in two named columns (optional)."""
+
+    # (x, y): the explorer draws the path the run itself recorded from a member's observation.
+    position_observation_columns: tuple[int, int]
 
 
 @runtime_checkable
@@ -87,6 +114,20 @@ class Task(Protocol):
     grid_shape: tuple[int, ...]  # k cell counts: the grid coverage is counted in
 
     def evaluate(self, rollout: Rollout) -> tuple[Array, Array]: ...
+
+
+@runtime_checkable
+class Labelled(Protocol):
+    """A task that names each axis of its task descriptor, for figures and pages (optional)."""
+
+    descriptor_labels: tuple[str, ...]  # one per axis of the grid
+
+
+@runtime_checkable
+class TargetSized(Protocol):
+    """A task that sets the container's target size when the run gives none (optional; 5,000 otherwise)."""
+
+    default_target_size: int
 
 
 @runtime_checkable
@@ -129,6 +170,21 @@ class Descriptor(Protocol):
     standardised: bool
 
     def describe(self, evaluation: Evaluation, encoder_state: PyTree | None) -> Array: ...
+
+
+@runtime_checkable
+class Gridded(Protocol):
+    """A descriptor whose BDs come with a grid, which a grid container uses unless told otherwise (optional)."""
+
+    grid: Grid
+
+
+@runtime_checkable
+class ObservationKeeping(Protocol):
+    """A descriptor that says whether the container keeps its members' observations (optional)."""
+
+    # Without it, the container keeps them when the descriptor has an encoder to train.
+    needs_member_observations: bool
 
 
 @runtime_checkable

@@ -20,7 +20,7 @@ import jax
 from common import RESULTS, header, timed, write
 
 from aurora_core.algorithm.engine import EVALUATED_ROWS, Engine
-from aurora_core.assembly import assemble
+from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_core.host.registry import load_registry
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from common import RESULTS, header, write
 
 from aurora_core.host.registry import load_registry
-from aurora_core.studies.explore import write_explorer
+from aurora_studies.explore import write_explorer
 
 
 def browser_timings(page_path: Path, loads: int) -> dict:

@@ -41,7 +41,7 @@ from common import RESULTS, header, peak_rss_mb, timed, write
 
 from aurora_core.algorithm.engine import CONTAINER_UPDATE_EVERY, Engine, RunState  # noqa: E402
 from aurora_core.algorithm.schedule import encoder_update_iterations  # noqa: E402
-from aurora_core.assembly import assemble  # noqa: E402
+from aurora_core.assembly.building import assemble  # noqa: E402
 from aurora_core.assembly.config import resolve_config  # noqa: E402
 from aurora_core.host.registry import load_registry  # noqa: E402
 from aurora_core.runs import checkpoint  # noqa: E402

@@ -39,7 +39,7 @@ def timed_run(simulator: str, run_dir: Path, cache: Path, extra: list[str]) -> d
         raise SystemExit(f"{' '.join(command)} failed:\n{child.stderr.read().decode()[-2000:]}")
     records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     elapsed = [record["elapsed_s"] for record in records]
-    steps = [later - earlier for earlier, later in zip(elapsed[1:], elapsed[2:])]
+    steps = [later - earlier for earlier, later in zip(elapsed[1:], elapsed[2:], strict=False)]
     updates = [i for i, record in enumerate(records) if "encoder_loss" in record]
     usual = statistics.median(step for i, step in enumerate(steps, start=2) if i not in updates)
     return {

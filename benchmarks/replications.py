@@ -17,7 +17,7 @@ from common import RESULTS, header, timed, write
 
 from aurora_core.algorithm.engine import Engine  # noqa: E402
 from aurora_core.algorithm.replications import Replications  # noqa: E402
-from aurora_core.assembly import assemble  # noqa: E402
+from aurora_core.assembly.building import assemble  # noqa: E402
 from aurora_core.assembly.config import resolve_config  # noqa: E402
 from aurora_core.host.registry import load_registry  # noqa: E402
 

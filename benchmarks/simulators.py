@@ -24,7 +24,7 @@ import numpy as np
 from common import RESULTS, header, timed, write
 
 from aurora_core.algorithm.engine import Engine  # noqa: E402
-from aurora_core.assembly import assemble  # noqa: E402
+from aurora_core.assembly.building import assemble  # noqa: E402
 from aurora_core.assembly.config import resolve_config  # noqa: E402
 from aurora_core.host.registry import load_registry  # noqa: E402
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod, load_system  # noqa: E402

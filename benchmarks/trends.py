@@ -2,7 +2,7 @@
 
     python benchmarks/trends.py STUDY --out benchmarks/results/trends-STUDY.json
 
-For every container that a claim compares (aurora_core.studies.claims), the median
+For every container that a claim compares (aurora_studies.claims), the median
 curve of its quantity over the second half of the study's budget is fitted with
 value = a + b ln(evaluations), and read at the long study's budget (64,256 evaluations
 a run) and at the paper's (1,920,256). It is an extrapolation, and docs/reproduction.md
@@ -22,8 +22,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from aurora_core.studies import claims  # noqa: E402
-from aurora_core.studies.report import find_runs  # noqa: E402
+from aurora_studies import claims  # noqa: E402
+from aurora_studies.report import find_runs  # noqa: E402
 
 BUDGETS = {"long": 2 * 128 + 500 * 128, "paper": 2 * 128 + 15_000 * 128}
 

@@ -174,8 +174,8 @@ def run(
         resolved, checkpoint = resolve_run(
             registry, iterations=iterations, batch_size=batch_size, target_size=target_size,
             latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, out=out,
-            resume=resume, config=config, preset=preset, option=option, samples=samples,
-            noise=None if noise is None else _noise_assignments(noise), **components,
+            resume=resume, config=config, preset=preset, option=option, samples=samples, noise=noise,
+            **components,
         )
         from aurora_cli.running import run_from_terminal
 
@@ -192,7 +192,7 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
                 out, resume, config, preset, option, samples=None, noise=None, **components):
     """The configuration of ``aurora run`` with these parameters, and the checkpoint it
     resumes from (None for a new run); AuroraError for any bad value."""
-    from aurora_core.assembly import check_qualified_options, check_run_settings, chosen_entries
+    from aurora_core.assembly.building import check_qualified_options, check_run_settings, chosen_entries
     from aurora_core.assembly.config import parse_option_assignments, read_config_file, resolve_config
     from aurora_core.host.kinds import BY_KEY
 
@@ -202,7 +202,8 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
     }
     flags = dict(
         iterations=iterations, batch_size=batch_size, target_size=target_size,
-        latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, samples=samples, noise=noise,
+        latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, samples=samples,
+        noise=_noise_assignments(list(noise)) if noise else None,
         out=None if out is None else str(out), components=chosen,
         options=parse_option_assignments(option or []),
     )
@@ -249,7 +250,7 @@ def sweep(
     Rerun the same command to continue a stopped sweep: finished runs are skipped,
     stopped ones resumed."""
     quiet_xla()
-    from aurora_core.studies.sweep import SweepSpec
+    from aurora_studies.sweep import SweepSpec
 
     run_options = tuple(context.args)
     try:
@@ -293,7 +294,7 @@ def report(
     """Coverage given minimum performance for every run in every task's grid (coverage.csv),
     the paper's two figures, and a summary table."""
     quiet_xla()
-    from aurora_core.studies.report import write_report
+    from aurora_studies.report import write_report
 
     try:
         from aurora_core.runs import rundir
@@ -344,7 +345,7 @@ def show(
     """Show one policy's episode: an interactive HTML viewer (--out), a filmstrip (--png),
     or the torso paths of several policies (--paths, with --index repeated)."""
     quiet_xla()
-    from aurora_core.studies import show as showing
+    from aurora_studies import show as showing
 
     indices = list(index or [])
     try:
@@ -365,7 +366,7 @@ def show(
         drawn = showing.episode_paths(components, genotypes) if paths and components else None
     except AuroraError as error:
         fail(str(error))
-    from aurora_core.studies import pictures
+    from aurora_studies import pictures
 
     label = f"{source.name}" + (f", policy {chosen[0]}" if len(chosen) == 1 else "")
     if out and page is not None:
@@ -396,7 +397,7 @@ def explore(
     play its best policy in a 3-D view, with its numbers and the command that shows it
     again (docs/explore.md)."""
     quiet_xla()
-    from aurora_core.studies.explore import write_explorer
+    from aurora_studies.explore import write_explorer
 
     try:
         _check_new_file(out, "--out")

@@ -22,7 +22,7 @@ def plugin_listing(registry: Registry) -> dict[str, list[dict[str, Any]]]:
     plugins register is listed once per provider, each with ``conflict_with``."""
     components = []
     for entry in registry.entries():
-        rivals = [e.provider.plugin for e in registry.providers(entry.kind, entry.name) if e is not entry]
+        rivals = [e.provider.plugin for e in registry.entries_of(entry.kind, entry.name) if e is not entry]
         components.append({
             "kind": entry.kind, "name": entry.name, **_provider_fields(entry),
             "summary": entry.summary, "conflict_with": rivals,

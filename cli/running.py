@@ -7,13 +7,13 @@ import signal
 import traceback
 from pathlib import Path
 
-from aurora_core.assembly import assemble, build_reporters, reporter_owners
+from aurora_core.assembly.building import assemble, build_reporters, reporter_owners
 from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import ComponentFailure
 from aurora_core.host.registry import Registry
 from aurora_core.runs import compilation_cache, rundir
 from aurora_core.runs.runner import run
-from aurora_core.studies.sweep import PARENT_PID_VARIABLE
+from aurora_studies.sweep import PARENT_PID_VARIABLE
 
 
 class StopOnSignal:
@@ -26,7 +26,7 @@ class StopOnSignal:
         self.console, self.requested = console, False
         for number in (signal.SIGTERM, signal.SIGINT):
             signal.signal(number, self._handle)
-        # A run a sweep started also stops so when that process dies (aurora_core.studies.sweep).
+        # A run a sweep started also stops so when that process dies (aurora_studies.sweep).
         parent = os.environ.get(PARENT_PID_VARIABLE, "")
         self.parent = int(parent) if parent.isdigit() else None
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from aurora_core.errors import AuroraError
 from aurora_core.host.registry import Registry
-from aurora_core.studies import sweep
+from aurora_studies import sweep
 
 # Each run of a sweep is this command in its own process, with the run's arguments.
 RUN_COMMAND = (sys.executable, "-m", "aurora_cli.app", "run")

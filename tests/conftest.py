@@ -5,25 +5,13 @@ import os
 import jax
 import pytest
 
-from aurora_core.assembly import assemble, build_reporters
-from aurora_core.assembly.config import resolve_config
 from aurora_core.host.registry import load_registry
-from aurora_core.runs import rundir
-from aurora_core.runs.runner import run
 from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
-
-
-# Fixtures that compile a full-size rollout or run the engine end to end: pyproject.toml's
-# `slow` marker, applied to every test that uses one (directly or through another), so that
-# `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
-SLOW_FIXTURES = {
-    "batched_mlp_rollout", "random_policy_rollout", "tiny_ae_run", "sampling_run", "tiny_sweep", "uninterrupted_run",
-    "scripted_rollouts", "upside_down_rollout", "page", "two_containers", "explorer_page",
-}
+from tests.helpers import SLOW_FIXTURES, THREE_SEED_SWEEP, TINY_RUN, TINY_SWEEP, aurora, slow_fixture, tiny_run
 
 
 def pytest_collection_modifyitems(items):
@@ -41,7 +29,7 @@ def compilation_cache(tmp_path_factory):
     return directory
 
 
-@pytest.fixture(scope="session")
+@slow_fixture(scope="session")
 def batched_mlp_rollout():
     """A jitted batch-128, full-episode MLP rollout: what deadlocked jaxlib 0.10 (docs/hang.md).
 
@@ -56,7 +44,7 @@ def random_genotypes():
     return jax.random.uniform(jax.random.PRNGKey(0), (128, MLPController.sized_for(HexapodEpisode()).genotype_size))
 
 
-@pytest.fixture(scope="session")
+@slow_fixture(scope="session")
 def random_policy_rollout(batched_mlp_rollout, random_genotypes):
     """Real hexapod rollouts of 128 random MLP policies."""
     return jax.block_until_ready(batched_mlp_rollout(random_genotypes))
@@ -70,25 +58,33 @@ def short_rollout():
     return check_simulator(MujocoHexapod(episode_steps=20), MLPController.sized_for(HexapodEpisode()), genotypes)
 
 
-# mujoco compiles in seconds where brax takes a minute; the CLI tests cover brax runs.
-TINY = {
-    "iterations": 20, "batch_size": 8, "log_every": 5, "target_size": 20,
-    "components": {"sim": "mujoco"},
-    "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
-}
-
-
 @pytest.fixture(scope="session")
 def registry():
     return load_registry()
 
 
-def tiny_run(registry, out, **overrides):
-    config = resolve_config(None, TINY, overrides)
-    return run(config, assemble(config, registry), rundir.prepare_run_directory(out),
-               build_reporters(config, registry))
+@slow_fixture(scope="session")
+def tiny_ae_run(registry, tmp_path_factory):
+    return tiny_run(registry, tmp_path_factory.mktemp("runs") / "ae")
+
+
+@slow_fixture(scope="session")
+def tiny_sweep(tmp_path_factory):
+    """4 runs (roll and nav; AURORA and HC; one seed), two at a time, through the console
+    script: the sweep, report and Ray tests read it."""
+    out = tmp_path_factory.mktemp("sweep") / "tiny"
+    result = aurora("sweep", "--out", str(out), *TINY_SWEEP, "--jobs", "2", *TINY_RUN)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return out
 
 
 @pytest.fixture(scope="session")
-def tiny_ae_run(registry, tmp_path_factory):
-    return tiny_run(registry, tmp_path_factory.mktemp("runs") / "ae")
+def three_seed_sweep(tmp_path_factory):
+    """18 very short runs (roll and nav; AURORA, MeS and HC; seeds 0-2): a study small
+    enough for CI, with every claim's cells and three seeds to test them on."""
+    out = tmp_path_factory.mktemp("sweep") / "three-seeds"
+    short = [*TINY_RUN[:TINY_RUN.index("--iterations")], "--iterations", "3",
+             *TINY_RUN[TINY_RUN.index("--iterations") + 2:]]
+    result = aurora("sweep", "--out", str(out), *THREE_SEED_SWEEP, "--jobs", "2", *short)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return out

@@ -26,7 +26,7 @@ from flax import struct
 
 from aurora_core.algorithm.components import Components
 from aurora_core.algorithm.standardisation import feature_statistics, standardised
-from aurora_core.protocols import Controller, Growable, Perturbable, SizeControlled
+from aurora_core.protocols import Controller, Growable, ObservationKeeping, Perturbable, SizeControlled
 from aurora_core.records import AddInfo, Evaluation, Population, Rollout
 
 CONTAINER_UPDATE_EVERY = 10  # T_C of the paper
@@ -95,7 +95,9 @@ class Engine:
         """Whether the container stores its members' observations: as the descriptor
         says (``needs_member_observations``), else when it has an encoder to train."""
         descriptor = self.components.descriptor
-        return bool(getattr(descriptor, "needs_member_observations", descriptor.encoder is not None))
+        if isinstance(descriptor, ObservationKeeping):
+            return bool(descriptor.needs_member_observations)
+        return descriptor.encoder is not None
 
     def population(self, state: RunState) -> Population:
         return self.components.container.population(state.archive)

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
+
+from aurora_core.protocols import Labelled, Task
 
 
 @dataclass(frozen=True)
@@ -25,10 +26,10 @@ class Grid:
         return int(np.prod(self.shape))
 
     @classmethod
-    def of(cls, task: Any) -> Grid:
+    def of(cls, task: Task) -> Grid:
         """The grid a Task declares, with the axis labels it declares (the optional
         ``descriptor_labels``, one per axis)."""
-        labels = tuple(map(str, getattr(task, "descriptor_labels", ())))
+        labels = tuple(map(str, task.descriptor_labels)) if isinstance(task, Labelled) else ()
         return cls(tuple(map(float, task.descriptor_low)), tuple(map(float, task.descriptor_high)),
                    tuple(map(int, task.grid_shape)), labels if len(labels) == len(task.grid_shape) else ())
 

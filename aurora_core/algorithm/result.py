@@ -1,4 +1,4 @@
-"""What a run returns: its population as numpy arrays, its records, and the grids to
+"""What a run returns: its archive as numpy arrays, its records, and the grids to
 measure it in. ``aurora_core.evolve`` returns one; ``aurora_core.load_run`` reads one
 from a run directory that `aurora run` wrote."""
 
@@ -17,16 +17,16 @@ from aurora_core.algorithm.metrics import Grid
 
 @dataclass(frozen=True)
 class Result:
-    """A run's final population and its history.
+    """A run's final archive and its history.
 
-    ``population`` holds the arrays of the run directory's archive.npz, one row per
+    ``arrays`` holds the arrays of the run directory's archive.npz, one row per
     member: ``genotype``, ``fitness`` (the run's task), ``descriptor`` (the BDs the
     container decided with), ``observation``, and ``task_bd/<task>`` and
     ``task_fitness/<task>`` for every task that scored the policies. ``records`` are
     the metrics.jsonl lines. ``grids`` are the tasks' descriptor grids.
     """
 
-    population: Mapping[str, np.ndarray]
+    arrays: Mapping[str, np.ndarray]
     records: list[dict[str, Any]]
     grids: Mapping[str, Grid]
     task: str  # the task whose fitness the container used
@@ -35,9 +35,18 @@ class Result:
     engine: Any = field(default=None, repr=False)  # the Engine that made it, for a run made in memory
 
     @property
+    def population(self) -> Mapping[str, np.ndarray]:
+        """``arrays``, by its 0.2 name (a population is ``records.Population``, the
+        container's members as the core reads them); through 0.3, with a warning."""
+        from aurora_core.deprecation import deprecated
+
+        deprecated("Result.population", "Result.arrays (the archive's arrays)", "0.3", "0.4")
+        return self.arrays
+
+    @property
     def size(self) -> int:
         """The number of members."""
-        return len(self.population["fitness"])
+        return len(self.arrays["fitness"])
 
     @property
     def tasks(self) -> list[str]:
@@ -57,10 +66,10 @@ class Result:
     def population_frame(self) -> Any:
         """A pandas DataFrame, one row per member: ``fitness``, the BDs ``descriptor_0``...,
         and per task ``task_fitness/<task>`` and ``task_bd/<task>_0``... (the genotypes
-        and observations stay in ``population``). Needs pandas (the tables extra)."""
+        and observations stay in ``arrays``). Needs pandas (the tables extra)."""
         pandas = _pandas()
         columns: dict[str, np.ndarray] = {}
-        for name, values in self.population.items():
+        for name, values in self.arrays.items():
             if name in ("genotype", "observation"):
                 continue
             values = np.asarray(values)
@@ -82,7 +91,7 @@ class Result:
         ``cells(task)`` in all."""
         task = task or self.task
         grid = self._grid(task)
-        return metrics.coverage(self.population[f"task_bd/{task}"], self.population[f"task_fitness/{task}"],
+        return metrics.coverage(self.arrays[f"task_bd/{task}"], self.arrays[f"task_fitness/{task}"],
                                 grid.low, grid.high, grid.shape, min_fitness)
 
     def history(self, name: str) -> tuple[np.ndarray, np.ndarray]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from aurora_core.errors import ConfigError, did_you_mean, require_positive_integer
+from aurora_core.errors import ConfigError, bare_name, did_you_mean, require_positive_integers
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 
 RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_settings}
@@ -148,7 +148,7 @@ def qualified_names(sections: Mapping[str, Mapping[str, Any]]) -> list[tuple[str
 def _for_chosen(key: str, values: Mapping[str, Any], chosen: Any) -> dict[str, Any]:
     """A layer's options of one kind: its plain ones, then those qualified by the name of
     the component chosen (bare, without its plugin), which win; other names are dropped."""
-    names = {str(name).rpartition(":")[2] for name in (chosen if isinstance(chosen, tuple) else (chosen,))}
+    names = {bare_name(name) for name in (chosen if isinstance(chosen, tuple) else (chosen,))}
     flat = {option: value for option, value in values.items() if not isinstance(value, Mapping)}
     for name, qualified in values.items():
         if isinstance(qualified, Mapping) and name in names:
@@ -236,12 +236,6 @@ def resolve_config(
                           "preset_settings": from_preset})
     validate(config)
     return config
-
-
-def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
-    """Raise ConfigError for the first attribute of ``source`` that is not an integer >= 1."""
-    for name in names:
-        require_positive_integer(name, getattr(source, name))
 
 
 def validate(config: RunConfig) -> None:

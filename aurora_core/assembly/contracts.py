@@ -29,8 +29,13 @@ def protocol_members(protocol: type) -> list[str]:
 
 
 # Protocols a component of a kind may implement as a whole, or not at all.
-OPTIONAL_PROTOCOLS = {"container": (protocols.SizeControlled, protocols.Growable),
-                      "simulator": (protocols.Renderable,), "task": (protocols.Summarised,)}
+OPTIONAL_PROTOCOLS = {
+    "container": (protocols.SizeControlled, protocols.Growable),
+    "simulator": (protocols.Renderable, protocols.Drawable, protocols.Perturbable, protocols.Positioned,
+                  protocols.PositionObserved),
+    "task": (protocols.Summarised, protocols.FitnessBounded, protocols.Labelled, protocols.TargetSized),
+    "descriptor": (protocols.Gridded, protocols.ObservationKeeping),
+}
 
 
 def check_members(component: Any, kind: str, owner: str) -> None:
@@ -182,7 +187,7 @@ def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: i
         expect_shape(rollout.extras[name], (batch, *shape), owner, f"the extra {name!r}")
 
 
-def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
+def trace_iteration(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
     """Trace one iteration of ``components`` with ``jax.eval_shape`` and check every
     shape; ``owners`` names each component (by config key) in the errors.
 
@@ -265,3 +270,12 @@ def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, tas
         offspring = jax.eval_shape(a.variation.vary, key, parents)
     expect_shape(offspring, (batch, genotype_size), owners["variation"], "offspring")
     return failures
+
+
+def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
+    """``trace_iteration``, by its 0.2 name (it traces a whole iteration, not only the
+    evaluation); through 0.3, with a warning."""
+    from aurora_core.deprecation import deprecated
+
+    deprecated("contracts.trace_evaluation", "contracts.trace_iteration", "0.3", "0.4")
+    return trace_iteration(components, owners, batch, task_owners)

@@ -108,9 +108,16 @@ class Registry:
         """The sorted names of the installed components of ``kind``."""
         return sorted(self._kind(kind))
 
-    def providers(self, kind: str, name: str) -> list[ComponentEntry]:
+    def entries_of(self, kind: str, name: str) -> list[ComponentEntry]:
         """Every entry registered as ``kind`` ``name`` (more than one: a conflict)."""
         return list(self._kind(kind).get(name, []))
+
+    def providers(self, kind: str, name: str) -> list[ComponentEntry]:
+        """``entries_of``, by its 0.2 name; through 0.3, with a warning."""
+        from aurora_core.deprecation import deprecated
+
+        deprecated("Registry.providers", "Registry.entries_of", "0.3", "0.4")
+        return self.entries_of(kind, name)
 
     def get(self, kind: str, name: str) -> ComponentEntry:
         """The entry of ``kind`` called ``name``, or ``plugin:name`` to pick one provider.

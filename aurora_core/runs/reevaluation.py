@@ -20,7 +20,7 @@ from aurora_core.algorithm.reevaluation import (
     grid_summary,
     reevaluated,
 )
-from aurora_core.assembly import Assembly, assemble
+from aurora_core.assembly.building import Assembly, assemble
 from aurora_core.assembly.config import config_from_dict
 from aurora_core.errors import ConfigError, require_positive_integer
 from aurora_core.host.registry import Registry

@@ -7,14 +7,13 @@ from typing import Any
 
 from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.result import Result
-from aurora_core.errors import ConfigError
 from aurora_core.host.registry import Registry, load_registry
 from aurora_core.runs import rundir
 
 
 def task_grid(registry: Registry, name: str, options: dict[str, Any]) -> Grid:
     """The grid of the installed task ``name``, built with ``options``."""
-    from aurora_core.assembly import build
+    from aurora_core.assembly.building import build
 
     return Grid.of(build(registry.get("task", name), options))
 
@@ -24,14 +23,11 @@ def load_run(run_dir: str | Path, registry: Registry | None = None) -> Result:
     records, and the grids of the tasks that scored it (built from the installed
     tasks, the run's own with the run's task options)."""
     run_dir = Path(run_dir)
-    config = rundir.read_config(run_dir)
-    try:
-        task = str(config["components"]["task"]["name"]).rpartition(":")[2]
-    except (KeyError, TypeError) as error:
-        raise ConfigError(f"{str(run_dir / rundir.CONFIG)!r} is not a run's configuration: missing {error}") from None
+    stored = rundir.read_stored_config(run_dir)
+    task = str(stored.task)
     population = rundir.read_archive(run_dir)
     registry = registry or load_registry()
-    own_options = dict(config.get("options", {}).get("task", {}))
+    own_options = stored.options_of("task")
     scored = [key.split("/", 1)[1] for key in population if key.startswith("task_fitness/")]
     grids = {name: task_grid(registry, name, own_options if name == task else {}) for name in scored}
     return Result(population, rundir.read_metrics(run_dir), grids, task, run_dir=run_dir)

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, bare_name
 
 CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.jsonl", "tb"
 CHECKPOINT, LOCK = "checkpoint.msgpack", ".lock"
@@ -33,7 +33,7 @@ CHECKPOINT, LOCK = "checkpoint.msgpack", ".lock"
 def default_run_dir(task: str, descriptor: str) -> Path:
     """runs/<date>-<time>-<task>-<descriptor>, relative to the working directory; a
     qualified ``plugin:name`` contributes its name."""
-    task, descriptor = (name.rpartition(":")[2] for name in (task, descriptor))
+    task, descriptor = bare_name(task), bare_name(descriptor)
     return Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{task}-{descriptor}"
 
 
@@ -231,7 +231,51 @@ def keep_metrics_through(run_dir: Path, iteration: int) -> None:
                        lambda h: h.write("".join(json.dumps(r) + "\n" for r in kept).encode()))
 
 
+@dataclass(frozen=True)
+class StoredConfig:
+    """A run's config.json, read in one place: the settings it ran with and who
+    provided each component. ``values`` is the whole file; a genotype file has none."""
+
+    values: Mapping[str, Any]
+    path: Path | None = None
+
+    def component(self, key: str) -> str | None:
+        """The name of the run's component of config key ``key`` (``task``, ``sim``, ...),
+        as registered (bare); None when the run had none (MeS's encoder) or no file."""
+        provided = self.values.get("components", {}).get(key)
+        if provided is None:
+            return None
+        if not isinstance(provided, Mapping) or "name" not in provided:
+            raise ConfigError(f"{str(self.path)!r} is not a run's configuration: components.{key} has no name")
+        return bare_name(provided["name"])
+
+    def options_of(self, key: str) -> dict[str, Any]:
+        """The run's options of config key ``key`` (``{}`` for none)."""
+        return dict(self.values.get("options", {}).get(key, {}))
+
+    @property
+    def task(self) -> str | None:
+        return self.component("task")
+
+    @property
+    def seed(self) -> int:
+        try:
+            return int(self.values["seed"])
+        except (KeyError, TypeError, ValueError) as error:
+            raise ConfigError(f"{str(self.path)!r} is not a run's configuration: no seed ({error})") from None
+
+
+def read_stored_config(run_dir: Path) -> StoredConfig:
+    """The run directory's config.json as a StoredConfig; ConfigError naming the file
+    when it is missing, corrupt or not a run's configuration."""
+    stored = StoredConfig(read_config(run_dir), Path(run_dir) / CONFIG)
+    if stored.task is None:
+        raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no task")
+    return stored
+
+
 def read_config(run_dir: Path) -> dict[str, Any]:
+    """config.json as it is (``read_stored_config`` reads it typed)."""
     path = Path(run_dir) / CONFIG
     try:
         return json.loads(path.read_text())

@@ -34,7 +34,7 @@ from aurora_core.algorithm.evolution import (
     make_record,
     population_arrays,
 )
-from aurora_core.assembly import Assembly
+from aurora_core.assembly.building import Assembly
 from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import ComponentFailure, blamed
 from aurora_core.protocols import Reporter, SizeControlled
@@ -122,7 +122,7 @@ def run(
     loaded checkpoint (``resume``). ``stop_requested`` is asked after every chunk; True
     stops the run there as an interrupt. Reporters always get ``finish``, with
     ``interrupted`` True when the run was stopped or failed. A reporter that raises is
-    named by ``reporter_owners`` (aurora_core.assembly.reporter_owners), else by its class."""
+    named by ``reporter_owners`` (aurora_core.assembly.building.reporter_owners), else by its class."""
     engine = engine_for(config, assembly)
     current = Run(config, assembly, engine, run_dir)
     own_watchdog = watchdog is None

@@ -1,14 +1,15 @@
 """HC-x, MeS and AURORA's latent descriptor.
 
-Every descriptor factory is called with the keywords ``task``, ``encoder`` and
-``observation_shape`` (plus its own options) and keeps what it needs. Context it does
-not need is an ``InitVar``, so ``descriptor.encoder`` is None for HC and MeS and the
-engine trains no encoder for them.
+A descriptor factory is given the part of the run's context (``task``, ``encoder``,
+``observation_shape``) that its signature names, and its own options
+(aurora_core.host.options.accepted_context). HC and MeS take no encoder, so their
+``encoder`` is None and the engine trains none for them.
 """
 
 from __future__ import annotations
 
-from dataclasses import InitVar, dataclass
+from dataclasses import dataclass
+from typing import ClassVar
 
 import jax
 
@@ -23,15 +24,11 @@ class HandCodedDescriptor:
     """HC-x: the task descriptor of task x (by default the run's task)."""
 
     task: Task
-    encoder: InitVar[Encoder | None] = None
-    observation_shape: InitVar[tuple[int, int] | None] = None
     standardised: bool = False
-
-    def __post_init__(self, encoder, observation_shape) -> None:
-        pass
+    encoder: ClassVar[None] = None
 
     # The container's members are never re-described from their observations.
-    needs_member_observations = False
+    needs_member_observations: ClassVar[bool] = False
 
     @property
     def dimension(self) -> int:
@@ -51,15 +48,11 @@ class MeanStreamsDescriptor:
     """MeS: the time average of each observation stream (18-D for the hexapod)."""
 
     observation_shape: tuple[int, int]
-    task: InitVar[Task | None] = None
-    encoder: InitVar[Encoder | None] = None
     standardised: bool = False
-
-    def __post_init__(self, task, encoder) -> None:
-        pass
+    encoder: ClassVar[None] = None
 
     # The offspring's observations are averaged as they arrive; the members' are never read again.
-    needs_member_observations = False
+    needs_member_observations: ClassVar[bool] = False
 
     @property
     def dimension(self) -> int:
@@ -82,16 +75,14 @@ class LatentDescriptor:
     """
 
     encoder: Encoder | None = None
-    task: InitVar[Task | None] = None
-    observation_shape: InitVar[tuple[int, int] | None] = None
     standardised: bool = True
 
-    def __post_init__(self, task, observation_shape) -> None:
+    def __post_init__(self) -> None:
         if self.encoder is None:
             raise ConfigError(NO_ENCODER)
 
     # The encoder trains on the members' observations and re-encodes them.
-    needs_member_observations = True
+    needs_member_observations: ClassVar[bool] = True
 
     @property
     def _encoder(self) -> Encoder:

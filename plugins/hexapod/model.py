@@ -15,8 +15,7 @@ from typing import ClassVar
 import jax
 import jax.numpy as jnp
 
-from aurora_core.assembly.config import require_positive_integers
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, require_positive_integers
 from aurora_core.records import Rollout
 from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
 

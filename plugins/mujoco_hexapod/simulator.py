@@ -34,7 +34,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.assembly.config import require_positive_integers
+from aurora_core.errors import require_positive_integers
 from aurora_core.protocols import Controller, PyTree
 from aurora_core.records import EpisodeShapes, Rollout
 from aurora_plugins.hexapod.model import (

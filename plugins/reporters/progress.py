@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from aurora_core.errors import bare_name
 from aurora_core.protocols import RunView, SizeControlled
 
 # The paper's names of the built-in descriptors; any other is shown by its registered name.
@@ -14,7 +15,7 @@ VARIANT_TITLES = {"ae": "AURORA", "mes": "MeS"}
 def run_label(components: Any) -> str:
     """What runs, as the paper and the report name it, and in which container:
     ``AURORA · unstructured``, ``HC-nav · grid``, ``MeS · unstructured``."""
-    descriptor, task, container = (str(name).rpartition(":")[2] for name in
+    descriptor, task, container = (bare_name(name) for name in
                                    (components.descriptor, components.task, components.container))
     variant = f"HC-{task}" if descriptor == "hc" else VARIANT_TITLES.get(descriptor, descriptor)
     return f"{variant} · {container}"

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from aurora_core.runs import checkpoint, rundir
+from tests.helpers import aurora
 
 RUN = ["--sim", "mujoco", "--descriptor", "hc", "--task", "nav", "--iterations", "100", "--batch-size", "8",
        "--target-size", "20", "--checkpoint-every", "5", "-o", "sim.episode_steps=10"]
@@ -43,10 +44,6 @@ def fill(directory):
         except OSError as error:
             assert error.errno == errno.ENOSPC
 
-
-def aurora(*args):
-    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args], capture_output=True, text=True,
-                          timeout=600)
 
 
 @pytest.mark.slow

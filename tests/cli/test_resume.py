@@ -10,10 +10,9 @@ import time
 import numpy as np
 import pytest
 
-from aurora_core.runs import rundir
-
-from .conftest import aurora
 from aurora_core.algorithm.evolution import WALL_CLOCK_KEYS
+from aurora_core.runs import rundir
+from tests.helpers import aurora, slow_fixture
 
 TINY = ["--sim", "mujoco", "--descriptor", "ae", "--iterations", "24", "--batch-size", "8",
         "--target-size", "20", "--checkpoint-every", "2", "-o", "sim.episode_steps=10",
@@ -48,7 +47,7 @@ def config_file(tmp_path_factory):
     return path
 
 
-@pytest.fixture(scope="module")
+@slow_fixture(scope="module")
 def uninterrupted_run(tmp_path_factory, config_file):
     """The uninterrupted run, started: the first test's killed runs go on beside it."""
     out = tmp_path_factory.mktemp("resume") / "whole"
@@ -86,7 +85,7 @@ def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted
     for name in whole:
         np.testing.assert_array_equal(whole[name], resumed[name], err_msg=name)
     assert logged_iterations(out) == logged_iterations(uninterrupted) == [0] + list(range(2, 25, 2))
-    for a, b in zip(rundir.read_metrics(uninterrupted), rundir.read_metrics(out)):
+    for a, b in zip(rundir.read_metrics(uninterrupted), rundir.read_metrics(out), strict=False):
         assert {k: v for k, v in a.items() if k not in WALL_CLOCK_KEYS} == \
                {k: v for k, v in b.items() if k not in WALL_CLOCK_KEYS}
 

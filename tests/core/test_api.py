@@ -53,9 +53,9 @@ def hand_result():
 def test_hand_built_and_named_components_give_the_same_archive(hand_result):
     named = aurora.evolve(by_name(), **SETTINGS)
     result, _ = hand_result
-    assert set(named.population) == set(result.population)
-    for key, values in result.population.items():
-        np.testing.assert_array_equal(values, named.population[key], err_msg=key)
+    assert set(named.arrays) == set(result.arrays)
+    for key, values in result.arrays.items():
+        np.testing.assert_array_equal(values, named.arrays[key], err_msg=key)
 
 
 def test_the_callback_gets_every_record_of_the_result(hand_result):
@@ -67,7 +67,7 @@ def test_the_callback_gets_every_record_of_the_result(hand_result):
 
 def test_the_result_measures_what_the_records_say(hand_result):
     result, records = hand_result
-    assert result.size == records[-1]["archive_size"] == len(result.population["genotype"]) > 0
+    assert result.size == records[-1]["archive_size"] == len(result.arrays["genotype"]) > 0
     assert result.tasks == ["nav", "forw", "roll"] and result.task == "roll"
     for task in result.tasks:
         assert result.coverage(task) == records[-1][f"coverage/{task}"]

@@ -35,7 +35,7 @@ def one_line(error: BaseException) -> str:
 def test_a_bad_run_argument_is_named_before_anything_compiles(mes_components, arguments, message, monkeypatch):
     from aurora_core.assembly import contracts
 
-    monkeypatch.setattr(contracts, "trace_evaluation", lambda *a: pytest.fail("traced before the check"))
+    monkeypatch.setattr(contracts, "trace_iteration", lambda *a: pytest.fail("traced before the check"))
     with pytest.raises(ConfigError) as raised:
         aurora.evolve(mes_components, **{"iterations": 2, "batch_size": 8, **arguments})
     assert one_line(raised.value) == message
@@ -110,9 +110,9 @@ def test_six_iterations_and_six_more_equal_twelve_array_by_array():
     whole = aurora.evolve(components, iterations=12, batch_size=8, log_every=5)
     half = aurora.evolve(components, iterations=6, batch_size=8, log_every=5)
     continued = aurora.evolve(components, iterations=12, batch_size=8, log_every=5, init=half)
-    assert set(continued.population) == set(whole.population)
-    for name, values in whole.population.items():
-        np.testing.assert_array_equal(continued.population[name], values, err_msg=name)
+    assert set(continued.arrays) == set(whole.arrays)
+    for name, values in whole.arrays.items():
+        np.testing.assert_array_equal(continued.arrays[name], values, err_msg=name)
     # The first run's own last record (6) stays; from there the records are the whole run's.
     assert [r["iteration"] for r in continued.records] == [0, 5, 6, 10, 12]
     assert [r["iteration"] for r in whole.records] == [0, 5, 10, 12]
@@ -145,8 +145,8 @@ def test_frames_and_grid_sizes(mes_components):
     result = aurora.evolve(mes_components, iterations=2, batch_size=8, log_every=1)
     population = result.population_frame()
     assert isinstance(population, pandas.DataFrame) and len(population) == result.size
-    np.testing.assert_array_equal(population["task_fitness/roll"], result.population["task_fitness/roll"])
-    np.testing.assert_array_equal(population["task_bd/nav_1"], result.population["task_bd/nav"][:, 1])
+    np.testing.assert_array_equal(population["task_fitness/roll"], result.arrays["task_fitness/roll"])
+    np.testing.assert_array_equal(population["task_bd/nav_1"], result.arrays["task_bd/nav"][:, 1])
     records = result.records_frame()
     assert list(records.index) == [0, 1, 2]
     assert records.loc[2, "coverage/roll"] == result.coverage("roll")

@@ -31,8 +31,15 @@ def lines_matching(pattern):
 
 
 def test_the_core_walks_its_subpackages():
-    assert {path.parent.name for path in core_sources()} >= {"aurora_core", "algorithm", "host", "assembly",
-                                                               "runs", "studies"}
+    assert {path.parent.name for path in core_sources()} == {"aurora_core", "algorithm", "host", "assembly", "runs"}
+
+
+def test_the_core_holds_no_study_code():
+    """Sweeps, reports, figures, explorer pages and pictures are aurora_studies'."""
+    study_modules = {"sweep", "report", "figures", "claims", "explore", "show", "pictures", "statistics", "tables"}
+    assert [path for path in core_sources() if path.stem in study_modules] == []
+    assert not list(CORE.rglob("*.js")) and not list(CORE.rglob("*.html"))
+    assert [line for line in lines_matching(re.compile(r"^\s*(import|from) matplotlib"))] == []
 
 
 def test_the_core_has_no_robot_words():
@@ -53,6 +60,7 @@ def test_the_core_imports_no_plugin():
                 imports.append((path.relative_to(CORE).as_posix(), node.module))
             elif isinstance(node, ast.Import):
                 imports += [(path.relative_to(CORE).as_posix(), alias.name) for alias in node.names]
-    offending = [(f, m) for f, m in imports if m.split(".")[0] in ("aurora_plugins", "aurora_tasks", "aurora_cli")]
+    offending = [(f, m) for f, m in imports
+                 if m.split(".")[0] in ("aurora_plugins", "aurora_tasks", "aurora_studies", "aurora_cli")]
     assert offending == []
     assert len(core_sources()) > 10 and imports

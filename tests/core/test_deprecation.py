@@ -36,3 +36,58 @@ def test_sizing_the_mlp_from_a_simulator_class_still_works_and_is_named():
                                                       r"MLPController.sized_for\(a simulator class\)"):
         controller = old_plugin()
     assert controller == MLPController.sized_for(MujocoHexapod())
+
+
+@pytest.mark.parametrize(("old", "new", "name"), [
+    ("aurora_core.registry", "aurora_core.host.registry", "load_registry"),
+    ("aurora_core.rundir", "aurora_core.runs.rundir", "read_archive"),
+    ("aurora_core.config", "aurora_core.assembly.config", "resolve_config"),
+    ("aurora_core.engine", "aurora_core.algorithm.replications", "Replications"),
+    ("aurora_core.report", "aurora_studies.report", "survey"),
+    ("aurora_core.studies.explore", "aurora_studies.explore", "write_explorer"),
+])
+def test_a_module_path_that_moved_imports_from_its_old_place_with_one_line_naming_the_importer(
+        old, new, name, monkeypatch):
+    import importlib
+    import sys
+
+    from aurora_core.moved_modules import MOVED
+
+    for module in [m for m in sys.modules if m == old or m.startswith(old + ".")]:
+        monkeypatch.delitem(sys.modules, module)
+    importer = plugin_function(f"def call():\n    from {old} import {name}\n    return {name}\n",
+                               "aurora_old_plugin.tests")
+    with pytest.warns(AuroraDeprecationWarning) as caught:
+        value = importer()
+    assert value is getattr(importlib.import_module(new), name)
+    # A module under a moved package (aurora_core.studies.explore) warns for the package too.
+    [message] = [str(w.message) for w in caught if f" imports {old}," in str(w.message)]
+    assert message.startswith(f"aurora_old_plugin.tests imports {old}, moved in aurora {MOVED[old][0]}")
+    assert "removed from there in 0.4; import " in message and new in message.split("; import ")[1]
+    assert "\n" not in message
+
+
+def test_the_assembly_functions_still_import_from_the_package_with_a_warning():
+    import aurora_core.assembly
+    from aurora_core.assembly.building import assemble
+
+    with pytest.warns(AuroraDeprecationWarning, match="aurora_core.assembly.assemble, deprecated since aurora 0.3"):
+        assert aurora_core.assembly.assemble is assemble
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        aurora_core.assembly.nothing  # noqa: B018
+
+
+def test_renamed_names_still_work_for_one_release_with_a_warning(tiny_ae_run, registry):
+    import aurora_core as aurora
+    from aurora_core.assembly import contracts
+
+    result = aurora.load_run(tiny_ae_run.run_dir)
+    with pytest.warns(AuroraDeprecationWarning, match="uses Result.population, deprecated since aurora 0.3"):
+        assert result.population is result.arrays
+    with pytest.warns(AuroraDeprecationWarning, match="uses Registry.providers, deprecated since aurora 0.3"):
+        assert registry.providers("task", "nav") == registry.entries_of("task", "nav")
+    with pytest.warns(AuroraDeprecationWarning, match="uses contracts.trace_evaluation"):
+        components = tiny_ae_run.components
+        owners = {"sim": "s", "controller": "c", "descriptor": "d", "encoder": "e", "container": "k",
+                  "selector": "x", "variation": "v", "task": "t"}
+        assert contracts.trace_evaluation(components, owners, 4, {t.name: t.name for t in components.tasks}) == {}

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from aurora_core.studies import tables
+from aurora_studies import tables
 
 PAGE = Path(__file__).resolve().parents[2] / "docs" / "reproduction.md"
 
@@ -17,7 +17,7 @@ def test_every_marked_table_regenerates_from_its_data():
     regenerated = tables.regenerated(PAGE)
     difference = "".join(difflib.unified_diff(text.splitlines(True), regenerated.splitlines(True), n=1))
     assert not difference, ("docs/reproduction.md differs from its data; run "
-                            "`python -m aurora_core.studies.tables docs/reproduction.md`:\n" + difference)
+                            "`python -m aurora_studies.tables docs/reproduction.md`:\n" + difference)
 
 
 def test_a_changed_number_is_caught(tmp_path):

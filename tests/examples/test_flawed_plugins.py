@@ -10,6 +10,7 @@ import sys
 import pytest
 
 from aurora_core.runs import rundir
+from tests.helpers import aurora
 
 from .conftest import ROOT, pip
 
@@ -26,10 +27,6 @@ def flawed_plugins(tmp_path_factory):
     yield
     pip("uninstall", "-y", DISTRIBUTION)
 
-
-def aurora(*args):
-    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args],
-                          capture_output=True, text=True, timeout=300)
 
 
 def error_line(result):
@@ -119,7 +116,7 @@ def test_a_misspelled_hook_leaves_the_plugin_s_correct_ones_installed(flawed_plu
     assert any((c["kind"], c["name"], c["plugin"]) == ("selector", "kept-uniform", "misspelled-hook")
                for c in data["components"])
     [broken] = [b for b in data["broken"] if b["plugin"] == "misspelled-hook"]
-    assert broken["partly"] and "register_tasks" in broken["error"] and DISTRIBUTION == broken["distribution"]
+    assert broken["partly"] and "register_tasks" in broken["error"] and broken["distribution"] == DISTRIBUTION
     table = aurora("plugins", "list")
     assert "partly broken" in " ".join(table.stdout.split())
 

@@ -9,6 +9,7 @@ import sys
 import pytest
 
 from aurora_core.runs import rundir
+from tests.helpers import aurora
 
 from .conftest import ROOT, pip
 
@@ -31,10 +32,6 @@ def python_output(script):
     assert result.returncode == 0, result.stderr[-3000:]
     return result.stdout
 
-
-def aurora(*args):
-    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args],
-                          capture_output=True, text=True, timeout=600)
 
 
 @pytest.mark.slow

@@ -62,7 +62,7 @@ def test_near_upright_poses_fill_a_band_along_roll_zero_not_the_grid():
     headings, directions = rng.uniform(-PI, PI, 2000), rng.uniform(0, 2 * PI, 2000)
     poses = [
         compose(quaternion_about(Z, h), quaternion_about((np.cos(d), np.sin(d), 0.0), np.radians(3)))
-        for h, d in zip(headings, directions)
+        for h, d in zip(headings, directions, strict=False)
     ]
     yaw, _, roll = np.asarray(half_roll_angles(jnp.stack(poses))).T
     task = HalfRollTask()

@@ -23,7 +23,7 @@ def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(
     # pytest-timeout fails this test if the XLA CPU deadlock of docs/hang.md returns.
     first = random_policy_rollout
     second = jax.block_until_ready(batched_mlp_rollout(random_genotypes))
-    for a, b in zip(jax.tree.leaves(first), jax.tree.leaves(second)):
+    for a, b in zip(jax.tree.leaves(first), jax.tree.leaves(second), strict=False):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     assert first.observation.shape == (128, 30, 18)
     assert not np.allclose(np.asarray(first.extras["joint_angles"][0]), np.asarray(first.extras["joint_angles"][1]))

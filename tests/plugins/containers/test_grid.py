@@ -8,21 +8,14 @@ import pytest
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.metrics import Grid
-from aurora_core.assembly import assemble
+from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError
-from aurora_core.records import ADDED, REJECTED, REPLACED, DescriptorSpace, Evaluation
+from aurora_core.records import ADDED, REJECTED, REPLACED, DescriptorSpace
 from aurora_core.runs import rundir
 from aurora_core.testing import check_container
 from aurora_plugins.containers.grid import MAX_CELLS, GridContainer
-from tests.conftest import TINY
-
-
-def evaluations(count, valid=True):
-    valid = jnp.full(count, valid) if isinstance(valid, bool) else jnp.asarray(valid)
-    return Evaluation(observation=jnp.zeros((count, 2, 3)), task_fitness={"t": jnp.zeros(count)},
-                      task_descriptor={"t": jnp.zeros((count, 2))}, valid=valid)
-
+from tests.helpers import TINY, evaluations
 
 # A 2 x 2 grid over [0, 1]^2: cell = 2 * (x >= 0.5) + (y >= 0.5).
 SQUARE = GridContainer(low=0.0, high=1.0, cells=2)
@@ -154,7 +147,7 @@ def test_target_size_is_refused_by_a_container_without_size_control_unless_the_p
 
 @pytest.mark.slow
 def test_a_grid_run_with_hc_covers_its_own_task_once_per_member(registry, tmp_path):
-    from aurora_core.assembly import build_reporters
+    from aurora_core.assembly.building import build_reporters
     from aurora_core.runs.runner import run
 
     config = grid_config(components={"descriptor": "hc", "task": "nav"})

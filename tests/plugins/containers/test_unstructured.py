@@ -6,18 +6,10 @@ import numpy as np
 import pytest
 
 from aurora_core.errors import ConfigError
-from aurora_core.records import ADDED, REJECTED, REPLACED, Evaluation
+from aurora_core.records import ADDED, REJECTED, REPLACED
 from aurora_core.testing import check_container
 from aurora_plugins.containers.unstructured import SEARCH_BLOCK, UnstructuredContainer, nearest_two
-
-
-def evaluations(count, valid=True):
-    return Evaluation(
-        observation=jnp.zeros((count, 2, 3)),
-        task_fitness={"t": jnp.zeros(count)},
-        task_descriptor={"t": jnp.zeros((count, 2))},
-        valid=jnp.full(count, valid),
-    )
+from tests.helpers import evaluations
 
 
 def archive_with(points, fitness, threshold=1.0, k=2, capacity=16):

@@ -19,14 +19,14 @@ def evaluation():
 
 def test_mes_is_the_mean_of_each_stream():
     data = evaluation()
-    descriptor = MeanStreamsDescriptor(observation_shape=(30, 18), encoder="unused")
+    descriptor = MeanStreamsDescriptor(observation_shape=(30, 18))
     expected = np.asarray(data.observation).mean(axis=1)
     np.testing.assert_allclose(np.asarray(descriptor.describe(data, None)), expected, rtol=1e-6)
     assert descriptor.dimension == 18 and descriptor.encoder is None
 
 
 def test_hc_is_the_task_descriptor():
-    descriptor = HandCodedDescriptor(task=HalfRollTask(), encoder="unused")
+    descriptor = HandCodedDescriptor(task=HalfRollTask())
     assert descriptor.describe(evaluation(), None).tolist() == [[3.0, 3.0]] * 5
     assert descriptor.dimension == 2 and descriptor.encoder is None
 

@@ -12,6 +12,7 @@ import pytest
 
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
+from tests.helpers import slow_fixture
 
 from .gaits import StandStill, TripodGait
 
@@ -40,7 +41,7 @@ def simulator_name(request):
     return request.param
 
 
-@pytest.fixture(scope="session")
+@slow_fixture(scope="session")
 def scripted_rollouts(simulator_name):
     """Full 3 s episodes of every script, by name."""
     simulator = SIMULATORS[simulator_name]()
@@ -48,7 +49,7 @@ def scripted_rollouts(simulator_name):
     return {name: jax.tree.map(lambda x, i=i: x[i : i + 1], rollout) for i, name in enumerate(SCRIPTS)}
 
 
-@pytest.fixture(scope="session")
+@slow_fixture(scope="session")
 def upside_down_rollout(simulator_name):
     simulator = SIMULATORS[simulator_name](start_upside_down=True, episode_steps=25)
     return jax.jit(lambda p: simulator.rollout(StandStill(), p))(jnp.zeros(1))

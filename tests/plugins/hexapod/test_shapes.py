@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from aurora_core.protocols import Drawable
-from aurora_core.studies.show import REPLAY_BATCH
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
+from aurora_studies.show import REPLAY_BATCH
 
 
 def test_both_hexapods_are_drawable_and_name_their_position():

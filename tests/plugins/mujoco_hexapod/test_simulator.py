@@ -26,7 +26,7 @@ def genotypes():
 def test_same_genotypes_give_the_same_record_on_any_threads_and_in_any_order(genotypes):
     one, two = short_rollout(genotypes, threads=1), short_rollout(genotypes, threads=2)
     reversed_two = short_rollout(genotypes[::-1], threads=2)
-    for a, b, c in zip(jax.tree.leaves(one), jax.tree.leaves(two), jax.tree.leaves(reversed_two)):
+    for a, b, c in zip(jax.tree.leaves(one), jax.tree.leaves(two), jax.tree.leaves(reversed_two), strict=False):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
         np.testing.assert_array_equal(np.asarray(a), np.asarray(c)[::-1])
     assert not np.allclose(np.asarray(one.extras["joint_angles"][0]), np.asarray(one.extras["joint_angles"][1]))
@@ -37,7 +37,7 @@ def test_the_record_has_the_brax_simulators_structure_and_dtypes(genotypes):
     controller, brax = MLPController.sized_for(HexapodEpisode()), BraxHexapod(**SHORT)
     theirs = jax.eval_shape(lambda g: brax.rollout(controller, controller.decode(g)), genotypes[:2])
     assert jax.tree.structure(ours) == jax.tree.structure(theirs)
-    for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(theirs)):
+    for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(theirs), strict=False):
         assert (a.shape, a.dtype) == (b.shape, b.dtype)
     assert MujocoHexapod().observation_shape == BraxHexapod().observation_shape == (30, 18)
     assert MujocoHexapod().control_dt == pytest.approx(BraxHexapod().control_dt)
@@ -70,7 +70,7 @@ def test_engine_init_does_not_deadlock_on_the_host_callback():
     population at batch 64, dispatched asynchronously and then reduced. With the
     controller called from inside the callback it hung 2 runs in 3."""
     from aurora_core.algorithm.engine import Engine
-    from aurora_core.assembly import assemble
+    from aurora_core.assembly.building import assemble
     from aurora_core.assembly.config import resolve_config
     from aurora_core.host.registry import load_registry
 

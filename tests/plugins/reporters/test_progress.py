@@ -5,10 +5,10 @@ from types import SimpleNamespace
 
 import pytest
 
-from aurora_core.assembly import assemble
+from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_plugins.reporters.progress import ProgressReporter
-from tests.conftest import TINY
+from tests.helpers import TINY
 
 
 def shown(registry, descriptor, container="unstructured", task="nav"):

@@ -1,0 +1,323 @@
+"""The paper's four claims, read off a study's records at every budget it reached.
+
+Each claim compares containers (``<variant>-<task>``, docs/experiments.md) through a
+quantity that every record logs: total coverage in a task's grid (``coverage/<task>``)
+or a task's declared summary (``summary/<task>/<name>``). A comparison is read on the
+medians over seeds, at every evaluation count that all its runs recorded. The rules
+are the ones pre-registered in docs/reproduction.md:
+
+1. the hand-coded container of a task covers more of that task's grid than AURORA's;
+2. AURORA's container covers at least as much of its task's grid as MeS's;
+3. a task's declared summary (a count of some behaviour): AURORA's container of that task has some,
+   the other tasks' hand-coded containers none (strict), or fewer (weak);
+4. in each task's grid, every other task's hand-coded container covers at most as
+   much as that task's AURORA container.
+
+Nothing here names a task: the claims are built from the tasks and summaries that
+the runs hold.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from aurora_core.algorithm.evolution import SUMMARY_PREFIX
+from aurora_studies import statistics
+from aurora_studies.report import HAND_CODED, RunResult
+
+AURORA, MEAN_STREAMS = "aurora", "mes"
+CLAIMS = {
+    1: "HC-x beats AURORA on x's grid",
+    2: "AURORA covers at least as much as MeS",
+    "3 strict": "only AURORA finds any (HC-x: none)",
+    "3 weak": "AURORA finds more than HC-x",
+    4: "off-task HC covers at most AURORA's",
+}
+# Claim 3 read like for like (not one of the paper's claims): AURORA's containers of
+# every task against the hand-coded container of the same task, whose fitness they
+# share, and the summary's own task's AURORA against its MeS and HC containers.
+LIKE_FOR_LIKE = "3 like for like"
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One container's quantity against evaluations: median and quartiles over seeds."""
+
+    container: str
+    evaluations: np.ndarray
+    low: np.ndarray
+    median: np.ndarray
+    high: np.ndarray
+    seeds: int
+
+    def at(self, evaluations: int) -> float:
+        return float(self.median[np.searchsorted(self.evaluations, evaluations)])
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One panel of figure 3: a quantity, the container the claim is about first, and
+    what it is compared with."""
+
+    claims: tuple[int, ...]
+    title: str
+    quantity: str
+    containers: tuple[str, ...]
+
+
+def container_curve(runs: Sequence[RunResult], container: str, quantity: str) -> Curve | None:
+    """``quantity`` of ``container``'s runs at the evaluation counts they all recorded."""
+    series = []
+    for run in runs:
+        if run.container != container:
+            continue
+        points = {int(r["evaluations"]): float(r[quantity]) for r in run.records if quantity in r}
+        if points:
+            series.append(points)
+    if not series:
+        return None
+    shared = sorted(set.intersection(*(set(points) for points in series)))
+    values = np.array([[points[e] for e in shared] for points in series], float)
+    low, median, high = np.percentile(values, [25, 50, 75], axis=0)
+    return Curve(container, np.array(shared), low, median, high, len(series))
+
+
+def _tasks(runs: Sequence[RunResult]) -> list[str]:
+    return list(dict.fromkeys(run.task for run in runs))
+
+
+def _summaries(runs: Sequence[RunResult], task: str) -> list[str]:
+    prefix = f"{SUMMARY_PREFIX}{task}/"
+    return list(dict.fromkeys(key for run in runs for r in run.records[-1:] for key in r if key.startswith(prefix)))
+
+
+def comparisons(runs: Sequence[RunResult]) -> list[Comparison]:
+    """Figure 3's panels: own-task coverage (claims 1 and 2), each task's summaries
+    (claim 3), and each task's grid against the off-task HC containers (claim 4)."""
+    tasks, present = _tasks(runs), {run.container for run in runs}
+    panels = []
+    for task in tasks:
+        mine = [f"{v}-{task}" for v in (AURORA, MEAN_STREAMS, HAND_CODED) if f"{v}-{task}" in present]
+        panels.append(Comparison((1, 2), f"{task}: own-task coverage", f"coverage/{task}", tuple(mine)))
+    for task in tasks:
+        others = tuple(f"{HAND_CODED}-{t}" for t in tasks if t != task and f"{HAND_CODED}-{t}" in present)
+        for key in _summaries(runs, task):
+            name = key.rpartition("/")[2].replace("_", " ")
+            panels.append(Comparison((3,), f"{task}: {name}", key, (f"{AURORA}-{task}", *others)))
+    for task in tasks:
+        others = tuple(f"{HAND_CODED}-{t}" for t in tasks if t != task and f"{HAND_CODED}-{t}" in present)
+        panels.append(Comparison((4,), f"{task} grid: off-task HC", f"coverage/{task}", (f"{AURORA}-{task}", *others)))
+    return [p for p in panels if p.containers and p.containers[0] in present]
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One claim at one budget: in how many of its cells it holds."""
+
+    claim: int | str
+    holds: int
+    cells: int
+
+    @property
+    def text(self) -> str:
+        if self.cells == 0:
+            return "n/a"
+        return f"{'holds' if self.holds == self.cells else 'fails'} ({self.holds}/{self.cells})"
+
+
+def _cells(runs: Sequence[RunResult]) -> dict[int | str, list[tuple[str, str, str, Callable[[float, float], bool]]]]:
+    """Per claim, its cells: (quantity, the container the claim is about, the one it is
+    compared with, the rule on their medians)."""
+    tasks, present = _tasks(runs), {run.container for run in runs}
+    cells: dict[int | str, list] = {claim: [] for claim in CLAIMS}
+    for task in tasks:
+        aurora, mes, hc = (f"{v}-{task}" for v in (AURORA, MEAN_STREAMS, HAND_CODED))
+        coverage = f"coverage/{task}"
+        if {aurora, hc} <= present:
+            cells[1].append((coverage, hc, aurora, lambda a, b: a > b))
+        if {aurora, mes} <= present:
+            cells[2].append((coverage, aurora, mes, lambda a, b: a >= b))
+        off_task = [f"{HAND_CODED}-{t}" for t in tasks if t != task and f"{HAND_CODED}-{t}" in present]
+        if aurora not in present:
+            continue
+        for key in _summaries(runs, task):
+            for other in off_task:
+                cells["3 strict"].append((key, aurora, other, lambda a, b: a > 0 and b == 0))
+                cells["3 weak"].append((key, aurora, other, lambda a, b: a > b))
+        for other in off_task:
+            cells[4].append((coverage, other, aurora, lambda a, b: a <= b))
+    cells[LIKE_FOR_LIKE] = []
+    for task in tasks:
+        for key in _summaries(runs, task):
+            pairs = [(f"{AURORA}-{t}", f"{HAND_CODED}-{t}") for t in tasks if t != task]
+            pairs += [(f"{AURORA}-{task}", f"{MEAN_STREAMS}-{task}"), (f"{AURORA}-{task}", f"{HAND_CODED}-{task}")]
+            cells[LIKE_FOR_LIKE] += [(key, first, second, lambda a, b: a > b) for first, second in pairs
+                                     if {first, second} <= present]
+    return cells
+
+
+def verdicts(runs: Sequence[RunResult]) -> list[tuple[int, dict[int | str, Verdict]]]:
+    """Every claim's verdict at each evaluation count that all the compared runs
+    recorded, in order: [(evaluations, {claim: Verdict})]."""
+    cells = _cells(runs)
+    curves: dict[tuple[str, str], Curve | None] = {}
+
+    def curve(container, quantity):
+        if (container, quantity) not in curves:
+            curves[container, quantity] = container_curve(runs, container, quantity)
+        return curves[container, quantity]
+
+    # A cell whose containers did not record its quantity cannot be read: left out.
+    readable: dict[int | str, list[tuple[Curve, Curve, Callable[[float, float], bool]]]] = {}
+    for claim, claim_cells in cells.items():
+        if claim not in CLAIMS:
+            continue
+        readable[claim] = []
+        for quantity, first, second, rule in claim_cells:
+            one, other = curve(first, quantity), curve(second, quantity)
+            if one is not None and other is not None:
+                readable[claim].append((one, other, rule))
+    involved = [c for pairs in readable.values() for one, other, _ in pairs for c in (one, other)]
+    if not involved:
+        return []
+    budgets = sorted(set.intersection(*(set(c.evaluations.tolist()) for c in involved)))
+    table = []
+    for budget in budgets:
+        row = {claim: Verdict(claim, sum(rule(one.at(budget), other.at(budget)) for one, other, rule in pairs),
+                              len(pairs))
+               for claim, pairs in readable.items()}
+        table.append((budget, row))
+    return table
+
+
+def crossings(first: Curve, second: Curve) -> list[tuple[float, float]]:
+    """Where the two median lines cross, as (evaluations, value), interpolated linearly
+    between the shared evaluation counts on either side."""
+    shared = np.intersect1d(first.evaluations, second.evaluations)
+    if shared.size < 2:
+        return []
+    a = first.median[np.searchsorted(first.evaluations, shared)]
+    b = second.median[np.searchsorted(second.evaluations, shared)]
+    gap = a - b
+    points = []
+    nonzero = np.flatnonzero(gap)
+    for i, j in zip(nonzero[:-1], nonzero[1:], strict=True):
+        if gap[i] * gap[j] < 0:
+            t = gap[i] / (gap[i] - gap[j])
+            points.append((float(shared[i] + t * (shared[j] - shared[i])), float(a[i] + t * (a[j] - a[i]))))
+    return points
+
+
+def verdict_markdown(runs: Sequence[RunResult]) -> str:
+    """summary.md's section: each claim's verdict at every budget the study reached."""
+    table = verdicts(runs)
+    lines = ["## The claims against the budget", "",
+             "Medians over seeds at every evaluation count that all the compared runs "
+             "recorded; a verdict counts the cells where the claim holds (docs/reproduction.md).", ""]
+    if not table:
+        return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
+    lines += ["| evaluations | " + " | ".join(f"{claim}: {text}" for claim, text in CLAIMS.items()) + " |",
+              "|---|" + "---|" * len(CLAIMS)]
+    for budget, row in table:
+        lines.append(f"| {budget:,} | " + " | ".join(row[claim].text for claim in CLAIMS) + " |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class CellTest:
+    """One cell of a claim at the study's final budget: each container's value per
+    seed, whether the rule holds on their medians, the two-sided Mann-Whitney p (and
+    Holm-corrected across the claim's cells) and A12 (first against second)."""
+
+    claim: int | str
+    quantity: str
+    first: str
+    second: str
+    first_values: tuple[float, ...]
+    second_values: tuple[float, ...]
+    holds: bool
+    p: float
+    p_holm: float
+    a12: float
+
+    @property
+    def reading(self) -> str:
+        """``holds`` or ``fails``, and whether the difference is significant."""
+        significant = "significantly" if self.p_holm < statistics.ALPHA else "not significantly"
+        return f"{'holds' if self.holds else 'fails'} {significant}"
+
+
+def _values_at(runs: Sequence[RunResult], container: str, quantity: str, budget: int) -> tuple[float, ...]:
+    """Per seed, in seed order, ``container``'s ``quantity`` at ``budget`` evaluations."""
+    values = []
+    for run in sorted((r for r in runs if r.container == container), key=lambda r: r.seed):
+        at = [float(r[quantity]) for r in run.records if int(r["evaluations"]) == budget and quantity in r]
+        if at:
+            values.append(at[-1])
+    return tuple(values)
+
+
+def final_tests(runs: Sequence[RunResult]) -> tuple[int | None, list[CellTest]]:
+    """Every cell of every claim (and claim 3 like for like) at the last evaluation
+    count all the compared runs recorded, tested; None and [] when none can be read."""
+    table = verdicts(runs)
+    if not table:
+        return None, []
+    budget = table[-1][0]
+    tests: list[CellTest] = []
+    for claim, claim_cells in _cells(runs).items():
+        found = []
+        for quantity, first, second, rule in claim_cells:
+            a, b = _values_at(runs, first, quantity, budget), _values_at(runs, second, quantity, budget)
+            if a and b:
+                holds = bool(rule(statistics.median_iqr(a)[1], statistics.median_iqr(b)[1]))
+                found.append((quantity, first, second, a, b, holds, statistics.mann_whitney(a, b)))
+        adjusted = statistics.holm([cell[-1] for cell in found])
+        tests += [CellTest(claim, quantity, first, second, a, b, holds, p, corrected, statistics.a12(a, b))
+                  for (quantity, first, second, a, b, holds, p), corrected in zip(found, adjusted, strict=True)]
+    return budget, tests
+
+
+def _median_text(values: Sequence[float]) -> str:
+    low, median, high = statistics.median_iqr(values)
+    return f"{median:g} [{low:g}, {high:g}]"
+
+
+def tests_markdown(runs: Sequence[RunResult], heading: str = "Each claim's cells at the final budget, tested") -> str:
+    """summary.md's section: each claim's cells at the final budget, with their tests."""
+    budget, tests = final_tests(runs)
+    lines = [f"## {heading}", ""]
+    if budget is None:
+        return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
+    lines += [f"At {budget:,} evaluations. Median [first quartile, third] over seeds; p is the two-sided "
+              "Mann-Whitney U test's, Holm-corrected across each claim's cells; A12 is the first "
+              f"container's against the second; a cell is significant at corrected p < {statistics.ALPHA} "
+              "(docs/experiments.md).", "",
+              "| claim | quantity | first | median [IQR] | second | median [IQR] | holds on medians | p | "
+              "Holm p | A12 | reading |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for test in tests:
+        lines.append(f"| {test.claim} | {test.quantity} | {test.first} | {_median_text(test.first_values)} | "
+                     f"{test.second} | {_median_text(test.second_values)} | {'yes' if test.holds else 'no'} | "
+                     f"{test.p:.3g} | {test.p_holm:.3g} | {test.a12:.2f} | {test.reading} |")
+    return "\n".join([*lines, ""])
+
+
+TESTS_COLUMNS = ("claim", "quantity", "first", "second", "seeds_first", "seeds_second", "first_values",
+                 "second_values", "first_median", "second_median", "holds", "p", "p_holm", "a12", "reading")
+
+
+def tests_rows(runs: Sequence[RunResult]) -> list[dict[str, object]]:
+    """claims.csv: one row per tested cell, with every seed's value."""
+    budget, tests = final_tests(runs)
+    return [{"claim": t.claim, "quantity": t.quantity, "first": t.first, "second": t.second,
+             "seeds_first": len(t.first_values), "seeds_second": len(t.second_values),
+             "first_values": ";".join(repr(v) for v in t.first_values),
+             "second_values": ";".join(repr(v) for v in t.second_values),
+             "first_median": statistics.median_iqr(t.first_values)[1],
+             "second_median": statistics.median_iqr(t.second_values)[1],
+             "holds": t.holds, "p": repr(t.p), "p_holm": repr(t.p_holm), "a12": repr(t.a12), "reading": t.reading}
+            for t in tests]

@@ -1,0 +1,353 @@
+"""The study's numbers from its run directories: which run is which container, and
+its coverage given minimum performance in every task's grid (docs/experiments.md).
+
+A run is found by its config.json and archive.npz. Its container is named
+``<variant>-<task>`` after the descriptor it used and the task it optimised:
+``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper), and, for any
+container component but the default unstructured one, ``@<container>``
+(``hc-<task>@grid``: MAP-Elites over the task's hand-coded BD). Every policy is
+scored by every installed task, so each container is projected into each task's grid
+from the archive alone, without simulating again.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aurora_core.algorithm import metrics
+from aurora_core.algorithm.metrics import Grid
+from aurora_core.errors import ConfigError, bare_name
+from aurora_core.runs import rundir
+from aurora_core.runs.results import task_grid
+from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, VARIANT_DESCRIPTORS, container_suffix
+
+CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
+HAND_CODED = "hc"
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """One finished run: the container it returned and what produced it."""
+
+    run_dir: Path
+    task: str
+    variant: str
+    seed: int
+    archive: dict[str, np.ndarray] = field(repr=False, compare=False)
+    task_options: dict[str, Any] = field(default_factory=dict, compare=False)
+    records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
+    container_name: str = DEFAULT_CONTAINER  # the registered name of the run's container component
+
+    @property
+    def variant_label(self) -> str:
+        """The variant and, unless it is the default, the container: ``aurora``, ``hc@grid``."""
+        return f"{self.variant}{container_suffix(self.container_name)}"
+
+    @property
+    def container(self) -> str:
+        """What the report and the figures call the run's container: ``hc-<task>``, ``hc-<task>@grid``."""
+        return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
+
+    def tasks(self) -> list[str]:
+        return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
+
+
+
+def _variant_of(descriptor: str) -> str:
+    descriptor = bare_name(descriptor)
+    return {d: v for v, d in VARIANT_DESCRIPTORS.items()}.get(descriptor, descriptor)
+
+
+def read_run(run_dir: Path) -> RunResult:
+    stored = rundir.read_stored_config(run_dir)
+    descriptor = stored.component("descriptor")
+    if descriptor is None:
+        raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
+    return RunResult(Path(run_dir), str(stored.task), _variant_of(descriptor), stored.seed,
+                     rundir.read_archive(run_dir), stored.options_of("task"),
+                     tuple(rundir.read_metrics(run_dir)), stored.component("container") or DEFAULT_CONTAINER)
+
+
+@dataclass(frozen=True)
+class LeftOut:
+    """A run directory the report did not read: still running, or stopped before its end."""
+
+    run_dir: Path
+    progress: rundir.RunProgress
+
+    def __str__(self) -> str:
+        return f"{self.run_dir}: {self.progress}"
+
+
+def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
+    """The runs at ``path`` (a run directory, or every one below it, in a stable order),
+    read, and the ones left unread. Below a directory, only finished runs are read: a
+    running one's files are still changing, and a stopped one has another budget than
+    its sweep. A run directory given alone is read unless it is running."""
+    path = Path(path)
+    if not path.is_dir():
+        raise ConfigError(f"{str(path)!r} is not a directory; give a run directory or a sweep directory")
+    if (path / rundir.CONFIG).exists():
+        progress = rundir.progress(path)
+        if progress.running:
+            raise ConfigError(f"{str(path)!r} is {progress}; report it once it ends, or stop it first")
+        return [read_run(path)], []
+    found = sorted(p.parent for p in path.rglob(rundir.ARCHIVE)
+                   if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts)
+    left_out = [LeftOut(run_dir, progress) for run_dir in found
+                if not (progress := rundir.progress(run_dir)).finished]
+    unread = {entry.run_dir for entry in left_out}
+    runs = [read_run(run_dir) for run_dir in found if run_dir not in unread]
+    if not runs:
+        detail = f"; not finished: {'; '.join(map(str, left_out))}" if left_out else ""
+        raise ConfigError(f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and "
+                          f"{rundir.ARCHIVE}){detail}")
+    order = _sweep_order(path)
+    runs = sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
+    return runs, left_out
+
+
+def find_runs(path: Path) -> list[RunResult]:
+    """The runs ``survey`` reads at ``path``."""
+    return survey(path)[0]
+
+
+def _sweep_order(path: Path) -> dict[str, int]:
+    """The tasks' order of the sweep at ``path`` (its --tasks), so that figures and
+    tables follow it; empty for a directory that is not a sweep."""
+    try:
+        tasks = json.loads((path / SPEC).read_text())["tasks"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
+    return {task: index for index, task in enumerate(tasks)}
+
+
+def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
+    """Every task of the runs, with the options it is built with: a run's own task with
+    the run's task options, any other with its defaults."""
+    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
+    return {name: next((run.task_options for run in runs if run.task == name), {}) for name in names}
+
+
+def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
+    """Each task's grid, from the installed task built as the runs built it."""
+    return {name: task_grid(registry, name, options) for name, options in _task_options(runs).items()}
+
+
+def built_tasks(runs: list[RunResult], registry) -> dict[str, Any]:
+    """Each task of the runs, built as the runs built it (task_grids' tasks)."""
+    from aurora_core.assembly.building import build
+
+    return {name: build(registry.get("task", name), options) for name, options in _task_options(runs).items()}
+
+
+def thresholds(runs: list[RunResult], task: str) -> np.ndarray:
+    """The minimum performances of ``task``'s curves: from just below the lowest fitness
+    of the task's own containers (where the curve reads the total coverage) to their
+    highest (where it reaches 0)."""
+    return metrics.minimum_performances(np.concatenate(
+        [run.archive[f"task_fitness/{task}"] for run in runs if run.task == task] or [np.zeros(0)]))
+
+
+def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[str, Any]]:
+    """The rows of coverage.csv: for every run and every task, the total coverage
+    (``f_min`` None) and the coverage at each of that task's minimum performances, in
+    the task the run optimised and in every other (off-task) grid alike."""
+    curves = {task: thresholds(runs, task) for task in grids}
+    rows = []
+    for run in runs:
+        for task, grid in grids.items():
+            bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
+            base = {"task": task, "variant": run.container, "seed": run.seed, "run_dir": str(run.run_dir)}
+            rows.append({**base, "f_min": None,
+                         "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)})
+            for f_min, value in zip(curves[task], metrics.coverage_curve(
+                    bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=True):
+                rows.append({**base, "f_min": float(f_min), "coverage": value})
+    return rows
+
+
+def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
+    def line(row):
+        return {**row, "f_min": "" if row["f_min"] is None else repr(row["f_min"])}
+
+    rundir.replace_atomically(path, lambda handle: handle.write(_csv_text([line(r) for r in rows]).encode()))
+
+
+def _csv_text(rows: list[dict[str, Any]]) -> str:
+    fields: list[str] = list(CSV_COLUMNS)
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def summary_markdown(rows: list[dict[str, Any]]) -> str:
+    """Per task, every container's total coverage and, for the task's own containers,
+    the coverage at five minimum performances: median [first quartile, third] over seeds."""
+    def cell(values):
+        low, median, high = np.percentile(np.asarray(values, float), [25, 50, 75])
+        return f"{median:g} [{low:g}, {high:g}]"
+
+    lines = []
+    for task in dict.fromkeys(row["task"] for row in rows):
+        mine = [row for row in rows if row["task"] == task]
+        curve = sorted({row["f_min"] for row in mine if row["f_min"] is not None})
+        picks = [curve[round(i * (len(curve) - 1) / 4)] for i in range(5)] if curve else []
+        lines += [f"## {task}", "", "| container | seeds | total |" + "".join(f" f > {f:.3g} |" for f in picks),
+                  "|---|---|---|" + "---|" * len(picks)]
+        for container in dict.fromkeys(row["variant"] for row in mine):
+            of = [row for row in mine if row["variant"] == container]
+            totals = [row["coverage"] for row in of if row["f_min"] is None]
+            at = [cell([row["coverage"] for row in of if row["f_min"] == f]) if any(
+                row["f_min"] == f for row in of) else "" for f in picks]
+            lines.append(f"| {container} | {len(totals)} | {cell(totals)} |" + "".join(f" {a} |" for a in at))
+        lines.append("")
+    return "\n".join(lines)
+
+
+def left_out_markdown(left_out: list[LeftOut]) -> str:
+    if not left_out:
+        return ""
+    lines = ["## Runs not reported", "",
+             "Not finished when the report was made, so none of their numbers is above:", ""]
+    return "\n".join([*lines, *(f"- `{entry.run_dir}`: {entry.progress}" for entry in left_out), ""]) + "\n"
+
+
+RECORD_COLUMNS = ("container", "seed", "run_dir", "iteration", "evaluations", "archive_size", "grid",
+                  "coverage", "qd_score", "best_fitness", "mean_fitness", "summaries")
+
+
+def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
+    """The rows of records.csv: per run, record and task grid, what the record logged:
+    the coverage, QD-score, best and mean fitness in that grid, the container's size,
+    and the grid's task's declared summaries (``name=value;...``, in every container,
+    on-task or not)."""
+    rows = []
+    for run in runs:
+        for record in run.records:
+            grids = [key.split("/", 1)[1] for key in record if key.startswith("coverage/")]
+            for grid in grids:
+                prefix = f"summary/{grid}/"
+                summaries = ";".join(f"{key[len(prefix):]}={record[key]}" for key in record if key.startswith(prefix))
+                rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
+                             "iteration": record["iteration"], "evaluations": record["evaluations"],
+                             "archive_size": record["archive_size"], "grid": grid,
+                             "coverage": record[f"coverage/{grid}"], "qd_score": record.get(f"qd_score/{grid}", ""),
+                             "best_fitness": record.get(f"best_fitness/{grid}", ""),
+                             "mean_fitness": record.get(f"mean_fitness/{grid}", ""), "summaries": summaries})
+    return rows
+
+
+def write_rows(rows: list[dict[str, Any]], columns: tuple[str, ...], path: Path) -> None:
+    """A CSV of ``rows`` with ``columns``, written atomically (None as an empty field)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(columns), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({key: "" if value is None else value for key, value in row.items()} for row in rows)
+    rundir.replace_atomically(path, lambda handle: handle.write(buffer.getvalue().encode()))
+
+
+REEVALUATION_COLUMNS = ("container", "seed", "run_dir", "perturbation", "samples", "members", "grid",
+                        "coverage", "corrected_coverage", "reproducible_coverage", "mean_stay", "summaries",
+                        "corrected_summaries")
+
+
+# Per run directory, its re-evaluations under perturbation by their file's label.
+Reevaluations = dict[Path, dict[str, dict[str, Any]]]
+
+
+def noisy_reevaluations(runs: list[RunResult]) -> Reevaluations:
+    """Each run's re-evaluations under perturbation (``aurora reevaluate --noise``), by
+    their file's label (``genotype=1e-07-k8-b64``), every member re-evaluated; read
+    once per report."""
+    from aurora_core.runs.reevaluation import file_stem, read_summaries
+
+    return {run.run_dir: {file_stem(summary): summary for summary in read_summaries(run.run_dir)
+                          if summary.get("perturbation") and summary.get("members") == len(run.archive["fitness"])}
+            for run in runs}
+
+
+def _pairs(values: dict[str, Any]) -> str:
+    return ";".join(f"{name}={value}" for name, value in values.items())
+
+
+def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[str, Any]]:
+    """The rows of reevaluation.csv: per run, re-evaluation and grid, the raw, corrected
+    and reproducible total coverage, the mean stay, and the declared summaries raw and
+    corrected (docs/reevaluation.md)."""
+    rows = []
+    for run in runs:
+        for label, summary in found[run.run_dir].items():
+            for grid, part in summary["tasks"].items():
+                rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
+                             "perturbation": label, "samples": summary["samples"], "members": summary["members"],
+                             "grid": grid, "coverage": part["total"],
+                             "corrected_coverage": part["corrected_total"],
+                             "reproducible_coverage": part["reproducible_total"],
+                             "mean_stay": part["mean_stay"], "summaries": _pairs(part.get("summaries", {})),
+                             "corrected_summaries": _pairs(part.get("corrected_summaries", {}))})
+    return rows
+
+
+def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> list[RunResult]:
+    """The runs re-evaluated under ``label``, each with one final record that holds its
+    corrected container's coverage and summaries in place of its own: what the claims
+    are read on again under perturbation."""
+    from dataclasses import replace
+
+    corrected = []
+    for run in runs:
+        summary = found[run.run_dir].get(label)
+        if summary is None or not run.records:
+            continue
+        record = dict(run.records[-1])
+        for grid, part in summary["tasks"].items():
+            record[f"coverage/{grid}"] = part["corrected_total"]
+            for name, value in part.get("corrected_summaries", {}).items():
+                record[f"summary/{grid}/{name}"] = value
+        corrected.append(replace(run, records=(record,)))
+    return corrected
+
+
+def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
+    """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
+    cells, tested), the three figures and summary.md for the finished runs at
+    ``source``, in ``out``; and the runs left out (running or stopped)."""
+    from aurora_studies import claims, figures
+
+    runs, left_out = survey(source)
+    grids = task_grids(runs, registry)
+    rows = coverage_rows(runs, grids)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [out / "coverage.csv", out / "figure1-containers.png", out / "figure2-coverage.png",
+               out / "figure3-budget.png", out / "summary.md", out / "records.csv", out / "claims.csv"]
+    write_csv(rows, written[0])
+    write_rows(record_rows(runs), RECORD_COLUMNS, written[5])
+    write_rows(claims.tests_rows(runs), claims.TESTS_COLUMNS, written[6])
+    figures.containers_figure(runs, grids, written[1])
+    figures.coverage_figure(rows, grids, written[2])
+    figures.budget_figure(runs, written[3])
+    summary = (summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + claims.tests_markdown(runs)
+               + "\n" + left_out_markdown(left_out))
+    found = noisy_reevaluations(runs)
+    reevaluated = reevaluation_rows(runs, found)
+    if reevaluated:
+        written.append(out / "reevaluation.csv")
+        write_rows(reevaluated, REEVALUATION_COLUMNS, written[-1])
+        for label in sorted({label for per_run in found.values() for label in per_run}):
+            corrected = corrected_runs(runs, found, label)
+            written.append(out / f"claims-corrected-{label}.csv")
+            write_rows(claims.tests_rows(corrected), claims.TESTS_COLUMNS, written[-1])
+            summary += "\n" + claims.tests_markdown(corrected, f"Each claim's cells on the corrected coverage, "
+                                                                 f"under {label} ({len(corrected)} runs)")
+    rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
+    return written, left_out

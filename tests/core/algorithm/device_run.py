@@ -1,0 +1,24 @@
+"""A tiny HC run, for tests/core/algorithm/test_devices.py: python device_run.py SIM OUT.
+
+Run in a subprocess, because the device count (XLA_FLAGS) is fixed when jax starts.
+"""
+
+import sys
+from pathlib import Path
+
+import jax
+
+from aurora_core.assembly.building import assemble, build_reporters
+from aurora_core.assembly.config import resolve_config
+from aurora_core.host.registry import load_registry
+from aurora_core.runs import rundir
+from aurora_core.runs.runner import run
+
+simulator, out = sys.argv[1], Path(sys.argv[2])
+config = resolve_config(None, {
+    "iterations": 4, "batch_size": 8, "log_every": 2, "target_size": 20,
+    "components": {"sim": simulator, "descriptor": "hc"}, "options": {"sim": {"episode_steps": 10}},
+})
+registry = load_registry()
+run(config, assemble(config, registry), rundir.prepare_run_directory(out), build_reporters(config, registry))
+print(f"devices {jax.local_device_count()}")

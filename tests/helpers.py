@@ -1,0 +1,102 @@
+"""What several test modules share: the tiny run configuration, the console script in a
+subprocess, the browser check and the mark of fixtures that make a test slow. Test
+modules import these from here; conftest.py holds only fixtures and hooks."""
+
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+# mujoco compiles in seconds where brax takes a minute; the CLI tests cover brax runs.
+TINY = {
+    "iterations": 20, "batch_size": 8, "log_every": 5, "target_size": 20,
+    "components": {"sim": "mujoco"},
+    "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
+}
+
+# The names of the fixtures made with ``slow_fixture``: conftest.py marks every test that
+# uses one (directly or through another) with pyproject.toml's `slow` marker, so that
+# `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
+SLOW_FIXTURES: set[str] = set()
+
+
+def slow_fixture(*args, **kwargs):
+    """``pytest.fixture`` for a fixture that compiles a full-size rollout or runs the
+    engine end to end: every test that uses it is marked slow."""
+
+    def decorate(function):
+        SLOW_FIXTURES.add(function.__name__)
+        return pytest.fixture(*args, **kwargs)(function)
+
+    return decorate
+
+
+def tiny_run(registry, out, **overrides):
+    """A run of the TINY configuration (with ``overrides``) written to ``out``."""
+    from aurora_core.assembly.building import assemble, build_reporters
+    from aurora_core.assembly.config import resolve_config
+    from aurora_core.runs import rundir
+    from aurora_core.runs.runner import run
+
+    config = resolve_config(None, TINY, overrides)
+    return run(config, assemble(config, registry), rundir.prepare_run_directory(out),
+               build_reporters(config, registry))
+
+
+TINY_RUN = ["--sim", "mujoco", "--iterations", "12", "--batch-size", "8", "--target-size", "20",
+            "--checkpoint-every", "2", "-o", "sim.episode_steps=10", "-o", "encoder.max_epochs=2"]
+TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
+THREE_SEED_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,mes,hc", "--seeds", "3"]
+
+
+def aurora(*args, timeout=600, **kwargs):
+    """The console script, ``aurora ARGS``, in a subprocess; its CompletedProcess."""
+    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args], capture_output=True,
+                          text=True, timeout=timeout, **kwargs)
+
+
+def chromium():
+    """The system's Chromium, or None."""
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def require_browser(playwright=False):
+    """Skip without Chromium (and, with ``playwright``, its Python driver), except in CI
+    (``CI`` set), where .ci/run installs both: there a missing one fails the test."""
+    reason = None
+    if playwright:
+        try:
+            import playwright.sync_api  # noqa: F401
+        except ImportError:
+            reason = "the playwright package is not installed (pip install -e '.[test]')"
+    if reason is None and chromium() is None:
+        reason = "no Chromium installed (Debian: apt-get install chromium; .ci/run installs it)"
+    if reason is None:
+        return
+    if os.environ.get("CI"):
+        pytest.fail(f"CI is set but {reason}")
+    pytest.skip(reason)
+
+
+def evaluations(count, valid=True):
+    """An Evaluation of ``count`` individuals with 2 x 3 observations and one task "t";
+    ``valid`` is one flag for all or one per individual."""
+    import jax.numpy as jnp
+
+    from aurora_core.records import Evaluation
+
+    valid = jnp.full(count, valid) if isinstance(valid, bool) else jnp.asarray(valid)
+    return Evaluation(observation=jnp.zeros((count, 2, 3)), task_fitness={"t": jnp.zeros(count)},
+                      task_descriptor={"t": jnp.zeros((count, 2))}, valid=valid)
+
+
+def reported(sweep, out, table):
+    """`aurora report SWEEP --out OUT`, and the rows of its CSV ``table``."""
+    import csv
+
+    result = aurora("report", str(sweep), "--out", str(out))
+    assert result.returncode == 0, result.stderr[-3000:]
+    with open(out / table) as handle:
+        return out, list(csv.DictReader(handle))

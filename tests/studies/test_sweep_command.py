@@ -1,0 +1,197 @@
+"""`aurora sweep` end to end: every run finished, a rerun skips them, a stopped sweep
+continues where it stopped, and the Ray executor gives the same archives."""
+
+import contextlib
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aurora_core.runs import rundir
+from aurora_studies import sweep
+from tests.helpers import TINY_RUN, TINY_SWEEP, aurora
+
+RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
+
+
+def assert_same_archive(one, other):
+    a, b = rundir.read_archive(one), rundir.read_archive(other)
+    assert a.keys() == b.keys()
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=f"{one.name}: {name}")
+
+
+@pytest.mark.slow
+def test_a_sweep_runs_every_combination_to_its_end(tiny_sweep):
+    assert sorted(p.name for p in (tiny_sweep / "runs").iterdir()) == sorted(RUN_NAMES)
+    for name in RUN_NAMES:
+        run_dir = tiny_sweep / "runs" / name
+        config = rundir.read_config(run_dir)
+        task, variant, _ = name.split("-")
+        assert config["components"]["task"]["name"] == task
+        assert config["components"]["descriptor"]["name"] == sweep.VARIANT_DESCRIPTORS[variant]
+        assert sweep.completed_iterations(run_dir) == 12
+        assert "done in" in (tiny_sweep / "logs" / f"{name}.log").read_text()
+
+
+@pytest.mark.slow
+def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep):
+    before = {name: (tiny_sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
+    result = aurora("sweep", "--out", str(tiny_sweep), *TINY_SWEEP, *TINY_RUN)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "4 runs, 4 finished already, 0 to run" in " ".join(result.stderr.split())
+    assert before == {name: (tiny_sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
+
+
+@pytest.mark.slow
+def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
+    """That the resumed run ends as if never stopped is tests/cli/test_resume.py's."""
+    out = tmp_path / "stopped"
+    longer = [("40" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)]
+    command = ["sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc", "--seeds", "1", *longer]
+    process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *command],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    run_dir = out / "runs" / "roll-hc-0"
+    deadline = time.monotonic() + 300
+    while sweep.latest_iteration(run_dir) < 4 if run_dir.exists() else True:
+        assert process.poll() is None, process.stderr.read()[-2000:]
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    process.send_signal(signal.SIGTERM)
+    stderr = process.communicate(timeout=120)[1]
+    assert process.returncode == 130, stderr[-2000:]
+    assert "run the same command again to continue" in stderr
+    stopped_at = sweep.completed_iterations(run_dir)
+    assert stopped_at is not None and stopped_at < 40
+
+    result = aurora(*command)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "0 finished already, 1 to run" in " ".join(result.stderr.split())
+    log = " ".join((out / "logs" / "roll-hc-0.log").read_text().split())
+    assert "resuming" in log and f"at iteration {stopped_at} of 40" in log
+    assert sweep.completed_iterations(run_dir) == 40
+    assert [r["iteration"] for r in rundir.read_metrics(run_dir)] == list(range(0, 41, 5))
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+CLUSTER_MARK = "AURORA_TEST_RAY_CLUSTER"
+
+
+def cluster_processes(mark):
+    """The pids whose environment carries this cluster's mark: every process its
+    ``ray start`` commands started, whatever Ray renamed them to."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if f"{CLUSTER_MARK}={mark}".encode() in (entry / "environ").read_bytes().split(b"\0"):
+                    found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
+def stop_cluster(mark):
+    """Stop this test's Ray processes only: ``ray stop`` would stop every Ray process on
+    the machine, a lab's own cluster included."""
+    for number in (signal.SIGTERM, signal.SIGKILL):
+        for pid in cluster_processes(mark):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, number)
+        deadline = time.monotonic() + 10
+        while cluster_processes(mark) and time.monotonic() < deadline:
+            time.sleep(0.2)
+    assert cluster_processes(mark) == [], "the test's Ray processes outlived SIGKILL"
+
+
+@pytest.fixture(scope="module")
+def ray_cluster(tmp_path_factory):
+    """A Ray cluster on loopback, started the way a lab starts one: a head node and one
+    worker node, with a temporary directory of its own."""
+    pytest.importorskip("ray")
+    ray_command = os.path.join(os.path.dirname(sys.executable), "ray")
+    port = free_port()
+    # A short path: Ray's socket names must fit in 107 bytes.
+    temporary = Path(tempfile.mkdtemp(prefix="ray-", dir="/tmp"))
+    # Token authentication guards clusters reachable from a network; this one listens on
+    # loopback only, inside the test.
+    mark = temporary.name
+    environment = {**os.environ, "RAY_AUTH_MODE": "disabled", CLUSTER_MARK: mark}
+    common = ["--node-ip-address", "127.0.0.1", "--disable-usage-stats", "--temp-dir", str(temporary)]
+    started = subprocess.run(
+        [ray_command, "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false",
+         *common], capture_output=True, text=True, timeout=180, env=environment,
+    )
+    assert started.returncode == 0, started.stderr[-3000:]
+    try:
+        worker = subprocess.run([ray_command, "start", "--address", f"127.0.0.1:{port}", "--num-cpus", "1",
+                                 *common], capture_output=True, text=True, timeout=180, env=environment)
+        assert worker.returncode == 0, worker.stderr[-3000:]
+        yield f"127.0.0.1:{port}", environment
+    finally:
+        stop_cluster(mark)
+        shutil.rmtree(temporary, ignore_errors=True)
+
+
+@pytest.mark.slow
+def test_the_ray_executor_gives_the_same_archives_as_the_local_one(tiny_sweep, ray_cluster, tmp_path):
+    address, environment = ray_cluster
+    out = tmp_path / "on-ray"
+    result = aurora("sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc,aurora", "--seeds", "1",
+                    "--executor", "ray", "--address", address, *TINY_RUN, env=environment)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "2 to run (ray)" in result.stderr
+    for name in ("roll-aurora-0", "roll-hc-0"):
+        assert_same_archive(tiny_sweep / "runs" / name, out / "runs" / name)
+
+
+@pytest.mark.slow
+def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_command_ends_it(
+        tiny_sweep, ray_cluster, tmp_path):
+    address, environment = ray_cluster
+    out = tmp_path / "lost"
+    longer = [("60" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)]
+    command = [sys.executable, "-m", "aurora_cli.app", "sweep", "--out", str(out), "--tasks", "roll,nav",
+               "--variants", "hc", "--seeds", "1", "--executor", "ray", "--address", address, *longer]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment)
+    victim = out / "runs" / "roll-hc-0"
+    deadline = time.monotonic() + 300
+    while sweep.latest_iteration(victim) < 10 if victim.exists() else True:
+        assert process.poll() is None, process.stderr.read()[-3000:] if process.stderr else ""
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    log = (out / "logs" / "roll-hc-0.log").read_text()
+    node, worker_pid = log.split(sweep.NODE_LINE)[-1].split(", worker pid ")
+    os.kill(int(worker_pid), signal.SIGKILL)
+    stderr = process.communicate(timeout=300)[1]
+    said = " ".join(stderr.split())
+    assert process.returncode == 1, stderr[-3000:]
+    assert f"lost: run roll-hc-0 on node {node.split()[0]}" in said, said[-2000:]
+    assert "run the same command again to continue them" in said and "Traceback" not in stderr
+    assert sweep.completed_iterations(out / "runs" / "nav-hc-0") == 60  # the other run went on
+    stopped_at = sweep.completed_iterations(victim)
+    assert stopped_at is not None and stopped_at < 60  # it stopped with its worker, with a checkpoint
+
+    again = aurora(*command[3:], env=environment)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "1 finished already, 1 to run" in " ".join(again.stderr.split())
+    undisturbed = tmp_path / "undisturbed"
+    local = aurora("sweep", "--out", str(undisturbed), "--tasks", "roll,nav", "--variants", "hc", "--seeds", "1",
+                   "--jobs", "2", *longer)
+    assert local.returncode == 0, local.stderr[-3000:]
+    for name in ("roll-hc-0", "nav-hc-0"):
+        assert_same_archive(out / "runs" / name, undisturbed / "runs" / name)
+
