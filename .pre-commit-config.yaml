@@ -8,7 +8,13 @@ repos:
         entry: .venv/bin/ruff check
         language: system
         types: [python]
-        files: ^(aurora_core|plugins|tasks|cli|examples)/
+        files: ^(aurora_core|plugins|tasks|aurora_studies|cli|examples|tests|benchmarks)/
+      - id: ruff-format
+        name: ruff format
+        entry: .venv/bin/ruff format --check
+        language: system
+        types: [python]
+        files: ^(aurora_core|plugins|tasks|aurora_studies|cli|examples|tests|benchmarks)/
       - id: pyright
         name: pyright
         entry: .venv/bin/pyright

@@ -41,9 +41,23 @@ _LAZY = {
     "load_registry": "aurora_core.host.registry",
 }
 __all__ = [
-    "PLUGIN_API_VERSION", "__version__", "hookimpl", "Components", "build_components", "check_components",
-    "evolve", "iterate", "Step", "reevaluate",
-    "Result", "load_run", "coverage", "Grid", "RunConfig", "resolve_config", "load_registry",
+    "PLUGIN_API_VERSION",
+    "__version__",
+    "hookimpl",
+    "Components",
+    "build_components",
+    "check_components",
+    "evolve",
+    "iterate",
+    "Step",
+    "reevaluate",
+    "Result",
+    "load_run",
+    "coverage",
+    "Grid",
+    "RunConfig",
+    "resolve_config",
+    "load_registry",
 ]
 
 if TYPE_CHECKING:

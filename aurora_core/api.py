@@ -33,13 +33,24 @@ from aurora_core.host.registry import Registry, load_registry
 # The run settings build_components takes besides the component names.
 SETTINGS = ("latent_dim", "target_size", "batch_size")
 # Components fields by the kind whose protocol each follows.
-COMPONENT_KINDS = {"simulator": "simulator", "controller": "controller", "task": "task",
-                   "descriptor": "descriptor", "container": "container", "selector": "selector",
-                   "variation": "variation"}
+COMPONENT_KINDS = {
+    "simulator": "simulator",
+    "controller": "controller",
+    "task": "task",
+    "descriptor": "descriptor",
+    "container": "container",
+    "selector": "selector",
+    "variation": "variation",
+}
 
 
-def build_components(preset: str = "quick", *, options: Mapping[str, Mapping[str, Any]] | None = None,
-                     registry: Registry | None = None, **names_and_settings: Any) -> Components:
+def build_components(
+    preset: str = "quick",
+    *,
+    options: Mapping[str, Mapping[str, Any]] | None = None,
+    registry: Registry | None = None,
+    **names_and_settings: Any,
+) -> Components:
     """Components by registered name, built and checked as `aurora run` builds them:
     ``sim``, ``controller``, ``task``, ``descriptor``, ``encoder``, ``container``,
     ``selector``, ``variation`` (the defaults are `aurora run`'s), the run settings
@@ -51,12 +62,16 @@ def build_components(preset: str = "quick", *, options: Mapping[str, Mapping[str
     unknown = sorted(set(names_and_settings) - set(names) - set(settings))
     if unknown:
         valid = [key for key in BY_KEY if key != "reporters"] + list(SETTINGS)
-        raise ConfigError(f"unknown argument {unknown[0]!r} of build_components{suggestion(unknown[0], valid)}; "
-                          f"valid: {', '.join(valid)}")
+        raise ConfigError(
+            f"unknown argument {unknown[0]!r} of build_components{suggestion(unknown[0], valid)}; "
+            f"valid: {', '.join(valid)}"
+        )
     for key, value in names.items():
         if not isinstance(value, str) and not (BY_KEY[key].multiple and isinstance(value, list | tuple)):
-            raise ConfigError(f"build_components({key}=...) takes a registered name, got {value!r}; "
-                              "put a component you built yourself into aurora.Components(...)")
+            raise ConfigError(
+                f"build_components({key}=...) takes a registered name, got {value!r}; "
+                "put a component you built yourself into aurora.Components(...)"
+            )
     require_positive_integers_of("build_components", {k: v for k, v in settings.items() if v is not None})
     registry = registry or load_registry()
     sections = {key: dict(value) for key, value in (options or {}).items()}
@@ -83,8 +98,10 @@ def require_positive_integers_of(function: str, values: Mapping[str, Any]) -> No
 
 def require_seed(function: str, seed: Any) -> None:
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ConfigError(f"{function}: seed must be an integer >= 0, got {seed!r}"
-                          + (f"; pass seed={int(seed)}" if isinstance(seed, str) and seed.isdigit() else ""))
+        raise ConfigError(
+            f"{function}: seed must be an integer >= 0, got {seed!r}"
+            + (f"; pass seed={int(seed)}" if isinstance(seed, str) and seed.isdigit() else "")
+        )
 
 
 def check_slots(components: Components) -> None:
@@ -97,8 +114,10 @@ def check_slots(components: Components) -> None:
             raise ConfigError(f"{field}={value.__name__} is a class; pass an instance, {value.__name__}(...)")
         if isinstance(value, str):
             key = "sim" if field == "simulator" else field
-            raise ConfigError(f"{field}={value!r} is a name, not a component; build components by name with "
-                              f"aurora.build_components({key}={value!r})")
+            raise ConfigError(
+                f"{field}={value!r} is a name, not a component; build components by name with "
+                f"aurora.build_components({key}={value!r})"
+            )
 
 
 def _owner(key: str, component: Any) -> str:
@@ -112,8 +131,7 @@ def check_components(components: Components, batch_size: int) -> None:
     a small batch. Raises a ContractError (or a ConfigError) that names the component."""
     require_positive_integers_of("check_components", {"batch_size": batch_size})
     check_slots(components)
-    owners = {BY_NAME[kind].key: _owner(kind, getattr(components, field))
-              for field, kind in COMPONENT_KINDS.items()}
+    owners = {BY_NAME[kind].key: _owner(kind, getattr(components, field)) for field, kind in COMPONENT_KINDS.items()}
     for field, kind in COMPONENT_KINDS.items():
         contracts.check_members(getattr(components, field), kind, owners[BY_NAME[kind].key])
     for task in components.tasks:
@@ -132,9 +150,19 @@ def check_components(components: Components, batch_size: int) -> None:
         contracts.check_training(components.encoder, components.simulator.observation_shape, owners["encoder"])
 
 
-def evolve(components: Components, *, iterations: int, batch_size: int, seed: int = 0, log_every: int = 10,
-           callback: Callable[[dict[str, Any]], None] | None = None, check: bool = True,
-           init: Result | None = None, samples: int = 1, noise: Mapping[str, float] | None = None) -> Result:
+def evolve(
+    components: Components,
+    *,
+    iterations: int,
+    batch_size: int,
+    seed: int = 0,
+    log_every: int = 10,
+    callback: Callable[[dict[str, Any]], None] | None = None,
+    check: bool = True,
+    init: Result | None = None,
+    samples: int = 1,
+    noise: Mapping[str, float] | None = None,
+) -> Result:
     """Run AURORA (or a baseline: the descriptor decides) in memory: the initial
     population, ``iterations`` iterations of ``batch_size`` offspring, the encoder
     trained on its schedule, the container grown and size-controlled. A record after
@@ -152,9 +180,18 @@ def evolve(components: Components, *, iterations: int, batch_size: int, seed: in
     (docs/reevaluation.md)."""
     records = list(init.records) if init is not None else []
     last = None  # only the last step's state is kept: each holds a whole container
-    for last in iterate(components, iterations=iterations, batch_size=batch_size, seed=seed,
-                        log_every=log_every, check=check, init=init, callback=callback,
-                        samples=samples, noise=noise):
+    for last in iterate(
+        components,
+        iterations=iterations,
+        batch_size=batch_size,
+        seed=seed,
+        log_every=log_every,
+        check=check,
+        init=init,
+        callback=callback,
+        samples=samples,
+        noise=noise,
+    ):
         records.append(last.record)
     if last is None:  # init is already at ``iterations``
         assert init is not None
@@ -174,20 +211,36 @@ class Step:
     def result(self) -> Result:
         components = self.engine.components
         grids = {task.name: Grid.of(task) for task in components.tasks}
-        return Result(population_arrays(self.engine.population(self.state)), [self.record], grids,
-                      components.task.name, state=self.state, engine=self.engine)
+        return Result(
+            population_arrays(self.engine.population(self.state)),
+            [self.record],
+            grids,
+            components.task.name,
+            state=self.state,
+            engine=self.engine,
+        )
 
 
-def iterate(components: Components, *, iterations: int, batch_size: int, seed: int = 0, log_every: int = 10,
-            check: bool = True, init: Result | None = None,
-            callback: Callable[[dict[str, Any]], None] | None = None, samples: int = 1,
-            noise: Mapping[str, float] | None = None) -> Iterator[Step]:
+def iterate(
+    components: Components,
+    *,
+    iterations: int,
+    batch_size: int,
+    seed: int = 0,
+    log_every: int = 10,
+    check: bool = True,
+    init: Result | None = None,
+    callback: Callable[[dict[str, Any]], None] | None = None,
+    samples: int = 1,
+    noise: Mapping[str, float] | None = None,
+) -> Iterator[Step]:
     """``evolve`` one record at a time: a Step after the initial population (unless
     continuing ``init``), every ``log_every`` iterations, after each encoder update
     and at the end. Stop whenever you like (``break``); continue later with
     ``evolve(..., init=step.result())``."""
-    require_positive_integers_of("evolve", {"iterations": iterations, "batch_size": batch_size,
-                                            "log_every": log_every, "samples": samples})
+    require_positive_integers_of(
+        "evolve", {"iterations": iterations, "batch_size": batch_size, "log_every": log_every, "samples": samples}
+    )
     require_seed("evolve", seed)
     sampling = search_sampling(dict(noise or {}), samples, components.simulator)
     if check:
@@ -218,9 +271,16 @@ def continued_state(engine: Engine, init: Result) -> Any:
     return checkpoint.restore_state(engine.state_template(), saved["state"], checkpoint.checkpoint_path(init.run_dir))
 
 
-def reevaluate(result: Result, *, noise: Mapping[str, float] | None = None, samples: int = 1,
-               batch_size: int | None = None, limit: int | None = None, seed: int = 0,
-               registry: Registry | None = None) -> dict[str, Any]:
+def reevaluate(
+    result: Result,
+    *,
+    noise: Mapping[str, float] | None = None,
+    samples: int = 1,
+    batch_size: int | None = None,
+    limit: int | None = None,
+    seed: int = 0,
+    registry: Registry | None = None,
+) -> dict[str, Any]:
     """Run a result's members again with the components that made it, as `aurora
     reevaluate` does: exactly (no ``noise``), or ``samples`` times each under ``noise``
     (name -> standard deviation: ``genotype``, ``actions``, or the simulator's own).
@@ -229,9 +289,11 @@ def reevaluate(result: Result, *, noise: Mapping[str, float] | None = None, samp
     from aurora_core.runs.reevaluation import reevaluate_run, reevaluation
 
     if result.engine is not None and result.state is not None:
-        return reevaluation(result.engine, result.state, dict(result.arrays), dict(noise or {}), samples,
-                            batch_size, limit, seed)[0]
+        return reevaluation(
+            result.engine, result.state, dict(result.arrays), dict(noise or {}), samples, batch_size, limit, seed
+        )[0]
     if result.run_dir is not None:
-        return reevaluate_run(result.run_dir, registry or load_registry(), dict(noise or {}), samples,
-                              batch_size, limit, seed)
+        return reevaluate_run(
+            result.run_dir, registry or load_registry(), dict(noise or {}), samples, batch_size, limit, seed
+        )
     raise ConfigError("this Result has neither the engine that made it nor a run directory to rebuild it from")

@@ -16,5 +16,8 @@ def deprecated(old: str, new: str, since: str, removed_in: str, depth: int = 1) 
     """Warn that the caller ``depth`` frames above the one calling this uses ``old``."""
     caller = sys._getframe(depth + 1)
     module = caller.f_globals.get("__name__", "an unknown module")
-    warnings.warn(f"{module} uses {old}, deprecated since aurora {since} and removed in {removed_in}; "
-                  f"use {new}", AuroraDeprecationWarning, stacklevel=depth + 2)
+    warnings.warn(
+        f"{module} uses {old}, deprecated since aurora {since} and removed in {removed_in}; use {new}",
+        AuroraDeprecationWarning,
+        stacklevel=depth + 2,
+    )

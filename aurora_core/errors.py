@@ -61,7 +61,8 @@ class UnknownComponentError(AuroraError):
         if broken:
             message += (
                 ". These plugins failed to load, and one may provide it: "
-                + "; ".join(broken) + " (`aurora plugins list` shows them)"
+                + "; ".join(broken)
+                + " (`aurora plugins list` shows them)"
             )
         super().__init__(message)
 

@@ -22,15 +22,21 @@ REMOVED_IN = "0.4"
 STUDIES = ("sweep", "report", "figures", "show", "claims", "explore", "pictures", "statistics", "tables")
 # old path -> (the release that moved it, the modules that now hold its names)
 MOVED: dict[str, tuple[str, tuple[str, ...]]] = {
-    "aurora_core.engine": ("0.2", ("aurora_core.algorithm.engine", "aurora_core.algorithm.replications",
-                                   "aurora_core.algorithm.standardisation")),
+    "aurora_core.engine": (
+        "0.2",
+        ("aurora_core.algorithm.engine", "aurora_core.algorithm.replications", "aurora_core.algorithm.standardisation"),
+    ),
     "aurora_core.metrics": ("0.2", ("aurora_core.algorithm.metrics",)),
     "aurora_core.schedule": ("0.2", ("aurora_core.algorithm.schedule",)),
-    **{f"aurora_core.{name}": ("0.2", (f"aurora_core.host.{name}",))
-       for name in ("hookspecs", "registry", "kinds", "options")},
+    **{
+        f"aurora_core.{name}": ("0.2", (f"aurora_core.host.{name}",))
+        for name in ("hookspecs", "registry", "kinds", "options")
+    },
     **{f"aurora_core.{name}": ("0.2", (f"aurora_core.assembly.{name}",)) for name in ("config", "contracts")},
-    **{f"aurora_core.{name}": ("0.2", (f"aurora_core.runs.{name}",))
-       for name in ("runner", "rundir", "checkpoint", "watchdog", "compilation_cache")},
+    **{
+        f"aurora_core.{name}": ("0.2", (f"aurora_core.runs.{name}",))
+        for name in ("runner", "rundir", "checkpoint", "watchdog", "compilation_cache")
+    },
     **{f"aurora_core.{name}": ("0.2", (f"aurora_studies.{name}",)) for name in ("sweep", "report", "figures", "show")},
     "aurora_core.studies": ("0.3", ("aurora_studies",)),
     **{f"aurora_core.studies.{name}": ("0.3", (f"aurora_studies.{name}",)) for name in STUDIES},
@@ -60,8 +66,12 @@ class MovedModules(importlib.abc.MetaPathFinder, importlib.abc.Loader):
 
     def exec_module(self, module: types.ModuleType) -> None:
         since, targets = MOVED[module.__name__]
-        warnings.warn(f"{_importer()} imports {module.__name__}, moved in aurora {since} and removed from there in "
-                      f"{REMOVED_IN}; import {' or '.join(targets)}", AuroraDeprecationWarning, stacklevel=2)
+        warnings.warn(
+            f"{_importer()} imports {module.__name__}, moved in aurora {since} and removed from there in "
+            f"{REMOVED_IN}; import {' or '.join(targets)}",
+            AuroraDeprecationWarning,
+            stacklevel=2,
+        )
         for target in targets:
             new = importlib.import_module(target)
             module.__dict__.update({name: value for name, value in vars(new).items() if not name.startswith("__")})

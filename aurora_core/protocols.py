@@ -152,9 +152,7 @@ class Encoder(Protocol):
 
     def init(self, key: PRNGKey, observation_shape: tuple[int, int]) -> PyTree: ...
 
-    def train(
-        self, state: PyTree, observations: Array, valid: Array, key: PRNGKey
-    ) -> tuple[PyTree, float]: ...
+    def train(self, state: PyTree, observations: Array, valid: Array, key: PRNGKey) -> tuple[PyTree, float]: ...
 
     def encode(self, state: PyTree, observations: Array) -> Array: ...
 
@@ -191,9 +189,7 @@ class ObservationKeeping(Protocol):
 class Container(Protocol):
     """Holds the population and decides which offspring enter it."""
 
-    def init(
-        self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
-    ) -> PyTree: ...
+    def init(self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int) -> PyTree: ...
 
     def add(
         self,

@@ -122,9 +122,11 @@ class EpisodeShapes:
 
     def __post_init__(self) -> None:
         batch, frames = self.path.shape[:2]
-        for name, array, tail in (("capsules", self.capsules, (len(self.capsule_radius), 2, 3)),
-                                  ("spheres", self.spheres, (len(self.sphere_radius), 3)),
-                                  ("boxes", self.boxes, (self.boxes.shape[2], 4, 3))):
+        for name, array, tail in (
+            ("capsules", self.capsules, (len(self.capsule_radius), 2, 3)),
+            ("spheres", self.spheres, (len(self.sphere_radius), 3)),
+            ("boxes", self.boxes, (self.boxes.shape[2], 4, 3)),
+        ):
             if array.shape != (batch, frames, *tail):
                 raise ValueError(f"EpisodeShapes.{name} has shape {array.shape}; expected {(batch, frames, *tail)}")
 
@@ -135,18 +137,39 @@ class EpisodeShapes:
     def take(self, index) -> EpisodeShapes:
         """The episodes at ``index`` (an integer array or slice), and every frame of them."""
         rollout = None if self.rollout is None else jax.tree.map(lambda leaf: leaf[index], self.rollout)
-        return EpisodeShapes(self.frame_dt, self.capsules[index], self.capsule_radius, self.spheres[index],
-                             self.sphere_radius, self.boxes[index], self.path[index], rollout)
+        return EpisodeShapes(
+            self.frame_dt,
+            self.capsules[index],
+            self.capsule_radius,
+            self.spheres[index],
+            self.sphere_radius,
+            self.boxes[index],
+            self.path[index],
+            rollout,
+        )
 
     def every(self, step: int) -> EpisodeShapes:
         """Every ``step``-th frame, from the first."""
         kept = np.arange(0, self.frames, step)
-        return EpisodeShapes(self.frame_dt * step, self.capsules[:, kept], self.capsule_radius,
-                             self.spheres[:, kept], self.sphere_radius, self.boxes[:, kept], self.path[:, kept],
-                             self.rollout)
+        return EpisodeShapes(
+            self.frame_dt * step,
+            self.capsules[:, kept],
+            self.capsule_radius,
+            self.spheres[:, kept],
+            self.sphere_radius,
+            self.boxes[:, kept],
+            self.path[:, kept],
+            self.rollout,
+        )
 
     def frame_values(self) -> np.ndarray:
         """[B, T, F] every frame's shapes flattened: capsules, then spheres, then boxes."""
         batch, frames = self.path.shape[:2]
-        return np.concatenate([self.capsules.reshape(batch, frames, -1), self.spheres.reshape(batch, frames, -1),
-                               self.boxes.reshape(batch, frames, -1)], axis=-1)
+        return np.concatenate(
+            [
+                self.capsules.reshape(batch, frames, -1),
+                self.spheres.reshape(batch, frames, -1),
+                self.boxes.reshape(batch, frames, -1),
+            ],
+            axis=-1,
+        )

@@ -78,33 +78,42 @@ def check_simulator(simulator: Any, controller: Any, genotypes: jax.Array) -> Ro
     owner = f"simulator {_name(simulator)}"
     contracts.check_members(simulator, "simulator", owner)
     _require(
-        (controller.input_size, controller.output_size)
-        == (simulator.controller_input_size, simulator.action_size),
-        owner, f"takes {simulator.controller_input_size} inputs and {simulator.action_size} actions, "
-               f"the controller gives {controller.input_size} and {controller.output_size}",
+        (controller.input_size, controller.output_size) == (simulator.controller_input_size, simulator.action_size),
+        owner,
+        f"takes {simulator.controller_input_size} inputs and {simulator.action_size} actions, "
+        f"the controller gives {controller.input_size} and {controller.output_size}",
     )
     scale = np.asarray(contracts.check_action_scale(simulator, owner))
     batch = genotypes.shape[0]
     inputs = jax.random.normal(jax.random.PRNGKey(1), (batch, controller.input_size))
     actions = jax.jit(jax.vmap(controller.act, in_axes=(0, 0, None)))(
-        controller.decode(genotypes), inputs, jnp.float32(0.0))
-    _require(np.all(np.abs(np.asarray(actions)) <= scale * (1 + 1e-6)), owner,
-             f"the controller's actions exceed action_scale {simulator.action_scale}; size the "
-             "controller from the simulator (its output_scale is the simulator's action_scale)")
+        controller.decode(genotypes), inputs, jnp.float32(0.0)
+    )
+    _require(
+        np.all(np.abs(np.asarray(actions)) <= scale * (1 + 1e-6)),
+        owner,
+        f"the controller's actions exceed action_scale {simulator.action_scale}; size the "
+        "controller from the simulator (its output_scale is the simulator's action_scale)",
+    )
     roll_out = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))
     rollout = jax.block_until_ready(roll_out(genotypes))
     _require(isinstance(rollout, Rollout), owner, f"returns {type(rollout).__name__}, not a Rollout")
-    contracts.expect_shape(rollout.observation, (batch, *simulator.observation_shape), owner,
-                           "observations", ": [B, *observation_shape]")
+    contracts.expect_shape(
+        rollout.observation, (batch, *simulator.observation_shape), owner, "observations", ": [B, *observation_shape]"
+    )
     contracts.expect_shape(rollout.valid, (batch,), owner, "a valid flag")
     _require(rollout.valid.dtype == jnp.bool_, owner, f"valid is {rollout.valid.dtype}, not bool")
     contracts.check_extras(rollout, simulator.extras, batch, owner)
-    _require(_finite_where(rollout.observation, rollout.valid), owner,
-             "observation is not finite on a rollout flagged valid")
+    _require(
+        _finite_where(rollout.observation, rollout.valid), owner, "observation is not finite on a rollout flagged valid"
+    )
     for name, values in rollout.extras.items():
         if jnp.issubdtype(values.dtype, jnp.floating):
-            _require(_finite_where(values, rollout.valid), owner,
-                     f"the extra {name!r} is not finite on a rollout flagged valid")
+            _require(
+                _finite_where(values, rollout.valid),
+                owner,
+                f"the extra {name!r} is not finite on a rollout flagged valid",
+            )
     _require(_same(rollout, roll_out(genotypes)), owner, "the same genotypes gave another record")
     return rollout
 
@@ -124,13 +133,19 @@ def check_task(task: Any, rollout: Rollout, registered_name: str | None = None) 
     eager = task.evaluate(rollout)
     _require(
         all(np.allclose(a, b, atol=1e-5, equal_nan=True) for a, b in zip(eager, (fitness, descriptor), strict=True)),
-        owner, "evaluate gives other values under jit than eagerly",
+        owner,
+        "evaluate gives other values under jit than eagerly",
     )
     if isinstance(task, Summarised):
         summaries = task.summaries(np.asarray(descriptor), np.asarray(fitness))
-        _require(all(isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool)
-                     and np.isfinite(v) for k, v in summaries.items()),
-                 owner, f"summaries must map names to finite numbers, got {summaries!r}")
+        _require(
+            all(
+                isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+                for k, v in summaries.items()
+            ),
+            owner,
+            f"summaries must map names to finite numbers, got {summaries!r}",
+        )
     return fitness, descriptor
 
 
@@ -156,8 +171,9 @@ def check_encoder(encoder: Any, observations: jax.Array, valid: jax.Array | None
     _require(_same(codes, encode(trained, observations)), owner, "encode is not deterministic")
 
 
-def example_evaluation(batch: int = 32, samples: int = 5, streams: int = 3, seed: int = 0,
-                       descriptor_size: int = 2) -> Evaluation:
+def example_evaluation(
+    batch: int = 32, samples: int = 5, streams: int = 3, seed: int = 0, descriptor_size: int = 2
+) -> Evaluation:
     """A random Evaluation of one task ``"example"`` whose descriptors (and features)
     are uniform in [0, 1]^descriptor_size, a quarter of it invalid."""
     keys = jax.random.split(jax.random.PRNGKey(seed), 3)
@@ -178,14 +194,20 @@ def check_descriptor(descriptor: Any, evaluation: Evaluation, encoder_state: Any
     _require(isinstance(descriptor.standardised, bool), owner, "standardised must be a bool")
     features = jax.jit(descriptor.describe)(evaluation, encoder_state)
     batch = evaluation.valid.shape[0]
-    contracts.expect_shape(features, (batch, descriptor.dimension), owner, "features",
-                           f": [B, dimension] with dimension = {descriptor.dimension}")
+    contracts.expect_shape(
+        features,
+        (batch, descriptor.dimension),
+        owner,
+        "features",
+        f": [B, dimension] with dimension = {descriptor.dimension}",
+    )
     _require(_finite_where(features, evaluation.valid), owner, "features are not finite on valid rows")
     return features
 
 
-def check_container(container: Any, genotype_size: int = 6, batch: int = 32, seed: int = 0,
-                    descriptor_size: int = 2) -> Any:
+def check_container(
+    container: Any, genotype_size: int = 6, batch: int = 32, seed: int = 0, descriptor_size: int = 2
+) -> Any:
     """init and add (only valid candidates enter; AddInfo and the population agree),
     rebuild (no new members), then the optional protocols: size control (calibrate,
     control_size, threshold) and growth (members kept), on descriptors uniform in
@@ -213,16 +235,25 @@ def check_container(container: Any, genotype_size: int = 6, batch: int = 32, see
         contracts.check_add_info(info, batch, owner)
         population = population_of(state)
         size = int(population.size)
-        _require(1 <= size <= int(evaluation.valid.sum()), owner,
-                 f"holds {size} members after adding {int(evaluation.valid.sum())} valid candidates")
+        _require(
+            1 <= size <= int(evaluation.valid.sum()),
+            owner,
+            f"holds {size} members after adding {int(evaluation.valid.sum())} valid candidates",
+        )
         _require(int(info.added) == size, owner, f"reports {int(info.added)} added but holds {size}")
         status = np.asarray(info.status)
-        _require((status[~np.asarray(evaluation.valid)] == REJECTED).all(), owner,
-                 "reports an invalid candidate as added or replacing")
+        _require(
+            (status[~np.asarray(evaluation.valid)] == REJECTED).all(),
+            owner,
+            "reports an invalid candidate as added or replacing",
+        )
         members = np.asarray(population.genotypes)[np.asarray(population.occupied)]
         valid_genotypes = np.asarray(genotypes)[np.asarray(evaluation.valid)]
-        _require(all((valid_genotypes == row).all(1).any() for row in members), owner,
-                 "holds a genotype that was not a valid candidate")
+        _require(
+            all((valid_genotypes == row).all(1).any() for row in members),
+            owner,
+            "holds a genotype that was not a valid candidate",
+        )
         invalid = evaluation.replace(valid=jnp.zeros_like(evaluation.valid))
         _, refused = add(state, genotypes, descriptors + 100.0, fitness, invalid)
         _require(int(refused.added) + int(refused.replaced) == 0, owner, "took in candidates flagged invalid")
@@ -230,15 +261,25 @@ def check_container(container: Any, genotype_size: int = 6, batch: int = 32, see
         _require(1 <= int(rebuilt.size) <= size, owner, f"rebuild turned {size} members into {int(rebuilt.size)}")
         if controlled is not None:
             after = jax.jit(controlled.control_size)(state)
-            _require(jax.tree.structure(after) == jax.tree.structure(state), owner,
-                     "control_size changed the state's structure")
+            _require(
+                jax.tree.structure(after) == jax.tree.structure(state),
+                owner,
+                "control_size changed the state's structure",
+            )
         if isinstance(container, Growable):
             capacity = population.occupied.shape[0]
             grown = population_of(container.grow(state, 2 * capacity))
-            _require(grown.occupied.shape[0] == 2 * capacity, owner,
-                     f"grow to {2 * capacity} slots gave {grown.occupied.shape[0]}")
-            _require(int(grown.size) == size and np.array_equal(
-                np.asarray(grown.genotypes)[np.asarray(grown.occupied)], members), owner, "grow lost members")
+            _require(
+                grown.occupied.shape[0] == 2 * capacity,
+                owner,
+                f"grow to {2 * capacity} slots gave {grown.occupied.shape[0]}",
+            )
+            _require(
+                int(grown.size) == size
+                and np.array_equal(np.asarray(grown.genotypes)[np.asarray(grown.occupied)], members),
+                owner,
+                "grow lost members",
+            )
     return state
 
 
@@ -251,8 +292,11 @@ def check_selector(selector: Any, population: Population, count: int = 16, seed:
     parents = select(key, population, count)
     contracts.expect_shape(parents, (count, population.genotypes.shape[1]), owner, "parents")
     members = np.asarray(population.genotypes)[np.asarray(population.occupied)]
-    _require(all((members == row).all(1).any() for row in np.asarray(parents)), owner,
-             "drew a parent that is not a member of the container")
+    _require(
+        all((members == row).all(1).any() for row in np.asarray(parents)),
+        owner,
+        "drew a parent that is not a member of the container",
+    )
     _require(_same(parents, select(key, population, count)), owner, "the same key drew other parents")
     return parents
 

@@ -154,8 +154,9 @@ def _cells(runs: Sequence[RunResult]) -> dict[int | str, list[tuple[str, str, st
         for key in _summaries(runs, task):
             pairs = [(f"{AURORA}-{t}", f"{HAND_CODED}-{t}") for t in tasks if t != task]
             pairs += [(f"{AURORA}-{task}", f"{MEAN_STREAMS}-{task}"), (f"{AURORA}-{task}", f"{HAND_CODED}-{task}")]
-            cells[LIKE_FOR_LIKE] += [(key, first, second, lambda a, b: a > b) for first, second in pairs
-                                     if {first, second} <= present]
+            cells[LIKE_FOR_LIKE] += [
+                (key, first, second, lambda a, b: a > b) for first, second in pairs if {first, second} <= present
+            ]
     return cells
 
 
@@ -186,9 +187,10 @@ def verdicts(runs: Sequence[RunResult]) -> list[tuple[int, dict[int | str, Verdi
     budgets = sorted(set.intersection(*(set(c.evaluations.tolist()) for c in involved)))
     table = []
     for budget in budgets:
-        row = {claim: Verdict(claim, sum(rule(one.at(budget), other.at(budget)) for one, other, rule in pairs),
-                              len(pairs))
-               for claim, pairs in readable.items()}
+        row = {
+            claim: Verdict(claim, sum(rule(one.at(budget), other.at(budget)) for one, other, rule in pairs), len(pairs))
+            for claim, pairs in readable.items()
+        }
         table.append((budget, row))
     return table
 
@@ -214,13 +216,19 @@ def crossings(first: Curve, second: Curve) -> list[tuple[float, float]]:
 def verdict_markdown(runs: Sequence[RunResult]) -> str:
     """summary.md's section: each claim's verdict at every budget the study reached."""
     table = verdicts(runs)
-    lines = ["## The claims against the budget", "",
-             "Medians over seeds at every evaluation count that all the compared runs "
-             "recorded; a verdict counts the cells where the claim holds (docs/reproduction.md).", ""]
+    lines = [
+        "## The claims against the budget",
+        "",
+        "Medians over seeds at every evaluation count that all the compared runs "
+        "recorded; a verdict counts the cells where the claim holds (docs/reproduction.md).",
+        "",
+    ]
     if not table:
         return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
-    lines += ["| evaluations | " + " | ".join(f"{claim}: {text}" for claim, text in CLAIMS.items()) + " |",
-              "|---|" + "---|" * len(CLAIMS)]
+    lines += [
+        "| evaluations | " + " | ".join(f"{claim}: {text}" for claim, text in CLAIMS.items()) + " |",
+        "|---|" + "---|" * len(CLAIMS),
+    ]
     for budget, row in table:
         lines.append(f"| {budget:,} | " + " | ".join(row[claim].text for claim in CLAIMS) + " |")
     lines.append("")
@@ -277,8 +285,10 @@ def final_tests(runs: Sequence[RunResult]) -> tuple[int | None, list[CellTest]]:
                 holds = bool(rule(statistics.median_iqr(a)[1], statistics.median_iqr(b)[1]))
                 found.append((quantity, first, second, a, b, holds, statistics.mann_whitney(a, b)))
         adjusted = statistics.holm([cell[-1] for cell in found])
-        tests += [CellTest(claim, quantity, first, second, a, b, holds, p, corrected, statistics.a12(a, b))
-                  for (quantity, first, second, a, b, holds, p), corrected in zip(found, adjusted, strict=True)]
+        tests += [
+            CellTest(claim, quantity, first, second, a, b, holds, p, corrected, statistics.a12(a, b))
+            for (quantity, first, second, a, b, holds, p), corrected in zip(found, adjusted, strict=True)
+        ]
     return budget, tests
 
 
@@ -293,31 +303,64 @@ def tests_markdown(runs: Sequence[RunResult], heading: str = "Each claim's cells
     lines = [f"## {heading}", ""]
     if budget is None:
         return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
-    lines += [f"At {budget:,} evaluations. Median [first quartile, third] over seeds; p is the two-sided "
-              "Mann-Whitney U test's, Holm-corrected across each claim's cells; A12 is the first "
-              f"container's against the second; a cell is significant at corrected p < {statistics.ALPHA} "
-              "(docs/experiments.md).", "",
-              "| claim | quantity | first | median [IQR] | second | median [IQR] | holds on medians | p | "
-              "Holm p | A12 | reading |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        f"At {budget:,} evaluations. Median [first quartile, third] over seeds; p is the two-sided "
+        "Mann-Whitney U test's, Holm-corrected across each claim's cells; A12 is the first "
+        f"container's against the second; a cell is significant at corrected p < {statistics.ALPHA} "
+        "(docs/experiments.md).",
+        "",
+        "| claim | quantity | first | median [IQR] | second | median [IQR] | holds on medians | p | "
+        "Holm p | A12 | reading |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for test in tests:
-        lines.append(f"| {test.claim} | {test.quantity} | {test.first} | {_median_text(test.first_values)} | "
-                     f"{test.second} | {_median_text(test.second_values)} | {'yes' if test.holds else 'no'} | "
-                     f"{test.p:.3g} | {test.p_holm:.3g} | {test.a12:.2f} | {test.reading} |")
+        lines.append(
+            f"| {test.claim} | {test.quantity} | {test.first} | {_median_text(test.first_values)} | "
+            f"{test.second} | {_median_text(test.second_values)} | {'yes' if test.holds else 'no'} | "
+            f"{test.p:.3g} | {test.p_holm:.3g} | {test.a12:.2f} | {test.reading} |"
+        )
     return "\n".join([*lines, ""])
 
 
-TESTS_COLUMNS = ("claim", "quantity", "first", "second", "seeds_first", "seeds_second", "first_values",
-                 "second_values", "first_median", "second_median", "holds", "p", "p_holm", "a12", "reading")
+TESTS_COLUMNS = (
+    "claim",
+    "quantity",
+    "first",
+    "second",
+    "seeds_first",
+    "seeds_second",
+    "first_values",
+    "second_values",
+    "first_median",
+    "second_median",
+    "holds",
+    "p",
+    "p_holm",
+    "a12",
+    "reading",
+)
 
 
 def tests_rows(runs: Sequence[RunResult]) -> list[dict[str, object]]:
     """claims.csv: one row per tested cell, with every seed's value."""
     budget, tests = final_tests(runs)
-    return [{"claim": t.claim, "quantity": t.quantity, "first": t.first, "second": t.second,
-             "seeds_first": len(t.first_values), "seeds_second": len(t.second_values),
-             "first_values": ";".join(repr(v) for v in t.first_values),
-             "second_values": ";".join(repr(v) for v in t.second_values),
-             "first_median": statistics.median_iqr(t.first_values)[1],
-             "second_median": statistics.median_iqr(t.second_values)[1],
-             "holds": t.holds, "p": repr(t.p), "p_holm": repr(t.p_holm), "a12": repr(t.a12), "reading": t.reading}
-            for t in tests]
+    return [
+        {
+            "claim": t.claim,
+            "quantity": t.quantity,
+            "first": t.first,
+            "second": t.second,
+            "seeds_first": len(t.first_values),
+            "seeds_second": len(t.second_values),
+            "first_values": ";".join(repr(v) for v in t.first_values),
+            "second_values": ";".join(repr(v) for v in t.second_values),
+            "first_median": statistics.median_iqr(t.first_values)[1],
+            "second_median": statistics.median_iqr(t.second_values)[1],
+            "holds": t.holds,
+            "p": repr(t.p),
+            "p_holm": repr(t.p_holm),
+            "a12": repr(t.a12),
+            "reading": t.reading,
+        }
+        for t in tests
+    ]

@@ -70,8 +70,9 @@ def kept_policies(run: report.RunResult, grids: dict[str, Grid], limit: int) -> 
         best.update(int(i) for i in firsts if cells[i] >= 0)
     union = np.array(sorted(best, key=lambda i: (-fitness[i], i)), int)
     chosen = np.sort(union[:limit])
-    rule = (f"{len(chosen):,} of {size:,} policies: the best of each filled cell of every task's grid"
-            + (f", the fittest {limit:,} of those {len(union):,}" if len(union) > limit else ""))
+    rule = f"{len(chosen):,} of {size:,} policies: the best of each filled cell of every task's grid" + (
+        f", the fittest {limit:,} of those {len(union):,}" if len(union) > limit else ""
+    )
     return Kept(chosen, rule)
 
 
@@ -84,8 +85,9 @@ def grid_positions(run: report.RunResult, task: str, grid: Grid) -> np.ndarray:
     finite = np.isfinite(fitness) & np.isfinite(bd).reshape(len(bd), -1).all(axis=1)
     if not len(bd):
         return np.zeros(0, int)
-    column, row, width, _ = metrics.nested_grid_position(np.where(finite[:, None], bd, 0.0), grid.low, grid.high,
-                                                         grid.shape)
+    column, row, width, _ = metrics.nested_grid_position(
+        np.where(finite[:, None], bd, 0.0), grid.low, grid.high, grid.shape
+    )
     return np.where(finite, row * width + column, -1)
 
 
@@ -105,10 +107,14 @@ def member_spread(run: report.RunResult, tasks: list[str]) -> dict[str, Any]:
         with np.load(path) as members:
             arrays = {key: members[key] for key in members.files}
         count = summary["members"]
-        spread[label] = {"samples": summary["samples"], "members": count,
-                         **{name: {task: _padded(arrays[f"{name}/{task}"], size) for task in tasks
-                                   if f"stay/{task}" in arrays}
-                            for name in ("stay", "fitness_q1", "fitness_median", "fitness_q3")}}
+        spread[label] = {
+            "samples": summary["samples"],
+            "members": count,
+            **{
+                name: {task: _padded(arrays[f"{name}/{task}"], size) for task in tasks if f"stay/{task}" in arrays}
+                for name in ("stay", "fitness_q1", "fitness_median", "fitness_q3")
+            },
+        }
     return spread
 
 
@@ -133,8 +139,10 @@ def _rounded(values: np.ndarray, digits: int = 4) -> list:
 def _single(values: np.ndarray) -> list:
     """float32 numbers for JSON, each the shortest decimal that reads back as the same
     float32 (the archive's precision), so the page compares what the archive holds."""
-    return [None if not np.isfinite(v) else float(np.format_float_positional(v, unique=True, trim="-"))
-            for v in np.asarray(values, np.float32).ravel()]
+    return [
+        None if not np.isfinite(v) else float(np.format_float_positional(v, unique=True, trim="-"))
+        for v in np.asarray(values, np.float32).ravel()
+    ]
 
 
 class Episodes:
@@ -160,10 +168,15 @@ class Episodes:
                 step = max(1, int(FRAME_INTERVAL / episodes.shapes.frame_dt + 1e-6))
                 kept = episodes.shapes.every(step)
                 values = np.concatenate([kept.path, kept.frame_values()], axis=-1)
-                layout.update(frame_dt=kept.frame_dt, frames=kept.frames, capsules=len(kept.capsule_radius),
-                              spheres=len(kept.sphere_radius), boxes=int(kept.boxes.shape[2]),
-                              capsule_radius=_rounded(kept.capsule_radius),
-                              sphere_radius=_rounded(kept.sphere_radius))
+                layout.update(
+                    frame_dt=kept.frame_dt,
+                    frames=kept.frames,
+                    capsules=len(kept.capsule_radius),
+                    spheres=len(kept.sphere_radius),
+                    boxes=int(kept.boxes.shape[2]),
+                    capsule_radius=_rounded(kept.capsule_radius),
+                    sphere_radius=_rounded(kept.sphere_radius),
+                )
             else:
                 step = max(1, -(-episodes.paths.shape[1] // PATH_POINTS))
                 values = episodes.paths[:, ::step]
@@ -197,8 +210,7 @@ def _run_simulator(config: rundir.StoredConfig, registry: Registry) -> Any:
         return None
 
 
-def replay_agreement(containers: list[dict[str, Any]],
-                     tolerance: float = REPLAY_TOLERANCE) -> tuple[int, int, int]:
+def replay_agreement(containers: list[dict[str, Any]], tolerance: float = REPLAY_TOLERANCE) -> tuple[int, int, int]:
     """How many kept episodes replayed their run task's fitness bit for bit (as float32),
     how many to within ``tolerance``, and how many were scored."""
     identical = agreeing = scored = 0
@@ -215,17 +227,69 @@ def replay_agreement(containers: list[dict[str, Any]],
     return identical, agreeing, scored
 
 
-def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Registry, sim: str | None,
-              limit: int, source: Path) -> dict[str, Any]:
+@dataclass(frozen=True)
+class Replays:
+    """A container's kept episodes as the page holds them: their encoded frames, each
+    task's fitness of each replay, and the paths the run recorded (None without) with
+    where each replay ended."""
+
+    payloads: list[str]
+    fitness: dict[str, list]
+    recorded: np.ndarray | None
+    ends: np.ndarray
+
+
+def container_entry(
+    run: report.RunResult, grids: dict[str, Grid], kept: Kept, sim_name: str, sim: str | None, replays: Replays
+) -> dict[str, Any]:
+    """One container's part of the page data: what it is, each member's cell, fitness
+    and descriptor in every grid, its kept episodes, the paths the run recorded, and
+    each member's spread under noisy re-evaluations."""
+    episode = np.full(len(run.archive["genotype"]), -1)
+    episode[kept.indices] = np.arange(len(kept.indices))
+    recorded = replays.recorded
+    return {
+        "label": figures.label(run.container),
+        "container": run.container,
+        "seed": run.seed,
+        "task": run.task,
+        "run_dir": str(run.run_dir),
+        "size": int(len(episode)),
+        "kept": kept.rule,
+        "sim": sim_name,
+        "command": f"aurora show {run.run_dir} --index INDEX --out episode.html" + (f" --sim {sim}" if sim else ""),
+        "cells": {task: grid_positions(run, task, grid).tolist() for task, grid in grids.items()},
+        "fitness": {task: _single(run.archive[f"task_fitness/{task}"]) for task in grids},
+        "descriptor": [_rounded(row) for row in np.asarray(run.archive["descriptor"], float)],
+        "episode": episode.tolist(),
+        "episodes": replays.payloads,
+        "replayed": replays.fitness,
+        "recorded": [] if recorded is None else [_encoded(path) for path in recorded],
+        "recorded_points": 0 if recorded is None else int(recorded.shape[1]),
+        "apart": [] if recorded is None else _rounded(np.linalg.norm(replays.ends - recorded[:, -1], axis=1)),
+        "spread": member_spread(run, list(grids)),
+    }
+
+
+def page_data(
+    runs: list[report.RunResult], grids: dict[str, Grid], registry: Registry, sim: str | None, limit: int, source: Path
+) -> dict[str, Any]:
     """Everything the page shows, as JSON-ready data."""
     tasks = {}
     for task, grid in grids.items():
-        _, _, width, height = metrics.nested_grid_position(np.zeros((1, len(grid.shape))), grid.low, grid.high,
-                                                           grid.shape)
+        _, _, width, height = metrics.nested_grid_position(
+            np.zeros((1, len(grid.shape))), grid.low, grid.high, grid.shape
+        )
         x_label, y_label = figures.axis_labels(grid)
-        tasks[task] = {"width": width, "height": height, "x_label": x_label.replace("\n", " "),
-                       "y_label": y_label.replace("\n", " "), "low": list(grid.low), "high": list(grid.high),
-                       "nested": len(grid.shape) > 2}
+        tasks[task] = {
+            "width": width,
+            "height": height,
+            "x_label": x_label.replace("\n", " "),
+            "y_label": y_label.replace("\n", " "),
+            "low": list(grid.low),
+            "high": list(grid.high),
+            "nested": len(grid.shape) > 2,
+        }
     built_tasks = report.built_tasks(runs, registry)
     # One renderer per simulator and controller (equal components, equal settings): runs
     # of one sweep share it, runs with other options (amplitudes, say) get their own.
@@ -241,36 +305,38 @@ def page_data(runs: list[report.RunResult], grids: dict[str, Grid], registry: Re
         renderer = renderers[key]
         kept = kept_policies(run, grids, limit)
         genotypes = np.asarray(run.archive["genotype"], np.float32)[kept.indices]
-        payloads, replayed, run_layout, ends = (renderer.render(genotypes) if len(genotypes)
-                                                else ([], {task: [] for task in grids}, None, np.zeros((0, 2))))
-        recorded = recorded_paths(run, components.simulator if sim is None else _run_simulator(config, registry),
-                                  kept.indices)
+        payloads, replayed, run_layout, ends = (
+            renderer.render(genotypes) if len(genotypes) else ([], {task: [] for task in grids}, None, np.zeros((0, 2)))
+        )
+        recorded = recorded_paths(
+            run, components.simulator if sim is None else _run_simulator(config, registry), kept.indices
+        )
         if run_layout is not None:
             if layout is not None and run_layout["kind"] != layout["kind"]:
-                raise ConfigError("the runs' simulators draw episodes in different ways (shapes and paths); "
-                                  "give --sim to render them all with one simulator")
+                raise ConfigError(
+                    "the runs' simulators draw episodes in different ways (shapes and paths); "
+                    "give --sim to render them all with one simulator"
+                )
             layout = run_layout
-        episode = np.full(len(run.archive["genotype"]), -1)
-        episode[kept.indices] = np.arange(len(kept.indices))
-        command = f"aurora show {run.run_dir} --index INDEX --out episode.html" + (f" --sim {sim}" if sim else "")
-        containers.append({
-            "label": figures.label(run.container), "container": run.container, "seed": run.seed, "task": run.task,
-            "run_dir": str(run.run_dir), "size": int(len(episode)), "kept": kept.rule, "sim": components.sim_name,
-            "command": command,
-            "cells": {task: grid_positions(run, task, grid).tolist() for task, grid in grids.items()},
-            "fitness": {task: _single(run.archive[f"task_fitness/{task}"]) for task in grids},
-            "descriptor": [_rounded(row) for row in np.asarray(run.archive["descriptor"], float)],
-            "episode": episode.tolist(), "episodes": payloads, "replayed": replayed,
-            "recorded": [] if recorded is None else [_encoded(path) for path in recorded],
-            "recorded_points": 0 if recorded is None else int(recorded.shape[1]),
-            "apart": [] if recorded is None else _rounded(np.linalg.norm(ends - recorded[:, -1], axis=1)),
-            "spread": member_spread(run, list(grids)),
-        })
+        containers.append(
+            container_entry(run, grids, kept, components.sim_name, sim, Replays(payloads, replayed, recorded, ends))
+        )
     identical, agreeing, scored = replay_agreement(containers)
-    return {"source": str(source), "tasks": tasks, "containers": containers, "layout": layout or {"kind": "none"},
-            "limit": limit, "sim": sim, "replay": {"identical": identical, "agreeing": agreeing, "scored": scored,
-                                                   "tolerance": REPLAY_TOLERANCE,
-                                                   "own_simulator": sim is None}}
+    return {
+        "source": str(source),
+        "tasks": tasks,
+        "containers": containers,
+        "layout": layout or {"kind": "none"},
+        "limit": limit,
+        "sim": sim,
+        "replay": {
+            "identical": identical,
+            "agreeing": agreeing,
+            "scored": scored,
+            "tolerance": REPLAY_TOLERANCE,
+            "own_simulator": sim is None,
+        },
+    }
 
 
 def _bundled(name: str) -> str:
@@ -282,15 +348,18 @@ def explorer_page(data: dict[str, Any], title: str) -> str:
     import html
 
     payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
-    return (_bundled("page.html")
-            .replace("{{CSP}}", CONTENT_SECURITY_POLICY)
-            .replace("{{TITLE}}", html.escape(title))
-            .replace("{{SCRIPT}}", _bundled("explorer.js"))
-            .replace("{{DATA}}", payload))
+    return (
+        _bundled("page.html")
+        .replace("{{CSP}}", CONTENT_SECURITY_POLICY)
+        .replace("{{TITLE}}", html.escape(title))
+        .replace("{{SCRIPT}}", _bundled("explorer.js"))
+        .replace("{{DATA}}", payload)
+    )
 
 
-def write_explorer(source: Path, out: Path, registry: Registry, sim: str | None = None,
-                   limit: int = DEFAULT_LIMIT) -> dict[str, Any]:
+def write_explorer(
+    source: Path, out: Path, registry: Registry, sim: str | None = None, limit: int = DEFAULT_LIMIT
+) -> dict[str, Any]:
     """Build the page of the finished runs at ``source`` and write it to ``out``; what
     it holds (the page data) is returned."""
     if limit < 1:

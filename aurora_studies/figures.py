@@ -56,8 +56,9 @@ def figure_columns(runs: list[RunResult], tasks: list[str]) -> list[str]:
     """The paper's columns: one per variant and container (in a task's row, its run of
     the task), then one per hand-coded container HC-x (and container)."""
     variants = list(dict.fromkeys(run.variant_label for run in runs if run.variant != HAND_CODED))
-    hand_coded = [c for t in tasks for c in dict.fromkeys(
-        r.container for r in runs if r.variant == HAND_CODED and r.task == t)]
+    hand_coded = [
+        c for t in tasks for c in dict.fromkeys(r.container for r in runs if r.variant == HAND_CODED and r.task == t)
+    ]
     return variants + hand_coded
 
 
@@ -79,13 +80,17 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
     plt = _pyplot()
     tasks = list(grids)
     columns = figure_columns(runs, tasks)
-    figure, axes = plt.subplots(len(tasks), len(columns), figsize=(2.6 * len(columns), 2.6 * len(tasks)),
-                                squeeze=False, constrained_layout=True)
+    figure, axes = plt.subplots(
+        len(tasks), len(columns), figsize=(2.6 * len(columns), 2.6 * len(tasks)), squeeze=False, constrained_layout=True
+    )
     for row, task in enumerate(tasks):
         grid = grids[task]
         shown = {column: shown_run(runs, column, task) for column in columns}
-        own = [r.archive[f"task_fitness/{task}"] for r in shown.values()
-               if r is not None and not _greyed(r, task) and len(r.archive[f"task_fitness/{task}"])]
+        own = [
+            r.archive[f"task_fitness/{task}"]
+            for r in shown.values()
+            if r is not None and not _greyed(r, task) and len(r.archive[f"task_fitness/{task}"])
+        ]
         values = np.concatenate(own) if own else np.zeros(1)
         colour_range = dict(vmin=float(values.min()), vmax=float(values.max()), cmap="viridis")
         image = None
@@ -120,11 +125,13 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
                 best = metrics.best_fitness_grid(bd, fitness, grid.low, grid.high, grid.shape)
                 filled = np.isfinite(best)
                 if greyed:
-                    ax.imshow(np.where(filled, 0.6, 1.0), cmap="gray", vmin=0, vmax=1, origin="lower",
-                              interpolation="nearest")
+                    ax.imshow(
+                        np.where(filled, 0.6, 1.0), cmap="gray", vmin=0, vmax=1, origin="lower", interpolation="nearest"
+                    )
                 else:
-                    image = ax.imshow(np.ma.masked_where(~filled, best), origin="lower", interpolation="nearest",
-                                      **colour_range)
+                    image = ax.imshow(
+                        np.ma.masked_where(~filled, best), origin="lower", interpolation="nearest", **colour_range
+                    )
                 _nested_grid_lines(ax, grid.shape)
             ax.set_aspect("equal" if len(grid.shape) != 2 else "auto")
         if image is not None:
@@ -143,7 +150,7 @@ def axis_labels(grid: Grid) -> tuple[str, str]:
 
     def nested(axes: tuple[str, ...]) -> str:
         shared = os.path.commonprefix(list(axes)) if len(axes) > 1 else ""
-        return textwrap.fill(f"{shared}{', '.join(a[len(shared):] for a in axes)} (nested, outermost first)", 34)
+        return textwrap.fill(f"{shared}{', '.join(a[len(shared) :] for a in axes)} (nested, outermost first)", 34)
 
     return nested(names[0::2]), nested(names[1::2])
 
@@ -177,8 +184,7 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> dic
     """Figure 2, from coverage.csv's rows; returns each panel's legend labels, by task."""
     plt = _pyplot()
     tasks = list(grids)
-    figure, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.6), squeeze=False,
-                                constrained_layout=True)
+    figure, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.6), squeeze=False, constrained_layout=True)
     curves = defaultdict(lambda: defaultdict(dict))  # task -> container -> seed -> {f_min: coverage}
     totals = defaultdict(lambda: defaultdict(dict))  # task -> container -> seed -> coverage
     for row in rows:
@@ -207,9 +213,17 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> dic
             for marker, container in zip("osD^v<>p", sorted(others), strict=False):
                 values = np.array(list(totals[task][container].values()), float)
                 low, median, high = np.percentile(values, [25, 50, 75])
-                ax.errorbar([read_at], [median], yerr=[[median - low], [high - median]], fmt=marker,
-                            color=GREY, markersize=5, capsize=3, alpha=0.9,
-                            label=f"{label(container)} total ({len(values)})")
+                ax.errorbar(
+                    [read_at],
+                    [median],
+                    yerr=[[median - low], [high - median]],
+                    fmt=marker,
+                    color=GREY,
+                    markersize=5,
+                    capsize=3,
+                    alpha=0.9,
+                    label=f"{label(container)} total ({len(values)})",
+                )
         ax.set_title(task)
         legends[task] = list(ax.get_legend_handles_labels()[1])
         ax.set_xlabel("minimum performance $f_{min}$")
@@ -232,8 +246,9 @@ def budget_figure(runs: list[RunResult], path: Path) -> None:
     panels = claims.comparisons(runs)
     columns = max(1, min(3, len(panels)))
     rows = max(1, -(-len(panels) // columns))
-    figure, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False,
-                                constrained_layout=True)
+    figure, axes = plt.subplots(
+        rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False, constrained_layout=True
+    )
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, panel in zip(axes.flat, panels, strict=False):
         curves = [claims.container_curve(runs, container, panel.quantity) for container in panel.containers]
@@ -241,8 +256,13 @@ def budget_figure(runs: list[RunResult], path: Path) -> None:
             if curve is None:
                 continue
             colour = colours[index % len(colours)]
-            ax.plot(curve.evaluations, curve.median, color=colour, linewidth=2,
-                    label=f"{label(curve.container)} ({curve.seeds})")
+            ax.plot(
+                curve.evaluations,
+                curve.median,
+                color=colour,
+                linewidth=2,
+                label=f"{label(curve.container)} ({curve.seeds})",
+            )
             ax.fill_between(curve.evaluations, curve.low, curve.high, color=colour, alpha=0.2, linewidth=0)
         first = curves[0]
         for curve in curves[1:]:
@@ -251,10 +271,13 @@ def budget_figure(runs: list[RunResult], path: Path) -> None:
                     ax.plot([x], [y], marker="x", color="k", markersize=7, markeredgewidth=1.5)
         ax.set_title(f"claim {' & '.join(map(str, panel.claims))}: {panel.title}", fontsize=9)
         ax.set_xlabel("evaluations")
-        ax.set_ylabel(panel.quantity.rpartition("/")[2].replace("_", " ") if panel.quantity.startswith(
-            SUMMARY_PREFIX) else "cells covered")
+        ax.set_ylabel(
+            panel.quantity.rpartition("/")[2].replace("_", " ")
+            if panel.quantity.startswith(SUMMARY_PREFIX)
+            else "cells covered"
+        )
         ax.legend(fontsize=7)
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.set_visible(False)
     figure.suptitle("median and interquartile range over seeds; x: a crossing of the first line", fontsize=9)
     figure.savefig(path, dpi=120)

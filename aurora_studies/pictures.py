@@ -45,12 +45,25 @@ def _pyplot():
 def _scene_points(shapes: EpisodeShapes, episode: int) -> np.ndarray:
     boxes = shapes.boxes[episode]
     corners = boxes[:, :, :1] + np.concatenate([boxes[:, :, 1:], -boxes[:, :, 1:]], axis=2)
-    return np.concatenate([shapes.capsules[episode].reshape(shapes.frames, -1, 3),
-                           shapes.spheres[episode], corners.reshape(shapes.frames, -1, 3)], axis=1)
+    return np.concatenate(
+        [
+            shapes.capsules[episode].reshape(shapes.frames, -1, 3),
+            shapes.spheres[episode],
+            corners.reshape(shapes.frames, -1, 3),
+        ],
+        axis=1,
+    )
 
 
-def _draw_frame(ax, shapes: EpisodeShapes, episode: int, frame: int, camera: Camera, points_per_metre: float,
-                ground: tuple[float, float, float, float]) -> None:
+def _draw_frame(
+    ax,
+    shapes: EpisodeShapes,
+    episode: int,
+    frame: int,
+    camera: Camera,
+    points_per_metre: float,
+    ground: tuple[float, float, float, float],
+) -> None:
     """One frame: the ground's grid, the body's shadow, then its shapes, far ones first."""
     x0, x1, y0, y1 = ground
     step = 0.1
@@ -62,8 +75,11 @@ def _draw_frame(ax, shapes: EpisodeShapes, episode: int, frame: int, camera: Cam
         ax.plot(*line.T, color="0.82", linewidth=0.5, zorder=0)
 
     drawn: list[tuple[float, str, Any]] = []
-    capsules, spheres, boxes = (shapes.capsules[episode, frame], shapes.spheres[episode, frame],
-                                shapes.boxes[episode, frame])
+    capsules, spheres, boxes = (
+        shapes.capsules[episode, frame],
+        shapes.spheres[episode, frame],
+        shapes.boxes[episode, frame],
+    )
     flat = np.array([1.0, 1.0, 0.0])
     for ends, radius in zip(capsules, shapes.capsule_radius, strict=True):
         shadow, _ = camera.project(ends * flat)
@@ -81,32 +97,49 @@ def _draw_frame(ax, shapes: EpisodeShapes, episode: int, frame: int, camera: Cam
                 if normal @ camera.towards >= 0:
                     continue  # faces away from the camera
                 others = [halves[a] for a in range(3) if a != axis]
-                face = centre + sign * halves[axis] + np.array(
-                    [s * others[0] + t * others[1] for s, t in ((1, 1), (1, -1), (-1, -1), (-1, 1))])
+                face = (
+                    centre
+                    + sign * halves[axis]
+                    + np.array([s * others[0] + t * others[1] for s, t in ((1, 1), (1, -1), (-1, -1), (-1, 1))])
+                )
                 screen, depth = camera.project(face)
                 colour = TOP if (axis, sign) == (2, 1.0) else BOX
-                drawn.append((float(depth.mean()), "face",
-                              (screen, 0.55 + 0.45 * max(0.0, float(normal @ LIGHT)), colour)))
-        shadow_face = centre * flat + np.array([s * halves[0] + t * halves[1] for s, t in
-                                                ((1, 1), (1, -1), (-1, -1), (-1, 1))]) * flat
+                drawn.append(
+                    (float(depth.mean()), "face", (screen, 0.55 + 0.45 * max(0.0, float(normal @ LIGHT)), colour))
+                )
+        shadow_face = (
+            centre * flat
+            + np.array([s * halves[0] + t * halves[1] for s, t in ((1, 1), (1, -1), (-1, -1), (-1, 1))]) * flat
+        )
         screen, _ = camera.project(shadow_face)
         ax.fill(*screen.T, color="0.7", zorder=1, linewidth=0)
     for order, (_, kind, item) in enumerate(sorted(drawn, key=lambda entry: -entry[0])):
         if kind == "capsule":
             screen, radius = item
-            ax.plot(*screen.T, color=CAPSULE, linewidth=2 * radius * points_per_metre, solid_capstyle="round",
-                    zorder=2 + order)
+            ax.plot(
+                *screen.T,
+                color=CAPSULE,
+                linewidth=2 * radius * points_per_metre,
+                solid_capstyle="round",
+                zorder=2 + order,
+            )
         elif kind == "sphere":
             screen, radius = item
             ax.scatter(*screen, s=(2 * radius * points_per_metre) ** 2, color=SPHERE, zorder=2 + order, linewidths=0)
         else:
             screen, shade, colour = item
-            ax.fill(*screen.T, color=tuple(shade * c for c in colour), zorder=2 + order, linewidth=0.3,
-                    edgecolor=tuple(0.6 * c for c in BOX))
+            ax.fill(
+                *screen.T,
+                color=tuple(shade * c for c in colour),
+                zorder=2 + order,
+                linewidth=0.3,
+                edgecolor=tuple(0.6 * c for c in BOX),
+            )
 
 
-def filmstrip(shapes: EpisodeShapes, path: Path, episode: int = 0, frames: int = 8, title: str = "",
-              columns: int = 4) -> None:
+def filmstrip(
+    shapes: EpisodeShapes, path: Path, episode: int = 0, frames: int = 8, title: str = "", columns: int = 4
+) -> None:
     """``frames`` evenly spaced frames of one episode (6 to 8 read best), each with its
     time, from one fixed camera that frames the whole episode, as a PNG."""
     if not 1 <= frames <= shapes.frames:
@@ -118,8 +151,12 @@ def filmstrip(shapes: EpisodeShapes, path: Path, episode: int = 0, frames: int =
     margin = 0.06
     low, high = screen.min(0) - margin, screen.max(0) + margin
     ground_points = points.reshape(-1, 3)
-    ground = (ground_points[:, 0].min() - 0.15, ground_points[:, 0].max() + 0.15,
-              ground_points[:, 1].min() - 0.15, ground_points[:, 1].max() + 0.15)
+    ground = (
+        ground_points[:, 0].min() - 0.15,
+        ground_points[:, 0].max() + 0.15,
+        ground_points[:, 1].min() - 0.15,
+        ground_points[:, 1].max() + 0.15,
+    )
     rows = -(-frames // columns)
     panel = 2.4
     span = high - low
@@ -142,8 +179,7 @@ def filmstrip(shapes: EpisodeShapes, path: Path, episode: int = 0, frames: int =
     plt.close(figure)
 
 
-def ground_paths(paths: np.ndarray, labels: Sequence[str], grid: Grid | None, path: Path,
-                title: str = "") -> None:
+def ground_paths(paths: np.ndarray, labels: Sequence[str], grid: Grid | None, path: Path, title: str = "") -> None:
     """Each episode's path over the ground ([B, T, 2], start to end), drawn over ``grid``'s cells when
     the grid is two-dimensional (a task whose descriptor is where the body ends), as a PNG."""
     plt = _pyplot()

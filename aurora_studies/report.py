@@ -59,7 +59,6 @@ class RunResult:
         return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
 
 
-
 def _variant_of(descriptor: str) -> str:
     descriptor = bare_name(descriptor)
     return {d: v for v, d in VARIANT_DESCRIPTORS.items()}.get(descriptor, descriptor)
@@ -70,9 +69,16 @@ def read_run(run_dir: Path) -> RunResult:
     descriptor = stored.component("descriptor")
     if descriptor is None:
         raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
-    return RunResult(Path(run_dir), str(stored.task), _variant_of(descriptor), stored.seed,
-                     rundir.read_archive(run_dir), stored.options_of("task"),
-                     tuple(rundir.read_metrics(run_dir)), stored.component("container") or DEFAULT_CONTAINER)
+    return RunResult(
+        Path(run_dir),
+        str(stored.task),
+        _variant_of(descriptor),
+        stored.seed,
+        rundir.read_archive(run_dir),
+        stored.options_of("task"),
+        tuple(rundir.read_metrics(run_dir)),
+        stored.component("container") or DEFAULT_CONTAINER,
+    )
 
 
 @dataclass(frozen=True)
@@ -99,16 +105,19 @@ def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
         if progress.running:
             raise ConfigError(f"{str(path)!r} is {progress}; report it once it ends, or stop it first")
         return [read_run(path)], []
-    found = sorted(p.parent for p in path.rglob(rundir.ARCHIVE)
-                   if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts)
-    left_out = [LeftOut(run_dir, progress) for run_dir in found
-                if not (progress := rundir.progress(run_dir)).finished]
+    found = sorted(
+        p.parent
+        for p in path.rglob(rundir.ARCHIVE)
+        if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts
+    )
+    left_out = [LeftOut(run_dir, progress) for run_dir in found if not (progress := rundir.progress(run_dir)).finished]
     unread = {entry.run_dir for entry in left_out}
     runs = [read_run(run_dir) for run_dir in found if run_dir not in unread]
     if not runs:
         detail = f"; not finished: {'; '.join(map(str, left_out))}" if left_out else ""
-        raise ConfigError(f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and "
-                          f"{rundir.ARCHIVE}){detail}")
+        raise ConfigError(
+            f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and {rundir.ARCHIVE}){detail}"
+        )
     order = _sweep_order(path)
     runs = sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
     return runs, left_out
@@ -152,8 +161,9 @@ def thresholds(runs: list[RunResult], task: str) -> np.ndarray:
     """The minimum performances of ``task``'s curves: from just below the lowest fitness
     of the task's own containers (where the curve reads the total coverage) to their
     highest (where it reaches 0)."""
-    return metrics.minimum_performances(np.concatenate(
-        [run.archive[f"task_fitness/{task}"] for run in runs if run.task == task] or [np.zeros(0)]))
+    return metrics.minimum_performances(
+        np.concatenate([run.archive[f"task_fitness/{task}"] for run in runs if run.task == task] or [np.zeros(0)])
+    )
 
 
 def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[str, Any]]:
@@ -166,10 +176,14 @@ def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[st
         for task, grid in grids.items():
             bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
             base = {"task": task, "variant": run.container, "seed": run.seed, "run_dir": str(run.run_dir)}
-            rows.append({**base, "f_min": None,
-                         "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)})
-            for f_min, value in zip(curves[task], metrics.coverage_curve(
-                    bd, fitness, grid.low, grid.high, grid.shape, curves[task]), strict=True):
+            rows.append(
+                {**base, "f_min": None, "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)}
+            )
+            for f_min, value in zip(
+                curves[task],
+                metrics.coverage_curve(bd, fitness, grid.low, grid.high, grid.shape, curves[task]),
+                strict=True,
+            ):
                 rows.append({**base, "f_min": float(f_min), "coverage": value})
     return rows
 
@@ -193,6 +207,7 @@ def _csv_text(rows: list[dict[str, Any]]) -> str:
 def summary_markdown(rows: list[dict[str, Any]]) -> str:
     """Per task, every container's total coverage and, for the task's own containers,
     the coverage at five minimum performances: median [first quartile, third] over seeds."""
+
     def cell(values):
         low, median, high = np.percentile(np.asarray(values, float), [25, 50, 75])
         return f"{median:g} [{low:g}, {high:g}]"
@@ -202,13 +217,21 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
         mine = [row for row in rows if row["task"] == task]
         curve = sorted({row["f_min"] for row in mine if row["f_min"] is not None})
         picks = [curve[round(i * (len(curve) - 1) / 4)] for i in range(5)] if curve else []
-        lines += [f"## {task}", "", "| container | seeds | total |" + "".join(f" f > {f:.3g} |" for f in picks),
-                  "|---|---|---|" + "---|" * len(picks)]
+        lines += [
+            f"## {task}",
+            "",
+            "| container | seeds | total |" + "".join(f" f > {f:.3g} |" for f in picks),
+            "|---|---|---|" + "---|" * len(picks),
+        ]
         for container in dict.fromkeys(row["variant"] for row in mine):
             of = [row for row in mine if row["variant"] == container]
             totals = [row["coverage"] for row in of if row["f_min"] is None]
-            at = [cell([row["coverage"] for row in of if row["f_min"] == f]) if any(
-                row["f_min"] == f for row in of) else "" for f in picks]
+            at = [
+                cell([row["coverage"] for row in of if row["f_min"] == f])
+                if any(row["f_min"] == f for row in of)
+                else ""
+                for f in picks
+            ]
             lines.append(f"| {container} | {len(totals)} | {cell(totals)} |" + "".join(f" {a} |" for a in at))
         lines.append("")
     return "\n".join(lines)
@@ -217,13 +240,29 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
 def left_out_markdown(left_out: list[LeftOut]) -> str:
     if not left_out:
         return ""
-    lines = ["## Runs not reported", "",
-             "Not finished when the report was made, so none of their numbers is above:", ""]
+    lines = [
+        "## Runs not reported",
+        "",
+        "Not finished when the report was made, so none of their numbers is above:",
+        "",
+    ]
     return "\n".join([*lines, *(f"- `{entry.run_dir}`: {entry.progress}" for entry in left_out), ""]) + "\n"
 
 
-RECORD_COLUMNS = ("container", "seed", "run_dir", "iteration", "evaluations", "archive_size", "grid",
-                  "coverage", "qd_score", "best_fitness", "mean_fitness", "summaries")
+RECORD_COLUMNS = (
+    "container",
+    "seed",
+    "run_dir",
+    "iteration",
+    "evaluations",
+    "archive_size",
+    "grid",
+    "coverage",
+    "qd_score",
+    "best_fitness",
+    "mean_fitness",
+    "summaries",
+)
 
 
 def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
@@ -237,13 +276,23 @@ def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
             grids = [key.split("/", 1)[1] for key in record if key.startswith("coverage/")]
             for grid in grids:
                 prefix = f"summary/{grid}/"
-                summaries = ";".join(f"{key[len(prefix):]}={record[key]}" for key in record if key.startswith(prefix))
-                rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
-                             "iteration": record["iteration"], "evaluations": record["evaluations"],
-                             "archive_size": record["archive_size"], "grid": grid,
-                             "coverage": record[f"coverage/{grid}"], "qd_score": record.get(f"qd_score/{grid}", ""),
-                             "best_fitness": record.get(f"best_fitness/{grid}", ""),
-                             "mean_fitness": record.get(f"mean_fitness/{grid}", ""), "summaries": summaries})
+                summaries = ";".join(f"{key[len(prefix) :]}={record[key]}" for key in record if key.startswith(prefix))
+                rows.append(
+                    {
+                        "container": run.container,
+                        "seed": run.seed,
+                        "run_dir": str(run.run_dir),
+                        "iteration": record["iteration"],
+                        "evaluations": record["evaluations"],
+                        "archive_size": record["archive_size"],
+                        "grid": grid,
+                        "coverage": record[f"coverage/{grid}"],
+                        "qd_score": record.get(f"qd_score/{grid}", ""),
+                        "best_fitness": record.get(f"best_fitness/{grid}", ""),
+                        "mean_fitness": record.get(f"mean_fitness/{grid}", ""),
+                        "summaries": summaries,
+                    }
+                )
     return rows
 
 
@@ -256,9 +305,21 @@ def write_rows(rows: list[dict[str, Any]], columns: tuple[str, ...], path: Path)
     rundir.replace_atomically(path, lambda handle: handle.write(buffer.getvalue().encode()))
 
 
-REEVALUATION_COLUMNS = ("container", "seed", "run_dir", "perturbation", "samples", "members", "grid",
-                        "coverage", "corrected_coverage", "reproducible_coverage", "mean_stay", "summaries",
-                        "corrected_summaries")
+REEVALUATION_COLUMNS = (
+    "container",
+    "seed",
+    "run_dir",
+    "perturbation",
+    "samples",
+    "members",
+    "grid",
+    "coverage",
+    "corrected_coverage",
+    "reproducible_coverage",
+    "mean_stay",
+    "summaries",
+    "corrected_summaries",
+)
 
 
 # Per run directory, its re-evaluations under perturbation by their file's label.
@@ -271,9 +332,14 @@ def noisy_reevaluations(runs: list[RunResult]) -> Reevaluations:
     once per report."""
     from aurora_core.runs.reevaluation import file_stem, read_summaries
 
-    return {run.run_dir: {file_stem(summary): summary for summary in read_summaries(run.run_dir)
-                          if summary.get("perturbation") and summary.get("members") == len(run.archive["fitness"])}
-            for run in runs}
+    return {
+        run.run_dir: {
+            file_stem(summary): summary
+            for summary in read_summaries(run.run_dir)
+            if summary.get("perturbation") and summary.get("members") == len(run.archive["fitness"])
+        }
+        for run in runs
+    }
 
 
 def _pairs(values: dict[str, Any]) -> str:
@@ -288,13 +354,23 @@ def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[
     for run in runs:
         for label, summary in found[run.run_dir].items():
             for grid, part in summary["tasks"].items():
-                rows.append({"container": run.container, "seed": run.seed, "run_dir": str(run.run_dir),
-                             "perturbation": label, "samples": summary["samples"], "members": summary["members"],
-                             "grid": grid, "coverage": part["total"],
-                             "corrected_coverage": part["corrected_total"],
-                             "reproducible_coverage": part["reproducible_total"],
-                             "mean_stay": part["mean_stay"], "summaries": _pairs(part.get("summaries", {})),
-                             "corrected_summaries": _pairs(part.get("corrected_summaries", {}))})
+                rows.append(
+                    {
+                        "container": run.container,
+                        "seed": run.seed,
+                        "run_dir": str(run.run_dir),
+                        "perturbation": label,
+                        "samples": summary["samples"],
+                        "members": summary["members"],
+                        "grid": grid,
+                        "coverage": part["total"],
+                        "corrected_coverage": part["corrected_total"],
+                        "reproducible_coverage": part["reproducible_total"],
+                        "mean_stay": part["mean_stay"],
+                        "summaries": _pairs(part.get("summaries", {})),
+                        "corrected_summaries": _pairs(part.get("corrected_summaries", {})),
+                    }
+                )
     return rows
 
 
@@ -328,16 +404,30 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     grids = task_grids(runs, registry)
     rows = coverage_rows(runs, grids)
     out.mkdir(parents=True, exist_ok=True)
-    written = [out / "coverage.csv", out / "figure1-containers.png", out / "figure2-coverage.png",
-               out / "figure3-budget.png", out / "summary.md", out / "records.csv", out / "claims.csv"]
+    written = [
+        out / "coverage.csv",
+        out / "figure1-containers.png",
+        out / "figure2-coverage.png",
+        out / "figure3-budget.png",
+        out / "summary.md",
+        out / "records.csv",
+        out / "claims.csv",
+    ]
     write_csv(rows, written[0])
     write_rows(record_rows(runs), RECORD_COLUMNS, written[5])
     write_rows(claims.tests_rows(runs), claims.TESTS_COLUMNS, written[6])
     figures.containers_figure(runs, grids, written[1])
     figures.coverage_figure(rows, grids, written[2])
     figures.budget_figure(runs, written[3])
-    summary = (summary_markdown(rows) + "\n" + claims.verdict_markdown(runs) + "\n" + claims.tests_markdown(runs)
-               + "\n" + left_out_markdown(left_out))
+    summary = (
+        summary_markdown(rows)
+        + "\n"
+        + claims.verdict_markdown(runs)
+        + "\n"
+        + claims.tests_markdown(runs)
+        + "\n"
+        + left_out_markdown(left_out)
+    )
     found = noisy_reevaluations(runs)
     reevaluated = reevaluation_rows(runs, found)
     if reevaluated:
@@ -347,7 +437,8 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
             corrected = corrected_runs(runs, found, label)
             written.append(out / f"claims-corrected-{label}.csv")
             write_rows(claims.tests_rows(corrected), claims.TESTS_COLUMNS, written[-1])
-            summary += "\n" + claims.tests_markdown(corrected, f"Each claim's cells on the corrected coverage, "
-                                                                 f"under {label} ({len(corrected)} runs)")
+            summary += "\n" + claims.tests_markdown(
+                corrected, f"Each claim's cells on the corrected coverage, under {label} ({len(corrected)} runs)"
+            )
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
     return written, left_out

@@ -19,8 +19,9 @@ from aurora_core.records import EpisodeShapes
 from aurora_core.runs import rundir
 
 
-def choose_genotypes(source: Path, indices: list[int], best: bool,
-                     task: str | None) -> tuple[np.ndarray, list[int], rundir.StoredConfig]:
+def choose_genotypes(
+    source: Path, indices: list[int], best: bool, task: str | None
+) -> tuple[np.ndarray, list[int], rundir.StoredConfig]:
     """The genotypes to show [k, G], their indices in the archive, and the stored
     configuration they ran under (an empty one for a file): those at ``indices``, then the
     fittest for ``task`` if ``best``; the first policy when neither is given."""
@@ -68,11 +69,16 @@ def episode_components(stored: rundir.StoredConfig, registry: Registry, sim: str
     kept = ("controller",) if sim is not None else ("sim", "controller")
     if sim is not None:
         components["sim"] = sim
-    config = resolve_config(None, {"components": components,
-                                   "options": {key: stored.options_of(key) for key in kept if stored.options_of(key)}})
+    config = resolve_config(
+        None,
+        {"components": components, "options": {key: stored.options_of(key) for key in kept if stored.options_of(key)}},
+    )
     simulator = build(registry.get("simulator", config.components.sim), config.component_options("sim"))
-    controller = build(registry.get("controller", config.components.controller),
-                       config.component_options("controller"), controller_context(simulator))
+    controller = build(
+        registry.get("controller", config.components.controller),
+        config.component_options("controller"),
+        controller_context(simulator),
+    )
     return EpisodeComponents(simulator, controller, config.components.sim, config.components.controller)
 
 
@@ -147,7 +153,7 @@ def replay_batches(components: EpisodeComponents, genotypes: np.ndarray) -> Iter
     drawable = isinstance(simulator, Drawable)
     extra = None if drawable else _position_extra(components)
     for start in range(0, len(genotypes), REPLAY_BATCH):
-        chunk = np.asarray(genotypes[start:start + REPLAY_BATCH])
+        chunk = np.asarray(genotypes[start : start + REPLAY_BATCH])
         count = len(chunk)
         padded = decoded(components, np.concatenate([chunk, np.repeat(chunk[-1:], REPLAY_BATCH - count, axis=0)]))
         if drawable:
@@ -189,8 +195,9 @@ def scored(task: Any, rollout: Any) -> np.ndarray:
     return np.asarray(jax.jit(lambda r: task.evaluate(r)[0])(rollout))
 
 
-def replay_fitness_lines(shapes: EpisodeShapes, stored: rundir.StoredConfig, index: int, source: Path,
-                         registry: Registry) -> list[str]:
+def replay_fitness_lines(
+    shapes: EpisodeShapes, stored: rundir.StoredConfig, index: int, source: Path, registry: Registry
+) -> list[str]:
     """What the drawn episode scores in the run's task beside what the archive holds: a
     simulation run again can diverge from the run's own (docs/explore.md)."""
     task = stored.task
@@ -201,5 +208,7 @@ def replay_fitness_lines(shapes: EpisodeShapes, stored: rundir.StoredConfig, ind
     archived = float(rundir.read_archive(source)[f"task_fitness/{task}"][index])
     if again == archived:
         return [f"{task} fitness of the episode drawn: {again!r}, the archive's, bit for bit"]
-    return [f"{task} fitness of the episode drawn: {again!r}; the archive holds {archived!r} "
-            f"(apart by {abs(again - archived):.3g}: this replay is not the run's own simulation, docs/explore.md)"]
+    return [
+        f"{task} fitness of the episode drawn: {again!r}; the archive holds {archived!r} "
+        f"(apart by {abs(again - archived):.3g}: this replay is not the run's own simulation, docs/explore.md)"
+    ]

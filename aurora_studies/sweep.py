@@ -66,8 +66,7 @@ class SweepRun:
 
     @property
     def name(self) -> str:
-        return (f"{bare_name(self.task)}-{bare_name(self.variant)}"
-                f"{container_suffix(self.container)}-{self.seed}")
+        return f"{bare_name(self.task)}-{bare_name(self.variant)}{container_suffix(self.container)}-{self.seed}"
 
     @property
     def descriptor(self) -> str:
@@ -75,8 +74,17 @@ class SweepRun:
 
     def arguments(self, run_options: Sequence[str]) -> list[str]:
         """The ``aurora run`` arguments of a fresh start, without ``--out``."""
-        return ["--task", self.task, "--descriptor", self.descriptor, "--container", self.container,
-                "--seed", str(self.seed), *run_options]
+        return [
+            "--task",
+            self.task,
+            "--descriptor",
+            self.descriptor,
+            "--container",
+            self.container,
+            "--seed",
+            str(self.seed),
+            *run_options,
+        ]
 
 
 @dataclass(frozen=True)
@@ -108,8 +116,9 @@ class SweepSpec:
 
     @property
     def runs(self) -> list[SweepRun]:
-        return [SweepRun(t, v, s, c) for t in self.tasks for v in self.variants for c in self.containers
-                for s in self.seeds]
+        return [
+            SweepRun(t, v, s, c) for t in self.tasks for v in self.variants for c in self.containers for s in self.seeds
+        ]
 
     def to_dict(self) -> dict:
         return {key: list(value) for key, value in asdict(self).items()}
@@ -139,7 +148,8 @@ def open_sweep(out: Path, spec: SweepSpec) -> None:
             return
         differences = ", ".join(
             f"{key} {stored.get(key)!r} there, {value!r} now"
-            for key, value in spec.to_dict().items() if stored.get(key) != value
+            for key, value in spec.to_dict().items()
+            if stored.get(key) != value
         )
         raise ConfigError(
             f"{str(out)!r} holds another sweep ({differences}); rerun it with its own options to "
@@ -161,8 +171,9 @@ def _write_spec(path: Path, spec: SweepSpec) -> None:
 
 def locked(out: Path) -> contextlib.AbstractContextManager[None]:
     """Hold the sweep directory's lock: two sweeps in one directory would run each run twice."""
-    return rundir.held_alone(Path(out) / LOCK, f"another sweep is running in {str(out)!r}; "
-                                               "wait for it or stop it first")
+    return rundir.held_alone(
+        Path(out) / LOCK, f"another sweep is running in {str(out)!r}; wait for it or stop it first"
+    )
 
 
 def _grows(stored: dict, given: dict) -> bool:
@@ -171,7 +182,8 @@ def _grows(stored: dict, given: dict) -> bool:
     before containers were an axis ran the default one."""
     stored = {"containers": [DEFAULT_CONTAINER], **stored}
     return stored.get("run_options") == given["run_options"] and all(
-        set(stored.get(key, ())) <= set(given[key]) for key in AXES)
+        set(stored.get(key, ())) <= set(given[key]) for key in AXES
+    )
 
 
 def completed_iterations(run_dir: Path) -> int | None:
@@ -282,8 +294,12 @@ def run_process(command: Sequence[str], log: Path, stop_marker: Path) -> int | N
     log.parent.mkdir(parents=True, exist_ok=True)
     with open(log, "ab") as output:
         process = subprocess.Popen(
-            list(command), stdout=output, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            start_new_session=True, env={**os.environ, PARENT_PID_VARIABLE: str(os.getpid())},
+            list(command),
+            stdout=output,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+            env={**os.environ, PARENT_PID_VARIABLE: str(os.getpid())},
         )
         signalled = 0
         try:
@@ -312,9 +328,10 @@ class LocalExecutor:
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, Outcome]]:
         """Each launch with its exit code as it ends (None: stopped before it finished)."""
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            futures = {pool.submit(run_process, (*self.run_command, *launch.arguments), launch.log,
-                                   launch.stop_marker): launch
-                       for launch in launches}
+            futures = {
+                pool.submit(run_process, (*self.run_command, *launch.arguments), launch.log, launch.stop_marker): launch
+                for launch in launches
+            }
             for future in as_completed(futures):
                 yield futures[future], future.result()
 
@@ -332,15 +349,18 @@ class RayExecutor:
             import ray
             from ray.exceptions import RayError
         except ImportError:
-            raise ConfigError(
-                'the ray executor needs Ray: pip install "aurora-qd[ray]"'
-            ) from None
+            raise ConfigError('the ray executor needs Ray: pip install "aurora-qd[ray]"') from None
         self._ray, self._ray_error = ray, RayError
         if address is not None:
             _check_reachable(address)
         try:
-            ray.init(address=address, ignore_reinit_error=True, log_to_driver=False,
-                     include_dashboard=False, configure_logging=False)
+            ray.init(
+                address=address,
+                ignore_reinit_error=True,
+                log_to_driver=False,
+                include_dashboard=False,
+                configure_logging=False,
+            )
         except (ConnectionError, RuntimeError, ValueError) as error:
             where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
             raise ConfigError(f"cannot connect to {where}: {str(error).splitlines()[0]}") from None
@@ -351,8 +371,10 @@ class RayExecutor:
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, Outcome]]:
         ray = self._ray
-        pending = {self._remote.remote([*self.run_command, *launch.arguments], launch.log, launch.stop_marker): launch
-                   for launch in launches}
+        pending = {
+            self._remote.remote([*self.run_command, *launch.arguments], launch.log, launch.stop_marker): launch
+            for launch in launches
+        }
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
             for reference in done:
@@ -377,8 +399,9 @@ def run_on_ray_node(command: Sequence[str], log: Path, stop_marker: Path) -> int
     context = ray.get_runtime_context()
     log.parent.mkdir(parents=True, exist_ok=True)
     with open(log, "a") as output:
-        output.write(f"{NODE_LINE}{context.get_node_id()} ({ray.util.get_node_ip_address()}), "
-                     f"worker pid {os.getpid()}\n")
+        output.write(
+            f"{NODE_LINE}{context.get_node_id()} ({ray.util.get_node_ip_address()}), worker pid {os.getpid()}\n"
+        )
     return run_process(command, log, stop_marker)
 
 
@@ -388,7 +411,7 @@ def last_node(log: Path) -> str | None:
         lines = [line for line in log.read_text(errors="replace").splitlines() if line.startswith(NODE_LINE)]
     except OSError:
         return None
-    return lines[-1][len(NODE_LINE):].partition(", worker pid")[0] if lines else None
+    return lines[-1][len(NODE_LINE) :].partition(", worker pid")[0] if lines else None
 
 
 def _check_reachable(address: str) -> None:
@@ -401,10 +424,14 @@ def _check_reachable(address: str) -> None:
     if address == "auto" or "://" in address:
         return
     if not host or not port.isdigit():
-        raise ConfigError(f"--address {address!r} must look like HOST:PORT (the head node's GCS port, "
-                          "6379 by default), auto, or ray://HOST:PORT")
+        raise ConfigError(
+            f"--address {address!r} must look like HOST:PORT (the head node's GCS port, "
+            "6379 by default), auto, or ray://HOST:PORT"
+        )
     try:
         socket.create_connection((host, int(port)), timeout=5).close()
     except OSError as error:
-        raise ConfigError(f"no Ray cluster answers at --address {address!r}: {error.strerror or error}; "
-                          "start one with `ray start --head` or check the address") from None
+        raise ConfigError(
+            f"no Ray cluster answers at --address {address!r}: {error.strerror or error}; "
+            "start one with `ray start --head` or check the address"
+        ) from None

@@ -46,11 +46,17 @@ def coverage_table(path: Path) -> str:
         rows = [row for row in csv.DictReader(handle) if row["f_min"] == ""]
     tasks = list(dict.fromkeys(row["task"] for row in rows))
     order = {"aurora": 0, "mes": 1, "hc": 2}
-    containers = sorted(dict.fromkeys(row["variant"] for row in rows), key=lambda c: (
-        tasks.index(c.partition("-")[2].split("@")[0]) if c.partition("-")[2].split("@")[0] in tasks else len(tasks),
-        order.get(c.partition("-")[0], 3), c))
-    lines = ["| container | " + " | ".join(f"{task} grid" for task in tasks) + " |",
-             "|---|" + "---|" * len(tasks)]
+    containers = sorted(
+        dict.fromkeys(row["variant"] for row in rows),
+        key=lambda c: (
+            tasks.index(c.partition("-")[2].split("@")[0])
+            if c.partition("-")[2].split("@")[0] in tasks
+            else len(tasks),
+            order.get(c.partition("-")[0], 3),
+            c,
+        ),
+    )
+    lines = ["| container | " + " | ".join(f"{task} grid" for task in tasks) + " |", "|---|" + "---|" * len(tasks)]
     for container in containers:
         own = container.partition("-")[2].split("@")[0]
         cells = []
@@ -65,14 +71,18 @@ def coverage_table(path: Path) -> str:
 def tests_table(path: Path) -> str:
     with open(path) as handle:
         rows = list(csv.DictReader(handle))
-    lines = ["| claim | quantity | first | median [IQR] | second | median [IQR] | p | Holm p | A12 | reading |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| claim | quantity | first | median [IQR] | second | median [IQR] | p | Holm p | A12 | reading |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for row in rows:
         first = [float(v) for v in row["first_values"].split(";")]
         second = [float(v) for v in row["second_values"].split(";")]
-        lines.append(f"| {row['claim']} | {row['quantity']} | {container_label(row['first'])} | {_quartiles(first)} "
-                     f"| {container_label(row['second'])} | {_quartiles(second)} | {float(row['p']):.3g} "
-                     f"| {float(row['p_holm']):.3g} | {float(row['a12']):.2f} | {row['reading']} |")
+        lines.append(
+            f"| {row['claim']} | {row['quantity']} | {container_label(row['first'])} | {_quartiles(first)} "
+            f"| {container_label(row['second'])} | {_quartiles(second)} | {float(row['p']):.3g} "
+            f"| {float(row['p_holm']):.3g} | {float(row['a12']):.2f} | {row['reading']} |"
+        )
     return "\n".join(lines) + "\n"
 
 

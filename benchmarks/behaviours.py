@@ -46,7 +46,8 @@ def study(weight: float, count: int, batch: int) -> dict:
         distance.append(np.linalg.norm(np.asarray(record.extras["torso_position"][:, -1, :2]), axis=1))
     valid, distance = np.concatenate(valid), np.concatenate(distance)
     summary = {
-        "weight_range": [-weight, weight], "policies": int(len(valid)),
+        "weight_range": [-weight, weight],
+        "policies": int(len(valid)),
         "valid_fraction": round(float(valid.mean()), 3),
         "final_distance_m": {f"p{q}": round(float(np.percentile(distance, q)), 3) for q in (50, 90, 99, 100)},
     }

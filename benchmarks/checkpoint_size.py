@@ -48,8 +48,11 @@ def main() -> None:
     args = parser.parse_args()
     components = build_components(sim="mujoco", task="nav", descriptor="hc", container="grid")
     keeping = dataclasses.replace(components, descriptor=KeepingHandCoded(components.task))
-    results = {**header(), "run": "HC-nav, grid container (2,500 cells), mujoco, batch 64",
-               "iterations": args.iterations}
+    results = {
+        **header(),
+        "run": "HC-nav, grid container (2,500 cells), mujoco, batch 64",
+        "iterations": args.iterations,
+    }
     for name, chosen in (("observations kept (0.2)", keeping), ("observations not kept", components)):
         size, shape = checkpoint_bytes(chosen, args.iterations, 64)
         results[name] = {"checkpoint_bytes": size, "stored_observation_shape": shape}

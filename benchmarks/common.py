@@ -23,7 +23,8 @@ def header() -> dict:
 
     return {
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, {jax.devices()[0].platform}",
-        "date": time.strftime("%Y-%m-%d"), "jax": jax.__version__,
+        "date": time.strftime("%Y-%m-%d"),
+        "jax": jax.__version__,
     }
 
 

@@ -27,8 +27,9 @@ from aurora_plugins.containers.unstructured import UnstructuredContainer  # noqa
 
 
 def evaluation(count: int) -> Evaluation:
-    return Evaluation(jnp.zeros((count, 30, 18)), {"t": jnp.zeros(count)},
-                      {"t": jnp.zeros((count, 2))}, jnp.ones(count, bool))
+    return Evaluation(
+        jnp.zeros((count, 30, 18)), {"t": jnp.zeros(count)}, {"t": jnp.zeros((count, 2))}, jnp.ones(count, bool)
+    )
 
 
 def measure(capacity: int, batch: int, dimension: int, repeats: int, scenario: str) -> dict:
@@ -39,7 +40,8 @@ def measure(capacity: int, batch: int, dimension: int, repeats: int, scenario: s
     state = state.replace(
         descriptors=state.descriptors.at[: capacity - batch].set(fill),
         fitness=state.fitness.at[: capacity - batch].set(0.0),
-        size=jnp.int32(capacity - batch), threshold=jnp.float32(0.3),
+        size=jnp.int32(capacity - batch),
+        threshold=jnp.float32(0.3),
     )
     add = jax.jit(container.add)
     if scenario == "novel":  # fresh points: most are accepted or rejected on distance alone
@@ -55,10 +57,16 @@ def measure(capacity: int, batch: int, dimension: int, repeats: int, scenario: s
         start = time.perf_counter()
         jax.block_until_ready(add(state, *batch_args))
         times.append(time.perf_counter() - start)
-    return {"scenario": scenario, "capacity": capacity, "batch": batch, "d": dimension, "compile_s": round(compile_s, 2),
-            "add_ms_median": round(1000 * statistics.median(times), 2),
-            "add_ms_min": round(1000 * min(times), 2),
-            "peak_rss_mb": peak_rss_mb()}
+    return {
+        "scenario": scenario,
+        "capacity": capacity,
+        "batch": batch,
+        "d": dimension,
+        "compile_s": round(compile_s, 2),
+        "add_ms_median": round(1000 * statistics.median(times), 2),
+        "add_ms_min": round(1000 * min(times), 2),
+        "peak_rss_mb": peak_rss_mb(),
+    }
 
 
 def main() -> None:

@@ -69,8 +69,10 @@ def layer_figures(data: np.ndarray, repeats: int, steps: int = 16) -> list[dict]
     batches = jnp.asarray(data[: steps * BATCH].reshape(steps, BATCH, *shape))
     optimiser = optax.adam(1e-3)
     figures = []
-    for name, network in [("matrix-product layers (aurora)", AutoEncoderNetwork(10, shape)),
-                          ("flax nn.Conv / nn.ConvTranspose", FlaxConvNetwork(10, shape))]:
+    for name, network in [
+        ("matrix-product layers (aurora)", AutoEncoderNetwork(10, shape)),
+        ("flax nn.Conv / nn.ConvTranspose", FlaxConvNetwork(10, shape)),
+    ]:
         params = network.init(jax.random.PRNGKey(0), batches[0, :1])
 
         def step(params, opt_state, x, network=network):
@@ -84,8 +86,9 @@ def layer_figures(data: np.ndarray, repeats: int, steps: int = 16) -> list[dict]
         opt_state = optimiser.init(params)
         alone = timed(jax.jit(step), params, opt_state, batches[0], repeats=max(repeats, 5))[1]
         in_loop = timed(jax.jit(looped), params, opt_state, repeats=repeats)[1] / steps
-        figures.append({"layers": name, "step_ms_alone": round(1000 * alone, 2),
-                        "step_ms_in_loop": round(1000 * in_loop, 2)})
+        figures.append(
+            {"layers": name, "step_ms_alone": round(1000 * alone, 2), "step_ms_in_loop": round(1000 * in_loop, 2)}
+        )
     return figures
 
 
@@ -99,8 +102,7 @@ def jax_figures(data: np.ndarray, repeats: int) -> dict:
     opt_state = optimiser.init(state.params)
     steps = len(data) // BATCH
     key = jax.random.PRNGKey(1)
-    epoch_compile_s, epoch_s, _ = timed(epoch, state.params, opt_state, standardised, mask, key, steps,
-                                        repeats=repeats)
+    epoch_compile_s, epoch_s, _ = timed(epoch, state.params, opt_state, standardised, mask, key, steps, repeats=repeats)
     _, one_step_epoch_s, _ = timed(epoch, state.params, opt_state, standardised, mask, key, 1, repeats=repeats)
     step_s = (epoch_s - one_step_epoch_s) / (steps - 1)
     loss_compile_s, loss_s, _ = timed(loss_of, state.params, standardised, mask, repeats=repeats)
@@ -119,15 +121,27 @@ def jax_figures(data: np.ndarray, repeats: int) -> dict:
         compiled = epoch._cache_size()
         start = time.perf_counter()
         encoder.train(trained, jnp.asarray(data), jnp.arange(len(data)) < size, jax.random.PRNGKey(size))
-        at_sizes.append({"stored": size, "slots": len(data), "train_s": round(time.perf_counter() - start, 2),
-                         "recompiled": epoch._cache_size() > compiled})
+        at_sizes.append(
+            {
+                "stored": size,
+                "slots": len(data),
+                "train_s": round(time.perf_counter() - start, 2),
+                "recompiled": epoch._cache_size() > compiled,
+            }
+        )
     return {
-        "framework": f"jax {jax.__version__}", "samples": len(data),
-        "step_ms": round(1000 * step_s, 2), "samples_per_s": round(BATCH / step_s),
-        "epoch_s": round(epoch_s, 3), "epoch_compile_s": round(epoch_compile_s - epoch_s, 2),
-        "validation_loss_s": round(loss_s, 3), "loss_compile_s": round(loss_compile_s - loss_s, 2),
-        "first_train_s": round(first_train_s, 2), "first_train_loss": round(first_loss, 4),
-        "second_train_s": round(second_train_s, 2), "second_train_loss": round(second_loss, 4),
+        "framework": f"jax {jax.__version__}",
+        "samples": len(data),
+        "step_ms": round(1000 * step_s, 2),
+        "samples_per_s": round(BATCH / step_s),
+        "epoch_s": round(epoch_s, 3),
+        "epoch_compile_s": round(epoch_compile_s - epoch_s, 2),
+        "validation_loss_s": round(loss_s, 3),
+        "loss_compile_s": round(loss_compile_s - loss_s, 2),
+        "first_train_s": round(first_train_s, 2),
+        "first_train_loss": round(first_loss, 4),
+        "second_train_s": round(second_train_s, 2),
+        "second_train_loss": round(second_loss, 4),
         "train_at_sizes": at_sizes,
     }
 
@@ -150,14 +164,21 @@ def torch_figures(data: np.ndarray, repeats: int) -> dict | None:
         def __init__(self, latent: int = 10):
             super().__init__()
             self.encoder = nn.Sequential(
-                nn.Conv1d(streams, 128, 3, stride=2, padding=1), nn.ReLU(),
-                nn.Conv1d(128, 128, 3, stride=2, padding=1), nn.ReLU(),
-                nn.Flatten(), nn.Linear(128 * 8, 256), nn.ReLU(), nn.Linear(256, latent),
+                nn.Conv1d(streams, 128, 3, stride=2, padding=1),
+                nn.ReLU(),
+                nn.Conv1d(128, 128, 3, stride=2, padding=1),
+                nn.ReLU(),
+                nn.Flatten(),
+                nn.Linear(128 * 8, 256),
+                nn.ReLU(),
+                nn.Linear(256, latent),
             )
             self.decoder_dense = nn.Sequential(nn.Linear(latent, 256), nn.ReLU())
             self.decoder = nn.Sequential(
-                nn.ConvTranspose1d(128, 128, 3, stride=2, padding=1, output_padding=1), nn.ReLU(),
-                nn.ConvTranspose1d(128, 128, 3, stride=2, padding=1, output_padding=1), nn.ReLU(),
+                nn.ConvTranspose1d(128, 128, 3, stride=2, padding=1, output_padding=1),
+                nn.ReLU(),
+                nn.ConvTranspose1d(128, 128, 3, stride=2, padding=1, output_padding=1),
+                nn.ReLU(),
                 nn.ConvTranspose1d(128, streams, 3, stride=4, padding=0, output_padding=1),
             )
 
@@ -173,7 +194,7 @@ def torch_figures(data: np.ndarray, repeats: int) -> dict | None:
         start = time.perf_counter()
         order = torch.randperm(len(standardised))
         for i in range(steps):
-            batch = standardised[order[i * BATCH:(i + 1) * BATCH]]
+            batch = standardised[order[i * BATCH : (i + 1) * BATCH]]
             optimiser.zero_grad()
             loss = ((network(batch) - batch) ** 2).mean()
             loss.backward()
@@ -192,8 +213,11 @@ def torch_figures(data: np.ndarray, repeats: int) -> dict | None:
     step_s = epochs[len(epochs) // 2] / steps
     losses = sorted(validation_loss() for _ in range(repeats))
     return {
-        "framework": f"torch {torch.__version__}", "threads": torch.get_num_threads(), "samples": len(data),
-        "step_ms": round(1000 * step_s, 2), "samples_per_s": round(BATCH / step_s),
+        "framework": f"torch {torch.__version__}",
+        "threads": torch.get_num_threads(),
+        "samples": len(data),
+        "step_ms": round(1000 * step_s, 2),
+        "samples_per_s": round(BATCH / step_s),
         "epoch_s": round(epochs[len(epochs) // 2] + losses[len(losses) // 2], 3),
         "validation_loss_s": round(losses[len(losses) // 2], 3),
     }

@@ -42,18 +42,29 @@ class FusedEngine(Engine):
 
 
 def measure(simulator: str, batch: int, repeats: int, registry) -> dict:
-    config = resolve_config("quick", {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"},
-                                      "options": {"sim": {"threads": 1}} if simulator == "mujoco" else {}},
-                            {"batch_size": batch})
+    config = resolve_config(
+        "quick",
+        {
+            "components": {"sim": simulator, "descriptor": "ae", "task": "roll"},
+            "options": {"sim": {"threads": 1}} if simulator == "mujoco" else {},
+        },
+        {"batch_size": batch},
+    )
     engine = FusedEngine(assemble(config, registry).components, batch, CHUNK)
     state, _ = engine.init(0)
     state = engine.ensure_room(state, CHUNK * (repeats + 2))
     new_first, new_s, _ = timed(engine.run_chunk, state, CHUNK, repeats=repeats)
     old_first, old_s, _ = timed(engine.fused_chunk, state, CHUNK, repeats=repeats)
-    return {"simulator": simulator, "batch": batch, "rows_evaluated": max(batch, EVALUATED_ROWS),
-            "host_loop_iteration_s": round(new_s / CHUNK, 4), "fused_iteration_s": round(old_s / CHUNK, 4),
-            "ratio": round(new_s / old_s, 3),
-            "host_loop_compile_s": round(new_first - new_s, 2), "fused_compile_s": round(old_first - old_s, 2)}
+    return {
+        "simulator": simulator,
+        "batch": batch,
+        "rows_evaluated": max(batch, EVALUATED_ROWS),
+        "host_loop_iteration_s": round(new_s / CHUNK, 4),
+        "fused_iteration_s": round(old_s / CHUNK, 4),
+        "ratio": round(new_s / old_s, 3),
+        "host_loop_compile_s": round(new_first - new_s, 2),
+        "fused_compile_s": round(old_first - old_s, 2),
+    }
 
 
 def main() -> None:
@@ -64,8 +75,11 @@ def main() -> None:
     parser.add_argument("--out", default=str(RESULTS / "evaluation_program.json"))
     args = parser.parse_args()
     registry = load_registry()
-    rows = [measure(simulator, int(batch), args.repeats, registry)
-            for simulator in args.simulators.split(",") for batch in args.batches.split(",")]
+    rows = [
+        measure(simulator, int(batch), args.repeats, registry)
+        for simulator in args.simulators.split(",")
+        for batch in args.batches.split(",")
+    ]
     for row in rows:
         print(row, flush=True)
     from pathlib import Path

@@ -31,8 +31,9 @@ def browser_timings(page_path: Path, loads: int) -> dict:
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     opens, firsts = [], []
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=chromium, args=[
-            "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"])
+        browser = playwright.chromium.launch(
+            executable_path=chromium, args=["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+        )
         for _ in range(loads):
             context = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100})
             page = context.new_page()
@@ -53,8 +54,13 @@ def browser_timings(page_path: Path, loads: int) -> dict:
             context.close()
         version = browser.version
         browser.close()
-    return {"chromium": version, "loads": loads, "open_s": opens, "open_median_s": statistics.median(opens),
-            "click_to_first_frame_median_s": statistics.median(firsts)}
+    return {
+        "chromium": version,
+        "loads": loads,
+        "open_s": opens,
+        "open_median_s": statistics.median(opens),
+        "click_to_first_frame_median_s": statistics.median(firsts),
+    }
 
 
 def main() -> None:
@@ -69,10 +75,16 @@ def main() -> None:
         data = write_explorer(arguments.run_dir, page, load_registry(), arguments.sim)
         build_s = time.perf_counter() - start
         container = data["containers"][0]
-        results = {**header(), "run_dir": str(arguments.run_dir), "policies": container["size"],
-                   "episodes": len(container["episodes"]), "build_s": build_s,
-                   "page_mb": page.stat().st_size / 1e6, "replay": data["replay"],
-                   **browser_timings(page, arguments.loads)}
+        results = {
+            **header(),
+            "run_dir": str(arguments.run_dir),
+            "policies": container["size"],
+            "episodes": len(container["episodes"]),
+            "build_s": build_s,
+            "page_mb": page.stat().st_size / 1e6,
+            "replay": data["replay"],
+            **browser_timings(page, arguments.loads),
+        }
     write(RESULTS / "explore_page.json", results)
     print(results)
 

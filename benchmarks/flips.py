@@ -34,19 +34,24 @@ SCALES = {"pi/2 (default)": np.pi / 2, "pi/4 (original knee)": np.pi / 4, "pi/8 
 
 
 def study(scale: float, count: int, seed: int) -> dict:
-    controller, simulator = dataclasses.replace(MLPController.sized_for(MujocoHexapod()), output_scale=float(scale)), MujocoHexapod()
+    controller, simulator = (
+        dataclasses.replace(MLPController.sized_for(MujocoHexapod()), output_scale=float(scale)),
+        MujocoHexapod(),
+    )
     genotypes = jax.random.uniform(jax.random.PRNGKey(seed), (count, controller.genotype_size))
     rollout = jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))(genotypes)
     result = {}
     for task in (NavigationTask(), ForwardTask(), HalfRollTask()):
         fitness, bd = (np.asarray(x) for x in task.evaluate(rollout))
         result[f"{task.name}_cells"] = metrics.coverage(
-            bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape)
+            bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape
+        )
         if task.name == "roll":
             on_back = fitness > -0.5
             result["on_back_fraction"] = round(float(on_back.mean()), 4)
             result["on_back_cells"] = metrics.coverage(
-                bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape, -0.5)
+                bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape, -0.5
+            )
     return result
 
 

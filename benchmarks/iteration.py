@@ -40,12 +40,13 @@ import numpy as np
 from common import RESULTS, header, peak_rss_mb, timed, write
 
 from aurora_core.algorithm.engine import CONTAINER_UPDATE_EVERY, Engine, RunState  # noqa: E402
+from aurora_core.algorithm.evolution import make_record  # noqa: E402
 from aurora_core.algorithm.schedule import encoder_update_iterations  # noqa: E402
 from aurora_core.assembly.building import assemble  # noqa: E402
 from aurora_core.assembly.config import resolve_config  # noqa: E402
 from aurora_core.host.registry import load_registry  # noqa: E402
 from aurora_core.runs import checkpoint  # noqa: E402
-from aurora_core.runs.runner import Run, _record  # noqa: E402
+from aurora_core.runs.runner import Run  # noqa: E402
 
 PAPER_ITERATIONS, PAPER_LOG_EVERY = 15_000, 50
 
@@ -66,8 +67,11 @@ class EvaluationFree(Engine):
 
 
 def engine_for(simulator: str, batch: int, container: int, latent: int, registry) -> Engine:
-    config = resolve_config("paper", {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}},
-                            {"batch_size": batch, "target_size": container, "latent_dim": latent})
+    config = resolve_config(
+        "paper",
+        {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}},
+        {"batch_size": batch, "target_size": container, "latent_dim": latent},
+    )
     return Engine(assemble(config, registry).components, batch, CONTAINER_UPDATE_EVERY), config
 
 
@@ -78,9 +82,15 @@ def filled(engine: Engine, filler: Engine, size: int) -> RunState:
     container = engine.components.container
     threshold = state.archive.threshold
     archive = state.archive.replace(threshold=jnp.float32(1e-6))
-    add = jax.jit(lambda archive, genotypes, evaluation, fitness: container.add(
-        archive, genotypes, engine.describe_offspring(evaluation, container.population(archive)),
-        fitness, evaluation)[0])
+    add = jax.jit(
+        lambda archive, genotypes, evaluation, fitness: container.add(
+            archive,
+            genotypes,
+            engine.describe_offspring(evaluation, container.population(archive)),
+            fitness,
+            evaluation,
+        )[0]
+    )
     key = jax.random.PRNGKey(1)
     while int(archive.size) < size:
         key, genotype_key = jax.random.split(key)
@@ -93,13 +103,22 @@ def filled(engine: Engine, filler: Engine, size: int) -> RunState:
 def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
     a, population = engine.assembly, engine.population(state)
     key = jax.random.PRNGKey(2)
-    select_vary = jax.jit(lambda key, population: a.variation.vary(
-        jax.random.split(key)[1], a.selector.select(key, population, engine.batch_size)))
+    select_vary = jax.jit(
+        lambda key, population: a.variation.vary(
+            jax.random.split(key)[1], a.selector.select(key, population, engine.batch_size)
+        )
+    )
     _, select_vary_s, offspring = timed(select_vary, key, population, repeats=repeats)
     _, evaluation_s, (evaluation, fitness) = timed(engine.evaluate_jit, offspring, state.encoder, repeats=repeats)
-    add = jax.jit(lambda archive, offspring, evaluation, fitness: a.container.add(
-        archive, offspring, engine.describe_offspring(evaluation, a.container.population(archive)),
-        fitness, evaluation))
+    add = jax.jit(
+        lambda archive, offspring, evaluation, fitness: a.container.add(
+            archive,
+            offspring,
+            engine.describe_offspring(evaluation, a.container.population(archive)),
+            fitness,
+            evaluation,
+        )
+    )
     _, add_s, _ = timed(add, state.archive, offspring, evaluation, fitness, repeats=repeats)
     _, size_control_s, _ = timed(jax.jit(a.container.control_size), state.archive, repeats=repeats)
     _, rebuild_s, _ = timed(jax.jit(engine.rebuild), state.archive, repeats=repeats)
@@ -108,10 +127,13 @@ def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
     free = EvaluationFree(engine.assembly, engine.batch_size, engine.chunk_length)
     _, free_chunk_s, _ = timed(free.run_chunk, state, CONTAINER_UPDATE_EVERY, repeats=repeats)
     return {
-        "evaluation_s": round(evaluation_s, 4), "selection_mutation_s": round(select_vary_s, 5),
-        "add_s": round(add_s, 5), "size_control_s": round(size_control_s, 6),
+        "evaluation_s": round(evaluation_s, 4),
+        "selection_mutation_s": round(select_vary_s, 5),
+        "add_s": round(add_s, 5),
+        "size_control_s": round(size_control_s, 6),
         "rebuild_s": round(rebuild_s, 4),
-        "chunk_compile_s": round(chunk_compile_s - chunk_s, 2), "chunk_s": round(chunk_s, 3),
+        "chunk_compile_s": round(chunk_compile_s - chunk_s, 2),
+        "chunk_s": round(chunk_s, 3),
         "rest_of_iteration_in_chunk_s": round(free_chunk_s / CONTAINER_UPDATE_EVERY, 5),
     }
 
@@ -126,8 +148,12 @@ def encoder_times(engine: Engine, state: RunState, moved: int) -> dict:
     start = time.perf_counter()
     state, later = engine.update_encoder(state, first=False)
     later_s = time.perf_counter() - start
-    return {"first_update_s": round(first_s, 2), "later_update_s": round(later_s, 2),
-            "moved_iterations": moved, "container_at_later_update": later["archive_size_before_update"]}, state
+    return {
+        "first_update_s": round(first_s, 2),
+        "later_update_s": round(later_s, 2),
+        "moved_iterations": moved,
+        "container_at_later_update": later["archive_size_before_update"],
+    }, state
 
 
 def record_times(engine: Engine, config, state: RunState, registry, repeats: int) -> dict:
@@ -139,10 +165,12 @@ def record_times(engine: Engine, config, state: RunState, registry, repeats: int
         for reporter in reporters:
             reporter.start(run)
         times = []
-        for index in range(repeats + 1):
+        for _ in range(repeats + 1):
             run._arrays = None  # each record reads a new population
             start = time.perf_counter()
-            record = _record(run, {"added": 0, "replaced": 0, "invalid": 0}, {})
+            record = make_record(
+                run.engine, run.current_state, run.arrays(), {"added": 0, "replaced": 0, "invalid": 0}, {}, run.wall_s
+            )
             for reporter in reporters:
                 reporter.report(record, run)
             checkpoint.save(run.run_dir, state, {"added": 0}, config.to_dict())
@@ -157,17 +185,20 @@ def paper_shares(stages: dict, encoder: dict, records: dict) -> dict:
     updates = len(encoder_update_iterations(PAPER_ITERATIONS))
     parts = {
         "evaluation": PAPER_ITERATIONS * stages["evaluation_s"],
-        "rest_of_the_iteration (selection, mutation, add, size control, container update)":
-            PAPER_ITERATIONS * stages["rest_of_iteration_in_chunk_s"],
+        "rest_of_the_iteration (selection, mutation, add, size control, container update)": PAPER_ITERATIONS
+        * stages["rest_of_iteration_in_chunk_s"],
         "encoder updates": encoder["first_update_s"] + (updates - 1) * encoder["later_update_s"],
         "logging, checkpoints and host reads": PAPER_ITERATIONS / PAPER_LOG_EVERY * records["record_s"]
         + PAPER_ITERATIONS / CONTAINER_UPDATE_EVERY * records["chunk_host_read_s"],
     }
     total = sum(parts.values())
-    return {"encoder_updates": updates, "projected_run_h": round(total / 3600, 2),
-            "parts_s": {name: round(value) for name, value in parts.items()},
-            "shares": {name: round(value / total, 4) for name, value in parts.items()},
-            "non_evaluation_share": round(1 - parts["evaluation"] / total, 4)}
+    return {
+        "encoder_updates": updates,
+        "projected_run_h": round(total / 3600, 2),
+        "parts_s": {name: round(value) for name, value in parts.items()},
+        "shares": {name: round(value / total, 4) for name, value in parts.items()},
+        "non_evaluation_share": round(1 - parts["evaluation"] / total, 4),
+    }
 
 
 def main() -> None:
@@ -182,8 +213,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=RESULTS / "iteration.json")
     args = parser.parse_args()
     registry = load_registry()
-    results = {**header(), "container": args.container, "batch": args.batch, "latent": args.latent,
-               "simulators": {}}
+    results = {**header(), "container": args.container, "batch": args.batch, "latent": args.latent, "simulators": {}}
     filler = engine_for(args.fill_with, args.batch, args.container, args.latent, registry)[0]
     shared = None
     for name in args.simulators:

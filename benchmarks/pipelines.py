@@ -44,8 +44,11 @@ def speed(pipeline: str, batch: int, repeats: int) -> dict:
         times.append(time.perf_counter() - start)
     seconds = statistics.median(times)
     return {
-        "pipeline": pipeline, "batch": batch, "compile_s": round(compile_s, 2),
-        "batch_s": round(seconds, 3), "rollouts_per_s": round(batch / seconds, 1),
+        "pipeline": pipeline,
+        "batch": batch,
+        "compile_s": round(compile_s, 2),
+        "batch_s": round(seconds, 3),
+        "rollouts_per_s": round(batch / seconds, 1),
         "control_steps_per_s": round(batch * simulator.episode_steps / seconds),
         "valid_fraction": float(np.asarray(result.valid).mean()),
     }

@@ -47,7 +47,10 @@ def timed_add(capacity: int, dimension: int, batch: int, repeats: int) -> dict:
         genotypes=jnp.zeros((capacity, GENOTYPE_SIZE)),
         fitnesses=jnp.full((capacity, 1), -jnp.inf).at[:stored].set(0.0),
         descriptors=jnp.zeros((capacity, dimension)).at[:stored].set(fill),
-        l_value=jnp.full((capacity,), 0.3), max_size=capacity, extra_scores={}, keys_extra_scores=(),
+        l_value=jnp.full((capacity,), 0.3),
+        max_size=capacity,
+        extra_scores={},
+        keys_extra_scores=(),
     )
     candidates = jax.random.normal(jax.random.PRNGKey(1), (batch, dimension))
     add = jax.jit(lambda r, g, d, f: r.add(g, d, f))
@@ -73,8 +76,9 @@ def main() -> None:
     for dimension in args.dimensions:
         for capacity in args.capacities:
             queue = context.Queue()
-            child = context.Process(target=measure, args=(capacity, dimension, args.batch, args.repeats,
-                                                          args.memory_gb, queue))
+            child = context.Process(
+                target=measure, args=(capacity, dimension, args.batch, args.repeats, args.memory_gb, queue)
+            )
             child.start()
             child.join(args.timeout_s)
             if child.is_alive():

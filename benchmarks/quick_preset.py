@@ -55,31 +55,48 @@ def summarise(run_dir: Path, tasks: dict) -> dict:
     size = len(archive["fitness"])
     after_updates = [r["archive_size"] for r in records if "encoder_loss" in r]
     summary = {
-        "run": run_dir.name, "sim": config["components"]["sim"]["name"],
+        "run": run_dir.name,
+        "sim": config["components"]["sim"]["name"],
         "task": config["components"]["task"]["name"],
-        "descriptor": config["components"]["descriptor"]["name"], "seed": config["seed"],
-        "iterations": records[-1]["iteration"], "target": target, "size": size,
+        "descriptor": config["components"]["descriptor"]["name"],
+        "seed": config["seed"],
+        "iterations": records[-1]["iteration"],
+        "target": target,
+        "size": size,
         "size_error": round(size / target - 1, 3),
         "size_after_updates": after_updates,
-        "coverage": {}, "best_fitness": {},
+        "coverage": {},
+        "best_fitness": {},
     }
     for name, task in tasks.items():
         bd, fitness = archive[f"task_bd/{name}"], archive[f"task_fitness/{name}"]
         summary["coverage"][name] = metrics.coverage(
-            bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape)
+            bd, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape
+        )
         summary["best_fitness"][name] = round(float(fitness.max()), 4)
     own = tasks[summary["task"]]
     summary["own_task_curve"] = {
-        str(t): metrics.coverage(archive[f"task_bd/{own.name}"], archive[f"task_fitness/{own.name}"],
-                                 own.descriptor_low, own.descriptor_high, own.grid_shape, t)
+        str(t): metrics.coverage(
+            archive[f"task_bd/{own.name}"],
+            archive[f"task_fitness/{own.name}"],
+            own.descriptor_low,
+            own.descriptor_high,
+            own.grid_shape,
+            t,
+        )
         for t in THRESHOLDS[own.name]
     }
     roll = tasks["roll"]
     on_back = archive["task_fitness/roll"] > HALF_ROLL_FITNESS
     summary["half_rolls"] = int(on_back.sum())
     summary["half_roll_cells"] = metrics.coverage(
-        archive["task_bd/roll"], archive["task_fitness/roll"], roll.descriptor_low,
-        roll.descriptor_high, roll.grid_shape, HALF_ROLL_FITNESS)
+        archive["task_bd/roll"],
+        archive["task_fitness/roll"],
+        roll.descriptor_low,
+        roll.descriptor_high,
+        roll.grid_shape,
+        HALF_ROLL_FITNESS,
+    )
     log = run_dir.with_name(run_dir.name + ".log")
     if log.exists():
         timing = re.search(r"^([\d.]+) s (\d+) KB$", log.read_text(), re.MULTILINE)
@@ -98,8 +115,11 @@ def markdown(runs: list[dict]) -> str:
     groups = defaultdict(list)
     for run in runs:
         groups[(run["task"], run["descriptor"])].append(run)
-    lines = ["| run's task | variant | seeds | final size (target) | nav cells | forw cells | roll cells | half-rolls | half-roll cells |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| run's task | variant | seeds | final size (target) | nav cells | forw cells | roll cells "
+        "| half-rolls | half-roll cells |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     med = statistics.median
     for (task, descriptor), members in sorted(groups.items()):
         variant = variant_name(task, descriptor)
@@ -111,8 +131,11 @@ def markdown(runs: list[dict]) -> str:
         )
     for task in sorted({t for t, _ in groups}):
         heads = ["none" if t == -np.inf else f"{t:g}" for t in THRESHOLDS[task]]
-        lines += ["", f"| {task}: variant | " + " | ".join(f"f > {h}" for h in heads) + " |",
-                  "|---|" + "---|" * len(heads)]
+        lines += [
+            "",
+            f"| {task}: variant | " + " | ".join(f"f > {h}" for h in heads) + " |",
+            "|---|" + "---|" * len(heads),
+        ]
         for (group_task, descriptor), members in sorted(groups.items()):
             if group_task != task:
                 continue

@@ -28,11 +28,28 @@ from common import RESULTS, header, write
 
 
 def timed_run(simulator: str, run_dir: Path, cache: Path, extra: list[str]) -> dict:
-    command = [sys.executable, "-m", "aurora_cli.app", "run", "--sim", simulator, "--descriptor", "ae",
-               "--task", "roll", "--out", str(run_dir), *extra]
+    command = [
+        sys.executable,
+        "-m",
+        "aurora_cli.app",
+        "run",
+        "--sim",
+        simulator,
+        "--descriptor",
+        "ae",
+        "--task",
+        "roll",
+        "--out",
+        str(run_dir),
+        *extra,
+    ]
     start = time.perf_counter()
-    child = subprocess.Popen(command, env={**os.environ, "AURORA_COMPILATION_CACHE": str(cache)},
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    child = subprocess.Popen(
+        command,
+        env={**os.environ, "AURORA_COMPILATION_CACHE": str(cache)},
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
     _, status, usage = os.wait4(child.pid, 0)
     wall = time.perf_counter() - start
     if os.waitstatus_to_exitcode(status) != 0:
@@ -43,11 +60,14 @@ def timed_run(simulator: str, run_dir: Path, cache: Path, extra: list[str]) -> d
     updates = [i for i, record in enumerate(records) if "encoder_loss" in record]
     usual = statistics.median(step for i, step in enumerate(steps, start=2) if i not in updates)
     return {
-        "wall_s": round(wall, 1), "peak_rss_mb": round(usage.ru_maxrss / 1024),
-        "initial_population_s": round(elapsed[0], 1), "first_chunk_s": round(elapsed[1] - elapsed[0], 1),
+        "wall_s": round(wall, 1),
+        "peak_rss_mb": round(usage.ru_maxrss / 1024),
+        "initial_population_s": round(elapsed[0], 1),
+        "first_chunk_s": round(elapsed[1] - elapsed[0], 1),
         "usual_chunk_s": round(usual, 2),
         "encoder_updates_s": [round(elapsed[i] - elapsed[i - 1] - usual, 1) for i in updates],
-        "archive_size": records[-1]["archive_size"], "coverage_roll": records[-1]["coverage/roll"],
+        "archive_size": records[-1]["archive_size"],
+        "coverage_roll": records[-1]["coverage/roll"],
     }
 
 

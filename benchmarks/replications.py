@@ -23,8 +23,9 @@ from aurora_core.host.registry import load_registry  # noqa: E402
 
 
 def measure(simulator: str, seeds: int, batch: int, chunk: int, repeats: int, registry) -> dict:
-    config = resolve_config(None, {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}},
-                            {"batch_size": batch})
+    config = resolve_config(
+        None, {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}}, {"batch_size": batch}
+    )
     engine = Engine(assemble(config, registry).components, batch, chunk)
     replications = Replications(engine)
     states, _ = replications.init(list(range(seeds)))
@@ -34,8 +35,12 @@ def measure(simulator: str, seeds: int, batch: int, chunk: int, repeats: int, re
     in_turn_s = sum(timed(engine.run_chunk, state, chunk, repeats=repeats)[1] for state in alone[1:]) + one_s
     evaluations = seeds * chunk * batch
     return {
-        "simulator": simulator, "seeds": seeds, "batch": batch, "iterations": chunk,
-        "vmapped_s": round(together_s, 3), "in_turn_s": round(in_turn_s, 3),
+        "simulator": simulator,
+        "seeds": seeds,
+        "batch": batch,
+        "iterations": chunk,
+        "vmapped_s": round(together_s, 3),
+        "in_turn_s": round(in_turn_s, 3),
         "vmapped_evaluations_per_s": round(evaluations / together_s, 1),
         "in_turn_evaluations_per_s": round(evaluations / in_turn_s, 1),
         "speed_up": round(in_turn_s / together_s, 3),

@@ -46,6 +46,7 @@ def raw_stepping(name: str, batch: int, repeats: int) -> float:
 
         def run(_):
             return pool.rollout([model] * batch, datas, state, control, nstep=steps)[0]
+
         return timed(run, None, repeats=repeats)[1]
     import importlib
 
@@ -59,6 +60,7 @@ def raw_stepping(name: str, batch: int, repeats: int) -> float:
         start = system.init_q.at[2].set(simulator.start_height + offset)
         initial = pipeline.init(system, start, jnp.zeros(system.qd_size()))
         return jax.lax.scan(lambda s, _: (pipeline.step(system, s, zeros), None), initial, None, length=steps)[0].q
+
     run = jax.jit(jax.vmap(episode))
     return timed(run, 1e-6 * jnp.arange(batch), repeats=repeats)[1]
 
@@ -76,7 +78,9 @@ def speed(name: str, batch: int, repeats: int, registry) -> dict:
     _, evaluation_s, _ = timed(engine.evaluate_jit, genotypes, encoder_state, repeats=repeats)
     stepping_s = raw_stepping(name, batch, repeats)
     return {
-        "simulator": name, "batch": batch, "compile_s": round(compile_s, 2),
+        "simulator": name,
+        "batch": batch,
+        "compile_s": round(compile_s, 2),
         "rollouts_per_s": round(batch / rollout_s, 1),
         "evaluations_per_s": round(batch / evaluation_s, 1),
         "raw_stepping_rollouts_per_s": round(batch / stepping_s, 1),

@@ -42,9 +42,30 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="the run directory (default: a temporary one)")
     args = parser.parse_args()
     run_dir = args.out or Path(tempfile.mkdtemp(prefix="aurora-soak-")) / "run"
-    command = [sys.executable, "-m", "aurora_cli.app", "run", "--sim", "mujoco", "--task", "roll", "--descriptor",
-               "ae", "--preset", "paper", "--iterations", str(args.iterations), "--target-size", "5000",
-               "--checkpoint-every", "50", "-o", "sim.threads=1", "--out", str(run_dir)]
+    command = [
+        sys.executable,
+        "-m",
+        "aurora_cli.app",
+        "run",
+        "--sim",
+        "mujoco",
+        "--task",
+        "roll",
+        "--descriptor",
+        "ae",
+        "--preset",
+        "paper",
+        "--iterations",
+        str(args.iterations),
+        "--target-size",
+        "5000",
+        "--checkpoint-every",
+        "50",
+        "-o",
+        "sim.threads=1",
+        "--out",
+        str(run_dir),
+    ]
     started = time.monotonic()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     samples = []
@@ -53,17 +74,29 @@ def main() -> None:
         records = rundir.read_metrics(run_dir) if run_dir.exists() else []
         size = checkpoint.checkpoint_path(run_dir).stat().st_size if checkpoint.checkpoint_path(run_dir).exists() else 0
         if memory is not None:
-            samples.append({"wall_s": round(time.monotonic() - started, 1), "rss_mb": round(memory, 1),
-                            "iteration": records[-1]["iteration"] if records else 0,
-                            "archive_size": records[-1]["archive_size"] if records else 0,
-                            "checkpoint_bytes": size})
+            samples.append(
+                {
+                    "wall_s": round(time.monotonic() - started, 1),
+                    "rss_mb": round(memory, 1),
+                    "iteration": records[-1]["iteration"] if records else 0,
+                    "archive_size": records[-1]["archive_size"] if records else 0,
+                    "checkpoint_bytes": size,
+                }
+            )
         time.sleep(SAMPLE_S)
     stderr = process.communicate()[1]
     if process.returncode != 0:
         raise SystemExit(f"the run failed ({process.returncode}): {stderr[-2000:]}")
     records = rundir.read_metrics(run_dir)
-    updates = [{"iteration": r["iteration"], "members": r["archive_size_before_update"],
-                "encoder_update_s": r["encoder_update_s"]} for r in records if "encoder_update_s" in r]
+    updates = [
+        {
+            "iteration": r["iteration"],
+            "members": r["archive_size_before_update"],
+            "encoder_update_s": r["encoder_update_s"],
+        }
+        for r in records
+        if "encoder_update_s" in r
+    ]
     content = checkpoint.load(run_dir)
     saves = []
     with tempfile.TemporaryDirectory() as directory:
@@ -72,9 +105,12 @@ def main() -> None:
             checkpoint.save(Path(directory), content["state"], content["pending"], content["config"])
             saves.append(round(time.perf_counter() - begun, 3))
     results = {
-        **header(), "command": " ".join(command[2:]), "wall_s": round(time.monotonic() - started, 1),
+        **header(),
+        "command": " ".join(command[2:]),
+        "wall_s": round(time.monotonic() - started, 1),
         "final": {key: records[-1][key] for key in ("iteration", "archive_size", "coverage/roll", "l")},
-        "encoder_updates": updates, "checkpoint_save_s": saves,
+        "encoder_updates": updates,
+        "checkpoint_save_s": saves,
         "checkpoint_bytes": checkpoint.checkpoint_path(run_dir).stat().st_size,
         "records": [{key: r.get(key) for key in ("iteration", "archive_size", "elapsed_s")} for r in records],
         "samples": samples,

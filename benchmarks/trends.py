@@ -48,18 +48,28 @@ def main() -> None:
             if curve is None or len(curve.evaluations) < 4:
                 continue
             a, b = log_trend(curve)
-            rows.append({"claims": list(panel.claims), "panel": panel.title, "quantity": panel.quantity,
-                         "container": container, "at": int(curve.evaluations[-1]), "value": float(curve.median[-1]),
-                         "slope_per_e_fold": round(b, 2),
-                         **{f"trend_{name}": round(a + b * np.log(budget), 1) for name, budget in BUDGETS.items()}})
+            rows.append(
+                {
+                    "claims": list(panel.claims),
+                    "panel": panel.title,
+                    "quantity": panel.quantity,
+                    "container": container,
+                    "at": int(curve.evaluations[-1]),
+                    "value": float(curve.median[-1]),
+                    "slope_per_e_fold": round(b, 2),
+                    **{f"trend_{name}": round(a + b * np.log(budget), 1) for name, budget in BUDGETS.items()},
+                }
+            )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps({"study": str(args.study), "budgets": BUDGETS, "rows": rows}, indent=1) + "\n")
     print("| claim | panel | container | at the study's end | slope per e-fold | trend at 64,256 | at 1.92 M |")
     print("|---|---|---|---|---|---|---|")
     for row in rows:
-        print(f"| {' & '.join(map(str, row['claims']))} | {row['panel']} | {row['container']} | "
-              f"{row['value']:g} ({row['at']:,}) | {row['slope_per_e_fold']:g} | {row['trend_long']:g} | "
-              f"{row['trend_paper']:g} |")
+        print(
+            f"| {' & '.join(map(str, row['claims']))} | {row['panel']} | {row['container']} | "
+            f"{row['value']:g} ({row['at']:,}) | {row['slope_per_e_fold']:g} | {row['trend_long']:g} | "
+            f"{row['trend_paper']:g} |"
+        )
 
 
 if __name__ == "__main__":

@@ -1,4 +1,6 @@
-"""The ``aurora`` command line. Commands stay thin: they parse, then call aurora_core.
+"""The ``aurora`` command line: each command parses its arguments, resolves and checks
+them (exit 2 with one line on a bad value), and hands the work to aurora_core or
+aurora_studies; the longer terminal handling lives beside it (running.py, sweeping.py).
 
 Heavy modules (jax, brax, flax) are imported inside the commands that need them, so
 ``aurora --help`` and ``aurora plugins list`` stay fast.
@@ -40,8 +42,9 @@ def _print_version(asked: bool) -> None:
 
 @app.callback()
 def _options(
-    version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
-                                          help="Print the version and exit.")] = False,
+    version: Annotated[
+        bool, typer.Option("--version", callback=_print_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
 ) -> None:
     """AURORA: unsupervised quality-diversity on a simulated hexapod."""
 
@@ -122,7 +125,9 @@ def _with_component_flags(command):
 
     flags = [
         inspect.Parameter(
-            kind.key, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None,
+            kind.key,
+            inspect.Parameter.POSITIONAL_OR_KEYWORD,
+            default=None,
             annotation=Annotated[Name, typer.Option(f"--{kind.key}", help=help_of(kind), show_default=False)],
         )
         for kind in KINDS
@@ -136,34 +141,60 @@ def _with_component_flags(command):
 @app.command()
 @_with_component_flags
 def run(
-    iterations: Annotated[int | None, typer.Option(
-        help="QD iterations (default: the preset's, 100 quick, 15,000 paper).")] = None,
-    batch_size: Annotated[int | None, typer.Option(
-        help="Offspring per iteration (default: 64 quick, 128 paper).")] = None,
-    target_size: Annotated[int | None, typer.Option(
-        help="Target container size N_C (default: 1,000 quick; paper: the task's, 5,000 or 1,500 for nav).")] = None,
+    iterations: Annotated[
+        int | None, typer.Option(help="QD iterations (default: the preset's, 100 quick, 15,000 paper).")
+    ] = None,
+    batch_size: Annotated[
+        int | None, typer.Option(help="Offspring per iteration (default: 64 quick, 128 paper).")
+    ] = None,
+    target_size: Annotated[
+        int | None,
+        typer.Option(
+            help="Target container size N_C (default: 1,000 quick; paper: the task's, 5,000 or 1,500 for nav)."
+        ),
+    ] = None,
     latent_dim: Annotated[int | None, typer.Option(help="Latent dimension of the encoder (default 10).")] = None,
     seed: Annotated[int | None, typer.Option(help="Random seed (default 0).")] = None,
-    checkpoint_every: Annotated[int | None, typer.Option(
-        help="Write a checkpoint at the first record at or after every K iterations (default 50); "
-             "one is also written at the end and when the run is stopped.")] = None,
-    out: Annotated[Path | None, typer.Option(
-        help="Run directory to write (default: runs/<date>-<time>-<task>-<descriptor>).")] = None,
-    resume: Annotated[Path | None, typer.Option(
-        help="Continue the run in this directory from its last checkpoint, with its own settings; "
-             "only --iterations may grow (docs/resume.md).")] = None,
+    checkpoint_every: Annotated[
+        int | None,
+        typer.Option(
+            help="Write a checkpoint at the first record at or after every K iterations (default 50); "
+            "one is also written at the end and when the run is stopped."
+        ),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Run directory to write (default: runs/<date>-<time>-<task>-<descriptor>).")
+    ] = None,
+    resume: Annotated[
+        Path | None,
+        typer.Option(
+            help="Continue the run in this directory from its last checkpoint, with its own settings; "
+            "only --iterations may grow (docs/resume.md)."
+        ),
+    ] = None,
     config: Annotated[Path | None, typer.Option(help="TOML file of run settings.")] = None,
     preset: Annotated[Name, typer.Option(help="quick (default) or paper.")] = None,
-    samples: Annotated[int | None, typer.Option(
-        help="Search under noise: evaluate each policy K times under --noise; the container sees the "
-             "medians (default 1; docs/reevaluation.md).")] = None,
-    noise: Annotated[list[str] | None, typer.Option(
-        help="NAME=SCALE: the noise of the search, as `aurora reevaluate --noise` (repeatable).")] = None,
-    option: Annotated[list[str] | None, typer.Option(
-        "-o", "--option", metavar="KIND.OPTION=VALUE",
-        help="Set one component option, e.g. -o encoder.latent_dim=7 (repeatable; "
-             "`aurora plugins show KIND NAME` lists them).",
-    )] = None,
+    samples: Annotated[
+        int | None,
+        typer.Option(
+            help="Search under noise: evaluate each policy K times under --noise; the container sees the "
+            "medians (default 1; docs/reevaluation.md)."
+        ),
+    ] = None,
+    noise: Annotated[
+        list[str] | None,
+        typer.Option(help="NAME=SCALE: the noise of the search, as `aurora reevaluate --noise` (repeatable)."),
+    ] = None,
+    option: Annotated[
+        list[str] | None,
+        typer.Option(
+            "-o",
+            "--option",
+            metavar="KIND.OPTION=VALUE",
+            help="Set one component option, e.g. -o encoder.latent_dim=7 (repeatable; "
+            "`aurora plugins show KIND NAME` lists them).",
+        ),
+    ] = None,
     **components: Name,
 ) -> None:
     """Run AURORA (or a baseline) with components chosen by name (PLUGIN:NAME picks one
@@ -172,9 +203,20 @@ def run(
     registry = _load_registry()
     try:
         resolved, checkpoint = resolve_run(
-            registry, iterations=iterations, batch_size=batch_size, target_size=target_size,
-            latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, out=out,
-            resume=resume, config=config, preset=preset, option=option, samples=samples, noise=noise,
+            registry,
+            iterations=iterations,
+            batch_size=batch_size,
+            target_size=target_size,
+            latent_dim=latent_dim,
+            seed=seed,
+            checkpoint_every=checkpoint_every,
+            out=out,
+            resume=resume,
+            config=config,
+            preset=preset,
+            option=option,
+            samples=samples,
+            noise=noise,
             **components,
         )
         from aurora_cli.running import run_from_terminal
@@ -188,8 +230,24 @@ def _comma_list(value: str) -> tuple[str, ...]:
     return tuple(part.strip() for part in value.split(",") if part.strip())
 
 
-def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, seed, checkpoint_every,
-                out, resume, config, preset, option, samples=None, noise=None, **components):
+def resolve_run(
+    registry,
+    *,
+    iterations,
+    batch_size,
+    target_size,
+    latent_dim,
+    seed,
+    checkpoint_every,
+    out,
+    resume,
+    config,
+    preset,
+    option,
+    samples=None,
+    noise=None,
+    **components,
+):
     """The configuration of ``aurora run`` with these parameters, and the checkpoint it
     resumes from (None for a new run); AuroraError for any bad value."""
     from aurora_core.assembly.building import check_qualified_options, check_run_settings, chosen_entries
@@ -198,13 +256,20 @@ def resolve_run(registry, *, iterations, batch_size, target_size, latent_dim, se
 
     chosen = {
         key: _comma_list(value) if BY_KEY[key].multiple else value
-        for key, value in components.items() if value is not None
+        for key, value in components.items()
+        if value is not None
     }
     flags = dict(
-        iterations=iterations, batch_size=batch_size, target_size=target_size,
-        latent_dim=latent_dim, seed=seed, checkpoint_every=checkpoint_every, samples=samples,
+        iterations=iterations,
+        batch_size=batch_size,
+        target_size=target_size,
+        latent_dim=latent_dim,
+        seed=seed,
+        checkpoint_every=checkpoint_every,
+        samples=samples,
         noise=_noise_assignments(list(noise)) if noise else None,
-        out=None if out is None else str(out), components=chosen,
+        out=None if out is None else str(out),
+        components=chosen,
         options=parse_option_assignments(option or []),
     )
     checkpoint = None
@@ -231,17 +296,27 @@ def sweep(
     context: typer.Context,
     out: Annotated[Path, typer.Option(help="The sweep directory (docs/experiments.md).")],
     tasks: Annotated[str, typer.Option(help="Tasks, comma-separated; each run optimises one.")] = "nav,forw,roll",
-    variants: Annotated[str, typer.Option(
-        help="Variants, comma-separated: aurora (AE descriptor), mes, hc (the run's task's hand-coded "
-             "BD), or any installed descriptor's name.")] = "aurora,mes,hc",
-    containers: Annotated[str, typer.Option(
-        help="Containers, comma-separated, each run with every variant: unstructured (AURORA's), "
-             "grid (MAP-Elites), or any installed container's name.")] = "unstructured",
+    variants: Annotated[
+        str,
+        typer.Option(
+            help="Variants, comma-separated: aurora (AE descriptor), mes, hc (the run's task's hand-coded "
+            "BD), or any installed descriptor's name."
+        ),
+    ] = "aurora,mes,hc",
+    containers: Annotated[
+        str,
+        typer.Option(
+            help="Containers, comma-separated, each run with every variant: unstructured (AURORA's), "
+            "grid (MAP-Elites), or any installed container's name."
+        ),
+    ] = "unstructured",
     seeds: Annotated[int, typer.Option(help="Replications per (task, variant, container): seeds 0 to N-1.")] = 3,
     executor: Annotated[str, typer.Option(help="local (this machine) or ray (a Ray cluster).")] = "local",
     jobs: Annotated[int, typer.Option(help="Runs at once with --executor local.")] = 1,
-    address: Annotated[str | None, typer.Option(
-        help="The Ray cluster's address with --executor ray (default: start a local Ray instance).")] = None,
+    address: Annotated[
+        str | None,
+        typer.Option(help="The Ray cluster's address with --executor ray (default: start a local Ray instance)."),
+    ] = None,
     cpus_per_run: Annotated[float, typer.Option(help="CPUs Ray reserves for each run.")] = 1.0,
 ) -> None:
     """Run every task x variant x container x seed, each an `aurora run` with the options
@@ -260,12 +335,14 @@ def sweep(
             raise AuroraError(f"unknown executor {executor!r}; valid executors: local, ray")
         if executor == "local" and address is not None:
             raise AuroraError("--address is for --executor ray")
-        spec = SweepSpec(_comma_list(tasks), _comma_list(variants), tuple(range(seeds)), run_options,
-                         _comma_list(containers))
+        spec = SweepSpec(
+            _comma_list(tasks), _comma_list(variants), tuple(range(seeds)), run_options, _comma_list(containers)
+        )
         from aurora_cli.sweeping import sweep_from_terminal
 
-        sweep_from_terminal(spec, out, _load_registry(), executor, jobs=jobs, address=address,
-                            cpus_per_run=cpus_per_run)
+        sweep_from_terminal(
+            spec, out, _load_registry(), executor, jobs=jobs, address=address, cpus_per_run=cpus_per_run
+        )
     except AuroraError as error:
         fail(str(error))
 
@@ -301,8 +378,10 @@ def report(
 
         rundir.check_writable_destination(out)
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
-            raise AuroraError(f"{str(out)!r} already exists and is not empty; choose a new --out "
-                              "so that no earlier report is overwritten")
+            raise AuroraError(
+                f"{str(out)!r} already exists and is not empty; choose a new --out "
+                "so that no earlier report is overwritten"
+            )
         written, left_out = write_report(source, out, _load_registry())
     except AuroraError as error:
         fail(str(error))
@@ -328,19 +407,27 @@ def _check_new_file(path: Path, flag: str) -> None:
 @app.command()
 def show(
     source: Annotated[Path, typer.Argument(help="A run directory, or a genotype .npy file.")],
-    out: Annotated[Path | None, typer.Option(
-        help="HTML file to write: the episode in an interactive 3-D viewer.")] = None,
-    png: Annotated[Path | None, typer.Option(
-        help="PNG file to write: a filmstrip of the episode, 8 frames from a fixed camera.")] = None,
-    paths: Annotated[Path | None, typer.Option(
-        help="PNG file to write: the torso paths of the chosen policies over --task's grid.")] = None,
-    index: Annotated[list[int] | None, typer.Option(
-        help="Which policy of the archive; repeat it to draw several paths with --paths.")] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="HTML file to write: the episode in an interactive 3-D viewer.")
+    ] = None,
+    png: Annotated[
+        Path | None, typer.Option(help="PNG file to write: a filmstrip of the episode, 8 frames from a fixed camera.")
+    ] = None,
+    paths: Annotated[
+        Path | None, typer.Option(help="PNG file to write: the torso paths of the chosen policies over --task's grid.")
+    ] = None,
+    index: Annotated[
+        list[int] | None,
+        typer.Option(help="Which policy of the archive; repeat it to draw several paths with --paths."),
+    ] = None,
     best: Annotated[bool, typer.Option("--best", help="The fittest policy for --task.")] = False,
-    task: Annotated[Name, typer.Option(help="Task whose fitness --best uses and whose grid --paths draws "
-                                            "(default: the run's).")] = None,
-    sim: Annotated[Name, typer.Option(
-        help="Render with this simulator of the same robot instead of the run's (brax for a mujoco run).")] = None,
+    task: Annotated[
+        Name, typer.Option(help="Task whose fitness --best uses and whose grid --paths draws (default: the run's).")
+    ] = None,
+    sim: Annotated[
+        Name,
+        typer.Option(help="Render with this simulator of the same robot instead of the run's (brax for a mujoco run)."),
+    ] = None,
 ) -> None:
     """Show one policy's episode: an interactive HTML viewer (--out), a filmstrip (--png),
     or the torso paths of several policies (--paths, with --index repeated)."""
@@ -387,11 +474,16 @@ def show(
 def explore(
     source: Annotated[Path, typer.Argument(help="A run directory, or a sweep (any directory of runs).")],
     out: Annotated[Path, typer.Option(help="HTML file to write: one self-contained, offline page.")],
-    sim: Annotated[Name, typer.Option(
-        help="Replay the episodes with this simulator of the same robot instead of each run's own "
-             "(a cross-simulator replay, labelled as such on the page).")] = None,
-    limit: Annotated[int, typer.Option(
-        help="Episodes kept per container; a larger one keeps the best of each cell of every grid.")] = 1500,
+    sim: Annotated[
+        Name,
+        typer.Option(
+            help="Replay the episodes with this simulator of the same robot instead of each run's own "
+            "(a cross-simulator replay, labelled as such on the page)."
+        ),
+    ] = None,
+    limit: Annotated[
+        int, typer.Option(help="Episodes kept per container; a larger one keeps the best of each cell of every grid.")
+    ] = 1500,
 ) -> None:
     """One offline page of every container of SOURCE in every task's grid: click a cell to
     play its best policy in a 3-D view, with its numbers and the command that shows it
@@ -405,8 +497,9 @@ def explore(
     except AuroraError as error:
         fail(str(error))
     kept = sum(len(c["episodes"]) for c in data["containers"])
-    typer.echo(f"wrote {out}: {len(data['containers'])} container(s), {kept} episodes, "
-               f"{out.stat().st_size / 1e6:.1f} MB")
+    typer.echo(
+        f"wrote {out}: {len(data['containers'])} container(s), {kept} episodes, {out.stat().st_size / 1e6:.1f} MB"
+    )
 
 
 def _noise_assignments(values: list[str]) -> dict[str, float]:
@@ -416,8 +509,9 @@ def _noise_assignments(values: list[str]) -> dict[str, float]:
         try:
             scales[name.strip()] = float(scale)
         except ValueError:
-            raise AuroraError(f"--noise {value!r} is not NAME=SCALE with a number for SCALE "
-                              "(for example --noise genotype=1e-7)") from None
+            raise AuroraError(
+                f"--noise {value!r} is not NAME=SCALE with a number for SCALE (for example --noise genotype=1e-7)"
+            ) from None
         if not equals or not name.strip():
             raise AuroraError(f"--noise {value!r} is not NAME=SCALE (for example --noise genotype=1e-7)")
     return scales
@@ -427,11 +521,16 @@ def _noise_assignments(values: list[str]) -> dict[str, float]:
 def reevaluate(
     run_dir: Annotated[Path, typer.Argument(help="A run directory.")],
     samples: Annotated[int, typer.Option(help="Runs of each member, under --noise.")] = 1,
-    noise: Annotated[list[str] | None, typer.Option(
-        help="NAME=SCALE: Gaussian noise of standard deviation SCALE on genotype, actions or the "
-             "simulator's own (initial_joint_angles on the hexapods); repeat it to combine.")] = None,
-    batch_size: Annotated[int | None, typer.Option(
-        help="Members evaluated at once (default: the run's batch).")] = None,
+    noise: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="NAME=SCALE: Gaussian noise of standard deviation SCALE on genotype, actions or the "
+            "simulator's own (initial_joint_angles on the hexapods); repeat it to combine."
+        ),
+    ] = None,
+    batch_size: Annotated[
+        int | None, typer.Option(help="Members evaluated at once (default: the run's batch).")
+    ] = None,
     limit: Annotated[int | None, typer.Option(help="Re-evaluate only the first LIMIT members.")] = None,
     seed: Annotated[int, typer.Option(help="Seed of the noise.")] = 0,
 ) -> None:
@@ -445,31 +544,41 @@ def reevaluate(
     from aurora_core.runs.reevaluation import reevaluate_run
 
     try:
-        summary = reevaluate_run(run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples,
-                                 batch_size, limit, seed)
+        summary = reevaluate_run(
+            run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples, batch_size, limit, seed
+        )
     except AuroraError as error:
         fail(str(error))
     members, batch = summary["members"], summary["batch_size"]
     if "exact" in summary:
         typer.echo(f"{members} members re-evaluated exactly, {batch} at a time:")
         for task, parts in summary["tasks"].items():
-            typer.echo(f"  {task}: fitness {parts['fitness']['identical']} of {members} identical "
-                       f"(largest difference {parts['fitness']['largest_difference']:.3g}), task descriptor "
-                       f"{parts['task_descriptor']['identical']} of {members} "
-                       f"(largest {parts['task_descriptor']['largest_difference']:.3g})")
+            typer.echo(
+                f"  {task}: fitness {parts['fitness']['identical']} of {members} identical "
+                f"(largest difference {parts['fitness']['largest_difference']:.3g}), task descriptor "
+                f"{parts['task_descriptor']['identical']} of {members} "
+                f"(largest {parts['task_descriptor']['largest_difference']:.3g})"
+            )
         features = summary["features"]
-        typer.echo(f"  features: {features['identical']} of {members} identical "
-                   f"(largest difference {features['largest_difference']:.3g})")
+        typer.echo(
+            f"  features: {features['identical']} of {members} identical "
+            f"(largest difference {features['largest_difference']:.3g})"
+        )
         if not summary["exact"]:
-            typer.echo("not every member reproduced: the run's simulator is deterministic, so this is a fault "
-                       "(docs/reevaluation.md)", err=True)
+            typer.echo(
+                "not every member reproduced: the run's simulator is deterministic, so this is a fault "
+                "(docs/reevaluation.md)",
+                err=True,
+            )
             raise typer.Exit(code=1)
         return
     scales = ", ".join(f"{name}={scale:g}" for name, scale in summary["perturbation"].items())
     typer.echo(f"{members} members re-evaluated {summary['samples']} times each under {scales}:")
     for task, part in summary["tasks"].items():
-        typer.echo(f"  {task}: mean stay {part['mean_stay']:.2f}; coverage {part['total']}, corrected "
-                   f"{part['corrected_total']}, reproducible cells {part['reproducible_total']}")
+        typer.echo(
+            f"  {task}: mean stay {part['mean_stay']:.2f}; coverage {part['total']}, corrected "
+            f"{part['corrected_total']}, reproducible cells {part['reproducible_total']}"
+        )
         for name, value in part.get("summaries", {}).items():
             typer.echo(f"    {name.replace('_', ' ')}: {value}, corrected {part['corrected_summaries'][name]}")
 

@@ -23,10 +23,15 @@ def plugin_listing(registry: Registry) -> dict[str, list[dict[str, Any]]]:
     components = []
     for entry in registry.entries():
         rivals = [e.provider.plugin for e in registry.entries_of(entry.kind, entry.name) if e is not entry]
-        components.append({
-            "kind": entry.kind, "name": entry.name, **_provider_fields(entry),
-            "summary": entry.summary, "conflict_with": rivals,
-        })
+        components.append(
+            {
+                "kind": entry.kind,
+                "name": entry.name,
+                **_provider_fields(entry),
+                "summary": entry.summary,
+                "conflict_with": rivals,
+            }
+        )
     broken = [
         {
             "plugin": failure.provider.plugin,
@@ -50,11 +55,16 @@ def render_plugin_table(listing: dict[str, list[dict[str, Any]]]) -> None:
     for row in listing["components"]:
         summary = row["summary"]
         if row["conflict_with"]:
-            summary = (f"[red]conflict: also registered by {', '.join(row['conflict_with'])}; "
-                       f"pick with {row['plugin']}:{row['name']}[/red]  {summary}")
+            summary = (
+                f"[red]conflict: also registered by {', '.join(row['conflict_with'])}; "
+                f"pick with {row['plugin']}:{row['name']}[/red]  {summary}"
+            )
         table.add_row(
-            row["kind"], row["name"], row["distribution"] or row["plugin"],
-            row["version"] or "-", summary,
+            row["kind"],
+            row["name"],
+            row["distribution"] or row["plugin"],
+            row["version"] or "-",
+            summary,
         )
     console = Console()
     console.print(table)
@@ -63,8 +73,11 @@ def render_plugin_table(listing: dict[str, list[dict[str, Any]]]) -> None:
         for column in ("plugin", "provider", "version", "error"):
             broken.add_column(column)
         for row in listing["broken"]:
-            error = f"partly broken (its other components are listed above): {row['error']}" if row["partly"] \
+            error = (
+                f"partly broken (its other components are listed above): {row['error']}"
+                if row["partly"]
                 else row["error"]
+            )
             broken.add_row(row["plugin"], row["distribution"] or "-", row["version"] or "-", error)
         console.print(broken)
 
@@ -83,18 +96,25 @@ def component_details(registry: Registry, kind_name: str, name: str) -> dict[str
         factory = entry.resolve_factory()
     specs, open_ended = option_specs(factory, kind)
     return {
-        "kind": kind.name, "name": entry.name, **_provider_fields(entry), "summary": entry.summary,
+        "kind": kind.name,
+        "name": entry.name,
+        **_provider_fields(entry),
+        "summary": entry.summary,
         "options": [
-            {"name": spec.name, "type": spec.type_name,
-             "default": None if spec.default is REQUIRED else spec.default,
-             "required": spec.default is REQUIRED}
+            {
+                "name": spec.name,
+                "type": spec.type_name,
+                "default": None if spec.default is REQUIRED else spec.default,
+                "required": spec.default is REQUIRED,
+            }
             for spec in specs
         ],
         "accepts_other_options": open_ended,
         "supplied_by_the_run": list(kind.context),
         # Only the settings this factory takes: a grid container has no target size.
-        "run_settings": [setting for setting in kind.run_settings
-                         if open_ended or any(spec.name == setting for spec in specs)],
+        "run_settings": [
+            setting for setting in kind.run_settings if open_ended or any(spec.name == setting for spec in specs)
+        ],
         "options_section": f"[options.{kind.key}]",
     }
 
@@ -106,20 +126,23 @@ def render_component_details(details: dict[str, Any]) -> None:
 
     console = Console()
     provider = details["distribution"] or details["plugin"]
-    console.print(f"[bold]{details['kind']} {details['name']}[/bold] from {provider} "
-                  f"{details['version'] or ''}: {details['summary']}", highlight=False)
-    key = details["options_section"][len("[options."):-1]
-    table = Table(title=escape(f"options: {details['options_section']} in a config file, "
-                               f"or -o {key}.OPTION=VALUE"))
+    console.print(
+        f"[bold]{details['kind']} {details['name']}[/bold] from {provider} "
+        f"{details['version'] or ''}: {details['summary']}",
+        highlight=False,
+    )
+    key = details["options_section"][len("[options.") : -1]
+    table = Table(title=escape(f"options: {details['options_section']} in a config file, or -o {key}.OPTION=VALUE"))
     for column in ("option", "type", "default"):
         table.add_column(column)
     for option in details["options"]:
-        table.add_row(option["name"], option["type"],
-                      "required" if option["required"] else repr(option["default"]))
+        table.add_row(option["name"], option["type"], "required" if option["required"] else repr(option["default"]))
     console.print(table)
     for setting in details["run_settings"]:
-        console.print(f"{setting} is also the run setting --{setting.replace('_', '-')}; "
-                      "the two are one value (docs/plugins.md)", highlight=False)
+        console.print(
+            f"{setting} is also the run setting --{setting.replace('_', '-')}; the two are one value (docs/plugins.md)",
+            highlight=False,
+        )
     if details["supplied_by_the_run"]:
         console.print("supplied by the run: " + ", ".join(details["supplied_by_the_run"]), highlight=False)
     if details["accepts_other_options"]:

@@ -39,8 +39,11 @@ class StopOnSignal:
     def __call__(self) -> bool:
         if not self.requested and self.parent is not None and os.getppid() != self.parent:
             self.requested = True
-            self.console.print(f"stopping after the current iterations: the sweep process {self.parent} "
-                               "that started this run is gone", soft_wrap=True, highlight=False)
+            self.console.print(
+                f"stopping after the current iterations: the sweep process {self.parent} that started this run is gone",
+                soft_wrap=True,
+                highlight=False,
+            )
         return self.requested
 
 
@@ -53,8 +56,9 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
 
     names = config.components
     out = Path(config.out) if config.out else rundir.default_run_dir(names.task, names.descriptor)
-    rundir.check_writable_destination(out, "--resume" if checkpoint is not None else "--out",
-                                      create_parents=not config.out)
+    rundir.check_writable_destination(
+        out, "--resume" if checkpoint is not None else "--out", create_parents=not config.out
+    )
     if checkpoint is None:
         rundir.refuse_taken_run_directory(out)
     assembly = assemble(config, registry)
@@ -76,12 +80,12 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
     stop = StopOnSignal(console)
     try:
         with rundir.in_use(run_dir):
-            run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop,
-                reporter_owners=owners)
+            run(config, assembly, run_dir, reporters, resume=checkpoint, stop_requested=stop, reporter_owners=owners)
     except KeyboardInterrupt:
         console.print(
-            f"interrupted: the archive so far is saved in {run_dir}; continue with "
-            f"`aurora run --resume {run_dir}`", highlight=False, soft_wrap=True,
+            f"interrupted: the archive so far is saved in {run_dir}; continue with `aurora run --resume {run_dir}`",
+            highlight=False,
+            soft_wrap=True,
         )
         raise SystemExit(130) from None
     except ComponentFailure as failure:
@@ -91,7 +95,10 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
             where = f"traceback in {log}"
         except OSError as error:
             where = f"no traceback: {log} could not be written either ({error.strerror})"
-        then = (f"; once its cause is gone, continue with `aurora run --resume {run_dir}`" if failure.resumable
-                else "; a resume would meet it again until that code is fixed")
+        then = (
+            f"; once its cause is gone, continue with `aurora run --resume {run_dir}`"
+            if failure.resumable
+            else "; a resume would meet it again until that code is fixed"
+        )
         console.print(f"[red]error:[/red] {failure} ({where}{then})", soft_wrap=True, highlight=False)
         raise SystemExit(1) from None

@@ -85,8 +85,9 @@ class HalfRollTask:
         fitness = np.asarray(fitness, float)
         return {
             "half_rolls": int((fitness > self.half_roll_fitness).sum()),
-            "half_roll_cells": metrics.coverage(descriptors, fitness, self.descriptor_low,
-                                                self.descriptor_high, self.grid_shape, self.half_roll_fitness),
+            "half_roll_cells": metrics.coverage(
+                descriptors, fitness, self.descriptor_low, self.descriptor_high, self.grid_shape, self.half_roll_fitness
+            ),
         }
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:

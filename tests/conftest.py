@@ -83,8 +83,12 @@ def three_seed_sweep(tmp_path_factory):
     """18 very short runs (roll and nav; AURORA, MeS and HC; seeds 0-2): a study small
     enough for CI, with every claim's cells and three seeds to test them on."""
     out = tmp_path_factory.mktemp("sweep") / "three-seeds"
-    short = [*TINY_RUN[:TINY_RUN.index("--iterations")], "--iterations", "3",
-             *TINY_RUN[TINY_RUN.index("--iterations") + 2:]]
+    short = [
+        *TINY_RUN[: TINY_RUN.index("--iterations")],
+        "--iterations",
+        "3",
+        *TINY_RUN[TINY_RUN.index("--iterations") + 2 :],
+    ]
     result = aurora("sweep", "--out", str(out), *THREE_SEED_SWEEP, "--jobs", "2", *short)
     assert result.returncode == 0, result.stderr[-3000:]
     return out

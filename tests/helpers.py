@@ -11,7 +11,10 @@ import pytest
 
 # mujoco compiles in seconds where brax takes a minute; the CLI tests cover brax runs.
 TINY = {
-    "iterations": 20, "batch_size": 8, "log_every": 5, "target_size": 20,
+    "iterations": 20,
+    "batch_size": 8,
+    "log_every": 5,
+    "target_size": 20,
     "components": {"sim": "mujoco"},
     "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
 }
@@ -41,20 +44,34 @@ def tiny_run(registry, out, **overrides):
     from aurora_core.runs.runner import run
 
     config = resolve_config(None, TINY, overrides)
-    return run(config, assemble(config, registry), rundir.prepare_run_directory(out),
-               build_reporters(config, registry))
+    return run(config, assemble(config, registry), rundir.prepare_run_directory(out), build_reporters(config, registry))
 
 
-TINY_RUN = ["--sim", "mujoco", "--iterations", "12", "--batch-size", "8", "--target-size", "20",
-            "--checkpoint-every", "2", "-o", "sim.episode_steps=10", "-o", "encoder.max_epochs=2"]
+TINY_RUN = [
+    "--sim",
+    "mujoco",
+    "--iterations",
+    "12",
+    "--batch-size",
+    "8",
+    "--target-size",
+    "20",
+    "--checkpoint-every",
+    "2",
+    "-o",
+    "sim.episode_steps=10",
+    "-o",
+    "encoder.max_epochs=2",
+]
 TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
 THREE_SEED_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,mes,hc", "--seeds", "3"]
 
 
 def aurora(*args, timeout=600, **kwargs):
     """The console script, ``aurora ARGS``, in a subprocess; its CompletedProcess."""
-    return subprocess.run([sys.executable, "-m", "aurora_cli.app", *args], capture_output=True,
-                          text=True, timeout=timeout, **kwargs)
+    return subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", *args], capture_output=True, text=True, timeout=timeout, **kwargs
+    )
 
 
 def chromium():
@@ -88,8 +105,12 @@ def evaluations(count, valid=True):
     from aurora_core.records import Evaluation
 
     valid = jnp.full(count, valid) if isinstance(valid, bool) else jnp.asarray(valid)
-    return Evaluation(observation=jnp.zeros((count, 2, 3)), task_fitness={"t": jnp.zeros(count)},
-                      task_descriptor={"t": jnp.zeros((count, 2))}, valid=valid)
+    return Evaluation(
+        observation=jnp.zeros((count, 2, 3)),
+        task_fitness={"t": jnp.zeros(count)},
+        task_descriptor={"t": jnp.zeros((count, 2))},
+        valid=valid,
+    )
 
 
 def reported(sweep, out, table):

@@ -12,9 +12,19 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
 # Every module a contract names, as an empty package of a stand-in tree.
-PACKAGES = ("aurora_core", "aurora_core.algorithm", "aurora_core.host", "aurora_core.assembly", "aurora_core.runs",
-            "aurora_core.testing", "aurora_core.api", "aurora_plugins", "aurora_tasks", "aurora_studies",
-            "aurora_cli")
+PACKAGES = (
+    "aurora_core",
+    "aurora_core.algorithm",
+    "aurora_core.host",
+    "aurora_core.assembly",
+    "aurora_core.runs",
+    "aurora_core.testing",
+    "aurora_core.api",
+    "aurora_plugins",
+    "aurora_tasks",
+    "aurora_studies",
+    "aurora_cli",
+)
 
 
 def contracts_config():
@@ -31,8 +41,14 @@ def contracts_config():
 
 
 def lint(tree: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(LINT_IMPORTS), "--config", str(tree / ".importlinter"), "--no-cache"],
-                          capture_output=True, text=True, timeout=120, cwd=tree, env={"PYTHONPATH": str(tree)})
+    return subprocess.run(
+        [str(LINT_IMPORTS), "--config", str(tree / ".importlinter"), "--no-cache"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tree,
+        env={"PYTHONPATH": str(tree)},
+    )
 
 
 def stand_in_tree(tmp_path: Path, planted: tuple[str, str] | None) -> Path:
@@ -58,13 +74,20 @@ def test_the_stand_in_tree_keeps_every_contract(tmp_path):
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
 
 
-@pytest.mark.parametrize(("module", "imported", "contract"), [
-    ("aurora_core.runs.planted", "aurora_studies", "The core imports no plugin, task, study or command line"),
-    ("aurora_plugins.planted", "aurora_studies", "Plugins and tasks import no study and no command line"),
-    ("aurora_tasks.planted", "aurora_cli", "Plugins and tasks import no study and no command line"),
-    ("aurora_studies.planted", "aurora_plugins", "The studies import no plugin, task or command line"),
-    ("aurora_core.algorithm.planted", "aurora_core.runs", "Runs above assembly above the plugin host and the algorithm"),
-])
+@pytest.mark.parametrize(
+    ("module", "imported", "contract"),
+    [
+        ("aurora_core.runs.planted", "aurora_studies", "The core imports no plugin, task, study or command line"),
+        ("aurora_plugins.planted", "aurora_studies", "Plugins and tasks import no study and no command line"),
+        ("aurora_tasks.planted", "aurora_cli", "Plugins and tasks import no study and no command line"),
+        ("aurora_studies.planted", "aurora_plugins", "The studies import no plugin, task or command line"),
+        (
+            "aurora_core.algorithm.planted",
+            "aurora_core.runs",
+            "Runs above assembly above the plugin host and the algorithm",
+        ),
+    ],
+)
 def test_a_planted_violation_breaks_its_contract(tmp_path, module, imported, contract):
     result = lint(stand_in_tree(tmp_path, (module, imported)))
     assert result.returncode != 0, result.stdout[-3000:]

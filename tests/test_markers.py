@@ -9,11 +9,19 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_not_slow_leaves_out_every_test_of_a_slow_fixture():
-    listed = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", "not slow",
-                             "-p", "no:cacheprovider"], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    listed = subprocess.run(
+        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", "not slow", "-p", "no:cacheprovider"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=ROOT,
+    )
     assert listed.returncode == 0, listed.stdout[-3000:] + listed.stderr[-3000:]
     kept = [line for line in listed.stdout.splitlines() if "::" in line]
     assert kept, listed.stdout[-2000:]
-    for known in ("test_checkpoint.py::test_a_run_ends_with_a_checkpoint_of_its_exact_state",
-                  "test_physics.py::test_record_shapes", "test_rollout.py::test_batch_128_rollout_in_scan"):
+    for known in (
+        "test_checkpoint.py::test_a_run_ends_with_a_checkpoint_of_its_exact_state",
+        "test_physics.py::test_record_shapes",
+        "test_rollout.py::test_batch_128_rollout_in_scan",
+    ):
         assert not any(known in line for line in kept), known

@@ -8,7 +8,7 @@ the same for the run's offspring, its initial population and every replay of a
 member (``Engine.evaluate_jit``): a policy's fitness, task descriptors and features
 do not depend on where it was evaluated (docs/reevaluation.md). Encoder training (on
 the host) re-encodes and rebuilds. All run state is one pytree, :class:`RunState`,
-PRNG key included. When these run is aurora_core.algorithm.evolution's business.
+PRNG key included. aurora_core.algorithm.evolution.chunks decides when each runs.
 """
 
 from __future__ import annotations
@@ -106,8 +106,11 @@ class Engine:
     def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         """Roll out genotypes [B, G]; score them with every task; compute their features.
         Spread over the local devices, one shard of the batch each."""
-        return on_rows(lambda rows: over_local_devices(self._evaluate_shard, rows.shape[0])(rows, encoder_state),
-                       genotypes, EVALUATED_ROWS)
+        return on_rows(
+            lambda rows: over_local_devices(self._evaluate_shard, rows.shape[0])(rows, encoder_state),
+            genotypes,
+            EVALUATED_ROWS,
+        )
 
     def _evaluate_shard(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         a = self.components
@@ -129,8 +132,9 @@ class Engine:
         return evaluation, fitness[a.task.name]
 
     @functools.partial(jax.jit, static_argnums=(0, 4))
-    def evaluate_perturbed_jit(self, genotypes: jax.Array, encoder_state, key: jax.Array,
-                               scales: tuple[tuple[str, float], ...]) -> tuple[Evaluation, jax.Array]:
+    def evaluate_perturbed_jit(
+        self, genotypes: jax.Array, encoder_state, key: jax.Array, scales: tuple[tuple[str, float], ...]
+    ) -> tuple[Evaluation, jax.Array]:
         """``evaluate`` under noise: ``scales`` pairs each perturbation's name with its
         standard deviation (aurora_core.algorithm.reevaluation names them); ``key`` draws
         the noise, independently per row."""
@@ -149,9 +153,11 @@ class Engine:
         initial = {name: scale for name, scale in noise.items() if name not in (GENOTYPE_NOISE, ACTION_NOISE)}
         if initial and isinstance(a.simulator, Perturbable):
             shapes = a.simulator.initial_state_noise
-            drawn = {name: scale * jax.random.normal(jax.random.fold_in(state_key, index),
-                                                     (genotypes.shape[0], *shapes[name]))
-                     for index, (name, scale) in enumerate(sorted(initial.items()))}
+            drawn = {
+                name: scale
+                * jax.random.normal(jax.random.fold_in(state_key, index), (genotypes.shape[0], *shapes[name]))
+                for index, (name, scale) in enumerate(sorted(initial.items()))
+            }
             rollout = a.simulator.perturbed_rollout(controller, params, drawn)
         else:
             rollout = a.simulator.rollout(controller, params)
@@ -191,8 +197,9 @@ class Engine:
         parents = a.selector.select(select_key, self.population(state), self.batch_size)
         return state.replace(key=key), a.variation.vary(vary_key, parents)
 
-    def tell(self, state: RunState, offspring: jax.Array, evaluation: Evaluation,
-             fitness: jax.Array) -> tuple[RunState, dict[str, jax.Array]]:
+    def tell(
+        self, state: RunState, offspring: jax.Array, evaluation: Evaluation, fitness: jax.Array
+    ) -> tuple[RunState, dict[str, jax.Array]]:
         """Add evaluated offspring; control the size; rebuild every T_C iterations."""
         a = self.components
         descriptors = self.describe_offspring(evaluation, self.population(state))
@@ -201,7 +208,10 @@ class Engine:
             archive = a.container.control_size(archive)
         iteration = state.iteration + 1
         archive = jax.lax.cond(
-            iteration % self.container_update_every == 0, self.rebuild, lambda arc: arc, archive,
+            iteration % self.container_update_every == 0,
+            self.rebuild,
+            lambda arc: arc,
+            archive,
         )
         evaluations = state.evaluations + self.batch_size * self.evaluations_per_policy
         state = state.replace(archive=archive, iteration=iteration, evaluations=evaluations)
@@ -283,17 +293,13 @@ class Engine:
         batches = []
         for _ in range(2):
             key, genotype_key = jax.random.split(key)
-            genotypes = jax.random.uniform(
-                genotype_key, (self.batch_size, a.controller.genotype_size)
-            )
+            genotypes = jax.random.uniform(genotype_key, (self.batch_size, a.controller.genotype_size))
             batches.append((genotypes, *self.evaluate_own(genotypes, encoder_state, genotype_key)))
         # Room for a full chunk of accepted offspring beyond the default capacity, so
         # that ensure_room (and the recompilation a larger archive costs) stays rare.
         room = 2 * self.chunk_length * self.batch_size
         capacity = room + (a.container.initial_capacity if isinstance(a.container, Growable) else 0)
-        archive = a.container.init(
-            a.controller.genotype_size, a.descriptor.dimension, batches[0][1], capacity
-        )
+        archive = a.container.init(a.controller.genotype_size, a.descriptor.dimension, batches[0][1], capacity)
         # The container is empty: the initial population is its own reference.
         all_features = jnp.concatenate([b[1].cached_features for b in batches])
         all_valid = jnp.concatenate([b[1].valid for b in batches])
@@ -307,8 +313,11 @@ class Engine:
             metrics["added"] += int(info.added)
             metrics["replaced"] += int(info.replaced)
         state = RunState(
-            archive=archive, encoder=encoder_state, key=key,
-            iteration=jnp.int32(0), evaluations=jnp.int32(2 * self.batch_size * self.evaluations_per_policy),
+            archive=archive,
+            encoder=encoder_state,
+            key=key,
+            iteration=jnp.int32(0),
+            evaluations=jnp.int32(2 * self.batch_size * self.evaluations_per_policy),
         )
         return state, metrics
 
@@ -322,8 +331,13 @@ class Engine:
         archive = jax.eval_shape(
             lambda e: a.container.init(a.controller.genotype_size, a.descriptor.dimension, e, 1), evaluation
         )
-        return RunState(archive=archive, encoder=encoder_state, key=jax.random.PRNGKey(0),
-                        iteration=jnp.int32(0), evaluations=jnp.int32(0))
+        return RunState(
+            archive=archive,
+            encoder=encoder_state,
+            key=jax.random.PRNGKey(0),
+            iteration=jnp.int32(0),
+            evaluations=jnp.int32(0),
+        )
 
     def update_encoder(self, state: RunState, first: bool) -> tuple[RunState, dict[str, Any]]:
         """Retrain on the stored observations, re-encode everything, rebuild the container."""
@@ -379,8 +393,11 @@ def over_local_devices(function: Callable, batch_size: int) -> Callable:
 
     mesh = Mesh(np.array(devices[:count]), ("batch",))
     return jax.shard_map(
-        function, mesh=mesh, in_specs=(PartitionSpec("batch"), PartitionSpec()),
-        out_specs=PartitionSpec("batch"), check_vma=False,
+        function,
+        mesh=mesh,
+        in_specs=(PartitionSpec("batch"), PartitionSpec()),
+        out_specs=PartitionSpec("batch"),
+        check_vma=False,
     )
 
 
@@ -392,7 +409,8 @@ def on_rows(function: Callable, batch: Any, rows: int) -> Any:
     if size >= rows:
         return function(batch)
     padded = jax.tree.map(
-        lambda leaf: jnp.concatenate([leaf, jnp.broadcast_to(leaf[:1], (rows - size, *leaf.shape[1:]))]), batch)
+        lambda leaf: jnp.concatenate([leaf, jnp.broadcast_to(leaf[:1], (rows - size, *leaf.shape[1:]))]), batch
+    )
     return jax.tree.map(lambda leaf: leaf[:size], function(padded))
 
 

@@ -58,8 +58,14 @@ def population_arrays(population: Population) -> dict[str, np.ndarray]:
     return arrays
 
 
-def make_record(engine: Engine, state: RunState, arrays: dict[str, np.ndarray], counts: dict[str, int],
-                extra: dict[str, Any], wall_s: float) -> dict[str, Any]:
+def make_record(
+    engine: Engine,
+    state: RunState,
+    arrays: dict[str, np.ndarray],
+    counts: dict[str, int],
+    extra: dict[str, Any],
+    wall_s: float,
+) -> dict[str, Any]:
     """One record: the iteration and evaluation count, the container's size (and
     threshold, when size-controlled), the counts since the last record, coverage in
     every task's grid, every task's declared summaries, and ``extra``."""
@@ -115,8 +121,9 @@ class Chunk:
     record_due: bool
 
 
-def chunks(engine: Engine, state: RunState, iterations: int, log_every: int,
-           call: Call = direct_call) -> Iterator[Chunk]:
+def chunks(
+    engine: Engine, state: RunState, iterations: int, log_every: int, call: Call = direct_call
+) -> Iterator[Chunk]:
     """The engine's chunks from ``state`` to ``iterations``, the encoder trained on
     schedule, the container grown before it could fill."""
     schedule = set(encoder_update_iterations(iterations)) if engine.uses_encoder else set()
@@ -133,16 +140,22 @@ def chunks(engine: Engine, state: RunState, iterations: int, log_every: int,
         extra: dict[str, Any] = {}
         if iteration in schedule:
             update_started = time.monotonic()
-            state, extra = call(f"encoder training at iteration {iteration}", ENCODER,
-                                engine.update_encoder, state, iteration == first_update)
+            state, extra = call(
+                f"encoder training at iteration {iteration}",
+                ENCODER,
+                engine.update_encoder,
+                state,
+                iteration == first_update,
+            )
             extra = {**extra, "encoder_update_s": round(time.monotonic() - update_started, 3)}
         counts = {name: int(np.asarray(values).sum()) for name, values in step_metrics.items()}
         due = iteration % log_every == 0 or bool(extra) or iteration == iterations
         yield Chunk(state, counts, extra, due)
 
 
-def evolving(engine: Engine, seed: int, iterations: int, log_every: int, call: Call = direct_call,
-             state: RunState | None = None) -> Iterator[tuple[RunState, dict[str, Any]]]:
+def evolving(
+    engine: Engine, seed: int, iterations: int, log_every: int, call: Call = direct_call, state: RunState | None = None
+) -> Iterator[tuple[RunState, dict[str, Any]]]:
     """The run's records as they come, each with the state it was taken from: the
     initial population's (unless continuing from ``state``), then every due one up to
     ``iterations`` in all."""
@@ -166,9 +179,15 @@ def evolving(engine: Engine, seed: int, iterations: int, log_every: int, call: C
             pending = dict.fromkeys(COUNTS, 0)
 
 
-def evolution(engine: Engine, seed: int, iterations: int, log_every: int,
-              callback: Callable[[dict[str, Any]], None] | None = None,
-              call: Call = direct_call, state: RunState | None = None) -> tuple[RunState, list[dict[str, Any]]]:
+def evolution(
+    engine: Engine,
+    seed: int,
+    iterations: int,
+    log_every: int,
+    callback: Callable[[dict[str, Any]], None] | None = None,
+    call: Call = direct_call,
+    state: RunState | None = None,
+) -> tuple[RunState, list[dict[str, Any]]]:
     """A whole run in memory (or its continuation from ``state``): the final state and
     every record, each also handed to ``callback`` as it comes."""
     records: list[dict[str, Any]] = []

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -30,13 +31,19 @@ class Grid:
         """The grid a Task declares, with the axis labels it declares (the optional
         ``descriptor_labels``, one per axis)."""
         labels = tuple(map(str, task.descriptor_labels)) if isinstance(task, Labelled) else ()
-        return cls(tuple(map(float, task.descriptor_low)), tuple(map(float, task.descriptor_high)),
-                   tuple(map(int, task.grid_shape)), labels if len(labels) == len(task.grid_shape) else ())
+        return cls(
+            tuple(map(float, task.descriptor_low)),
+            tuple(map(float, task.descriptor_high)),
+            tuple(map(int, task.grid_shape)),
+            labels if len(labels) == len(task.grid_shape) else (),
+        )
 
 
-def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[float],
-               grid_shape: Sequence[int]) -> np.ndarray:
-    """[N, k] descriptors to [N, k] integer cell indices.
+def grid_cells(
+    descriptors: Any, low: Sequence[float], high: Sequence[float], grid_shape: Sequence[int], xp: Any = np
+) -> Any:
+    """[N, k] descriptors to [N, k] integer cell indices: the one cell rule of the
+    metrics (numpy, float64) and of the grid container (``xp`` jax.numpy, float32, in jit).
 
     Axis i of the grid splits [low_i, high_i] into grid_shape[i] equal cells, each
     closed below and open above, except the last, which also holds high_i. A point
@@ -44,13 +51,13 @@ def grid_cells(descriptors: np.ndarray, low: Sequence[float], high: Sequence[flo
     its grid is drawn, not a filter, so a policy that walked past them still covers
     the border cell it is nearest to.
     """
-    lower, upper, shape = np.asarray(low, float), np.asarray(high, float), np.asarray(grid_shape)
-    scaled = (np.asarray(descriptors, float) - lower) / (upper - lower) * shape
-    return np.clip(np.floor(scaled), 0, shape - 1).astype(np.int64)
+    real, integer = (np.float64, np.int64) if xp is np else (xp.float32, xp.int32)
+    lower, upper, shape = xp.asarray(low, real), xp.asarray(high, real), xp.asarray(grid_shape, integer)
+    scaled = (xp.asarray(descriptors, real) - lower) / (upper - lower) * shape
+    return xp.clip(xp.floor(scaled), 0, shape - 1).astype(integer)
 
 
-def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape,
-             min_fitness: float = -np.inf) -> int:
+def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape, min_fitness: float = -np.inf) -> int:
     """Number of grid cells holding at least one policy with fitness > ``min_fitness``
     (strictly greater, as the paper defines it). A policy whose descriptor or fitness
     is not finite covers nothing."""
@@ -64,8 +71,7 @@ def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape
     return int(np.unique(np.ravel_multi_index(cells.T, tuple(grid_shape))).size)
 
 
-def filled_cells_best(descriptors: np.ndarray, fitness: np.ndarray, low, high,
-                      grid_shape) -> np.ndarray:
+def filled_cells_best(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape) -> np.ndarray:
     """The best fitness of each filled cell (a 1-D array, one entry per filled cell),
     counting only policies whose descriptor and fitness are finite."""
     descriptors, fitness = np.asarray(descriptors, float), np.asarray(fitness, float)
@@ -126,8 +132,11 @@ def nested_grid_position(descriptors: np.ndarray, low, high, grid_shape) -> tupl
     width = int(np.prod([shape[a] for a in across]))
     height = int(np.prod([shape[a] for a in down])) if down else 1
     column = np.asarray(np.ravel_multi_index(tuple(cells[:, across].T), [shape[a] for a in across]))
-    row = (np.asarray(np.ravel_multi_index(tuple(cells[:, down].T), [shape[a] for a in down])) if down
-           else np.zeros(len(cells), int))
+    row = (
+        np.asarray(np.ravel_multi_index(tuple(cells[:, down].T), [shape[a] for a in down]))
+        if down
+        else np.zeros(len(cells), int)
+    )
     return column, row, width, height
 
 
@@ -140,8 +149,9 @@ def best_fitness_grid(descriptors: np.ndarray, fitness: np.ndarray, low, high, g
     return best
 
 
-def grid_image(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape,
-               pixels_per_cell: int = 4) -> np.ndarray:
+def grid_image(
+    descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape, pixels_per_cell: int = 4
+) -> np.ndarray:
     """An HWC uint8 picture of the archive in a task's grid, each cell coloured by best fitness.
 
     Grids of more than two axes are nested (``nested_grid_position``).
@@ -157,9 +167,7 @@ def grid_image(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_sha
     return image.repeat(pixels_per_cell, 0).repeat(pixels_per_cell, 1)
 
 
-_VIRIDIS_STOPS = np.array(
-    [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float
-)
+_VIRIDIS_STOPS = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float)
 
 
 def _viridis(t: np.ndarray) -> np.ndarray:

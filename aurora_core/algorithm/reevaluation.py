@@ -86,8 +86,9 @@ class Sampled:
     features: np.ndarray
 
 
-def reevaluated(engine: Engine, genotypes: np.ndarray, encoder_state, perturbation: Perturbation,
-                batch_size: int, seed: int = 0) -> Sampled:
+def reevaluated(
+    engine: Engine, genotypes: np.ndarray, encoder_state, perturbation: Perturbation, batch_size: int, seed: int = 0
+) -> Sampled:
     """Every genotype [N, G] run ``perturbation.samples`` times, ``batch_size`` at a
     time (the last batch padded with copies of its first row, so that one compiled
     program serves every batch of a re-evaluation; the engine pads further to
@@ -100,24 +101,32 @@ def reevaluated(engine: Engine, genotypes: np.ndarray, encoder_state, perturbati
         descriptors: dict[str, list] = {}
         features: list[np.ndarray] = []
         for start in range(0, count, batch_size):
-            rows = genotypes[start:start + batch_size]
+            rows = genotypes[start : start + batch_size]
             padded = np.concatenate([rows, np.repeat(rows[:1], batch_size - len(rows), axis=0)])
             if perturbation.exact:
                 evaluation, _ = engine.evaluate_batch(jnp.asarray(padded), encoder_state)
             else:
                 key = jax.random.fold_in(jax.random.fold_in(jax.random.PRNGKey(seed), sample), start)
-                evaluation, _ = engine.evaluate_perturbed_jit(jnp.asarray(padded), encoder_state, key,
-                                                              perturbation.static())
+                evaluation, _ = engine.evaluate_perturbed_jit(
+                    jnp.asarray(padded), encoder_state, key, perturbation.static()
+                )
             for name in evaluation.task_fitness:
-                fitness.setdefault(name, []).append(np.asarray(evaluation.task_fitness[name])[:len(rows)])
-                descriptors.setdefault(name, []).append(np.asarray(evaluation.task_descriptor[name])[:len(rows)])
-            features.append(np.asarray(evaluation.cached_features)[:len(rows)])
-        samples.append(({k: np.concatenate(v) for k, v in fitness.items()},
-                        {k: np.concatenate(v) for k, v in descriptors.items()}, np.concatenate(features)))
+                fitness.setdefault(name, []).append(np.asarray(evaluation.task_fitness[name])[: len(rows)])
+                descriptors.setdefault(name, []).append(np.asarray(evaluation.task_descriptor[name])[: len(rows)])
+            features.append(np.asarray(evaluation.cached_features)[: len(rows)])
+        samples.append(
+            (
+                {k: np.concatenate(v) for k, v in fitness.items()},
+                {k: np.concatenate(v) for k, v in descriptors.items()},
+                np.concatenate(features),
+            )
+        )
     names = samples[0][0]
-    return Sampled({n: np.stack([s[0][n] for s in samples]) for n in names},
-                   {n: np.stack([s[1][n] for s in samples]) for n in names},
-                   np.stack([s[2] for s in samples]))
+    return Sampled(
+        {n: np.stack([s[0][n] for s in samples]) for n in names},
+        {n: np.stack([s[1][n] for s in samples]) for n in names},
+        np.stack([s[2] for s in samples]),
+    )
 
 
 def exact_agreement(recorded: np.ndarray, replayed: np.ndarray) -> dict[str, float | int]:
@@ -128,13 +137,21 @@ def exact_agreement(recorded: np.ndarray, replayed: np.ndarray) -> dict[str, flo
     same = np.all((rows[0] == rows[1]) | (np.isnan(rows[0]) & np.isnan(rows[1])), axis=1)
     difference = np.abs(rows[0].astype(float) - rows[1].astype(float))
     finite = difference[np.isfinite(difference)]
-    return {"members": int(len(same)), "identical": int(same.sum()),
-            "largest_difference": float(finite.max()) if finite.size else 0.0}
+    return {
+        "members": int(len(same)),
+        "identical": int(same.sum()),
+        "largest_difference": float(finite.max()) if finite.size else 0.0,
+    }
 
 
-def grid_summary(grid: metrics.Grid, descriptors: np.ndarray, fitness: np.ndarray,
-                 sampled_descriptors: np.ndarray, sampled_fitness: np.ndarray,
-                 thresholds: np.ndarray) -> tuple[dict, dict[str, np.ndarray]]:
+def grid_summary(
+    grid: metrics.Grid,
+    descriptors: np.ndarray,
+    fitness: np.ndarray,
+    sampled_descriptors: np.ndarray,
+    sampled_fitness: np.ndarray,
+    thresholds: np.ndarray,
+) -> tuple[dict, dict[str, np.ndarray]]:
     """One task grid's reading of K samples of N members: per member, its stay (the
     fraction of samples in its archived cell) and its fitness median and quartiles;
     for the container, its raw and corrected coverage at each minimum performance
@@ -157,14 +174,20 @@ def grid_summary(grid: metrics.Grid, descriptors: np.ndarray, fitness: np.ndarra
         "thresholds": [float(t) for t in thresholds],
         "coverage": metrics.coverage_curve(descriptors, fitness, *bounds, thresholds),
         "corrected_coverage": metrics.coverage_curve(median_descriptor, quartiles[1], *bounds, thresholds),
-        "reproducible_coverage": metrics.coverage_curve(descriptors[reproducible], fitness[reproducible],
-                                                        *bounds, thresholds),
+        "reproducible_coverage": metrics.coverage_curve(
+            descriptors[reproducible], fitness[reproducible], *bounds, thresholds
+        ),
         # At every fitness (the curves' first point is just below the raw container's
         # lowest, which a member's median can fall under).
         "total": metrics.coverage(descriptors, fitness, *bounds),
         "corrected_total": metrics.coverage(median_descriptor, quartiles[1], *bounds),
         "reproducible_total": metrics.coverage(descriptors[reproducible], fitness[reproducible], *bounds),
     }
-    members = {"stay": stay, "fitness_q1": quartiles[0], "fitness_median": quartiles[1],
-               "fitness_q3": quartiles[2], "descriptor_median": median_descriptor}
+    members = {
+        "stay": stay,
+        "fitness_q1": quartiles[0],
+        "fitness_median": quartiles[1],
+        "fitness_q3": quartiles[2],
+        "descriptor_median": median_descriptor,
+    }
     return summary, members

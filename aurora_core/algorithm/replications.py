@@ -50,8 +50,10 @@ class Replications:
         steps = []
         for _ in range(length):
             states, offspring = self._ask(states)
-            evaluated = [self.engine.evaluate_batch(genotypes, encoder)
-                         for genotypes, encoder in zip(offspring, self._encoders(states), strict=True)]
+            evaluated = [
+                self.engine.evaluate_batch(genotypes, encoder)
+                for genotypes, encoder in zip(offspring, self._encoders(states), strict=True)
+            ]
             evaluation, fitness = jax.tree.map(lambda *leaves: jnp.stack(leaves), *evaluated)
             states, metrics = self._tell(states, offspring, evaluation, fitness)
             steps.append(metrics)
@@ -73,18 +75,21 @@ class Replications:
     @functools.partial(jax.jit, static_argnums=0)
     def _tell(self, states: RunState, offspring, evaluation, fitness) -> tuple[RunState, dict[str, jax.Array]]:
         def tell(archive, encoder, key, offspring, evaluation, fitness):
-            state, metrics = self.engine.tell(self._seed_state(states, archive, encoder, key),
-                                              offspring, evaluation, fitness)
+            state, metrics = self.engine.tell(
+                self._seed_state(states, archive, encoder, key), offspring, evaluation, fitness
+            )
             return state.archive, metrics
 
         archive, metrics = jax.vmap(tell)(*_per_seed(states), offspring, evaluation, fitness)
-        return states.replace(archive=archive, iteration=states.iteration + 1,
-                              evaluations=states.evaluations + self.engine.batch_size), metrics
+        return states.replace(
+            archive=archive, iteration=states.iteration + 1, evaluations=states.evaluations + self.engine.batch_size
+        ), metrics
 
     @staticmethod
     def _seed_state(states: RunState, archive, encoder, key) -> RunState:
-        return RunState(archive=archive, encoder=encoder, key=key, iteration=states.iteration,
-                        evaluations=states.evaluations)
+        return RunState(
+            archive=archive, encoder=encoder, key=key, iteration=states.iteration, evaluations=states.evaluations
+        )
 
     def update_encoder(self, states: RunState, first: bool) -> tuple[RunState, list[dict[str, Any]]]:
         updated = [self.engine.update_encoder(state, first) for state in self.unstack(states)]
@@ -94,10 +99,12 @@ class Replications:
         """Room for ``iterations`` more in every seed's container, all of one capacity."""
         grown = [self.engine.ensure_room(state, iterations) for state in self.unstack(states)]
         capacities = [self.engine.population(state).occupied.shape[0] for state in grown]
-        return self.stack([
-            state if capacity == max(capacities) else self.engine.grown(state, max(capacities))
-            for state, capacity in zip(grown, capacities, strict=True)
-        ])
+        return self.stack(
+            [
+                state if capacity == max(capacities) else self.engine.grown(state, max(capacities))
+                for state, capacity in zip(grown, capacities, strict=True)
+            ]
+        )
 
     @staticmethod
     def stack(states: list[RunState]) -> RunState:
@@ -111,7 +118,14 @@ class Replications:
     def unstack(states: RunState) -> list[RunState]:
         count = jax.tree.leaves(states.key)[0].shape[0]
         return [
-            states.replace(**dict(zip(("archive", "encoder", "key"),
-                                      jax.tree.map(lambda leaf, i=index: leaf[i], _per_seed(states)), strict=True)))
+            states.replace(
+                **dict(
+                    zip(
+                        ("archive", "encoder", "key"),
+                        jax.tree.map(lambda leaf, i=index: leaf[i], _per_seed(states)),
+                        strict=True,
+                    )
+                )
+            )
             for index in range(count)
         ]

@@ -91,8 +91,14 @@ class Result:
         ``cells(task)`` in all."""
         task = task or self.task
         grid = self._grid(task)
-        return metrics.coverage(self.arrays[f"task_bd/{task}"], self.arrays[f"task_fitness/{task}"],
-                                grid.low, grid.high, grid.shape, min_fitness)
+        return metrics.coverage(
+            self.arrays[f"task_bd/{task}"],
+            self.arrays[f"task_fitness/{task}"],
+            grid.low,
+            grid.high,
+            grid.shape,
+            min_fitness,
+        )
 
     def history(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """(iterations, values) of one metric over the records that hold it, for a plot:
@@ -110,5 +116,6 @@ def _pandas() -> Any:
         import pandas
     except ModuleNotFoundError:
         raise ModuleNotFoundError(
-            "Result's frames need pandas, which is not installed: pip install 'aurora-qd[tables]'") from None
+            "Result's frames need pandas, which is not installed: pip install 'aurora-qd[tables]'"
+        ) from None
     return pandas

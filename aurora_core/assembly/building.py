@@ -87,8 +87,11 @@ def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[st
 
 def controller_context(simulator: Any) -> dict[str, Any]:
     """What a controller factory is told about the simulator it drives."""
-    return {"input_size": simulator.controller_input_size, "output_size": simulator.action_size,
-            "output_scale": simulator.action_scale}
+    return {
+        "input_size": simulator.controller_input_size,
+        "output_size": simulator.action_size,
+        "output_scale": simulator.action_scale,
+    }
 
 
 def _takes_target_size(entry: ComponentEntry) -> bool:
@@ -114,8 +117,7 @@ def check_run_settings(config: RunConfig, registry: Registry) -> None:
     """ConfigError for a run setting the user gave to a component that has no use for it:
     a target size for a container without size control. A preset's is left out quietly."""
     entry = registry.get("container", config.components.container)
-    if config.target_size is not None and "target_size" not in config.preset_settings \
-            and not _takes_target_size(entry):
+    if config.target_size is not None and "target_size" not in config.preset_settings and not _takes_target_size(entry):
         raise ConfigError(
             f"target_size {config.target_size} (--target-size, or options.container.target_size) "
             f"does not apply to {entry.owner}: it has no container-size control; leave it out"
@@ -126,8 +128,12 @@ def _provenance(entry: ComponentEntry | None) -> dict[str, Any] | None:
     if entry is None:
         return None
     provider = entry.provider
-    return {"name": entry.name, "plugin": provider.plugin,
-            "distribution": provider.distribution, "version": provider.version}
+    return {
+        "name": entry.name,
+        "plugin": provider.plugin,
+        "distribution": provider.distribution,
+        "version": provider.version,
+    }
 
 
 def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentEntry, simulator: Any):
@@ -141,7 +147,8 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
             entry = run_task
             skipped += [
                 f"task {name!r} of {other.provider}: the run uses {run_task.provider.plugin}:{name}"
-                for other in providers if other is not run_task
+                for other in providers
+                if other is not run_task
             ]
         elif len(providers) > 1:
             skipped.append(
@@ -193,14 +200,18 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
             f"latent_dim {encoder.latent_dim}"
         )
     descriptor: Descriptor = create(
-        "descriptor", task=task, encoder=encoder, observation_shape=simulator.observation_shape,
+        "descriptor",
+        task=task,
+        encoder=encoder,
+        observation_shape=simulator.observation_shape,
     )
     from aurora_core.records import DescriptorSpace  # imports jax, which resolving a configuration needs not
 
     check_run_settings(config, registry)
     own_grid = descriptor.grid if isinstance(descriptor, Gridded) else None
-    container_context: dict[str, Any] = {"descriptor_space": DescriptorSpace(
-        descriptor.dimension, bool(descriptor.standardised), own_grid)}
+    container_context: dict[str, Any] = {
+        "descriptor_space": DescriptorSpace(descriptor.dimension, bool(descriptor.standardised), own_grid)
+    }
     if _takes_target_size(entries["container"]):
         container_context["target_size"] = config.resolved_target_size(default_target_size(task))
     if descriptor.encoder is None:
@@ -226,8 +237,9 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     if components.encoder is None:
         provenance["encoder"] = None  # the descriptor uses no encoder
     checked = dataclasses.replace(components, tasks=tuple(t for t in components.tasks if t.name not in failures))
-    return Assembly(checked, provenance, owners,
-                    tuple(skipped) + tuple(str(error) for error in failures.values()), sampling)
+    return Assembly(
+        checked, provenance, owners, tuple(skipped) + tuple(str(error) for error in failures.values()), sampling
+    )
 
 
 def build_reporters(config: RunConfig, registry: Registry) -> list[Any]:

@@ -18,6 +18,7 @@ from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 
 RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_settings}
 
+
 @dataclass(frozen=True)
 class ComponentNames:
     """The component chosen for each kind, by registered name (`plugin:name` picks one
@@ -77,8 +78,13 @@ PRESETS: dict[str, dict[str, Any]] = {
     # before the container settles (one HC run ended 38 % over target; docs/deviations.md).
     # Its options are qualified by the component they are for (-o container.unstructured.size_gain),
     # so that another container is not handed an option it does not have.
-    "quick": {"iterations": 100, "batch_size": 64, "log_every": 5, "target_size": 1000,
-              "options": {"container": {"unstructured": {"size_gain": 0.1}}}},
+    "quick": {
+        "iterations": 100,
+        "batch_size": 64,
+        "log_every": 5,
+        "target_size": 1000,
+        "options": {"container": {"unstructured": {"size_gain": 0.1}}},
+    },
     "paper": {"iterations": 15_000, "batch_size": 128, "log_every": 50},
 }
 POSITIVE_INTEGERS = ("iterations", "batch_size", "latent_dim", "log_every", "checkpoint_every", "samples")
@@ -91,8 +97,7 @@ def _check_keys(where: str, given: Mapping[str, Any], valid: set[str]) -> None:
     for key in given:
         if key not in valid:
             raise ConfigError(
-                f"unknown key {key!r} in {where}{did_you_mean(key, valid)}; "
-                f"valid keys: {', '.join(sorted(valid))}"
+                f"unknown key {key!r} in {where}{did_you_mean(key, valid)}; valid keys: {', '.join(sorted(valid))}"
             )
 
 
@@ -141,8 +146,9 @@ def parse_option_assignments(assignments: list[str]) -> dict[str, dict[str, Any]
 
 def qualified_names(sections: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str]]:
     """The (kind key, component name) of every component-qualified options section."""
-    return [(key, name) for key, values in sections.items() for name, value in values.items()
-            if isinstance(value, Mapping)]
+    return [
+        (key, name) for key, values in sections.items() for name, value in values.items() if isinstance(value, Mapping)
+    ]
 
 
 def _for_chosen(key: str, values: Mapping[str, Any], chosen: Any) -> dict[str, Any]:
@@ -208,8 +214,11 @@ def resolve_config(
 
     merged: dict[str, Any] = {"preset": chosen}
     set_by: dict[str, str] = {}
-    layers = ((f"preset {chosen!r}", PRESETS[chosen]), ("the config file", file_values),
-              ("the command line", flag_values))
+    layers = (
+        (f"preset {chosen!r}", PRESETS[chosen]),
+        ("the config file", file_values),
+        ("the command line", flag_values),
+    )
     components: dict[str, Any] = {}
     for _, layer in layers:
         _check_keys("components", layer.get("components", {}) or {}, set(BY_KEY))
@@ -222,8 +231,10 @@ def resolve_config(
     for where, layer in layers:
         layer = dict(layer)
         layer.pop("components", None)
-        layer_options = {key: _for_chosen(key, values, getattr(chosen_components, key))
-                         for key, values in _options_sections(where, layer.pop("options", {}) or {}).items()}
+        layer_options = {
+            key: _for_chosen(key, values, getattr(chosen_components, key))
+            for key, values in _options_sections(where, layer.pop("options", {}) or {}).items()
+        }
         _lift_run_settings(where, layer, layer_options)
         for key, values in layer_options.items():
             options.setdefault(key, {}).update(values)
@@ -232,8 +243,9 @@ def resolve_config(
     _check_keys("the configuration", {k: v for k, v in merged.items() if k != "preset"}, TOP_LEVEL_KEYS)
     options = {key: values for key, values in options.items() if values}
     from_preset = tuple(sorted(key for key, where in set_by.items() if where == layers[0][0]))
-    config = RunConfig(**{**merged, "components": chosen_components, "options": options,
-                          "preset_settings": from_preset})
+    config = RunConfig(
+        **{**merged, "components": chosen_components, "options": options, "preset_settings": from_preset}
+    )
     validate(config)
     return config
 
@@ -241,6 +253,20 @@ def resolve_config(
 def validate(config: RunConfig) -> None:
     """Raise ConfigError naming the first invalid value and what would be valid."""
     require_positive_integers(config, POSITIVE_INTEGERS)
+    _check_budget(config)
+    if config.target_size is not None and (not isinstance(config.target_size, int) or config.target_size < 2):
+        raise ConfigError(f"target_size must be an integer of at least 2, got {config.target_size!r}")
+    if not isinstance(config.seed, int) or isinstance(config.seed, bool):
+        raise ConfigError(f"seed must be an integer, got {config.seed!r}")
+    _check_component_names(config.components)
+    for key, values in config.options.items():
+        for option, value in values.items():
+            if not isinstance(option, str) or isinstance(value, Mapping):
+                raise ConfigError(f"options.{key}.{option} must be a single value, got {value!r}")
+
+
+def _check_budget(config: RunConfig) -> None:
+    """The evaluation count fits its counter, and the search's noise is well formed."""
     evaluations = (config.iterations + 2) * config.batch_size * config.samples
     if evaluations > LARGEST_EVALUATION_COUNT:
         raise ConfigError(
@@ -249,28 +275,28 @@ def validate(config: RunConfig) -> None:
             "lower --iterations, --batch-size or --samples"
         )
     if not isinstance(config.noise, Mapping) or not all(
-            isinstance(name, str) and isinstance(scale, int | float) and not isinstance(scale, bool)
-            and math.isfinite(scale) and scale >= 0 for name, scale in config.noise.items()):
+        isinstance(name, str)
+        and isinstance(scale, int | float)
+        and not isinstance(scale, bool)
+        and math.isfinite(scale)
+        and scale >= 0
+        for name, scale in config.noise.items()
+    ):
         raise ConfigError(f"noise must map perturbation names to numbers >= 0, got {config.noise!r}")
     if config.samples > 1 and not any(config.noise.values()):
-        raise ConfigError(f"samples = {config.samples} needs noise (--noise NAME=SCALE): "
-                          "noiseless samples of a policy are all the same")
-    if config.target_size is not None and (
-        not isinstance(config.target_size, int) or config.target_size < 2
-    ):
-        raise ConfigError(f"target_size must be an integer of at least 2, got {config.target_size!r}")
-    if not isinstance(config.seed, int) or isinstance(config.seed, bool):
-        raise ConfigError(f"seed must be an integer, got {config.seed!r}")
-    for key, name in dataclasses.asdict(config.components).items():
+        raise ConfigError(
+            f"samples = {config.samples} needs noise (--noise NAME=SCALE): "
+            "noiseless samples of a policy are all the same"
+        )
+
+
+def _check_component_names(components: ComponentNames) -> None:
+    for key, name in dataclasses.asdict(components).items():
         if BY_KEY[key].multiple:
             if not isinstance(name, tuple) or not all(isinstance(n, str) and n for n in name):
                 raise ConfigError(f"components.{key} must be a list of component names, got {name!r}")
         elif not isinstance(name, str) or not name:
             raise ConfigError(f"components.{key} must be a component name, got {name!r}")
-    for key, values in config.options.items():
-        for option, value in values.items():
-            if not isinstance(option, str) or isinstance(value, Mapping):
-                raise ConfigError(f"options.{key}.{option} must be a single value, got {value!r}")
 
 
 def config_from_dict(data: Mapping[str, Any], where: str) -> RunConfig:
@@ -280,13 +306,17 @@ def config_from_dict(data: Mapping[str, Any], where: str) -> RunConfig:
         values = {key: data[key] for key in TOP_LEVEL_KEYS | {"preset"} if key in data}
         values["preset_settings"] = tuple(data.get("preset_settings", ()))
         components: dict[str, Any] = {
-            key: tuple(name) if BY_KEY[key].multiple else name
-            for key, name in dict(data["components"]).items()
+            key: tuple(name) if BY_KEY[key].multiple else name for key, name in dict(data["components"]).items()
         }
         if "noise" in values:
             values["noise"] = dict(values["noise"])
-        config = RunConfig(**{**values, "components": ComponentNames(**components),
-                              "options": {k: dict(v) for k, v in dict(data.get("options", {})).items()}})
+        config = RunConfig(
+            **{
+                **values,
+                "components": ComponentNames(**components),
+                "options": {k: dict(v) for k, v in dict(data.get("options", {})).items()},
+            }
+        )
     except (KeyError, TypeError, ValueError) as error:
         raise ConfigError(f"{where} does not hold a run configuration: {error}") from None
     validate(config)

@@ -22,8 +22,7 @@ def protocol_members(protocol: type) -> list[str]:
     """The attributes and methods a protocol requires, in declaration order."""
     members = list(getattr(protocol, "__annotations__", {}))
     members += [
-        name for name, value in vars(protocol).items()
-        if not name.startswith("_") and inspect.isfunction(value)
+        name for name, value in vars(protocol).items() if not name.startswith("_") and inspect.isfunction(value)
     ]
     return members
 
@@ -31,8 +30,13 @@ def protocol_members(protocol: type) -> list[str]:
 # Protocols a component of a kind may implement as a whole, or not at all.
 OPTIONAL_PROTOCOLS = {
     "container": (protocols.SizeControlled, protocols.Growable),
-    "simulator": (protocols.Renderable, protocols.Drawable, protocols.Perturbable, protocols.Positioned,
-                  protocols.PositionObserved),
+    "simulator": (
+        protocols.Renderable,
+        protocols.Drawable,
+        protocols.Perturbable,
+        protocols.Positioned,
+        protocols.PositionObserved,
+    ),
     "task": (protocols.Summarised, protocols.FitnessBounded, protocols.Labelled, protocols.TargetSized),
     "descriptor": (protocols.Gridded, protocols.ObservationKeeping),
 }
@@ -45,8 +49,7 @@ def check_members(component: Any, kind: str, owner: str) -> None:
     missing = [name for name in protocol_members(protocol) if not hasattr(component, name)]
     if missing:
         raise ContractError(
-            f"{owner} lacks {', '.join(missing)}, required by the {protocol.__name__} protocol "
-            "(docs/plugins.md)"
+            f"{owner} lacks {', '.join(missing)}, required by the {protocol.__name__} protocol (docs/plugins.md)"
         )
     for optional in OPTIONAL_PROTOCOLS.get(kind, ()):
         members = protocol_members(optional)
@@ -111,8 +114,9 @@ def check_training(encoder: Any, observation_shape: tuple[int, ...], owner: str,
         returned = encoder.train(state, observations, jnp.ones(batch, bool), key)
     expected = "Encoder.train must return (state, loss): the new state, of init's structure, and a finite scalar loss"
     if not (isinstance(returned, tuple) and len(returned) == 2):
-        raise ContractError(f"{owner}'s train returned a {type(returned).__name__}, not a (state, loss) pair. "
-                            f"{expected}")
+        raise ContractError(
+            f"{owner}'s train returned a {type(returned).__name__}, not a (state, loss) pair. {expected}"
+        )
     trained, loss = returned
     if jax.tree.structure(trained) != jax.tree.structure(state):
         raise ContractError(f"{owner}'s train returned a state of another structure than init's. {expected}")
@@ -145,8 +149,7 @@ def expect_shape(value: Any, shape: tuple[int, ...], owner: str, what: str, why:
 def check_task_output(task: Any, fitness: Any, descriptor: Any, batch: int, owner: str) -> None:
     expect_shape(fitness, (batch,), owner, "a fitness")
     width = len(task.descriptor_low)
-    expect_shape(descriptor, (batch, width), owner, "a task descriptor",
-                 f": its bounds and grid are {width}-D")
+    expect_shape(descriptor, (batch, width), owner, "a task descriptor", f": its bounds and grid are {width}-D")
 
 
 def check_population(population: Any, genotype_size: int, descriptor_size: int, owner: str) -> None:
@@ -155,8 +158,7 @@ def check_population(population: Any, genotype_size: int, descriptor_size: int, 
 
     if not isinstance(population, Population):
         raise ContractError(
-            f"{owner}: population(state) returns {type(population).__name__}, not an "
-            "aurora_core.records.Population"
+            f"{owner}: population(state) returns {type(population).__name__}, not an aurora_core.records.Population"
         )
     slots = population.occupied.shape[:1]
     expect_shape(population.occupied, slots, owner, "an occupancy mask", " from population(state)")
@@ -180,9 +182,7 @@ def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: i
     """The rollout's extras are exactly the declared names, each [B, *declared shape]."""
     recorded = set(rollout.extras)
     if recorded != set(declared):
-        raise ContractError(
-            f"{owner} declares the extras {sorted(declared)} but its rollout holds {sorted(recorded)}"
-        )
+        raise ContractError(f"{owner} declares the extras {sorted(declared)} but its rollout holds {sorted(recorded)}")
     for name, shape in declared.items():
         expect_shape(rollout.extras[name], (batch, *shape), owner, f"the extra {name!r}")
 
@@ -207,8 +207,13 @@ def trace_iteration(components: Any, owners: Mapping[str, str], batch: int, task
         params = jax.eval_shape(a.controller.decode, genotypes)
     with blamed_on(owners["sim"], "to roll out a batch"):
         rollout = jax.eval_shape(lambda p: a.simulator.rollout(a.controller, p), params)
-    expect_shape(rollout.observation, (batch, *a.simulator.observation_shape), owners["sim"],
-                 "observations", ": [B, *observation_shape]")
+    expect_shape(
+        rollout.observation,
+        (batch, *a.simulator.observation_shape),
+        owners["sim"],
+        "observations",
+        ": [B, *observation_shape]",
+    )
     expect_shape(rollout.valid, (batch,), owners["sim"], "a valid flag")
     check_extras(rollout, a.simulator.extras, batch, owners["sim"])
 
@@ -231,22 +236,31 @@ def trace_iteration(components: Any, owners: Mapping[str, str], batch: int, task
             encoder_state = jax.eval_shape(lambda k: a.encoder.init(k, a.simulator.observation_shape), key)
         with blamed_on(owners["encoder"], "to encode observations"):
             codes = jax.eval_shape(a.encoder.encode, encoder_state, rollout.observation)
-        expect_shape(codes, (batch, a.encoder.latent_dim), owners["encoder"], "latent codes",
-                     f": [B, latent_dim] with latent_dim = {a.encoder.latent_dim}")
+        expect_shape(
+            codes,
+            (batch, a.encoder.latent_dim),
+            owners["encoder"],
+            "latent codes",
+            f": [B, latent_dim] with latent_dim = {a.encoder.latent_dim}",
+        )
 
     evaluation = Evaluation(rollout.observation, fitness, task_descriptors, rollout.valid)
     with blamed_on(owners["descriptor"], "to describe an evaluation"):
         features = jax.eval_shape(a.descriptor.describe, evaluation, encoder_state)
-    expect_shape(features, (batch, a.descriptor.dimension), owners["descriptor"], "features",
-                 f": [B, dimension] with dimension = {a.descriptor.dimension}")
+    expect_shape(
+        features,
+        (batch, a.descriptor.dimension),
+        owners["descriptor"],
+        "features",
+        f": [B, dimension] with dimension = {a.descriptor.dimension}",
+    )
 
     stored = evaluation.replace(features=features)
     size_controlled = isinstance(a.container, protocols.SizeControlled)
     with blamed_on(owners["container"], "to initialise"):
-        state = jax.eval_shape(
-            lambda e: a.container.init(genotype_size, a.descriptor.dimension, e, 2 * batch), stored
-        )
+        state = jax.eval_shape(lambda e: a.container.init(genotype_size, a.descriptor.dimension, e, 2 * batch), stored)
     with blamed_on(owners["container"], "to add a batch and rebuild"):
+
         def one_iteration(s, g, d, f, e, valid):
             if size_controlled:
                 s = a.container.calibrate(s, d, valid)

@@ -10,6 +10,7 @@ import dataclasses
 import inspect
 import types
 import typing
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -95,10 +96,18 @@ def checked_options(factory: Any, kind: Kind, owner: str, options: dict[str, Any
         try:
             checked[name] = _conform(value, spec.annotation)
         except TypeError:
-            raise ConfigError(
-                f"option {kind.key}.{name} of {owner} must be {spec.type_name}, got {value!r}"
-            ) from None
+            raise ConfigError(f"option {kind.key}.{name} of {owner} must be {spec.type_name}, got {value!r}") from None
     return checked
+
+
+# A scalar annotation: what passes as it, and the value it passes as (a TOML integer may
+# stand for a float; a bool is never an int).
+_SCALARS: dict[Any, tuple[Callable[[Any], bool], Callable[[Any], Any]]] = {
+    bool: (lambda v: isinstance(v, bool), lambda v: v),
+    int: (lambda v: isinstance(v, int) and not isinstance(v, bool), lambda v: v),
+    float: (lambda v: isinstance(v, (int, float)) and not isinstance(v, bool), float),
+    str: (lambda v: isinstance(v, str), lambda v: v),
+}
 
 
 def _conform(value: Any, annotation: Any) -> Any:
@@ -107,41 +116,39 @@ def _conform(value: Any, annotation: Any) -> Any:
         return value
     origin = typing.get_origin(annotation)
     if origin in (typing.Union, types.UnionType):
-        for member in typing.get_args(annotation):
-            if member is type(None):
-                if value is None:
-                    return None
-                continue
-            try:
-                return _conform(value, member)
-            except TypeError:
-                pass
-        raise TypeError(annotation)
-    if annotation is bool:
-        if isinstance(value, bool):
-            return value
-        raise TypeError(annotation)
-    if annotation is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-        raise TypeError(annotation)
-    if annotation is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return float(value)
-        raise TypeError(annotation)
-    if annotation is str:
-        if isinstance(value, str):
-            return value
+        return _conform_union(value, annotation)
+    if annotation in _SCALARS:
+        accepts, converted = _SCALARS[annotation]
+        if accepts(value):
+            return converted(value)
         raise TypeError(annotation)
     if annotation is tuple or origin is tuple:
-        if not isinstance(value, (list, tuple)):
-            raise TypeError(annotation)
-        members = typing.get_args(annotation)
-        if len(members) == 2 and members[1] is Ellipsis:
-            return tuple(_conform(v, members[0]) for v in value)
-        if members and len(members) == len(value):
-            return tuple(_conform(v, m) for v, m in zip(value, members, strict=False))
-        if members:
-            raise TypeError(annotation)
-        return tuple(value)
+        return _conform_tuple(value, annotation)
     return value
+
+
+def _conform_union(value: Any, annotation: Any) -> Any:
+    for member in typing.get_args(annotation):
+        if member is type(None):
+            if value is None:
+                return None
+            continue
+        try:
+            return _conform(value, member)
+        except TypeError:
+            pass
+    raise TypeError(annotation)
+
+
+def _conform_tuple(value: Any, annotation: Any) -> tuple:
+    """A list or tuple as ``tuple[X, ...]``, ``tuple[X, Y]`` or a bare ``tuple`` asks."""
+    if not isinstance(value, (list, tuple)):
+        raise TypeError(annotation)
+    members = typing.get_args(annotation)
+    if len(members) == 2 and members[1] is Ellipsis:
+        return tuple(_conform(v, members[0]) for v in value)
+    if members and len(members) == len(value):
+        return tuple(_conform(v, m) for v, m in zip(value, members, strict=True))
+    if members:
+        raise TypeError(annotation)
+    return tuple(value)

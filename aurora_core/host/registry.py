@@ -136,8 +136,9 @@ class Registry:
             ]
             raise UnknownComponentError(kind, name, installed, [str(b) for b in self.broken])
         if len(entries) > 1:
-            raise DuplicateComponentError(kind, bare, [str(e.provider) for e in entries],
-                                          [e.provider.plugin for e in entries])
+            raise DuplicateComponentError(
+                kind, bare, [str(e.provider) for e in entries], [e.provider.plugin for e in entries]
+            )
         return entries[0]
 
     def create(self, kind: str, name: str, **options: Any) -> Any:
@@ -188,7 +189,6 @@ def load_registry(
     """
     registry = Registry()
     manager = _new_plugin_manager()
-    providers: dict[str, Provider] = {}
     candidates: list[tuple[Provider, Callable[[], object]]] = []
     if entry_point_group is not None:
         for entry_point in metadata.entry_points(group=entry_point_group):
@@ -196,6 +196,22 @@ def load_registry(
     for name, plugin in plugins:
         candidates.append((Provider(name), lambda plugin=plugin: plugin))
 
+    providers, misspelled = _registered(manager, candidates, registry)
+    _add_components(manager, providers, registry)
+    for plugin, error in misspelled.items():
+        provider = providers[plugin]
+        registered = any(entry.provider == provider for entry in registry.entries())
+        registry.broken.append(BrokenPlugin(provider, error, error, partly=registered))
+    return registry
+
+
+def _registered(
+    manager: pluggy.PluginManager, candidates: list[tuple[Provider, Callable[[], object]]], registry: Registry
+) -> tuple[dict[str, Provider], dict[str, str]]:
+    """Each candidate plugin loaded and registered with pluggy (one that fails is
+    recorded broken in ``registry``): the providers by plugin name, and what is wrong
+    with the hooks of those that implement one that does not exist."""
+    providers: dict[str, Provider] = {}
     misspelled: dict[str, str] = {}
     for provider, load in candidates:
         try:
@@ -209,7 +225,12 @@ def load_registry(
         unknown = _unknown_hooks(manager, provider.plugin)
         if unknown:
             misspelled[provider.plugin] = unknown
+    return providers, misspelled
 
+
+def _add_components(manager: pluggy.PluginManager, providers: dict[str, Provider], registry: Registry) -> None:
+    """Every registered plugin's ``register_<kind>`` hooks called, kind by kind, and what
+    they register added; a hook that raises leaves its plugin broken, the others working."""
     for kind in KINDS:
         hook = getattr(manager.hook, f"register_{kind.name}")
         for implementation in hook.get_hookimpls():
@@ -222,11 +243,6 @@ def load_registry(
                 continue
             for entry in registrar.added:
                 registry._add(entry)
-    for plugin, error in misspelled.items():
-        provider = providers[plugin]
-        registered = any(entry.provider == provider for entry in registry.entries())
-        registry.broken.append(BrokenPlugin(provider, error, error, partly=registered))
-    return registry
 
 
 def _unknown_hooks(manager: pluggy.PluginManager, plugin_name: str) -> str:
@@ -234,9 +250,12 @@ def _unknown_hooks(manager: pluggy.PluginManager, plugin_name: str) -> str:
     ``register_tasks``), or "" if there are none. pluggy's ``check_pending`` finds the same;
     here the plugin's other hooks are kept."""
     known = [f"register_{k.name}" for k in KINDS]
-    unknown = [caller.name for caller in manager.get_hookcallers(manager.get_plugin(plugin_name)) or []
-               if caller.spec is None]
+    unknown = [
+        caller.name for caller in manager.get_hookcallers(manager.get_plugin(plugin_name)) or [] if caller.spec is None
+    ]
     if not unknown:
         return ""
-    return (f"implements {', '.join(f'{name}{did_you_mean(name, known)}' for name in unknown)}, "
-            f"which is not a hook; the hooks are {', '.join(known)}")
+    return (
+        f"implements {', '.join(f'{name}{did_you_mean(name, known)}' for name in unknown)}, "
+        f"which is not a hook; the hooks are {', '.join(known)}"
+    )

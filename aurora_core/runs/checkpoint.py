@@ -42,12 +42,14 @@ def save(run_dir: Path, state: Any, pending: dict[str, int], config: dict[str, A
     """Write the checkpoint atomically: a kill mid-write leaves the previous one intact."""
     from flax import serialization
 
-    payload = serialization.msgpack_serialize({
-        "format": FORMAT,
-        "state": serialization.to_state_dict(state),
-        "pending": dict(pending),
-        "config": json.loads(json.dumps(config)),  # tuples as lists: msgpack takes no tuples
-    })
+    payload = serialization.msgpack_serialize(
+        {
+            "format": FORMAT,
+            "state": serialization.to_state_dict(state),
+            "pending": dict(pending),
+            "config": json.loads(json.dumps(config)),  # tuples as lists: msgpack takes no tuples
+        }
+    )
     digest = hashlib.sha256(payload).digest()
     rundir.replace_atomically(checkpoint_path(run_dir), lambda handle: handle.write(digest + payload))
 
@@ -68,8 +70,7 @@ def load(run_dir: Path) -> dict[str, Any]:
     digest, payload = data[:_DIGEST], data[_DIGEST:]
     if len(data) <= _DIGEST or hashlib.sha256(payload).digest() != digest:
         raise ConfigError(
-            f"checkpoint {str(path)!r} is corrupt or truncated (its checksum does not match); "
-            "it cannot be resumed from"
+            f"checkpoint {str(path)!r} is corrupt or truncated (its checksum does not match); it cannot be resumed from"
         )
     try:
         content = serialization.msgpack_restore(payload)
@@ -97,16 +98,22 @@ def restore_state(template: Any, state_dict: dict[str, Any], path: Path) -> Any:
         raise misfit(str(error)) from None
     if jax.tree.structure(restored) != jax.tree.structure(template):
         raise misfit("its state has another structure")
+
     def fitted(expected, value):
         value = stored = np.asarray(value)
         if value.ndim == len(expected.shape) and 0 in expected.shape[1:]:
             # An axis this run keeps empty that an older one filled: the members'
             # observations, which aurora 0.2 stored for descriptors that never read them.
             value = value[(slice(None), *(slice(0, 0) if n == 0 else slice(None) for n in expected.shape[1:]))]
-        if value.dtype != np.dtype(expected.dtype) or value.shape[1:] != tuple(expected.shape[1:]) \
-                or value.ndim != len(expected.shape):
-            raise misfit(f"an array of {stored.dtype}{list(stored.shape)} where this run has "
-                         f"{np.dtype(expected.dtype)}{list(expected.shape)}")
+        if (
+            value.dtype != np.dtype(expected.dtype)
+            or value.shape[1:] != tuple(expected.shape[1:])
+            or value.ndim != len(expected.shape)
+        ):
+            raise misfit(
+                f"an array of {stored.dtype}{list(stored.shape)} where this run has "
+                f"{np.dtype(expected.dtype)}{list(expected.shape)}"
+            )
         return jax.numpy.asarray(value)
 
     # The structures are equal (checked above), so the leaves pair up one to one.

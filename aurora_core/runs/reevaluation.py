@@ -56,9 +56,16 @@ def run_setup(run_dir: Path, registry: Registry) -> RunSetup:
     return RunSetup(assembly, engine, state, rundir.read_archive(run_dir))
 
 
-def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray],
-                 scales: dict[str, float] | None = None, samples: int = 1, batch_size: int | None = None,
-                 limit: int | None = None, seed: int = 0) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+def reevaluation(
+    engine: Engine,
+    state: RunState,
+    archive: dict[str, np.ndarray],
+    scales: dict[str, float] | None = None,
+    samples: int = 1,
+    batch_size: int | None = None,
+    limit: int | None = None,
+    seed: int = 0,
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Re-evaluate the first ``limit`` members of ``archive`` (all by default; the
     archive.npz arrays of ``state``'s container), ``batch_size`` at a time (the run's
     own by default): the summary, and under perturbation each member's stay and
@@ -70,7 +77,8 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
         searched = ", ".join(f"{name}={scale:g}" for name, scale in engine.sampling.scales)
         raise ConfigError(
             f"this run searched under noise ({engine.sampling.samples} samples, {searched}): its members hold "
-            "medians of noisy samples, which no exact replay gives back; re-evaluate it with --noise and --samples")
+            "medians of noisy samples, which no exact replay gives back; re-evaluate it with --noise and --samples"
+        )
     batch = engine.batch_size if batch_size is None else batch_size
     require_positive_integer("--batch-size", batch)
     count = len(archive["genotype"])
@@ -80,8 +88,14 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
     if count == 0:
         raise ConfigError("the container holds no members to re-evaluate")
     sampled = reevaluated(engine, archive["genotype"][:count], state.encoder, perturbation, batch, seed)
-    summary: dict[str, Any] = {"perturbation": dict(perturbation.scales), "samples": perturbation.samples,
-                               "batch_size": batch, "members": count, "seed": seed, "tasks": {}}
+    summary: dict[str, Any] = {
+        "perturbation": dict(perturbation.scales),
+        "samples": perturbation.samples,
+        "batch_size": batch,
+        "members": count,
+        "seed": seed,
+        "tasks": {},
+    }
     per_member: dict[str, np.ndarray] = {}
     for task in engine.components.tasks:
         fitness = archive[f"task_fitness/{task.name}"][:count]
@@ -94,19 +108,27 @@ def reevaluation(engine: Engine, state: RunState, archive: dict[str, np.ndarray]
             continue
         thresholds = metrics.minimum_performances(fitness)
         summary["tasks"][task.name], members = grid_summary(
-            metrics.Grid.of(task), descriptors, fitness, sampled.task_descriptor[task.name],
-            sampled.fitness[task.name], thresholds)
+            metrics.Grid.of(task),
+            descriptors,
+            fitness,
+            sampled.task_descriptor[task.name],
+            sampled.fitness[task.name],
+            thresholds,
+        )
         if isinstance(task, Summarised):  # its declared summaries, raw and corrected
             summary["tasks"][task.name]["summaries"] = dict(task.summaries(descriptors, fitness))
             summary["tasks"][task.name]["corrected_summaries"] = dict(
-                task.summaries(members["descriptor_median"], members["fitness_median"]))
+                task.summaries(members["descriptor_median"], members["fitness_median"])
+            )
         per_member.update({f"{name}/{task.name}": values for name, values in members.items()})
     if perturbation.exact:
         population = engine.population(state)
         features = np.asarray(population.evaluation.cached_features)[np.asarray(population.occupied)]
         summary["features"] = exact_agreement(features[:count], sampled.features[0])
-        summary["exact"] = all(part["identical"] == part["members"] for task in summary["tasks"].values()
-                               for part in task.values()) and summary["features"]["identical"] == count
+        summary["exact"] = (
+            all(part["identical"] == part["members"] for task in summary["tasks"].values() for part in task.values())
+            and summary["features"]["identical"] == count
+        )
     return summary, per_member
 
 
@@ -116,21 +138,29 @@ def file_stem(summary: dict[str, Any]) -> str:
     return f"{perturbation.label}-b{summary['batch_size']}"
 
 
-def reevaluate_run(run_dir: Path, registry: Registry, scales: dict[str, float] | None = None, samples: int = 1,
-                   batch_size: int | None = None, limit: int | None = None, seed: int = 0) -> dict[str, Any]:
+def reevaluate_run(
+    run_dir: Path,
+    registry: Registry,
+    scales: dict[str, float] | None = None,
+    samples: int = 1,
+    batch_size: int | None = None,
+    limit: int | None = None,
+    seed: int = 0,
+) -> dict[str, Any]:
     """``reevaluation`` of a run directory's members with the run's own components;
     writes ``reevaluations/<label>-b<batch>.json`` (the summary, returned) and, under
     perturbation, ``.npz`` (per member)."""
     setup = run_setup(run_dir, registry)
-    summary, per_member = reevaluation(setup.engine, setup.state, setup.archive, scales, samples, batch_size,
-                                       limit, seed)
+    summary, per_member = reevaluation(
+        setup.engine, setup.state, setup.archive, scales, samples, batch_size, limit, seed
+    )
     summary = {"run": str(run_dir), **summary}
     out = Path(run_dir) / FOLDER
     out.mkdir(exist_ok=True)
     stem = file_stem(summary)
-    rundir.replace_atomically(out / f"{stem}.json",
-                              lambda handle: handle.write(json.dumps(summary, indent=2).encode()))
+    rundir.replace_atomically(out / f"{stem}.json", lambda handle: handle.write(json.dumps(summary, indent=2).encode()))
     if per_member:
+
         def write(handle):
             np.savez_compressed(handle, allow_pickle=False, **per_member)
 

@@ -68,13 +68,17 @@ def check_writable_destination(path: Path, what: str = "--out", create_parents: 
         while create_parents and not target.exists() and target != target.parent:
             target = target.parent
         if not target.exists():
-            raise ConfigError(f"{what} {str(path)!r} is in a directory that does not exist ({str(target)!r}); "
-                              "create it first, or check the path")
+            raise ConfigError(
+                f"{what} {str(path)!r} is in a directory that does not exist ({str(target)!r}); "
+                "create it first, or check the path"
+            )
         if not target.is_dir():
             raise ConfigError(f"{what} {str(path)!r} is below {str(target)!r}, which is a file, not a directory")
     if not os.access(target, os.W_OK | os.X_OK):
-        raise ConfigError(f"{what} {str(path)!r} cannot be written: {str(target)!r} is read-only or not yours "
-                          "to write in; choose another directory")
+        raise ConfigError(
+            f"{what} {str(path)!r} cannot be written: {str(target)!r} is read-only or not yours "
+            "to write in; choose another directory"
+        )
 
 
 def prepare_run_directory(path: Path) -> Path:
@@ -102,8 +106,10 @@ def in_use(path: Path) -> contextlib.AbstractContextManager[None]:
     """Hold the run directory for one process: a second ``aurora run --resume`` of the
     same directory (or a sweep continuing a run that is still going) would write over
     the first's files."""
-    return held_alone(Path(path) / LOCK, f"run directory {str(path)!r} is in use by another aurora "
-                                         "process; wait for it to end or stop it first")
+    return held_alone(
+        Path(path) / LOCK,
+        f"run directory {str(path)!r} is in use by another aurora process; wait for it to end or stop it first",
+    )
 
 
 def held_by_another_process(run_dir: Path) -> bool:
@@ -176,7 +182,7 @@ def append_line(path: Path, line: str) -> None:
         data = line.encode() + b"\n"
         try:
             while data:  # unbuffered, so that nothing is left to flush once it fails
-                data = data[os.write(descriptor, data):]
+                data = data[os.write(descriptor, data) :]
         except OSError as error:
             os.ftruncate(descriptor, size)
             raise OSError(error.errno, error.strerror or str(error), str(path)) from error
@@ -227,8 +233,7 @@ def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
 def keep_metrics_through(run_dir: Path, iteration: int) -> None:
     """Drop the metrics lines past ``iteration`` (a resumed run writes them again)."""
     kept = [r for r in read_metrics(run_dir) if r.get("iteration", 0) <= iteration]
-    replace_atomically(Path(run_dir) / METRICS,
-                       lambda h: h.write("".join(json.dumps(r) + "\n" for r in kept).encode()))
+    replace_atomically(Path(run_dir) / METRICS, lambda h: h.write("".join(json.dumps(r) + "\n" for r in kept).encode()))
 
 
 @dataclass(frozen=True)

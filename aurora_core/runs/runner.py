@@ -98,14 +98,9 @@ class Run:
         }
 
 
-def _record(run: Run, counts: dict[str, int], extra: dict[str, Any]) -> dict[str, Any]:
-    return make_record(run.engine, run.current_state, run.arrays(), counts, extra, run.wall_s)
-
-
 def engine_for(config: RunConfig, assembly: Assembly) -> Engine:
     """The Engine that runs ``config`` with ``assembly``'s components."""
-    return Engine(assembly.components, config.batch_size, chunk_length(config.log_every),
-                  sampling=assembly.sampling)
+    return Engine(assembly.components, config.batch_size, chunk_length(config.log_every), sampling=assembly.sampling)
 
 
 def run(
@@ -123,82 +118,108 @@ def run(
     stops the run there as an interrupt. Reporters always get ``finish``, with
     ``interrupted`` True when the run was stopped or failed. A reporter that raises is
     named by ``reporter_owners`` (aurora_core.assembly.building.reporter_owners), else by its class."""
-    engine = engine_for(config, assembly)
-    current = Run(config, assembly, engine, run_dir)
     own_watchdog = watchdog is None
-    watchdog = watchdog or Watchdog()
-    checkpointed_at = 0
-    every_component = f"one of the components ({', '.join(assembly.owners.values())})"
+    driver = Driver(
+        Run(config, assembly, engine_for(config, assembly), run_dir), reporters, watchdog or Watchdog(), reporter_owners
+    )
+    try:
+        driver.drive(resume, stop_requested)
+    finally:
+        if own_watchdog:
+            driver.watchdog.close()
+    return driver.run
 
-    def wait(what, blamed_on, function, *args):
+
+class Driver:
+    """Drives one Run through evolution's chunks: each due record to every reporter,
+    the checkpoint on its schedule and at the end, every failure blamed on its owner."""
+
+    def __init__(
+        self, current: Run, reporters: Sequence[Reporter], watchdog: Watchdog, reporter_owners: Sequence[str] | None
+    ) -> None:
+        self.run, self.watchdog = current, watchdog
+        owners = (
+            list(reporter_owners)
+            if reporter_owners is not None
+            else [f"reporter {type(r).__name__} ({type(r).__module__})" for r in reporters]
+        )
+        self.reporters = list(zip(owners, reporters, strict=True))
+        self.every_component = f"one of the components ({', '.join(current.assembly.owners.values())})"
+        self.checkpointed_at = 0
+        # A checkpoint may only hold an iteration whose records every reporter has
+        # written: a resumed run writes the records after it, never the ones before.
+        self.unreported = False
+
+    def wait(self, what: str, blamed_on: str, function: Callable, *args: Any) -> Any:
         """``function(*args)``, watched; a failure is blamed on the component(s) named."""
-        owner = assembly.owners.get("encoder", "the encoder") if blamed_on == ENCODER else every_component
-        with watchdog.waiting(what), blamed(f"the run failed during {what}, in {owner}", ComponentFailure):
+        assembly = self.run.assembly
+        owner = assembly.owners.get("encoder", "the encoder") if blamed_on == ENCODER else self.every_component
+        with self.watchdog.waiting(what), blamed(f"the run failed during {what}, in {owner}", ComponentFailure):
             return jax.block_until_ready(function(*args))
 
-    owners = list(reporter_owners) if reporter_owners is not None else [
-        f"reporter {type(r).__name__} ({type(r).__module__})" for r in reporters]
+    def each_reporter(self, what: str, method: str, *args: Any) -> None:
+        for owner, reporter in self.reporters:
+            with blamed(f"{owner} failed in {what}", ComponentFailure):
+                getattr(reporter, method)(*args)
 
-    named = list(zip(owners, reporters, strict=True))
-
-    def blame(owner, what, method, *args):
-        prefix = f"{owner} failed in {what}"
-        with blamed(prefix, ComponentFailure):
-            method(*args)
-
-    def save_checkpoint():
-        nonlocal checkpointed_at
+    def save_checkpoint(self) -> None:
+        current = self.run
         with blamed("the run failed writing its checkpoint", ComponentFailure):
-            checkpoint.save(run_dir, current.current_state, current.pending, config.to_dict())
-        checkpointed_at = current.iteration
+            checkpoint.save(current.run_dir, current.current_state, current.pending, current.config.to_dict())
+        self.checkpointed_at = current.iteration
 
-    # A checkpoint may only hold an iteration whose records every reporter has written:
-    # a resumed run writes the records after it, never the ones before.
-    unreported = False
-
-    def report(extra):
-        nonlocal unreported
-        record = _record(current, current.pending, extra)
+    def report(self, extra: dict[str, Any]) -> None:
+        current = self.run
+        record = make_record(
+            current.engine, current.current_state, current.arrays(), current.pending, extra, current.wall_s
+        )
         current.pending = dict.fromkeys(COUNTS, 0)
         current.records.append(record)
-        unreported = True
-        for owner, reporter in named:
-            blame(owner, "report", reporter.report, record, current)
-        unreported = False
-        if current.iteration - checkpointed_at >= config.checkpoint_every:
-            save_checkpoint()
+        self.unreported = True
+        self.each_reporter("report", "report", record, current)
+        self.unreported = False
+        if current.iteration - self.checkpointed_at >= current.config.checkpoint_every:
+            self.save_checkpoint()
 
-    interrupted = True
-    try:
+    def start(self, resume: dict[str, Any] | None) -> None:
+        current = self.run
         if resume is None:
-            current.state, init_metrics = wait(
-                "the initial population (compiles the rollout)", ALL_COMPONENTS, engine.init, config.seed,
+            current.state, initial = self.wait(
+                "the initial population (compiles the rollout)",
+                ALL_COMPONENTS,
+                current.engine.init,
+                current.config.seed,
             )
-            current.pending.update(init_metrics)
-            checkpointed_at = 0
-            for owner, reporter in named:
-                blame(owner, "start", reporter.start, current)
-            report({})
-        else:
-            template = engine.state_template()
-            current.state = checkpoint.restore_state(template, resume["state"], checkpoint.checkpoint_path(run_dir))
-            current.pending = {name: int(resume["pending"].get(name, 0)) for name in COUNTS}
-            current.resumed_from = checkpointed_at = current.iteration
-            for owner, reporter in named:
-                blame(owner, "start", reporter.start, current)
-        for chunk in chunks(engine, current.current_state, config.iterations, config.log_every, wait):
-            current.state = chunk.state
-            for name, value in chunk.counts.items():
-                current.pending[name] += value
-            if chunk.record_due:
-                report(chunk.extra)
-            if stop_requested() and current.iteration < config.iterations:
-                raise KeyboardInterrupt
-        interrupted = False
-    finally:
-        # While a failure is on its way out, a second one on the way (the same full
-        # disk) must not hide it.
-        failing = sys.exc_info()[1] is not None
+            current.pending.update(initial)
+            self.each_reporter("start", "start", current)
+            self.report({})
+            return
+        template = current.engine.state_template()
+        current.state = checkpoint.restore_state(template, resume["state"], checkpoint.checkpoint_path(current.run_dir))
+        current.pending = {name: int(resume["pending"].get(name, 0)) for name in COUNTS}
+        current.resumed_from = self.checkpointed_at = current.iteration
+        self.each_reporter("start", "start", current)
+
+    def drive(self, resume: dict[str, Any] | None, stop_requested: Callable[[], bool]) -> None:
+        current, config = self.run, self.run.config
+        interrupted = True
+        try:
+            self.start(resume)
+            for chunk in chunks(current.engine, current.current_state, config.iterations, config.log_every, self.wait):
+                current.state = chunk.state
+                for name, value in chunk.counts.items():
+                    current.pending[name] += value
+                if chunk.record_due:
+                    self.report(chunk.extra)
+                if stop_requested() and current.iteration < config.iterations:
+                    raise KeyboardInterrupt
+            interrupted = False
+        finally:
+            self.close(interrupted, failing=sys.exc_info()[1] is not None)
+
+    def close(self, interrupted: bool, failing: bool) -> None:
+        """The last checkpoint and every reporter's ``finish``. While a failure is on its
+        way out, a second one on the way (the same full disk) must not hide it."""
 
         def closing(function, *args):
             try:
@@ -207,12 +228,17 @@ def run(
                 if not failing:
                     raise
 
-        if current.state is not None:
-            if not unreported and (checkpointed_at != current.iteration
-                                   or not checkpoint.checkpoint_path(run_dir).exists()):
-                closing(save_checkpoint)
-            for owner, reporter in named:
-                closing(blame, owner, "finish", reporter.finish, current, interrupted)
-        if own_watchdog:
-            watchdog.close()
-    return current
+        current = self.run
+        if current.state is None:
+            return
+        if not self.unreported and (
+            self.checkpointed_at != current.iteration or not checkpoint.checkpoint_path(current.run_dir).exists()
+        ):
+            closing(self.save_checkpoint)
+        for owner, reporter in self.reporters:
+
+            def finish(owner=owner, reporter=reporter):
+                with blamed(f"{owner} failed in finish", ComponentFailure):
+                    reporter.finish(current, interrupted)
+
+            closing(finish)

@@ -80,9 +80,7 @@ class BraxHexapod(HexapodEpisode):
 
     def __post_init__(self) -> None:
         if self.pipeline not in PIPELINES:
-            raise ConfigError(
-                f"unknown Brax pipeline {self.pipeline!r}; valid pipelines: {', '.join(PIPELINES)}"
-            )
+            raise ConfigError(f"unknown Brax pipeline {self.pipeline!r}; valid pipelines: {', '.join(PIPELINES)}")
         super().__post_init__()
 
     @property
@@ -117,8 +115,7 @@ class BraxHexapod(HexapodEpisode):
         _, (positions, rotations) = simulate(params)
         # brax.io.json reads only each state's link transforms, x.
         frames: list[Any] = [
-            SimpleNamespace(x=Transform(pos=positions[t], rot=rotations[t]))
-            for t in range(positions.shape[0])
+            SimpleNamespace(x=Transform(pos=positions[t], rot=rotations[t])) for t in range(positions.shape[0])
         ]
         return episode_page(brax_json.dumps(load_system(self.pipeline), frames), self.control_dt)
 
@@ -126,8 +123,13 @@ class BraxHexapod(HexapodEpisode):
         """Every capsule, sphere and box of the robot at every control step of a batch of
         episodes (batched params), for filmstrips and explorer pages."""
         rollout, (positions, rotations) = _recorded_links(self, controller)(params)
-        return posed_shapes(load_system(self.pipeline), np.asarray(positions, float), np.asarray(rotations, float),
-                            self.control_dt, rollout)
+        return posed_shapes(
+            load_system(self.pipeline),
+            np.asarray(positions, float),
+            np.asarray(rotations, float),
+            self.control_dt,
+            rollout,
+        )
 
     def _pipeline_module(self):
         with quiet_brax():
@@ -142,8 +144,9 @@ class BraxHexapod(HexapodEpisode):
             q = q.at[7:].add(joint_noise)
         return self._pipeline_module().init(system, q, jnp.zeros(system.qd_size()))
 
-    def _simulate(self, controller: Controller, params: PyTree, record_links: bool,
-                  joint_noise: jax.Array | None = None):
+    def _simulate(
+        self, controller: Controller, params: PyTree, record_links: bool, joint_noise: jax.Array | None = None
+    ):
         """One episode: its Rollout record, and every link's pose per control step if asked."""
         system = load_system(self.pipeline)
         pipeline = self._pipeline_module()
@@ -164,9 +167,7 @@ class BraxHexapod(HexapodEpisode):
         def control_step(state, step):
             inputs = controller_inputs(state.q[7:], state.qd[6:])
             targets = joint_targets(controller.act(params, inputs, step * control_dt), self.joint_amplitudes)
-            state, contacts = jax.lax.scan(
-                lambda s, _: physics_step(s, targets), state, None, length=self.substeps
-            )
+            state, contacts = jax.lax.scan(lambda s, _: physics_step(s, targets), state, None, length=self.substeps)
             record = (state.q[7:], state.qd[6:], state.q[:3], state.q[3:7], state.qd[:6], contacts)
             links = (state.x.pos, state.x.rot) if record_links else None
             return state, (record, links)
@@ -175,7 +176,11 @@ class BraxHexapod(HexapodEpisode):
             control_step, self.initial_state(joint_noise), jnp.arange(self.episode_steps)
         )
         rollout = self.episode_record(
-            q, qd, position, quaternion, contacts.reshape(-1, len(LEGS)),
+            q,
+            qd,
+            position,
+            quaternion,
+            contacts.reshape(-1, len(LEGS)),
             is_valid(q, position, quaternion, root_velocity),
         )
         return rollout, links

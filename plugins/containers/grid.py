@@ -21,7 +21,7 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.algorithm.metrics import Grid, grid_cells
 from aurora_core.errors import ConfigError
 from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, DescriptorSpace, Evaluation, Population
 
@@ -48,14 +48,17 @@ Cells = int | tuple[int, ...]
 def _per_axis(value, dimension: int, name: str) -> tuple:
     if isinstance(value, tuple):
         if len(value) != dimension:
-            raise ConfigError(f"container option {name} has {len(value)} values for {dimension}-D descriptors; "
-                              f"give {dimension} values or one for every axis")
+            raise ConfigError(
+                f"container option {name} has {len(value)} values for {dimension}-D descriptors; "
+                f"give {dimension} values or one for every axis"
+            )
         return value
     return (value,) * dimension
 
 
-def resolved_grid(dimension: int, low: Bound | None, high: Bound | None, cells: Cells | None,
-                  space: DescriptorSpace | None) -> Grid:
+def resolved_grid(
+    dimension: int, low: Bound | None, high: Bound | None, cells: Cells | None, space: DescriptorSpace | None
+) -> Grid:
     """The grid of ``dimension``-D descriptors: the options given, the rest from the grid
     the descriptor declares; ConfigError saying what to set when neither gives it."""
     declared = space.grid if space is not None else None
@@ -68,23 +71,27 @@ def resolved_grid(dimension: int, low: Bound | None, high: Bound | None, cells: 
             "-o container.low=-2 -o container.high=2 and -o container.cells=N with N^latent_dim "
             f"at most {MAX_CELLS:,} cells (at --latent-dim 2, N <= {math.isqrt(MAX_CELLS)})"
         )
-    missing = [name for name, value in (("low", low), ("high", high), ("cells", cells))
-               if value is None and declared is None]
+    missing = [
+        name for name, value in (("low", low), ("high", high), ("cells", cells)) if value is None and declared is None
+    ]
     if missing:
         raise ConfigError(
             f"the grid container needs its {', '.join(missing)}: the descriptor declares no grid "
             "(only a hand-coded BD declares its task's); set them with "
             + " ".join(f"-o container.{name}=..." for name in missing)
         )
+
     def pick(value, name: str, kind: type, declared_value: tuple | None) -> tuple:
         if value is not None:
             return tuple(map(kind, _per_axis(value, dimension, name)))
         assert declared_value is not None  # refused above when neither gives it
         return declared_value
 
-    grid = Grid(pick(low, "low", float, declared and declared.low),
-                pick(high, "high", float, declared and declared.high),
-                pick(cells, "cells", int, declared and declared.shape))
+    grid = Grid(
+        pick(low, "low", float, declared and declared.low),
+        pick(high, "high", float, declared and declared.high),
+        pick(cells, "cells", int, declared and declared.shape),
+    )
     if any(h <= lo for lo, h in zip(grid.low, grid.high, strict=True)):
         raise ConfigError(f"the grid's high bounds {grid.high} must be above its low bounds {grid.low} on every axis")
     if any(n < 1 for n in grid.shape):
@@ -125,13 +132,10 @@ class GridContainer:
     def cell_of(self, descriptors: jax.Array) -> jax.Array:
         """The flat cell index [B] of descriptors [B, d] (row-major over the grid's axes)."""
         grid = self.grid(descriptors.shape[1])
-        low, high = jnp.asarray(grid.low, jnp.float32), jnp.asarray(grid.high, jnp.float32)
-        shape = jnp.asarray(grid.shape, jnp.int32)
-        scaled = (descriptors - low) / (high - low) * shape
         # A non-finite descriptor belongs to an invalid candidate, which never enters;
-        # it is sent to cell 0 only to keep the index in range.
-        scaled = jnp.where(jnp.isfinite(scaled), scaled, 0.0)
-        per_axis = jnp.clip(jnp.floor(scaled).astype(jnp.int32), 0, shape - 1)
+        # it is sent to the lowest cell only to keep the index in range.
+        finite = jnp.where(jnp.isfinite(descriptors), descriptors, jnp.asarray(grid.low, descriptors.dtype))
+        per_axis = grid_cells(finite, grid.low, grid.high, grid.shape, xp=jnp)
         strides = np.cumprod((1, *grid.shape[:0:-1]))[::-1].astype(np.int32)
         return per_axis @ jnp.asarray(strides)
 
@@ -145,8 +149,9 @@ class GridContainer:
             evaluation=jax.tree.map(lambda x: jnp.zeros((cells, *x.shape[1:]), x.dtype), evaluation),
         )
 
-    def add(self, state: GridState, genotypes: jax.Array, descriptors: jax.Array, fitness: jax.Array,
-            evaluation: Evaluation) -> tuple[GridState, AddInfo]:
+    def add(
+        self, state: GridState, genotypes: jax.Array, descriptors: jax.Array, fitness: jax.Array, evaluation: Evaluation
+    ) -> tuple[GridState, AddInfo]:
         """Each cell's best valid candidate of the batch (the lowest batch index among
         equals) takes the cell if the cell is empty or its elite is strictly less fit."""
         cells = state.fitness.shape[0]
@@ -167,8 +172,10 @@ class GridContainer:
             return stored.at[slot].set(value.astype(stored.dtype), mode="drop")
 
         state = state.replace(
-            genotypes=put(state.genotypes, genotypes), descriptors=put(state.descriptors, descriptors),
-            fitness=put(state.fitness, fitness), evaluation=jax.tree.map(put, state.evaluation, evaluation),
+            genotypes=put(state.genotypes, genotypes),
+            descriptors=put(state.descriptors, descriptors),
+            fitness=put(state.fitness, fitness),
+            evaluation=jax.tree.map(put, state.evaluation, evaluation),
         )
         status = jnp.where(enters, jnp.where(jnp.isfinite(incumbent), REPLACED, ADDED), REJECTED)
         return state, AddInfo(status.astype(jnp.int32))

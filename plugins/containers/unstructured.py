@@ -14,6 +14,7 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
+from aurora_core.algorithm.standardisation import masked_mean
 from aurora_core.errors import ConfigError
 from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, Evaluation, Population
 
@@ -63,12 +64,16 @@ def nearest_two(descriptors: jax.Array, size: jax.Array, point: jax.Array) -> tu
         index = jnp.argmin(distances)
         nearest, next_nearest = distances[index], jnp.min(distances.at[index].set(jnp.inf))
         closer = nearest < best
-        return (jnp.where(closer, nearest, best), jnp.where(closer, slots[index], best_index),
-                jnp.where(closer, jnp.minimum(best, next_nearest), jnp.minimum(second, nearest)))
+        return (
+            jnp.where(closer, nearest, best),
+            jnp.where(closer, slots[index], best_index),
+            jnp.where(closer, jnp.minimum(best, next_nearest), jnp.minimum(second, nearest)),
+        )
 
     blocks = (size + block - 1) // block
     nearest, index, second = jax.lax.fori_loop(
-        0, blocks, search, (jnp.float32(jnp.inf), jnp.int32(0), jnp.float32(jnp.inf)))
+        0, blocks, search, (jnp.float32(jnp.inf), jnp.int32(0), jnp.float32(jnp.inf))
+    )
     return index, nearest, second
 
 
@@ -78,9 +83,8 @@ def _empty_slots(tree, count: int):
 
 def principal_spread(descriptors: jax.Array, valid: jax.Array) -> jax.Array:
     """V^(1/d): the geometric mean of the extents along the principal axes of the valid rows."""
-    weights = valid.astype(jnp.float32)[:, None]
-    count = jnp.maximum(weights.sum(), 1.0)
-    centred = (descriptors - (descriptors * weights).sum(0) / count) * weights
+    weights = valid.astype(descriptors.dtype)[:, None]
+    centred = (descriptors - masked_mean(descriptors, valid)) * weights
     _, _, axes = jnp.linalg.svd(centred, full_matrices=False)
     projected = centred @ axes.T
     high = jnp.where(weights > 0, projected, -jnp.inf).max(0)
@@ -122,9 +126,7 @@ class UnstructuredContainer:
     def gain(self) -> float:
         return self.size_gain / self.target_size
 
-    def init(
-        self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
-    ) -> ArchiveState:
+    def init(self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int) -> ArchiveState:
         """An empty archive of ``capacity`` slots; ``evaluation`` gives leaf shapes and dtypes."""
         return ArchiveState(
             genotypes=jnp.zeros((capacity, genotype_size)),
@@ -143,8 +145,10 @@ class UnstructuredContainer:
             return jnp.concatenate([x, jnp.full((extra, *x.shape[1:]), fill, x.dtype)])
 
         return state.replace(
-            genotypes=pad(state.genotypes), descriptors=pad(state.descriptors),
-            fitness=pad(state.fitness, -jnp.inf), evaluation=jax.tree.map(pad, state.evaluation),
+            genotypes=pad(state.genotypes),
+            descriptors=pad(state.descriptors),
+            fitness=pad(state.fitness, -jnp.inf),
+            evaluation=jax.tree.map(pad, state.evaluation),
         )
 
     def calibrate(self, state: ArchiveState, descriptors: jax.Array, valid: jax.Array) -> ArchiveState:
@@ -166,8 +170,7 @@ class UnstructuredContainer:
         return state, AddInfo(status)
 
     def population(self, state: ArchiveState) -> Population:
-        return Population(state.genotypes, state.descriptors, state.fitness, state.evaluation,
-                          state.occupied)
+        return Population(state.genotypes, state.descriptors, state.fitness, state.evaluation, state.occupied)
 
     def threshold(self, state: ArchiveState) -> jax.Array:
         return state.threshold
@@ -201,8 +204,7 @@ class UnstructuredContainer:
             return (
                 (fitness >= (1 - jnp.sign(nn_fitness) * self.eps) * nn_fitness)
                 & (novelty >= (1 - jnp.sign(nn_novelty) * self.eps) * nn_novelty)
-                & ((fitness - nn_fitness) * jnp.abs(nn_novelty)
-                   > -(novelty - nn_novelty) * jnp.abs(nn_fitness))
+                & ((fitness - nn_fitness) * jnp.abs(nn_novelty) > -(novelty - nn_novelty) * jnp.abs(nn_fitness))
             )
 
         replace = jax.lax.cond(competes, beats_nearest, lambda _: jnp.bool_(False), None)
@@ -232,14 +234,13 @@ class UnstructuredContainer:
         O(size * capacity * d), not O(capacity^2 * d).
         """
         empty = state.replace(
-            size=jnp.int32(0), threshold=state.threshold * (1 - self.eps),
+            size=jnp.int32(0),
+            threshold=state.threshold * (1 - self.eps),
             fitness=jnp.full_like(state.fitness, -jnp.inf),
         )
 
         def re_add(i, archive):
-            candidate = jax.tree.map(
-                lambda x: x[i], (state.genotypes, descriptors, state.fitness, evaluation)
-            )
+            candidate = jax.tree.map(lambda x: x[i], (state.genotypes, descriptors, state.fitness, evaluation))
             return self._add_one(archive, candidate)[0]
 
         rebuilt = jax.lax.fori_loop(0, state.size, re_add, empty)

@@ -20,6 +20,7 @@ import jax.numpy as jnp
 import optax
 from flax import struct
 
+from aurora_core.algorithm.standardisation import masked_moments
 from aurora_core.errors import ConfigError, require_positive_integers
 
 
@@ -82,7 +83,8 @@ class AutoEncoderNetwork(nn.Module):
         self.latent = nn.Dense(self.latent_dim)
         self.decoder_dense = nn.Dense(256)
         self.decoder_layers = [
-            ConvTranspose1D(128, 3, 2), ConvTranspose1D(128, 3, 2),
+            ConvTranspose1D(128, 3, 2),
+            ConvTranspose1D(128, 3, 2),
             ConvTranspose1D(self.observation_shape[1], 3, 4),
         ]
 
@@ -149,10 +151,7 @@ class ConvAutoEncoder:
     ) -> tuple[AutoEncoderState, float]:
         """Fit the stored observations [C, T, S] where ``valid``; returns the validation loss."""
         observations, valid = _compact(observations, valid)
-        weights = valid.astype(jnp.float32)[:, None, None]
-        count = jnp.maximum(weights.sum(), 1.0)
-        mean = (observations * weights).sum(0) / count
-        std = jnp.sqrt((((observations - mean) * weights) ** 2).sum(0) / count)
+        mean, std = masked_moments(observations, valid)
         state = state.replace(mean=mean, scale=std + 1e-3)
         standardised = (observations - mean) / state.scale
 

@@ -159,12 +159,15 @@ class HexapodEpisode:
         euler = quaternion_to_euler_zyx(quaternion)
         sampled = slice(self.observation_every - 1, None, self.observation_every)
         observation = jnp.concatenate(
-            [q[..., sampled, :][..., list(CONTROLLED_JOINTS)], position[..., sampled, :],
-             euler[..., sampled, :]],
+            [q[..., sampled, :][..., list(CONTROLLED_JOINTS)], position[..., sampled, :], euler[..., sampled, :]],
             axis=-1,
         )
         extras = {
-            "joint_angles": q, "joint_velocities": qd, "torso_position": position,
-            "torso_quaternion": quaternion, "torso_euler": euler, "foot_contact": contacts,
+            "joint_angles": q,
+            "joint_velocities": qd,
+            "torso_position": position,
+            "torso_quaternion": quaternion,
+            "torso_euler": euler,
+            "foot_contact": contacts,
         }
         return Rollout(observation=jnp.nan_to_num(observation), valid=valid, extras=extras)

@@ -13,8 +13,9 @@ from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 GEOM_PLANE, GEOM_SPHERE, GEOM_CAPSULE, GEOM_BOX = 0, 2, 3, 6  # mujoco.mjtGeom
 
 
-def posed_shapes(system, positions: np.ndarray, rotations: np.ndarray, frame_dt: float,
-                 rollout: Rollout) -> EpisodeShapes:
+def posed_shapes(
+    system, positions: np.ndarray, rotations: np.ndarray, frame_dt: float, rollout: Rollout
+) -> EpisodeShapes:
     """The system's geoms posed by its links' world transforms, positions [B, T, L, 3]
     and quaternions (w, x, y, z) [B, T, L, 4], with the rollout of the same episodes.
     The floor plane is left out: every drawing has its own ground. The path is the
@@ -39,5 +40,13 @@ def posed_shapes(system, positions: np.ndarray, rotations: np.ndarray, frame_dt:
     spheres, _, sphere_size = posed(GEOM_SPHERE)
     centre, rotation, size = posed(GEOM_BOX)
     boxes = np.concatenate([centre[..., None, :], np.swapaxes(rotation, -1, -2) * size[:, :, None]], axis=-2)
-    return EpisodeShapes(frame_dt, capsules, capsule_radius, spheres, sphere_size[:, 0], boxes,
-                         np.asarray(rollout.extras["torso_position"], float)[..., :2], rollout)
+    return EpisodeShapes(
+        frame_dt,
+        capsules,
+        capsule_radius,
+        spheres,
+        sphere_size[:, 0],
+        boxes,
+        np.asarray(rollout.extras["torso_position"], float)[..., :2],
+        rollout,
+    )

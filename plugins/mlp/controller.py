@@ -33,11 +33,16 @@ class MLPController:
     def sized_for(cls, simulator, **options) -> MLPController:
         """The MLP that fits ``simulator``, as a run builds it."""
         if isinstance(simulator, type):  # aurora 0.1's form, when action_scale was a class attribute
-            deprecated("MLPController.sized_for(a simulator class)", "an instance: sized_for(Simulator(...))",
-                       "0.2", "0.3")
+            deprecated(
+                "MLPController.sized_for(a simulator class)", "an instance: sized_for(Simulator(...))", "0.2", "0.3"
+            )
             simulator = simulator()
-        return cls(input_size=simulator.controller_input_size, output_size=simulator.action_size,
-                   output_scale=simulator.action_scale, **options)
+        return cls(
+            input_size=simulator.controller_input_size,
+            output_size=simulator.action_size,
+            output_scale=simulator.action_scale,
+            **options,
+        )
 
     def __post_init__(self) -> None:
         if isinstance(self.output_scale, tuple) and len(self.output_scale) != self.output_size:
@@ -46,9 +51,7 @@ class MLPController:
                 "give one number, or one per output"
             )
         if not self.weight_min < self.weight_max:
-            raise ConfigError(
-                f"weight_min ({self.weight_min}) must be below weight_max ({self.weight_max})"
-            )
+            raise ConfigError(f"weight_min ({self.weight_min}) must be below weight_max ({self.weight_max})")
 
     @property
     def genotype_size(self) -> int:

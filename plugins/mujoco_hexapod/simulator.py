@@ -164,9 +164,7 @@ class MujocoHexapod(HexapodEpisode):
         def control_step(carry, step):
             state, angles, velocities = carry
             action = act(params, controller_inputs(angles, velocities), step * control_dt)
-            state, *record = jax.pure_callback(
-                self._physics_step, shapes, state, action, vmap_method="broadcast_all"
-            )
+            state, *record = jax.pure_callback(self._physics_step, shapes, state, action, vmap_method="broadcast_all")
             finite_action = jnp.all(jnp.isfinite(action), axis=1)
             return (state, record[0], record[1]), (*record, finite_action)
 
@@ -200,8 +198,9 @@ class MujocoHexapod(HexapodEpisode):
         positions, rotations = np.zeros((batch, frames, links, 3)), np.zeros((batch, frames, links, 4))
         for episode in range(batch):
             for frame in range(frames):
-                data.qpos[:] = np.concatenate([position[episode, frame], quaternion[episode, frame],
-                                               joints[episode, frame]])
+                data.qpos[:] = np.concatenate(
+                    [position[episode, frame], quaternion[episode, frame], joints[episode, frame]]
+                )
                 mujoco.mj_kinematics(model, data)
                 positions[episode, frame] = data.xpos[1:]
                 rotations[episode, frame] = data.xquat[1:]
@@ -217,8 +216,9 @@ class MujocoHexapod(HexapodEpisode):
         bits = np.ascontiguousarray(state_bits)
         state = bits.view(np.float64).reshape(-1, bits.shape[-1] // 2).copy()
         batch = state.shape[0]
-        targets = joint_targets(np.nan_to_num(np.asarray(action, np.float64).reshape(batch, -1)),
-                                self.joint_amplitudes, xp=np)
+        targets = joint_targets(
+            np.nan_to_num(np.asarray(action, np.float64).reshape(batch, -1)), self.joint_amplitudes, xp=np
+        )
         contacts = np.zeros((batch, self.substeps, len(LEGS)), bool)
         with PHYSICS_LOCK:
             state = self._step_physics(model, pool, datas, state, targets, contacts)
@@ -246,8 +246,15 @@ class MujocoHexapod(HexapodEpisode):
             # The actuators follow the joints in order: hip, knee, ankle per leg.
             control[:, 0] = servo_velocity(targets, state[:, JOINT_ANGLES], xp=np)
             pool.rollout(
-                [model] * batch, datas, state, control, nstep=1, skip_checks=True,
-                initial_warmstart=warmstart, state=next_state, sensordata=foot_positions,
+                [model] * batch,
+                datas,
+                state,
+                control,
+                nstep=1,
+                skip_checks=True,
+                initial_warmstart=warmstart,
+                state=next_state,
+                sensordata=foot_positions,
                 chunk_size=chunk_size,
             )
             state = next_state[:, 0].copy()

@@ -15,8 +15,9 @@ VARIANT_TITLES = {"ae": "AURORA", "mes": "MeS"}
 def run_label(components: Any) -> str:
     """What runs, as the paper and the report name it, and in which container:
     ``AURORA · unstructured``, ``HC-nav · grid``, ``MeS · unstructured``."""
-    descriptor, task, container = (bare_name(name) for name in
-                                   (components.descriptor, components.task, components.container))
+    descriptor, task, container = (
+        bare_name(name) for name in (components.descriptor, components.task, components.container)
+    )
     variant = f"HC-{task}" if descriptor == "hc" else VARIANT_TITLES.get(descriptor, descriptor)
     return f"{variant} · {container}"
 
@@ -40,9 +41,14 @@ class ProgressReporter:
             state += "  l {task.fields[l]}"
         if run.components.encoder is not None:
             state += "  loss {task.fields[loss]}"
-        return (TextColumn(f"[bold]{escape(run_label(run.config.components))}[/bold] "
-                           "{task.completed}/{task.total} it"), BarColumn(),
-                TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(), TextColumn(state))
+        return (
+            TextColumn(f"[bold]{escape(run_label(run.config.components))}[/bold] {{task.completed}}/{{task.total}} it"),
+            BarColumn(),
+            TimeElapsedColumn(),
+            TextColumn("eta"),
+            TimeRemainingColumn(),
+            TextColumn(state),
+        )
 
     def start(self, run: RunView) -> None:
         from rich.console import Console
@@ -50,15 +56,19 @@ class ProgressReporter:
 
         self._progress = Progress(*self.columns(run), console=Console(stderr=True))
         self._progress.start()
-        self._bar = self._progress.add_task("run", total=run.config.iterations, completed=run.iteration,
-                                            size=0, l="-", loss="-")
+        self._bar = self._progress.add_task(
+            "run", total=run.config.iterations, completed=run.iteration, size=0, l="-", loss="-"
+        )
 
     def report(self, record: dict[str, Any], run: RunView) -> None:
         if record.get("encoder_loss") is not None:
             self._loss = f"{record['encoder_loss']:.4f}"
         self._progress.update(
-            self._bar, completed=record["iteration"], size=record["archive_size"],
-            l=f"{record['l']:.3g}" if "l" in record else "-", loss=self._loss,
+            self._bar,
+            completed=record["iteration"],
+            size=record["archive_size"],
+            l=f"{record['l']:.3g}" if "l" in record else "-",
+            loss=self._loss,
         )
 
     def finish(self, run: RunView, interrupted: bool) -> None:

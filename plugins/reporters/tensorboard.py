@@ -101,8 +101,11 @@ class TensorBoardReporter:
         arrays = run.arrays()
         for task in run.components.tasks:
             picture = metrics.grid_image(
-                arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"],
-                task.descriptor_low, task.descriptor_high, task.grid_shape,
+                arrays[f"task_bd/{task.name}"],
+                arrays[f"task_fitness/{task.name}"],
+                task.descriptor_low,
+                task.descriptor_high,
+                task.grid_shape,
             )
             self._writer.add_image(f"archive/{task.name}", picture, run.iteration, dataformats="HWC")
         self._pictured_at = run.iteration
@@ -117,10 +120,12 @@ class TensorBoardReporter:
         thresholds = metrics.minimum_performances(fitness)
         if thresholds.size == 0:
             return
-        curve = metrics.coverage_curve(descriptors, fitness, task.descriptor_low, task.descriptor_high,
-                                       task.grid_shape, thresholds)
-        self._writer.add_image(f"coverage_curve/{task.name}", curve_picture(thresholds, curve, task.name),
-                               iteration, dataformats="HWC")
+        curve = metrics.coverage_curve(
+            descriptors, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape, thresholds
+        )
+        self._writer.add_image(
+            f"coverage_curve/{task.name}", curve_picture(thresholds, curve, task.name), iteration, dataformats="HWC"
+        )
 
 
 def curve_picture(thresholds: np.ndarray, coverage: list[int], task: str) -> np.ndarray:
@@ -138,4 +143,3 @@ def curve_picture(thresholds: np.ndarray, coverage: list[int], task: str) -> np.
     figure.tight_layout()
     canvas.draw()
     return np.asarray(canvas.buffer_rgba())[..., :3].copy()
-

@@ -28,7 +28,5 @@ class PolynomialMutation:
         mutate = jax.random.uniform(mutate_key, parents.shape) < self.rate
         u = jax.random.uniform(u_key, parents.shape)
         exponent = 1.0 / (self.eta + 1.0)
-        delta = jnp.where(
-            u < 0.5, (2 * u) ** exponent - 1, 1 - (2 * (1 - u)) ** exponent
-        )
+        delta = jnp.where(u < 0.5, (2 * u) ** exponent - 1, 1 - (2 * (1 - u)) ** exponent)
         return jnp.clip(jnp.where(mutate, parents + delta, parents), 0.0, 1.0)

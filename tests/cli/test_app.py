@@ -25,10 +25,12 @@ print("HEAVY:" + ",".join(m for m in ("jax", "jaxlib", "brax", "flax", "mujoco")
 def heavy_modules_imported_by(*args):
     result = subprocess.run(
         [sys.executable, "-c", HEAVY_IMPORT_PROBE.format(args=list(args))],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
-    line = [l for l in result.stdout.splitlines() if l.startswith("HEAVY:")][-1]
-    return [m for m in line[len("HEAVY:"):].split(",") if m]
+    line = [entry for entry in result.stdout.splitlines() if entry.startswith("HEAVY:")][-1]
+    return [m for m in line[len("HEAVY:") :].split(",") if m]
 
 
 def test_help_imports_no_jax_brax_or_flax():
@@ -45,8 +47,7 @@ def test_plugins_list_json_shows_every_builtin_with_its_provider():
     assert result.exit_code == 0, result.output
     listing = json.loads(result.output)
     builtins = {(c["kind"], c["name"]) for c in listing["components"] if c["distribution"] == "aurora-qd"}
-    for kind in ("simulator", "controller", "task", "descriptor", "encoder", "container",
-                 "selector", "variation"):
+    for kind in ("simulator", "controller", "task", "descriptor", "encoder", "container", "selector", "variation"):
         assert any(k == kind for k, _ in builtins), kind
     assert ("task", "roll") in builtins and ("descriptor", "ae") in builtins
 
@@ -80,7 +81,9 @@ def test_run_with_missing_config_file_exits_2(tmp_path):
 def test_console_script_reports_unknown_name_without_traceback():
     result = subprocess.run(
         [sys.executable, "-m", "aurora_cli.app", "run", "--sim", "bullet"],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert result.returncode == 2
     assert "unknown simulator 'bullet'; installed simulators: brax" in result.stderr
@@ -141,9 +144,19 @@ def test_run_help_shows_every_default():
 
     boxed = runner.invoke(app, ["run", "--help"], env={"COLUMNS": "200"}).output
     output = " ".join(re.sub(r"[│╭╮╰╯─]", " ", boxed).split())
-    for default in ("default brax", "default roll", "default ae", "100 quick, 15,000 paper", "64 quick",
-                    "1,000 quick", "(default 10)", "(default 0)", "(default 50)",
-                    "default run-directory,tensorboard,progress", "runs/<date>-<time>-<task>-<descriptor>"):
+    for default in (
+        "default brax",
+        "default roll",
+        "default ae",
+        "100 quick, 15,000 paper",
+        "64 quick",
+        "1,000 quick",
+        "(default 10)",
+        "(default 0)",
+        "(default 50)",
+        "default run-directory,tensorboard,progress",
+        "runs/<date>-<time>-<task>-<descriptor>",
+    ):
         assert default in output, default
 
 
@@ -162,11 +175,17 @@ def test_run_hides_xla_log_lines_before_jax_starts_unless_asked_for():
 
     env = {k: v for k, v in os.environ.items() if k not in ("TF_CPP_MIN_LOG_LEVEL", "AURORA_XLA_LOGS")}
     for inherited in ({}, {"TF_CPP_MIN_LOG_LEVEL": "1"}):
-        quiet = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
-                               env={**env, **inherited})
+        quiet = subprocess.run(
+            [sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, env={**env, **inherited}
+        )
         assert "LEVEL:3 False" in quiet.stdout
-    chatty = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
-                            env={**env, "TF_CPP_MIN_LOG_LEVEL": "0", "AURORA_XLA_LOGS": "1"})
+    chatty = subprocess.run(
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**env, "TF_CPP_MIN_LOG_LEVEL": "0", "AURORA_XLA_LOGS": "1"},
+    )
     assert "LEVEL:0" in chatty.stdout
 
 
@@ -179,6 +198,11 @@ def test_help_texts_are_reflowed_paragraphs_not_the_docstrings_line_breaks():
         for command in typer_app.registered_commands:
             for paragraph in (command.help or "").split("\n\n"):
                 assert "\n" not in paragraph, (command.name, paragraph)
-    shown = subprocess.run([sys.executable, "-m", "aurora_cli.app", "--help"], capture_output=True, text=True,
-                           timeout=60, env={**os.environ, "COLUMNS": "120"})
+    shown = subprocess.run(
+        [sys.executable, "-m", "aurora_cli.app", "--help"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, "COLUMNS": "120"},
+    )
     assert "(PLUGIN:NAME picks one of two providers)" in shown.stdout, shown.stdout

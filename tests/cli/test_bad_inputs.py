@@ -115,11 +115,14 @@ def test_a_sweep_directory_of_another_sweep_or_of_anything_else_is_left_alone(tm
     assert [p.name for p in other.iterdir()] == ["notes.txt"]
 
 
-@pytest.mark.parametrize("source, out, says", [
-    ("absent", "report", "'{tmp}/absent' is not a directory"),
-    ("plain", "report", "holds no finished run directories"),
-    ("plain", "taken", "'{tmp}/taken' already exists and is not empty"),
-])
+@pytest.mark.parametrize(
+    "source, out, says",
+    [
+        ("absent", "report", "'{tmp}/absent' is not a directory"),
+        ("plain", "report", "holds no finished run directories"),
+        ("plain", "taken", "'{tmp}/taken' already exists and is not empty"),
+    ],
+)
 def test_a_bad_report_exits_2_naming_it(files, source, out, says):
     (files / "taken").mkdir()
     (files / "taken" / "coverage.csv").write_text("precious")
@@ -138,8 +141,12 @@ def read_only(tmp_path):
 
     mount = tmp_path / "read-only"
     mount.mkdir()
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m,ro", "tmpfs", str(mount)],
-                      capture_output=True).returncode == 0:
+    if (
+        subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", "size=1m,ro", "tmpfs", str(mount)], capture_output=True
+        ).returncode
+        == 0
+    ):
         yield mount
         subprocess.run(["umount", "-l", str(mount)], capture_output=True)
         return
@@ -150,21 +157,28 @@ def read_only(tmp_path):
     mount.chmod(0o755)
 
 
-@pytest.mark.parametrize("where, says", [
-    ("{tmp}/a-file/run", "is below '{tmp}/a-file', which is a file"),
-    ("{tmp}/a-file", "is a file, not a directory"),
-    ("{tmp}/missing/deeper/run", "is in a directory that does not exist ('{tmp}/missing/deeper')"),
-    ("{read_only}/run", "cannot be written: '{read_only}' is read-only or not yours"),
-], ids=["parent-is-a-file", "out-is-a-file", "parent-missing", "read-only"])
+@pytest.mark.parametrize(
+    "where, says",
+    [
+        ("{tmp}/a-file/run", "is below '{tmp}/a-file', which is a file"),
+        ("{tmp}/a-file", "is a file, not a directory"),
+        ("{tmp}/missing/deeper/run", "is in a directory that does not exist ('{tmp}/missing/deeper')"),
+        ("{read_only}/run", "cannot be written: '{read_only}' is read-only or not yours"),
+    ],
+    ids=["parent-is-a-file", "out-is-a-file", "parent-missing", "read-only"],
+)
 @pytest.mark.parametrize("command", ["run", "sweep", "report"])
 def test_an_output_directory_that_cannot_be_written_exits_2_before_anything_starts(
-        files, read_only, where, says, command):
+    files, read_only, where, says, command
+):
     (files / "a-file").write_text("not a directory")
     out = where.format(tmp=files, read_only=read_only)
     before = sorted(p.name for p in files.iterdir())
-    args = {"run": ["run", "--sim", "mujoco", "--out", out],
-            "sweep": ["sweep", "--out", out, "--sim", "mujoco"],
-            "report": ["report", str(files), "--out", out]}[command]
+    args = {
+        "run": ["run", "--sim", "mujoco", "--out", out],
+        "sweep": ["sweep", "--out", out, "--sim", "mujoco"],
+        "report": ["report", str(files), "--out", out],
+    }[command]
     result = runner.invoke(app, args)
     assert result.exit_code == 2, result.output
     assert says.format(tmp=files, read_only=read_only) in " ".join(result.output.split()), result.output

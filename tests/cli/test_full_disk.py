@@ -16,16 +16,33 @@ import pytest
 from aurora_core.runs import checkpoint, rundir
 from tests.helpers import aurora
 
-RUN = ["--sim", "mujoco", "--descriptor", "hc", "--task", "nav", "--iterations", "100", "--batch-size", "8",
-       "--target-size", "20", "--checkpoint-every", "5", "-o", "sim.episode_steps=10"]
+RUN = [
+    "--sim",
+    "mujoco",
+    "--descriptor",
+    "hc",
+    "--task",
+    "nav",
+    "--iterations",
+    "100",
+    "--batch-size",
+    "8",
+    "--target-size",
+    "20",
+    "--checkpoint-every",
+    "5",
+    "-o",
+    "sim.episode_steps=10",
+]
 
 
 @pytest.fixture
 def small_disk(tmp_path):
     mount = tmp_path / "disk"
     mount.mkdir()
-    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=32m", "tmpfs", str(mount)],
-                             capture_output=True, text=True)
+    mounted = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", "size=32m", "tmpfs", str(mount)], capture_output=True, text=True
+    )
     if mounted.returncode != 0:
         pytest.skip(f"cannot mount a tmpfs here (it needs root): {mounted.stderr.strip()}")
     try:
@@ -45,13 +62,15 @@ def fill(directory):
             assert error.errno == errno.ENOSPC
 
 
-
 @pytest.mark.slow
-def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as_if_never_stopped(
-        small_disk, tmp_path):
+def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as_if_never_stopped(small_disk, tmp_path):
     run_dir = small_disk / "run"
-    process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", "run", *RUN, "--out", str(run_dir)],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "aurora_cli.app", "run", *RUN, "--out", str(run_dir)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.monotonic() + 300
     while not checkpoint.checkpoint_path(run_dir).exists() or rundir.read_metrics(run_dir)[-1]["iteration"] < 10:
         assert process.poll() is None, process.communicate()[1][-3000:]
@@ -88,4 +107,6 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
     assert ours.keys() == theirs.keys()
     for name in ours:
         np.testing.assert_array_equal(ours[name], theirs[name], err_msg=name)
-    assert [r["iteration"] for r in rundir.read_metrics(run_dir)] == [r["iteration"] for r in rundir.read_metrics(reference)]
+    assert [r["iteration"] for r in rundir.read_metrics(run_dir)] == [
+        r["iteration"] for r in rundir.read_metrics(reference)
+    ]

@@ -14,15 +14,31 @@ from aurora_core.algorithm.evolution import WALL_CLOCK_KEYS
 from aurora_core.runs import rundir
 from tests.helpers import aurora, slow_fixture
 
-TINY = ["--sim", "mujoco", "--descriptor", "ae", "--iterations", "24", "--batch-size", "8",
-        "--target-size", "20", "--checkpoint-every", "2", "-o", "sim.episode_steps=10",
-        "-o", "encoder.max_epochs=2"]
+TINY = [
+    "--sim",
+    "mujoco",
+    "--descriptor",
+    "ae",
+    "--iterations",
+    "24",
+    "--batch-size",
+    "8",
+    "--target-size",
+    "20",
+    "--checkpoint-every",
+    "2",
+    "-o",
+    "sim.episode_steps=10",
+    "-o",
+    "encoder.max_epochs=2",
+]
 LOG_EVERY_2 = "log_every = 2\n"
 
 
 def start(*args):
-    return subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *args],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "aurora_cli.app", *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
 
 
 def logged_iterations(run_dir):
@@ -66,8 +82,7 @@ def uninterrupted(uninterrupted_run):
 
 
 @pytest.mark.slow
-def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted_run, config_file, tmp_path,
-                                                                     request):
+def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted_run, config_file, tmp_path, request):
     out = tmp_path / "killed"
     kill_after(start("run", "--config", str(config_file), *TINY, "--out", str(out)), out, 4)
     # A kill during a checkpoint write leaves its temporary file half written; the
@@ -86,8 +101,9 @@ def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted
         np.testing.assert_array_equal(whole[name], resumed[name], err_msg=name)
     assert logged_iterations(out) == logged_iterations(uninterrupted) == [0] + list(range(2, 25, 2))
     for a, b in zip(rundir.read_metrics(uninterrupted), rundir.read_metrics(out), strict=False):
-        assert {k: v for k, v in a.items() if k not in WALL_CLOCK_KEYS} == \
-               {k: v for k, v in b.items() if k not in WALL_CLOCK_KEYS}
+        assert {k: v for k, v in a.items() if k not in WALL_CLOCK_KEYS} == {
+            k: v for k, v in b.items() if k not in WALL_CLOCK_KEYS
+        }
 
 
 @pytest.mark.slow
@@ -112,17 +128,20 @@ def tree_digest(directory):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("flags, says", [
-    (["--seed", "5"], "--seed 5 contradicts the resumed run's seed 0"),
-    (["--iterations", "10"], "--iterations 10 is below the run's 24"),
-    (["--task", "nav"], "--task 'nav' contradicts the resumed run's task 'roll'"),
-    (["-o", "encoder.max_epochs=9"], "-o encoder.max_epochs=9 contradicts"),
-    (["--config", "x.toml"], "give either --resume or --config"),
-    (["--batch-size", "16"], "--batch-size 16 contradicts the resumed run's batch_size 8"),
-    (["--preset", "paper"], "--preset 'paper' contradicts the resumed run's preset 'quick'"),
-    (["--out", "elsewhere"], "--out 'elsewhere' is not the resumed run's directory"),
-    (["--container", "grid"], "--container 'grid' contradicts the resumed run's container 'unstructured'"),
-])
+@pytest.mark.parametrize(
+    "flags, says",
+    [
+        (["--seed", "5"], "--seed 5 contradicts the resumed run's seed 0"),
+        (["--iterations", "10"], "--iterations 10 is below the run's 24"),
+        (["--task", "nav"], "--task 'nav' contradicts the resumed run's task 'roll'"),
+        (["-o", "encoder.max_epochs=9"], "-o encoder.max_epochs=9 contradicts"),
+        (["--config", "x.toml"], "give either --resume or --config"),
+        (["--batch-size", "16"], "--batch-size 16 contradicts the resumed run's batch_size 8"),
+        (["--preset", "paper"], "--preset 'paper' contradicts the resumed run's preset 'quick'"),
+        (["--out", "elsewhere"], "--out 'elsewhere' is not the resumed run's directory"),
+        (["--container", "grid"], "--container 'grid' contradicts the resumed run's container 'unstructured'"),
+    ],
+)
 def test_a_resume_that_contradicts_the_run_is_refused_and_touches_nothing(uninterrupted, flags, says):
     before = tree_digest(uninterrupted)
     result = aurora("run", "--resume", str(uninterrupted), *flags)

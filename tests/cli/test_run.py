@@ -50,11 +50,29 @@ def started_runs(tmp_path_factory):
     started = {}
     for sim, descriptor, task in RUNS:
         out = folder / f"{sim}-{descriptor}-{task}"
-        streams = [open(folder / f"{out.name}.{stream}", "w+") for stream in ("stdout", "stderr")]
+        # Open while the run goes; the test closes them once it has read them.
+        streams = [open(folder / f"{out.name}.{stream}", "w+") for stream in ("stdout", "stderr")]  # noqa: SIM115
         process = subprocess.Popen(
-            [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config), "--sim", sim,
-             "--descriptor", descriptor, "--task", task, "--out", str(out)],
-            stdout=streams[0], stderr=streams[1], text=True)
+            [
+                sys.executable,
+                "-m",
+                "aurora_cli.app",
+                "run",
+                "--config",
+                str(config),
+                "--sim",
+                sim,
+                "--descriptor",
+                descriptor,
+                "--task",
+                task,
+                "--out",
+                str(out),
+            ],
+            stdout=streams[0],
+            stderr=streams[1],
+            text=True,
+        )
         started[sim, descriptor, task] = process, out, streams
     yield started
     for process, _, streams in started.values():
@@ -77,13 +95,21 @@ def finished(run):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("sim", "descriptor", "task"), RUNS)
-def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, started_runs, sim, descriptor, task,
-                                                                  compilation_cache):
+def test_run_writes_a_complete_run_directory_tensorboard_can_read(
+    tmp_path, started_runs, sim, descriptor, task, compilation_cache
+):
     out, stdout, stderr = finished(started_runs[sim, descriptor, task])
     assert "archive of" in stderr
     # Third-party noise is routed to the debug log, not the terminal.
-    for noise in ("Failed to import warp", "Failed to import mujoco_warp", "not actively being maintained",
-                  "Warning", "warn(", "pjrt_executable.cc", "cpu_aot_loader.cc"):
+    for noise in (
+        "Failed to import warp",
+        "Failed to import mujoco_warp",
+        "not actively being maintained",
+        "Warning",
+        "warn(",
+        "pjrt_executable.cc",
+        "cpu_aot_loader.cc",
+    ):
         assert noise not in stdout + stderr, noise
     archive = rundir.read_archive(out)
     expected_dimension = {"ae": 10, "mes": 18, "hc": {"nav": 2, "forw": 6, "roll": 2}[task]}[descriptor]
@@ -96,8 +122,9 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, star
     tags = {value.tag for event in events for value in event.summary.value}
     assert {"archive_size", "l", f"coverage/{task}", "evals_per_s"} <= tags
     assert {"archive/nav", "archive/forw", "archive/roll"} <= tags
-    curve_steps = [event.step for event in events for value in event.summary.value
-                   if value.tag == f"coverage_curve/{task}"]
+    curve_steps = [
+        event.step for event in events for value in event.summary.value if value.tag == f"coverage_curve/{task}"
+    ]
     assert sorted(curve_steps) == [r["iteration"] for r in rundir.read_metrics(out)]  # one at every record
     if descriptor == "ae":
         assert "encoder_loss" in tags
@@ -107,8 +134,12 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(tmp_path, star
         assert rundir.read_config(out)["components"]["encoder"] is None
         page = tmp_path / "best.html"
         render = ["--sim", "brax"] if sim == "mujoco" else []  # mujoco has no renderer
-        shown = subprocess.run([sys.executable, "-m", "aurora_cli.app", "show", str(out), "--best", *render,
-                                "--out", str(page)], capture_output=True, text=True, timeout=600)
+        shown = subprocess.run(
+            [sys.executable, "-m", "aurora_cli.app", "show", str(out), "--best", *render, "--out", str(page)],
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
         assert shown.returncode == 0, shown.stderr[-3000:]
         assert page.stat().st_size > 1000
 
@@ -119,7 +150,9 @@ def test_run_refuses_an_existing_run_directory(tmp_path):
     (out / "archive.npz").write_text("precious")
     result = subprocess.run(
         [sys.executable, "-m", "aurora_cli.app", "run", "--out", str(out)],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert result.returncode == 2
     assert "already exists" in result.stderr and "Traceback" not in result.stderr
@@ -153,9 +186,23 @@ def test_a_terminated_run_keeps_its_archive_and_metrics(tmp_path):
     config.write_text(long_run)
     out = tmp_path / "run"
     process = subprocess.Popen(
-        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
-         "--sim", "mujoco", "--descriptor", "mes", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        [
+            sys.executable,
+            "-m",
+            "aurora_cli.app",
+            "run",
+            "--config",
+            str(config),
+            "--sim",
+            "mujoco",
+            "--descriptor",
+            "mes",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     deadline = time.monotonic() + 400
     while time.monotonic() < deadline and not (

@@ -29,17 +29,26 @@ def by_hand():
     simulator = MujocoHexapod(**EPISODE)
     roll = HalfRollTask()
     return aurora.Components(
-        simulator=simulator, controller=MLPController.sized_for(simulator), task=roll,
+        simulator=simulator,
+        controller=MLPController.sized_for(simulator),
+        task=roll,
         tasks=(NavigationTask(), ForwardTask(), roll),
         descriptor=LatentDescriptor(encoder=ConvAutoEncoder(latent_dim=10, max_epochs=2)),
         container=UnstructuredContainer(target_size=20, size_gain=0.1),
-        selector=UniformSelector(), variation=PolynomialMutation(),
+        selector=UniformSelector(),
+        variation=PolynomialMutation(),
     )
 
 
 def by_name():
-    return aurora.build_components(sim="mujoco", task="roll", descriptor="ae", target_size=20, batch_size=8,
-                                   options={"sim": EPISODE, "encoder": {"max_epochs": 2}})
+    return aurora.build_components(
+        sim="mujoco",
+        task="roll",
+        descriptor="ae",
+        target_size=20,
+        batch_size=8,
+        options={"sim": EPISODE, "encoder": {"max_epochs": 2}},
+    )
 
 
 @pytest.fixture(scope="module")
@@ -91,19 +100,28 @@ def test_load_run_reads_a_run_directory_into_the_same_result(tiny_ae_run):
 def test_a_hand_built_component_that_does_not_fit_is_named():
     from aurora_plugins.mlp.controller import MLPController
 
-    wrong = by_hand().__class__(**{**vars(by_hand()),
-                                   "controller": MLPController(input_size=24, output_size=5, output_scale=1.0)})
-    with pytest.raises(ContractError, match=r"controller MLPController \(aurora_plugins.mlp.controller\) maps "
-                                            r"24 inputs to 5 actions.*sized_for"):
+    wrong = by_hand().__class__(
+        **{**vars(by_hand()), "controller": MLPController(input_size=24, output_size=5, output_scale=1.0)}
+    )
+    with pytest.raises(
+        ContractError,
+        match=r"controller MLPController \(aurora_plugins.mlp.controller\) maps "
+        r"24 inputs to 5 actions.*sized_for",
+    ):
         aurora.evolve(wrong, **SETTINGS)
 
 
-@pytest.mark.parametrize(("call", "message"), [
-    (lambda: aurora.build_components(simulator="mujoco"),
-     r"unknown argument 'simulator' of build_components \(did you mean 'sim'\?\); valid: sim, controller"),
-    (lambda: aurora.build_components(sim="mujocoo"), "mujocoo"),
-    (lambda: aurora.evolve(by_hand(), iterations=0, batch_size=8), "iterations must be a positive integer, got 0"),
-])
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (
+            lambda: aurora.build_components(simulator="mujoco"),
+            r"unknown argument 'simulator' of build_components \(did you mean 'sim'\?\); valid: sim, controller",
+        ),
+        (lambda: aurora.build_components(sim="mujocoo"), "mujocoo"),
+        (lambda: aurora.evolve(by_hand(), iterations=0, batch_size=8), "iterations must be a positive integer, got 0"),
+    ],
+)
 def test_bad_arguments_are_named(call, message):
     with pytest.raises(AuroraError, match=message):
         call()
@@ -118,8 +136,10 @@ def test_components_put_the_runs_task_among_its_tasks():
 
 def test_the_namespace_is_lazy_and_lists_what_it_offers():
     assert sorted(aurora.__all__) == sorted(["PLUGIN_API_VERSION", "__version__", *aurora._LAZY])
-    code = ("import sys, aurora_core; from aurora_core import hookimpl; aurora_core.PLUGIN_API_VERSION; "
-            "print(sorted(m for m in ('jax', 'flax', 'brax', 'mujoco') if m in sys.modules))")
+    code = (
+        "import sys, aurora_core; from aurora_core import hookimpl; aurora_core.PLUGIN_API_VERSION; "
+        "print(sorted(m for m in ('jax', 'flax', 'brax', 'mujoco') if m in sys.modules))"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.stdout.strip() == "[]", result.stderr
     with pytest.raises(AttributeError, match="no attribute 'evolv'"):

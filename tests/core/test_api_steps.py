@@ -10,8 +10,14 @@ import aurora_core as aurora
 from aurora_core.errors import AuroraError, ConfigError, ContractError
 from tests.core.test_api import EPISODE, by_hand
 
-MES = {"sim": "mujoco", "task": "roll", "descriptor": "mes", "target_size": 20, "batch_size": 8,
-       "options": {"sim": EPISODE}}
+MES = {
+    "sim": "mujoco",
+    "task": "roll",
+    "descriptor": "mes",
+    "target_size": 20,
+    "batch_size": 8,
+    "options": {"sim": EPISODE},
+}
 
 
 @pytest.fixture(scope="module")
@@ -25,13 +31,16 @@ def one_line(error: BaseException) -> str:
     return message
 
 
-@pytest.mark.parametrize(("arguments", "message"), [
-    ({"seed": "0"}, "evolve: seed must be an integer >= 0, got '0'; pass seed=0"),
-    ({"seed": -1}, "evolve: seed must be an integer >= 0, got -1"),
-    ({"batch_size": 8.0}, "evolve: batch_size must be a positive integer, got 8.0"),
-    ({"log_every": 0}, "evolve: log_every must be a positive integer, got 0"),
-    ({"iterations": True}, "evolve: iterations must be a positive integer, got True"),
-])
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        ({"seed": "0"}, "evolve: seed must be an integer >= 0, got '0'; pass seed=0"),
+        ({"seed": -1}, "evolve: seed must be an integer >= 0, got -1"),
+        ({"batch_size": 8.0}, "evolve: batch_size must be a positive integer, got 8.0"),
+        ({"log_every": 0}, "evolve: log_every must be a positive integer, got 0"),
+        ({"iterations": True}, "evolve: iterations must be a positive integer, got True"),
+    ],
+)
 def test_a_bad_run_argument_is_named_before_anything_compiles(mes_components, arguments, message, monkeypatch):
     from aurora_core.assembly import contracts
 
@@ -54,16 +63,21 @@ def test_a_name_where_a_component_belongs_points_to_build_components(mes_compone
     wrong = dataclasses.replace(mes_components, descriptor="mes")
     with pytest.raises(ConfigError) as raised:
         aurora.check_components(wrong, 8)
-    assert one_line(raised.value) == ("descriptor='mes' is a name, not a component; build components by name "
-                                      "with aurora.build_components(descriptor='mes')")
+    assert one_line(raised.value) == (
+        "descriptor='mes' is a name, not a component; build components by name "
+        "with aurora.build_components(descriptor='mes')"
+    )
 
 
 def test_a_component_given_to_build_components_points_to_components():
     from aurora_plugins.selectors.uniform import UniformSelector
 
-    with pytest.raises(ConfigError, match=r"build_components\(selector=...\) takes a registered name, got "
-                                          r"UniformSelector\(\); put a component you built yourself into "
-                                          r"aurora.Components"):
+    with pytest.raises(
+        ConfigError,
+        match=r"build_components\(selector=...\) takes a registered name, got "
+        r"UniformSelector\(\); put a component you built yourself into "
+        r"aurora.Components",
+    ):
         aurora.build_components(selector=UniformSelector())
 
 
@@ -91,9 +105,11 @@ def test_a_train_that_returns_no_loss_fails_before_the_first_iteration(mes_compo
     with pytest.raises(ContractError) as raised:
         aurora.evolve(wrong, iterations=12, batch_size=8, callback=records.append)
     assert records == []  # not even the initial population
-    assert one_line(raised.value).startswith("encoder StateOnlyEncoder (tests.core.test_api_steps)'s train "
-                                             "returned a dict, not a (state, loss) pair. Encoder.train must "
-                                             "return (state, loss)")
+    assert one_line(raised.value).startswith(
+        "encoder StateOnlyEncoder (tests.core.test_api_steps)'s train "
+        "returned a dict, not a (state, loss) pair. Encoder.train must "
+        "return (state, loss)"
+    )
 
 
 def test_check_encoder_names_a_train_that_returns_no_loss():
@@ -151,7 +167,7 @@ def test_frames_and_grid_sizes(mes_components):
     assert list(records.index) == [0, 1, 2]
     assert records.loc[2, "coverage/roll"] == result.coverage("roll")
     assert result.cells("nav") == 50 * 50 and result.cells() == result.grids["roll"].cells
-    assert result.coverage("forw") <= result.cells("forw") == 5 ** 6
+    assert result.coverage("forw") <= result.cells("forw") == 5**6
 
 
 def test_frames_without_pandas_say_how_to_install_it(mes_components, monkeypatch):
@@ -187,8 +203,9 @@ def test_replications_name_bad_seeds_before_compiling(mes_components, seeds):
 
 def test_a_run_read_from_disk_continues_from_its_checkpoint(tiny_ae_run):
     loaded = aurora.load_run(tiny_ae_run.run_dir)
-    components = aurora.build_components(sim="mujoco", batch_size=8, target_size=20,
-                                         options={"sim": EPISODE, "encoder": {"max_epochs": 3}})
+    components = aurora.build_components(
+        sim="mujoco", batch_size=8, target_size=20, options={"sim": EPISODE, "encoder": {"max_epochs": 3}}
+    )
     continued = aurora.evolve(components, iterations=25, batch_size=8, log_every=5, init=loaded)
     assert [r["iteration"] for r in continued.records][-2:] == [20, 25]
     assert continued.records[-1]["evaluations"] == loaded.records[-1]["evaluations"] + 5 * 8

@@ -12,8 +12,10 @@ ROBOT_WORDS = re.compile(
 
 # The built-in tasks' names; the core names one only as the default task of a run.
 TASK_NAMES = re.compile(r"\b(nav|forw|roll(?! out)|half-rolls?)\b")
-DEFAULT_TASK_LINES = {"host/kinds.py": 'Kind("task", "task", "Task", "roll",',
-                      "assembly/config.py": 'task: str = "roll"'}
+DEFAULT_TASK_LINES = {
+    "host/kinds.py": 'Kind("task", "task", "Task", "roll",',
+    "assembly/config.py": 'task: str = "roll"',
+}
 
 
 def core_sources():
@@ -47,8 +49,11 @@ def test_the_core_has_no_robot_words():
 
 
 def test_the_core_names_no_task_but_the_default_one():
-    found = [(path, line) for path, _, line in lines_matching(TASK_NAMES)
-             if not line.startswith(DEFAULT_TASK_LINES.get(path, "\0"))]
+    found = [
+        (path, line)
+        for path, _, line in lines_matching(TASK_NAMES)
+        if not line.startswith(DEFAULT_TASK_LINES.get(path, "\0"))
+    ]
     assert found == []
 
 
@@ -60,7 +65,10 @@ def test_the_core_imports_no_plugin():
                 imports.append((path.relative_to(CORE).as_posix(), node.module))
             elif isinstance(node, ast.Import):
                 imports += [(path.relative_to(CORE).as_posix(), alias.name) for alias in node.names]
-    offending = [(f, m) for f, m in imports
-                 if m.split(".")[0] in ("aurora_plugins", "aurora_tasks", "aurora_studies", "aurora_cli")]
+    offending = [
+        (f, m)
+        for f, m in imports
+        if m.split(".")[0] in ("aurora_plugins", "aurora_tasks", "aurora_studies", "aurora_cli")
+    ]
     assert offending == []
     assert len(core_sources()) > 10 and imports

@@ -13,8 +13,9 @@ def plugin_function(source, name, **namespace):
 
 
 def test_a_reporter_reading_the_components_off_the_assembly_still_works_and_is_named(tiny_ae_run):
-    old_reporter = plugin_function("def call(run):\n    return [t.name for t in run.assembly.tasks]\n",
-                                   "aurora_old_reporter.reporter")
+    old_reporter = plugin_function(
+        "def call(run):\n    return [t.name for t in run.assembly.tasks]\n", "aurora_old_reporter.reporter"
+    )
     with pytest.warns(AuroraDeprecationWarning) as caught:
         names = old_reporter(tiny_ae_run)
     assert names == [t.name for t in tiny_ae_run.components.tasks]
@@ -29,25 +30,35 @@ def test_sizing_the_mlp_from_a_simulator_class_still_works_and_is_named():
     from aurora_plugins.mlp.controller import MLPController
     from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
-    old_plugin = plugin_function("def call():\n    return MLPController.sized_for(MujocoHexapod)\n",
-                                 "aurora_old_robot.controller", MLPController=MLPController,
-                                 MujocoHexapod=MujocoHexapod)
-    with pytest.warns(AuroraDeprecationWarning, match=r"^aurora_old_robot.controller uses "
-                                                      r"MLPController.sized_for\(a simulator class\)"):
+    old_plugin = plugin_function(
+        "def call():\n    return MLPController.sized_for(MujocoHexapod)\n",
+        "aurora_old_robot.controller",
+        MLPController=MLPController,
+        MujocoHexapod=MujocoHexapod,
+    )
+    with pytest.warns(
+        AuroraDeprecationWarning,
+        match=r"^aurora_old_robot.controller uses "
+        r"MLPController.sized_for\(a simulator class\)",
+    ):
         controller = old_plugin()
     assert controller == MLPController.sized_for(MujocoHexapod())
 
 
-@pytest.mark.parametrize(("old", "new", "name"), [
-    ("aurora_core.registry", "aurora_core.host.registry", "load_registry"),
-    ("aurora_core.rundir", "aurora_core.runs.rundir", "read_archive"),
-    ("aurora_core.config", "aurora_core.assembly.config", "resolve_config"),
-    ("aurora_core.engine", "aurora_core.algorithm.replications", "Replications"),
-    ("aurora_core.report", "aurora_studies.report", "survey"),
-    ("aurora_core.studies.explore", "aurora_studies.explore", "write_explorer"),
-])
+@pytest.mark.parametrize(
+    ("old", "new", "name"),
+    [
+        ("aurora_core.registry", "aurora_core.host.registry", "load_registry"),
+        ("aurora_core.rundir", "aurora_core.runs.rundir", "read_archive"),
+        ("aurora_core.config", "aurora_core.assembly.config", "resolve_config"),
+        ("aurora_core.engine", "aurora_core.algorithm.replications", "Replications"),
+        ("aurora_core.report", "aurora_studies.report", "survey"),
+        ("aurora_core.studies.explore", "aurora_studies.explore", "write_explorer"),
+    ],
+)
 def test_a_module_path_that_moved_imports_from_its_old_place_with_one_line_naming_the_importer(
-        old, new, name, monkeypatch):
+    old, new, name, monkeypatch
+):
     import importlib
     import sys
 
@@ -55,8 +66,9 @@ def test_a_module_path_that_moved_imports_from_its_old_place_with_one_line_namin
 
     for module in [m for m in sys.modules if m == old or m.startswith(old + ".")]:
         monkeypatch.delitem(sys.modules, module)
-    importer = plugin_function(f"def call():\n    from {old} import {name}\n    return {name}\n",
-                               "aurora_old_plugin.tests")
+    importer = plugin_function(
+        f"def call():\n    from {old} import {name}\n    return {name}\n", "aurora_old_plugin.tests"
+    )
     with pytest.warns(AuroraDeprecationWarning) as caught:
         value = importer()
     assert value is getattr(importlib.import_module(new), name)
@@ -88,6 +100,14 @@ def test_renamed_names_still_work_for_one_release_with_a_warning(tiny_ae_run, re
         assert registry.providers("task", "nav") == registry.entries_of("task", "nav")
     with pytest.warns(AuroraDeprecationWarning, match="uses contracts.trace_evaluation"):
         components = tiny_ae_run.components
-        owners = {"sim": "s", "controller": "c", "descriptor": "d", "encoder": "e", "container": "k",
-                  "selector": "x", "variation": "v", "task": "t"}
+        owners = {
+            "sim": "s",
+            "controller": "c",
+            "descriptor": "d",
+            "encoder": "e",
+            "container": "k",
+            "selector": "x",
+            "variation": "v",
+            "task": "t",
+        }
         assert contracts.trace_evaluation(components, owners, 4, {t.name: t.name for t in components.tasks}) == {}

@@ -90,8 +90,9 @@ class CredulousContainer(UnstructuredContainer):
     """Takes in every candidate, valid or not."""
 
     def add(self, state, genotypes, descriptors, fitness, evaluation):
-        return super().add(state, genotypes, descriptors, fitness,
-                           evaluation.replace(valid=jnp.ones_like(evaluation.valid)))
+        return super().add(
+            state, genotypes, descriptors, fitness, evaluation.replace(valid=jnp.ones_like(evaluation.valid))
+        )
 
 
 def test_check_container_catches_a_container_that_stores_invalid_rollouts():

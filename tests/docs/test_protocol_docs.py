@@ -45,8 +45,10 @@ def test_every_protocol_is_documented_as_declared():
 
 def test_the_check_catches_a_drifted_block():
     text = PLUGINS_MD.read_text()
-    drifted = text.replace("def rebuild(self, state: PyTree, descriptors: Array, evaluation: Evaluation)",
-                           "def rebuild(self, state: PyTree, descriptors: Array)")
+    drifted = text.replace(
+        "def rebuild(self, state: PyTree, descriptors: Array, evaluation: Evaluation)",
+        "def rebuild(self, state: PyTree, descriptors: Array)",
+    )
     assert drifted != text
     assert documented_protocols(drifted)["Container"] != declared_protocols()["Container"]
     assert documented_protocols(rewritten(drifted)) == declared_protocols()

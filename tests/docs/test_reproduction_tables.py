@@ -16,17 +16,23 @@ def test_every_marked_table_regenerates_from_its_data():
     assert len(tables.MARKER.findall(text)) >= 3
     regenerated = tables.regenerated(PAGE)
     difference = "".join(difflib.unified_diff(text.splitlines(True), regenerated.splitlines(True), n=1))
-    assert not difference, ("docs/reproduction.md differs from its data; run "
-                            "`python -m aurora_studies.tables docs/reproduction.md`:\n" + difference)
+    assert not difference, (
+        "docs/reproduction.md differs from its data; run "
+        "`python -m aurora_studies.tables docs/reproduction.md`:\n" + difference
+    )
 
 
 def test_a_changed_number_is_caught(tmp_path):
     page = tmp_path / "page.md"
     data = tmp_path / "coverage.csv"
-    data.write_text("task,variant,seed,run_dir,f_min,coverage\n"
-                    "nav,aurora-nav,0,r0,,10\nnav,aurora-nav,1,r1,,12\nnav,aurora-nav,2,r2,,20\n")
-    page.write_text("<!-- table: coverage coverage.csv -->\n"
-                    "| container | nav grid |\n|---|---|\n| AURORA-nav | **12 [11, 16]** |\n<!-- /table -->\n")
+    data.write_text(
+        "task,variant,seed,run_dir,f_min,coverage\n"
+        "nav,aurora-nav,0,r0,,10\nnav,aurora-nav,1,r1,,12\nnav,aurora-nav,2,r2,,20\n"
+    )
+    page.write_text(
+        "<!-- table: coverage coverage.csv -->\n"
+        "| container | nav grid |\n|---|---|\n| AURORA-nav | **12 [11, 16]** |\n<!-- /table -->\n"
+    )
     assert tables.regenerated(page) == page.read_text()
     page.write_text(page.read_text().replace("**12 [11, 16]**", "**13 [11, 16]**"))
     assert tables.regenerated(page) != page.read_text()

@@ -15,8 +15,18 @@ from tests.helpers import aurora
 from .conftest import ROOT, pip
 
 DISTRIBUTION = "aurora-flawed-plugins"
-TINY = ["--sim", "mujoco", "--iterations", "4", "--batch-size", "8", "--target-size", "20",
-        "-o", "sim.episode_steps=10"]
+TINY = [
+    "--sim",
+    "mujoco",
+    "--iterations",
+    "4",
+    "--batch-size",
+    "8",
+    "--target-size",
+    "20",
+    "-o",
+    "sim.episode_steps=10",
+]
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +36,6 @@ def flawed_plugins(tmp_path_factory):
     pip("install", "--no-deps", "--no-build-isolation", str(copy))
     yield
     pip("uninstall", "-y", DISTRIBUTION)
-
 
 
 def error_line(result):
@@ -43,12 +52,16 @@ def names_culprit(line, name, plugin):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("args, name, plugin, says", [
-    (["--task", "wide", "--descriptor", "mes"], "wide", "wide-task", "shape (8, 3), expected (8, 2)"),
-    (["--task", "hollow", "--descriptor", "mes"], "hollow", "hollow-task", "lacks name, needs, descriptor_low"),
-    (["--task", "misnamed", "--descriptor", "mes"], "misnamed", "misnamed-task", "Task.name is 'other'"),
-    (["--task", "nav", "--encoder", "narrow"], "narrow", "narrow-encoder", "latent_dim = 10"),
-], ids=["bd-wider-than-bounds", "no-attributes", "name-mismatch", "encoder-width"])
+@pytest.mark.parametrize(
+    "args, name, plugin, says",
+    [
+        (["--task", "wide", "--descriptor", "mes"], "wide", "wide-task", "shape (8, 3), expected (8, 2)"),
+        (["--task", "hollow", "--descriptor", "mes"], "hollow", "hollow-task", "lacks name, needs, descriptor_low"),
+        (["--task", "misnamed", "--descriptor", "mes"], "misnamed", "misnamed-task", "Task.name is 'other'"),
+        (["--task", "nav", "--encoder", "narrow"], "narrow", "narrow-encoder", "latent_dim = 10"),
+    ],
+    ids=["bd-wider-than-bounds", "no-attributes", "name-mismatch", "encoder-width"],
+)
 def test_a_run_using_a_flawed_component_names_it(flawed_plugins, args, name, plugin, says, tmp_path):
     out = tmp_path / "run"
     line = error_line(aurora("run", *TINY, *args, "--out", str(out)))
@@ -66,7 +79,8 @@ def test_a_contested_name_fails_only_the_run_that_uses_it(flawed_plugins):
     assert listing.returncode == 0, listing.stderr
     rolls = [c for c in json.loads(listing.stdout)["components"] if (c["kind"], c["name"]) == ("task", "roll")]
     assert {(c["plugin"], tuple(c["conflict_with"])) for c in rolls} == {
-        ("tasks", ("second-roll",)), ("second-roll", ("tasks",)),
+        ("tasks", ("second-roll",)),
+        ("second-roll", ("tasks",)),
     }
     table = aurora("plugins", "list")
     assert table.returncode == 0 and "conflict" in table.stdout
@@ -113,8 +127,10 @@ def test_a_misspelled_hook_leaves_the_plugin_s_correct_ones_installed(flawed_plu
     listing = aurora("plugins", "list", "--json")
     assert listing.returncode == 0, listing.stderr
     data = json.loads(listing.stdout)
-    assert any((c["kind"], c["name"], c["plugin"]) == ("selector", "kept-uniform", "misspelled-hook")
-               for c in data["components"])
+    assert any(
+        (c["kind"], c["name"], c["plugin"]) == ("selector", "kept-uniform", "misspelled-hook")
+        for c in data["components"]
+    )
     [broken] = [b for b in data["broken"] if b["plugin"] == "misspelled-hook"]
     assert broken["partly"] and "register_tasks" in broken["error"] and broken["distribution"] == DISTRIBUTION
     table = aurora("plugins", "list")
@@ -123,7 +139,8 @@ def test_a_misspelled_hook_leaves_the_plugin_s_correct_ones_installed(flawed_plu
 
 @pytest.mark.slow
 def test_a_component_failing_mid_run_is_one_line_with_its_traceback_in_error_log_and_no_resume_hint(
-        flawed_plugins, tmp_path):
+    flawed_plugins, tmp_path
+):
     out = tmp_path / "run"
     result = aurora("run", *TINY, "--iterations", "12", "--task", "nav", "--encoder", "crashing", "--out", str(out))
     assert result.returncode == 1, result.stderr[-3000:]
@@ -131,16 +148,37 @@ def test_a_component_failing_mid_run_is_one_line_with_its_traceback_in_error_log
     [line] = [line for line in result.stderr.splitlines() if "error" in line.lower()]
     assert "encoder 'crashing' from plugin 'crashing-encoder' (aurora-flawed-plugins" in line, line
     assert "KeyError" in line and "a resume would meet it again" in line and "--resume" not in line, line
-    assert "KeyError: \"a bug in the encoder's training\"" in (out / "error.log").read_text()
+    assert 'KeyError: "a bug in the encoder\'s training"' in (out / "error.log").read_text()
     assert rundir.read_metrics(out)[-1]["iteration"] == 5  # what ran before it is kept
 
 
 @pytest.mark.slow
 def test_a_sweep_reports_a_run_failing_in_its_own_code_at_once_and_does_not_retry_it(flawed_plugins, tmp_path):
     out = tmp_path / "sweep"
-    result = subprocess.run([sys.executable, "-m", "aurora_cli.app", "sweep", "--out", str(out), "--tasks", "nav",
-                             "--variants", "aurora", "--seeds", "2", *TINY, "--iterations", "12",
-                             "--encoder", "crashing"], capture_output=True, text=True, timeout=600)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "aurora_cli.app",
+            "sweep",
+            "--out",
+            str(out),
+            "--tasks",
+            "nav",
+            "--variants",
+            "aurora",
+            "--seeds",
+            "2",
+            *TINY,
+            "--iterations",
+            "12",
+            "--encoder",
+            "crashing",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     said = " ".join(result.stderr.split())
     assert result.returncode == 1, result.stderr[-3000:]
     assert said.count("failed: run nav-aurora-0 exited with 1: error: ") == 1, said

@@ -13,8 +13,20 @@ from tests.helpers import aurora
 
 from .conftest import ROOT, pip
 
-TINY = ["--iterations", "12", "--batch-size", "8", "--target-size", "30",
-        "-o", "sim.steps=200", "-o", "sim.sample_every=10", "-o", "encoder.max_epochs=3"]
+TINY = [
+    "--iterations",
+    "12",
+    "--batch-size",
+    "8",
+    "--target-size",
+    "30",
+    "-o",
+    "sim.steps=200",
+    "-o",
+    "sim.sample_every=10",
+    "-o",
+    "encoder.max_epochs=3",
+]
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +43,6 @@ def python_output(script):
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-3000:]
     return result.stdout
-
 
 
 @pytest.mark.slow
@@ -58,8 +69,9 @@ def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, t
 @pytest.mark.slow
 def test_the_explorer_draws_a_maze_run_s_paths_without_a_3d_view(maze_installed, tmp_path):
     out, page = tmp_path / "maze-run", tmp_path / "maze.html"
-    assert aurora("run", "--sim", "maze", "--task", "maze", "--descriptor", "ae", *TINY, "--out",
-                  str(out)).returncode == 0
+    assert (
+        aurora("run", "--sim", "maze", "--task", "maze", "--descriptor", "ae", *TINY, "--out", str(out)).returncode == 0
+    )
     result = aurora("explore", str(out), "--out", str(page))
     assert result.returncode == 0, result.stderr[-3000:]
     text = page.read_text()

@@ -15,7 +15,9 @@ def test_the_first_run_notebook_executes_and_draws_a_figure(monkeypatch, tmp_pat
     for name, value in (("ITERATIONS", "6"), ("BATCH", "8"), ("EPISODE_STEPS", "10")):
         monkeypatch.setenv(f"AURORA_NOTEBOOK_{name}", value)
     notebook = nbformat.read(NOTEBOOK, as_version=4)
-    NotebookClient(notebook, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    NotebookClient(
+        notebook, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    ).execute()
     outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     assert any("image/png" in o.get("data", {}) for o in outputs)
@@ -30,7 +32,9 @@ def test_the_own_components_notebook_evolves_an_encoder_and_a_task_written_in_ce
     for name, value in (("ITERATIONS", "12"), ("BATCH", "8"), ("EPISODE_STEPS", "10")):
         monkeypatch.setenv(f"AURORA_NOTEBOOK_{name}", value)
     notebook = nbformat.read(ROOT / "examples" / "notebooks" / "own-components.ipynb", as_version=4)
-    NotebookClient(notebook, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    NotebookClient(
+        notebook, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    ).execute()
     outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.outputs]
     assert not [o for o in outputs if o.output_type == "error"], [o for o in outputs if o.output_type == "error"]
     assert any("image/png" in o.get("data", {}) for o in outputs)

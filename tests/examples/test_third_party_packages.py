@@ -17,7 +17,9 @@ from .conftest import ROOT, uninstall
 def plugins_list_json():
     result = subprocess.run(
         [sys.executable, "-m", "aurora_cli.app", "plugins", "list", "--json"],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout)
@@ -51,9 +53,25 @@ def run_with_pca(tmp_path):
     )
     out = tmp_path / "pca-run"
     result = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "run", "--config", str(config),
-         "--sim", "mujoco", "--descriptor", "ae", "--encoder", "pca", "--out", str(out)],
-        capture_output=True, text=True, timeout=600,
+        [
+            sys.executable,
+            "-m",
+            "aurora_cli.app",
+            "run",
+            "--config",
+            str(config),
+            "--sim",
+            "mujoco",
+            "--descriptor",
+            "ae",
+            "--encoder",
+            "pca",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
     assert rundir.read_archive(out)["descriptor"].shape[1] == 4
@@ -67,12 +85,12 @@ def test_plugin_whose_import_raises_is_listed_as_broken(install_package):
     broken = {b["plugin"]: b for b in listing["broken"]}
     assert "this plugin is broken on purpose" in broken["broken"]["error"]
     assert broken["broken"]["distribution"] == "aurora-broken-plugin"
-    assert ("unstructured", "aurora-qd") in {
-        (c["name"], c["distribution"]) for c in listing["components"]
-    }
+    assert ("unstructured", "aurora-qd") in {(c["name"], c["distribution"]) for c in listing["components"]}
     table = subprocess.run(
         [sys.executable, "-m", "aurora_cli.app", "plugins", "list"],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert table.returncode == 0
     assert "broken" in table.stdout and "ImportError" in table.stdout

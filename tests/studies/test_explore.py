@@ -27,8 +27,9 @@ def test_grid_positions_fill_as_many_cells_as_the_coverage_metric_counts():
     for task, grid in GRIDS.items():
         cells = explore.grid_positions(run, task, grid)
         filled = len(set(cells[cells >= 0].tolist()))
-        assert filled == metrics.coverage(run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"],
-                                          grid.low, grid.high, grid.shape)
+        assert filled == metrics.coverage(
+            run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"], grid.low, grid.high, grid.shape
+        )
     assert explore.grid_positions(run, "a", GRIDS["a"])[0] == -1
 
 
@@ -63,8 +64,14 @@ def test_a_limit_below_the_cells_keeps_the_fittest_of_the_best():
 
 
 def test_replays_agree_bit_for_bit_or_within_the_tolerance():
-    containers = [{"task": "a", "episode": [0, -1, 1, 2], "fitness": {"a": [1.0, 2.0, 3.0, 0.1]},
-                   "replayed": {"a": [1.005, 2.5, 0.1]}}]
+    containers = [
+        {
+            "task": "a",
+            "episode": [0, -1, 1, 2],
+            "fitness": {"a": [1.0, 2.0, 3.0, 0.1]},
+            "replayed": {"a": [1.005, 2.5, 0.1]},
+        }
+    ]
     assert explore.replay_agreement(containers, tolerance=0.01) == (1, 2, 3)
 
 

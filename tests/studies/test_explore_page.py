@@ -21,8 +21,9 @@ runner = CliRunner()
 
 def page_data(path):
     text = path.read_text()
-    return json.loads(re.search(r'<script type="application/json" id="explorer-data">(.*?)</script>',
-                                text, re.S).group(1))
+    return json.loads(
+        re.search(r'<script type="application/json" id="explorer-data">(.*?)</script>', text, re.S).group(1)
+    )
 
 
 @slow_fixture(scope="module")
@@ -45,9 +46,11 @@ def test_the_page_holds_every_policy_of_a_small_run_in_every_grid(explorer_page,
     for task, grid in grids.items():
         cells = np.asarray(container["cells"][task])
         assert len(set(cells[cells >= 0].tolist())) == metrics.coverage(
-            archive[f"task_bd/{task}"], archive[f"task_fitness/{task}"], grid.low, grid.high, grid.shape)
-        np.testing.assert_array_equal(np.asarray(container["fitness"][task], np.float32),
-                                      archive[f"task_fitness/{task}"])
+            archive[f"task_bd/{task}"], archive[f"task_fitness/{task}"], grid.low, grid.high, grid.shape
+        )
+        np.testing.assert_array_equal(
+            np.asarray(container["fitness"][task], np.float32), archive[f"task_fitness/{task}"]
+        )
     assert data["layout"]["kind"] == "shapes" and data["replay"]["scored"] == size
 
 
@@ -96,9 +99,18 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
     archive = rundir.read_archive(run_dir)
     grids = report.task_grids(report.find_runs(run_dir), registry)
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=chromium(), args=[
-            "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-first-run",
-            "--disable-background-networking", "--disable-component-update", "--disable-sync"])
+        browser = playwright.chromium.launch(
+            executable_path=chromium(),
+            args=[
+                "--no-sandbox",
+                "--use-angle=swiftshader",
+                "--enable-unsafe-swiftshader",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+            ],
+        )
         context = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100})
         requests = []
         context.on("request", lambda request: requests.append(request.url))
@@ -138,8 +150,14 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
             minimum = page.evaluate("explorer.threshold()")
             shown = page.evaluate("explorer.shownCells('left')")
             grid = grids[task]
-            expected = metrics.coverage(archive[f"task_bd/{task}"], fitness, grid.low, grid.high, grid.shape,
-                                        -np.inf if minimum is None else minimum)
+            expected = metrics.coverage(
+                archive[f"task_bd/{task}"],
+                fitness,
+                grid.low,
+                grid.high,
+                grid.shape,
+                -np.inf if minimum is None else minimum,
+            )
             assert shown == expected, (position, minimum)
             counts.append(shown)
         assert counts[0] > counts[2], counts
@@ -158,8 +176,13 @@ def test_a_mujoco_run_is_drawn_by_mujoco_and_every_replay_is_its_own_bit_for_bit
     data = page_data(out)
     size = len(rundir.read_archive(tiny_ae_run.run_dir)["genotype"])
     assert data["layout"]["kind"] == "shapes"
-    assert data["replay"] == {"identical": size, "agreeing": size, "scored": size, "tolerance": 0.01,
-                              "own_simulator": True}
+    assert data["replay"] == {
+        "identical": size,
+        "agreeing": size,
+        "scored": size,
+        "tolerance": 0.01,
+        "own_simulator": True,
+    }
     apart = np.asarray(data["containers"][0]["apart"], float)
     assert len(apart) == size and apart.max() < 1e-6, apart.max()
 
@@ -173,8 +196,9 @@ def test_a_cross_simulator_replay_is_labelled_as_one(explorer_page):
 def test_a_run_re_evaluated_under_noise_colours_cells_by_stay_and_shows_the_spread(tiny_ae_run, tmp_path):
     run_dir = tmp_path / "noisy"
     shutil.copytree(tiny_ae_run.run_dir, run_dir)
-    reevaluated = runner.invoke(app, ["reevaluate", str(run_dir), "--samples", "2", "--noise", "genotype=1e-3",
-                                      "--limit", "6"])
+    reevaluated = runner.invoke(
+        app, ["reevaluate", str(run_dir), "--samples", "2", "--noise", "genotype=1e-3", "--limit", "6"]
+    )
     assert reevaluated.exit_code == 0, reevaluated.output
     out = tmp_path / "page.html"
     result = runner.invoke(app, ["explore", str(run_dir), "--out", str(out)])
@@ -214,10 +238,14 @@ def test_a_run_re_evaluated_under_noise_colours_cells_by_stay_and_shows_the_spre
 
         def pixel(member):
             x, y = page.evaluate(f"explorer.cellCentre('left', {cells[member] % width}, {cells[member] // width})")
-            box = page.evaluate("(() => { const b = document.getElementById('grid-left').getBoundingClientRect(); "
-                                "return [b.left, b.top]; })()")
-            colour = page.evaluate(f"Array.from(document.getElementById('grid-left').getContext('2d')"
-                                   f".getImageData({int(x - box[0])}, {int(y - box[1])}, 1, 1).data)")
+            box = page.evaluate(
+                "(() => { const b = document.getElementById('grid-left').getBoundingClientRect(); "
+                "return [b.left, b.top]; })()"
+            )
+            colour = page.evaluate(
+                f"Array.from(document.getElementById('grid-left').getContext('2d')"
+                f".getImageData({int(x - box[0])}, {int(y - box[1])}, 1, 1).data)"
+            )
             return (x, y), colour[:3]
 
         _, grey = pixel(other)

@@ -35,8 +35,15 @@ def walking_shapes(episodes=2, frames=12):
 def test_shapes_of_the_wrong_size_are_refused():
     shapes = walking_shapes()
     with pytest.raises(ValueError, match="capsules"):
-        EpisodeShapes(0.1, shapes.capsules[:, :3], shapes.capsule_radius, shapes.spheres, shapes.sphere_radius,
-                      shapes.boxes, shapes.path)
+        EpisodeShapes(
+            0.1,
+            shapes.capsules[:, :3],
+            shapes.capsule_radius,
+            shapes.spheres,
+            shapes.sphere_radius,
+            shapes.boxes,
+            shapes.path,
+        )
 
 
 def test_every_keeps_every_nth_frame_and_its_interval():

@@ -45,8 +45,9 @@ def test_every_number_of_coverage_csv_is_recomputed_from_the_archives(sweep_repo
                 archives[row["run_dir"]] = {name: data[name] for name in data.files}
         archive = archives[row["run_dir"]]
         f_min = float(row["f_min"]) if row["f_min"] else None
-        expected = plain_coverage(archive[f"task_bd/{row['task']}"], archive[f"task_fitness/{row['task']}"],
-                                  GRIDS[row["task"]], f_min)
+        expected = plain_coverage(
+            archive[f"task_bd/{row['task']}"], archive[f"task_fitness/{row['task']}"], GRIDS[row["task"]], f_min
+        )
         assert int(row["coverage"]) == expected, row
 
 
@@ -63,8 +64,9 @@ def test_each_run_has_a_total_and_a_curve_in_every_task(sweep_report):
     assert curves == {(c, t) for c in containers for t in ("roll", "nav")}
     for container, task in curves:
         curve = [r for r in rows if (r["variant"], r["task"]) == (container, task) and r["f_min"]]
-        total = next(int(r["coverage"]) for r in rows if (r["variant"], r["task"]) == (container, task)
-                     and not r["f_min"])
+        total = next(
+            int(r["coverage"]) for r in rows if (r["variant"], r["task"]) == (container, task) and not r["f_min"]
+        )
         coverage = [int(r["coverage"]) for r in sorted(curve, key=lambda r: float(r["f_min"]))]
         assert len(coverage) == 41 and all(a >= b for a, b in zip(coverage, coverage[1:], strict=False))
         if container.split("-")[1] == task:  # the task's own: read at the dashed line, down to none
@@ -101,16 +103,35 @@ def test_one_run_is_reported_in_every_task(tiny_sweep, tmp_path):
 
 # The grid takes no target size, so the tiny runs' is qualified by the container it is for.
 _AT = TINY_RUN.index("--target-size")
-TWO_CONTAINERS_RUN = [*TINY_RUN[:_AT], "-o", f"container.unstructured.target_size={TINY_RUN[_AT + 1]}",
-                      *TINY_RUN[_AT + 2:]]
+TWO_CONTAINERS_RUN = [
+    *TINY_RUN[:_AT],
+    "-o",
+    f"container.unstructured.target_size={TINY_RUN[_AT + 1]}",
+    *TINY_RUN[_AT + 2 :],
+]
 GRID_OVER_LATENT_CODES = ["-o", "container.grid.low=-2", "-o", "container.grid.high=2", "-o", "container.grid.cells=2"]
 
 
 @slow_fixture(scope="module")
 def two_containers(tmp_path_factory):
     out = tmp_path_factory.mktemp("containers") / "sweep"
-    result = aurora("sweep", "--out", str(out), "--tasks", "nav", "--variants", "aurora,hc", "--containers",
-                    "unstructured,grid", "--seeds", "1", "--jobs", "2", *TWO_CONTAINERS_RUN, *GRID_OVER_LATENT_CODES)
+    result = aurora(
+        "sweep",
+        "--out",
+        str(out),
+        "--tasks",
+        "nav",
+        "--variants",
+        "aurora,hc",
+        "--containers",
+        "unstructured,grid",
+        "--seeds",
+        "1",
+        "--jobs",
+        "2",
+        *TWO_CONTAINERS_RUN,
+        *GRID_OVER_LATENT_CODES,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     report = out.parent / "report"
     result = aurora("report", str(out), "--out", str(report))
@@ -123,8 +144,12 @@ def test_a_sweep_over_two_containers_names_each_run_and_label_after_its_containe
     from aurora_core.runs import rundir
 
     out, report = two_containers
-    names = {"nav-aurora-0": "unstructured", "nav-aurora@grid-0": "grid", "nav-hc-0": "unstructured",
-             "nav-hc@grid-0": "grid"}
+    names = {
+        "nav-aurora-0": "unstructured",
+        "nav-aurora@grid-0": "grid",
+        "nav-hc-0": "unstructured",
+        "nav-hc@grid-0": "grid",
+    }
     assert sorted(p.name for p in (out / "runs").iterdir()) == sorted(names)
     for name, container in names.items():
         config = rundir.read_config(out / "runs" / name)
@@ -139,8 +164,9 @@ def test_a_sweep_over_two_containers_names_each_run_and_label_after_its_containe
     assert "| hc-nav@grid | 1 |" in summary and "| hc-nav | 1 |" in summary
     # A grid over HC-nav holds one member per nav cell it covers.
     archive = rundir.read_archive(out / "runs" / "nav-hc@grid-0")
-    total = next(int(r["coverage"]) for r in rows if r["variant"] == "hc-nav@grid" and r["task"] == "nav"
-                 and not r["f_min"])
+    total = next(
+        int(r["coverage"]) for r in rows if r["variant"] == "hc-nav@grid" and r["task"] == "nav" and not r["f_min"]
+    )
     assert total == len(archive["fitness"])
 
 
@@ -154,12 +180,31 @@ def test_figure_2_draws_each_variant_and_container_as_its_own_line(two_container
     grids = report.task_grids(runs, load_registry())
     legends = figures.coverage_figure(report.coverage_rows(runs, grids), grids, tmp_path / "figure2.png")
     assert sorted(label.rpartition(" (")[0] for label in legends["nav"]) == [
-        "AURORA", "AURORA@grid", "HC-nav", "HC-nav@grid"]
+        "AURORA",
+        "AURORA@grid",
+        "HC-nav",
+        "HC-nav@grid",
+    ]
 
 
 def test_a_target_size_for_a_container_without_size_control_stops_the_sweep_before_it_starts(tmp_path):
-    result = aurora("sweep", "--out", str(tmp_path / "s"), "--tasks", "nav", "--variants", "hc", "--containers",
-                    "grid", "--seeds", "1", "--sim", "mujoco", "--target-size", "50")
+    result = aurora(
+        "sweep",
+        "--out",
+        str(tmp_path / "s"),
+        "--tasks",
+        "nav",
+        "--variants",
+        "hc",
+        "--containers",
+        "grid",
+        "--seeds",
+        "1",
+        "--sim",
+        "mujoco",
+        "--target-size",
+        "50",
+    )
     assert result.returncode == 2
     assert "run nav-hc@grid-0: target_size 50" in " ".join(result.stderr.split())
     assert "Traceback" not in result.stderr and not (tmp_path / "s").exists()
@@ -178,8 +223,12 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     sweep = ["sweep", "--out", str(out), "--tasks", "nav", "--variants", "hc", *TINY_RUN]
     first = aurora(*sweep, "--seeds", "1")
     assert first.returncode == 0, first.stderr[-3000:]
-    process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *sweep, "--seeds", "2"],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "aurora_cli.app", *sweep, "--seeds", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     running = out / "runs" / "nav-hc-1"
     deadline = time.monotonic() + 300
     while not (rundir.read_metrics(running) if running.exists() else []) or not rundir.held_by_another_process(running):
@@ -209,7 +258,9 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     after = aurora("report", str(out), "--out", str(tmp_path / "after"))
     assert after.returncode == 0 and "not reported" not in after.stderr
     with open(tmp_path / "after" / "coverage.csv") as handle:
-        assert {r["run_dir"] for r in csv.DictReader(handle)} == {str(out / "runs" / n) for n in ("nav-hc-0", "nav-hc-1")}
+        assert {r["run_dir"] for r in csv.DictReader(handle)} == {
+            str(out / "runs" / n) for n in ("nav-hc-0", "nav-hc-1")
+        }
 
 
 def test_figure_1_labels_each_task_s_axes_with_their_units():

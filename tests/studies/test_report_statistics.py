@@ -111,9 +111,11 @@ def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_cov
         if bounds is None:
             continue  # nav's grid is written out here; the others are checked through the claims file below
         assert int(row["corrected_coverage"]) == metrics.coverage(
-            members[f"descriptor_median/{grid}"], members[f"fitness_median/{grid}"], *bounds)
-        assert int(row["coverage"]) == metrics.coverage(archive[f"task_bd/{grid}"], archive[f"task_fitness/{grid}"],
-                                                        *bounds)
+            members[f"descriptor_median/{grid}"], members[f"fitness_median/{grid}"], *bounds
+        )
+        assert int(row["coverage"]) == metrics.coverage(
+            archive[f"task_bd/{grid}"], archive[f"task_fitness/{grid}"], *bounds
+        )
     assert grids == {"nav", "roll", "forw"}
     with open(out / "claims-corrected-genotype=0.001-k2-b8.csv") as handle:
         corrected = list(csv.DictReader(handle))
@@ -122,5 +124,7 @@ def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_cov
         if cell["quantity"].startswith("coverage/"):
             grid = cell["quantity"].split("/")[1]
             assert float(cell["first_values"]) == by_run[(cell["first"], grid)]
-    assert "Each claim's cells on the corrected coverage, under genotype=0.001-k2-b8 (4 runs)" in \
-        (out / "summary.md").read_text()
+    assert (
+        "Each claim's cells on the corrected coverage, under genotype=0.001-k2-b8 (4 runs)"
+        in (out / "summary.md").read_text()
+    )

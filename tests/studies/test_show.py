@@ -13,7 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from aurora_cli.app import app
-from tests.helpers import chromium, slow_fixture
+from tests.helpers import chromium, require_browser, slow_fixture
 
 runner = CliRunner()
 
@@ -29,10 +29,14 @@ def mujoco_run(folder):
     """A run directory as a `--sim mujoco` run writes it, as far as `aurora show` reads it."""
     run_dir = folder / "mujoco-run"
     run_dir.mkdir()
-    (run_dir / "config.json").write_text(json.dumps({
-        "components": {"sim": {"name": "mujoco"}, "controller": {"name": "mlp"}},
-        "options": {"sim": {"threads": 1}},
-    }))
+    (run_dir / "config.json").write_text(
+        json.dumps(
+            {
+                "components": {"sim": {"name": "mujoco"}, "controller": {"name": "mlp"}},
+                "options": {"sim": {"threads": 1}},
+            }
+        )
+    )
     genotypes = np.random.default_rng(0).uniform(size=(3, 308)).astype(np.float32)
     np.savez(run_dir / "archive.npz", genotype=genotypes, fitness=np.zeros(3, np.float32))
     return run_dir
@@ -44,8 +48,7 @@ def page(tmp_path_factory):
     (it compiles the brax episode); the mujoco simulator's own options are dropped."""
     folder = tmp_path_factory.mktemp("show")
     out = folder / "policy.html"
-    result = runner.invoke(app, ["show", str(mujoco_run(folder)), "--index", "2", "--sim", "brax",
-                                 "--out", str(out)])
+    result = runner.invoke(app, ["show", str(mujoco_run(folder)), "--index", "2", "--sim", "brax", "--out", str(out)])
     assert result.exit_code == 0, result.output
     return out
 
@@ -103,12 +106,25 @@ def test_the_page_shows_the_robot_in_a_browser_with_the_network_off(page, tmp_pa
     require_browser()
 
     shot = tmp_path / "shot.png"
-    command = network_off([
-        chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
-        "--enable-unsafe-swiftshader", "--no-first-run", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
-        "--window-size=800,600", "--virtual-time-budget=8000", f"--screenshot={shot}", page.as_uri(),
-    ])
+    command = network_off(
+        [
+            chromium(),
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--window-size=800,600",
+            "--virtual-time-budget=8000",
+            f"--screenshot={shot}",
+            page.as_uri(),
+        ]
+    )
     result = subprocess.run(command, capture_output=True, text=True, timeout=240)
     assert shot.exists(), result.stderr[-3000:]
     pixels = imread(shot)[..., :3]
@@ -170,13 +186,17 @@ def sources(tmp_path):
     return tmp_path, run, empty
 
 
-@pytest.mark.parametrize("args, says", [
-    (["{run}", "--index", "1", "--best"], "error: give either --index or --best, not both"),
-    (["{run}", "--best", "--task", "nope"], "error: unknown task 'nope' for --best; tasks in this archive: nav"),
-    (["{tmp}/notes.txt"], "is neither a run directory nor a genotype .npy file"),
-    (["{empty}"], "holds no policies"),
-    (["{tmp}/wide.npy"], "the genotype has shape (10,), but controller 'mlp' takes (308,)"),
-], ids=["index-and-best", "best-unknown-task", "neither-run-nor-npy", "empty-archive", "wrong-width"])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (["{run}", "--index", "1", "--best"], "error: give either --index or --best, not both"),
+        (["{run}", "--best", "--task", "nope"], "error: unknown task 'nope' for --best; tasks in this archive: nav"),
+        (["{tmp}/notes.txt"], "is neither a run directory nor a genotype .npy file"),
+        (["{empty}"], "holds no policies"),
+        (["{tmp}/wide.npy"], "the genotype has shape (10,), but controller 'mlp' takes (308,)"),
+    ],
+    ids=["index-and-best", "best-unknown-task", "neither-run-nor-npy", "empty-archive", "wrong-width"],
+)
 def test_a_show_source_it_cannot_play_is_one_line_and_writes_nothing(sources, args, says):
     tmp, run, empty = sources
     out = tmp / "page.html"
@@ -191,8 +211,9 @@ def test_show_png_draws_a_filmstrip_of_the_episode(tmp_path):
     from matplotlib.image import imread
 
     film = tmp_path / "film.png"
-    result = runner.invoke(app, ["show", str(mujoco_run(tmp_path)), "--index", "1", "--sim", "brax",
-                                 "--png", str(film)])
+    result = runner.invoke(
+        app, ["show", str(mujoco_run(tmp_path)), "--index", "1", "--sim", "brax", "--png", str(film)]
+    )
     assert result.exit_code == 0, result.output
     pixels = imread(film)[..., :3]
     coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
@@ -212,12 +233,16 @@ def test_show_paths_draws_several_policies_from_the_run_s_own_simulator(tmp_path
     assert np.abs(first - second).mean() > 0.0005  # the second path is drawn
 
 
-@pytest.mark.parametrize("args, says", [
-    ([], "give --out PAGE.html, --png FILM.png or --paths PATHS.png"),
-    (["--index", "0", "--index", "1", "--png", "{tmp}/f.png"], "--out and --png show one policy"),
-    (["--png", "{tmp}/no/such/dir/f.png"], "does not exist"),
-    (["--paths", "{tmp}/taken.png"], "already exists"),
-], ids=["no-output", "several-for-one", "missing-folder", "taken"])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        ([], "give --out PAGE.html, --png FILM.png or --paths PATHS.png"),
+        (["--index", "0", "--index", "1", "--png", "{tmp}/f.png"], "--out and --png show one policy"),
+        (["--png", "{tmp}/no/such/dir/f.png"], "does not exist"),
+        (["--paths", "{tmp}/taken.png"], "already exists"),
+    ],
+    ids=["no-output", "several-for-one", "missing-folder", "taken"],
+)
 def test_show_asks_for_pictures_it_can_write(sources, args, says):
     tmp, run, _ = sources
     (tmp / "taken.png").write_text("keep me")

@@ -21,7 +21,17 @@ def test_every_task_variant_and_seed_is_one_run_with_the_variants_descriptor():
     assert [r.name for r in runs[:3]] == ["roll-aurora-0", "roll-aurora-1", "roll-hc-0"]
     assert len(runs) == 8
     assert runs[0].arguments(SPEC.run_options) == [
-        "--task", "roll", "--descriptor", "ae", "--container", "unstructured", "--seed", "0", "--sim", "mujoco"]
+        "--task",
+        "roll",
+        "--descriptor",
+        "ae",
+        "--container",
+        "unstructured",
+        "--seed",
+        "0",
+        "--sim",
+        "mujoco",
+    ]
     assert sweep.SweepRun("nav", "pca", 2).descriptor == "pca"  # a third-party descriptor as it is
 
 
@@ -43,15 +53,18 @@ def test_a_sweep_made_before_containers_were_an_axis_continues_and_may_grow_by_o
         sweep.open_sweep(tmp_path, sweep.SweepSpec(("nav",), ("hc",), (0,), ("--sim", "mujoco"), ("grid",)))
 
 
-@pytest.mark.parametrize("values, says", [
-    (dict(tasks=()), "at least one of --tasks"),
-    (dict(containers=()), "at least one of --containers"),
-    (dict(containers=("grid", "other:grid")), "names one container twice"),
-    (dict(run_options=("--container", "grid")), "--container cannot be given to a sweep"),
-    (dict(seeds=(0, 0)), "--seeds lists a value twice"),
-    (dict(run_options=("--seed", "3")), "--seed cannot be given to a sweep"),
-    (dict(run_options=("--out=x",)), "--out=x cannot be given to a sweep"),
-])
+@pytest.mark.parametrize(
+    "values, says",
+    [
+        (dict(tasks=()), "at least one of --tasks"),
+        (dict(containers=()), "at least one of --containers"),
+        (dict(containers=("grid", "other:grid")), "names one container twice"),
+        (dict(run_options=("--container", "grid")), "--container cannot be given to a sweep"),
+        (dict(seeds=(0, 0)), "--seeds lists a value twice"),
+        (dict(run_options=("--seed", "3")), "--seed cannot be given to a sweep"),
+        (dict(run_options=("--out=x",)), "--out=x cannot be given to a sweep"),
+    ],
+)
 def test_a_sweep_that_cannot_be_run_is_refused(values, says):
     with pytest.raises(ConfigError, match=says):
         sweep.SweepSpec(**{**dict(tasks=("roll",), variants=("hc",), seeds=(0,)), **values})
@@ -107,9 +120,8 @@ def test_a_sweep_directory_holds_one_sweep(tmp_path):
 
 def test_two_sweeps_cannot_run_in_one_directory(tmp_path):
     sweep.open_sweep(tmp_path, SPEC)
-    with sweep.locked(tmp_path), pytest.raises(ConfigError, match="another sweep is running"):
-        with sweep.locked(tmp_path):
-            pass
+    with sweep.locked(tmp_path), pytest.raises(ConfigError, match="another sweep is running"), sweep.locked(tmp_path):
+        pass
     with sweep.locked(tmp_path):  # released
         pass
 
@@ -120,10 +132,13 @@ def test_the_latest_iteration_comes_from_the_metrics_lines(tmp_path):
     assert sweep.latest_iteration(tmp_path) == 5
 
 
-@pytest.mark.parametrize("address, says", [
-    ("nonsense", "must look like HOST:PORT"),
-    ("127.0.0.1:1", "no Ray cluster answers at --address '127.0.0.1:1'"),
-])
+@pytest.mark.parametrize(
+    "address, says",
+    [
+        ("nonsense", "must look like HOST:PORT"),
+        ("127.0.0.1:1", "no Ray cluster answers at --address '127.0.0.1:1'"),
+    ],
+)
 def test_a_ray_address_with_nothing_behind_it_fails_at_once(address, says):
     pytest.importorskip("ray")
     with pytest.raises(ConfigError, match=says):

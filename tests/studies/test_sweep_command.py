@@ -55,10 +55,13 @@ def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep):
 def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
     """That the resumed run ends as if never stopped is tests/cli/test_resume.py's."""
     out = tmp_path / "stopped"
-    longer = [("40" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)]
+    longer = [
+        ("40" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)
+    ]
     command = ["sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc", "--seeds", "1", *longer]
-    process = subprocess.Popen([sys.executable, "-m", "aurora_cli.app", *command],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "aurora_cli.app", *command], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
     run_dir = out / "runs" / "roll-hc-0"
     deadline = time.monotonic() + 300
     while sweep.latest_iteration(run_dir) < 4 if run_dir.exists() else True:
@@ -132,13 +135,21 @@ def ray_cluster(tmp_path_factory):
     environment = {**os.environ, "RAY_AUTH_MODE": "disabled", CLUSTER_MARK: mark}
     common = ["--node-ip-address", "127.0.0.1", "--disable-usage-stats", "--temp-dir", str(temporary)]
     started = subprocess.run(
-        [ray_command, "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false",
-         *common], capture_output=True, text=True, timeout=180, env=environment,
+        [ray_command, "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false", *common],
+        capture_output=True,
+        text=True,
+        timeout=180,
+        env=environment,
     )
     assert started.returncode == 0, started.stderr[-3000:]
     try:
-        worker = subprocess.run([ray_command, "start", "--address", f"127.0.0.1:{port}", "--num-cpus", "1",
-                                 *common], capture_output=True, text=True, timeout=180, env=environment)
+        worker = subprocess.run(
+            [ray_command, "start", "--address", f"127.0.0.1:{port}", "--num-cpus", "1", *common],
+            capture_output=True,
+            text=True,
+            timeout=180,
+            env=environment,
+        )
         assert worker.returncode == 0, worker.stderr[-3000:]
         yield f"127.0.0.1:{port}", environment
     finally:
@@ -150,8 +161,23 @@ def ray_cluster(tmp_path_factory):
 def test_the_ray_executor_gives_the_same_archives_as_the_local_one(tiny_sweep, ray_cluster, tmp_path):
     address, environment = ray_cluster
     out = tmp_path / "on-ray"
-    result = aurora("sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc,aurora", "--seeds", "1",
-                    "--executor", "ray", "--address", address, *TINY_RUN, env=environment)
+    result = aurora(
+        "sweep",
+        "--out",
+        str(out),
+        "--tasks",
+        "roll",
+        "--variants",
+        "hc,aurora",
+        "--seeds",
+        "1",
+        "--executor",
+        "ray",
+        "--address",
+        address,
+        *TINY_RUN,
+        env=environment,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     assert "2 to run (ray)" in result.stderr
     for name in ("roll-aurora-0", "roll-hc-0"):
@@ -160,12 +186,32 @@ def test_the_ray_executor_gives_the_same_archives_as_the_local_one(tiny_sweep, r
 
 @pytest.mark.slow
 def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_command_ends_it(
-        tiny_sweep, ray_cluster, tmp_path):
+    tiny_sweep, ray_cluster, tmp_path
+):
     address, environment = ray_cluster
     out = tmp_path / "lost"
-    longer = [("60" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)]
-    command = [sys.executable, "-m", "aurora_cli.app", "sweep", "--out", str(out), "--tasks", "roll,nav",
-               "--variants", "hc", "--seeds", "1", "--executor", "ray", "--address", address, *longer]
+    longer = [
+        ("60" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)
+    ]
+    command = [
+        sys.executable,
+        "-m",
+        "aurora_cli.app",
+        "sweep",
+        "--out",
+        str(out),
+        "--tasks",
+        "roll,nav",
+        "--variants",
+        "hc",
+        "--seeds",
+        "1",
+        "--executor",
+        "ray",
+        "--address",
+        address,
+        *longer,
+    ]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment)
     victim = out / "runs" / "roll-hc-0"
     deadline = time.monotonic() + 300
@@ -189,9 +235,20 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     assert again.returncode == 0, again.stderr[-3000:]
     assert "1 finished already, 1 to run" in " ".join(again.stderr.split())
     undisturbed = tmp_path / "undisturbed"
-    local = aurora("sweep", "--out", str(undisturbed), "--tasks", "roll,nav", "--variants", "hc", "--seeds", "1",
-                   "--jobs", "2", *longer)
+    local = aurora(
+        "sweep",
+        "--out",
+        str(undisturbed),
+        "--tasks",
+        "roll,nav",
+        "--variants",
+        "hc",
+        "--seeds",
+        "1",
+        "--jobs",
+        "2",
+        *longer,
+    )
     assert local.returncode == 0, local.stderr[-3000:]
     for name in ("roll-hc-0", "nav-hc-0"):
         assert_same_archive(out / "runs" / name, undisturbed / "runs" / name)
-

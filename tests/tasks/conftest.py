@@ -20,12 +20,14 @@ def compose(*quaternions):
     for q in quaternions:
         w1, x1, y1, z1 = result
         w2, x2, y2, z2 = jnp.asarray(q, jnp.float32)
-        result = jnp.array([
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ])
+        result = jnp.array(
+            [
+                w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+                w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+            ]
+        )
     return result
 
 
@@ -37,9 +39,12 @@ def make_rollout():
         quaternion = quaternion.at[0, -1].set(jnp.asarray(final_quaternion, dtype=jnp.float32))
         contacts = jnp.zeros((1, steps, 6), bool) if contacts is None else contacts
         extras = {
-            "joint_angles": jnp.zeros((1, steps, 18)), "joint_velocities": jnp.zeros((1, steps, 18)),
-            "torso_position": position, "torso_quaternion": quaternion,
-            "torso_euler": quaternion_to_euler_zyx(quaternion), "foot_contact": contacts,
+            "joint_angles": jnp.zeros((1, steps, 18)),
+            "joint_velocities": jnp.zeros((1, steps, 18)),
+            "torso_position": position,
+            "torso_quaternion": quaternion,
+            "torso_euler": quaternion_to_euler_zyx(quaternion),
+            "foot_contact": contacts,
         }
         return Rollout(observation=jnp.zeros((1, 2, 18)), valid=jnp.ones(1, bool), extras=extras)
 

@@ -66,8 +66,9 @@ def test_near_upright_poses_fill_a_band_along_roll_zero_not_the_grid():
     ]
     yaw, _, roll = np.asarray(half_roll_angles(jnp.stack(poses))).T
     task = HalfRollTask()
-    cells = coverage(np.stack([yaw, roll], 1), np.zeros(2000), task.descriptor_low,
-                     task.descriptor_high, task.grid_shape)
+    cells = coverage(
+        np.stack([yaw, roll], 1), np.zeros(2000), task.descriptor_low, task.descriptor_high, task.grid_shape
+    )
     assert np.abs(roll).max() <= np.radians(3) + 1e-4
     assert cells <= 2 * task.grid_shape[0], cells
 

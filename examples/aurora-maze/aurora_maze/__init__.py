@@ -6,7 +6,8 @@ from aurora_core import hookimpl
 @hookimpl
 def register_simulator(registry):
     registry.add(
-        "maze", "aurora_maze.simulator:MazeSimulator",
+        "maze",
+        "aurora_maze.simulator:MazeSimulator",
         summary="A differential-drive robot in a 200 x 200 maze: 3 lasers, 2 bumpers (pure JAX)",
     )
 
@@ -14,6 +15,7 @@ def register_simulator(registry):
 @hookimpl
 def register_task(registry):
     registry.add(
-        "maze", "aurora_maze.task:MazeTask",
+        "maze",
+        "aurora_maze.task:MazeTask",
         summary="Final (x, y) in the maze; fitness: minus the power used",
     )

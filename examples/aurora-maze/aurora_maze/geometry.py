@@ -13,15 +13,21 @@ import numpy as np
 
 SIZE = 200.0
 # (x0, y0, x1, y1) per wall.
-WALLS = np.array([
-    (0, 0, SIZE, 0), (SIZE, 0, SIZE, SIZE), (SIZE, SIZE, 0, SIZE), (0, SIZE, 0, 0),  # the arena
-    (0, 40, 150, 40),     # corridor 1 -> 2 through the gap on the right
-    (50, 80, SIZE, 80),   # corridor 2 -> 3 through the gap on the left
-    (0, 120, 150, 120),   # corridor 3 -> 4 on the right
-    (50, 160, SIZE, 160),  # corridor 4 -> 5 on the left
-    (100, 40, 100, 62),   # a stub: a dead end in corridor 2
-    (110, 120, 110, 142),  # a stub: a dead end in corridor 4
-], dtype=np.float32)
+WALLS = np.array(
+    [
+        (0, 0, SIZE, 0),
+        (SIZE, 0, SIZE, SIZE),
+        (SIZE, SIZE, 0, SIZE),
+        (0, SIZE, 0, 0),  # the arena
+        (0, 40, 150, 40),  # corridor 1 -> 2 through the gap on the right
+        (50, 80, SIZE, 80),  # corridor 2 -> 3 through the gap on the left
+        (0, 120, 150, 120),  # corridor 3 -> 4 on the right
+        (50, 160, SIZE, 160),  # corridor 4 -> 5 on the left
+        (100, 40, 100, 62),  # a stub: a dead end in corridor 2
+        (110, 120, 110, 142),  # a stub: a dead end in corridor 4
+    ],
+    dtype=np.float32,
+)
 START = (20.0, 20.0, 0.0)  # x, y, heading (rad): bottom left, facing +x
 
 

@@ -42,9 +42,7 @@ class MazeSimulator:
 
     def __post_init__(self) -> None:
         if self.steps < 1 or self.sample_every < 1 or self.steps % self.sample_every:
-            raise ConfigError(
-                f"steps ({self.steps}) must be a positive multiple of sample_every ({self.sample_every})"
-            )
+            raise ConfigError(f"steps ({self.steps}) must be a positive multiple of sample_every ({self.sample_every})")
 
     @property
     def observation_shape(self) -> tuple[int, int]:
@@ -91,7 +89,8 @@ class MazeSimulator:
         observation = jnp.concatenate([position[:, sampled], heading[:, sampled, None]], -1)
         valid = jnp.isfinite(position).all((1, 2)) & jnp.isfinite(heading).all(1)
         return Rollout(
-            observation=jnp.nan_to_num(observation), valid=valid,
+            observation=jnp.nan_to_num(observation),
+            valid=valid,
             extras={"position": position, "heading": heading, "wheel_speeds": speeds},
         )
 

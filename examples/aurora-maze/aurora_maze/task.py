@@ -35,5 +35,5 @@ class MazeTask:
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
         outputs = rollout.extras["wheel_speeds"] / 5.0
-        power = (outputs ** 2).sum((1, 2))
+        power = (outputs**2).sum((1, 2))
         return -power, rollout.extras["position"][:, -1]

@@ -15,10 +15,17 @@ from aurora_core.runs import rundir
 from aurora_core.runs.runner import run
 
 simulator, out = sys.argv[1], Path(sys.argv[2])
-config = resolve_config(None, {
-    "iterations": 4, "batch_size": 8, "log_every": 2, "target_size": 20,
-    "components": {"sim": simulator, "descriptor": "hc"}, "options": {"sim": {"episode_steps": 10}},
-})
+config = resolve_config(
+    None,
+    {
+        "iterations": 4,
+        "batch_size": 8,
+        "log_every": 2,
+        "target_size": 20,
+        "components": {"sim": simulator, "descriptor": "hc"},
+        "options": {"sim": {"episode_steps": 10}},
+    },
+)
 registry = load_registry()
 run(config, assemble(config, registry), rundir.prepare_run_directory(out), build_reporters(config, registry))
 print(f"devices {jax.local_device_count()}")

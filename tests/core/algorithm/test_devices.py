@@ -21,7 +21,11 @@ def run_on_one_and_two_devices(simulator: str, folder: Path) -> tuple[dict, dict
         environment = {**os.environ, "XLA_FLAGS": f"--xla_force_host_platform_device_count={devices}"}
         processes[devices] = subprocess.Popen(
             [sys.executable, str(SCRIPT), simulator, str(folder / f"devices-{devices}")],
-            env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            env=environment,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
     for devices, process in processes.items():
         stdout, stderr = process.communicate(timeout=600)
         assert process.returncode == 0, stderr[-3000:]

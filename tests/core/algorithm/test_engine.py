@@ -19,8 +19,9 @@ def test_same_seed_and_config_give_the_same_archive(registry, tiny_ae_run, tmp_p
 
 def test_a_different_seed_gives_a_different_archive(registry, tiny_ae_run, tmp_path):
     other = tiny_run(registry, tmp_path / "other", seed=1)
-    assert not np.array_equal(rundir.read_archive(other.run_dir)["genotype"][:5],
-                              rundir.read_archive(tiny_ae_run.run_dir)["genotype"][:5])
+    assert not np.array_equal(
+        rundir.read_archive(other.run_dir)["genotype"][:5], rundir.read_archive(tiny_ae_run.run_dir)["genotype"][:5]
+    )
 
 
 def test_feature_statistics_use_only_the_masked_rows_and_leave_flat_dimensions_unscaled():
@@ -96,8 +97,9 @@ def test_replications_run_each_seed_as_its_own_run(registry):
         states = replications.ensure_room(states, 5)
         states, metrics = replications.run_chunk(states, 5)
         states, _ = replications.update_encoder(states, first)
-        alone = [engine.update_encoder(engine.run_chunk(engine.ensure_room(state, 5), 5)[0], first)[0]
-                 for state in alone]
+        alone = [
+            engine.update_encoder(engine.run_chunk(engine.ensure_room(state, 5), 5)[0], first)[0] for state in alone
+        ]
     assert metrics["added"].shape == (2, 5)
     for replicated, own in zip(Replications.unstack(states), alone, strict=True):
         assert int(replicated.iteration) == int(own.iteration) == 10

@@ -76,14 +76,16 @@ def test_the_recorded_qd_metrics_are_those_of_a_loop_over_the_archive(tiny_ae_ru
         fitness = [float(f) for f in archive[f"task_fitness/{task.name}"]]
         best: dict[tuple[int, ...], float] = {}
         for point, value in zip(archive[f"task_bd/{task.name}"], fitness, strict=True):
-            cell = tuple(min(max(math.floor((float(x) - lo) / (hi - lo) * n), 0), n - 1)
-                         for x, lo, hi, n in zip(point, task.descriptor_low, task.descriptor_high, task.grid_shape,
-                                                 strict=True))
+            cell = tuple(
+                min(max(math.floor((float(x) - lo) / (hi - lo) * n), 0), n - 1)
+                for x, lo, hi, n in zip(point, task.descriptor_low, task.descriptor_high, task.grid_shape, strict=True)
+            )
             best[cell] = max(best.get(cell, -math.inf), value)
         cells = math.prod(task.grid_shape)
         assert record[f"coverage/{task.name}"] == len(best)
         assert record[f"coverage_fraction/{task.name}"] == pytest.approx(len(best) / cells)
         assert record[f"qd_score/{task.name}"] == pytest.approx(
-            sum(max(value - task.fitness_low, 0.0) for value in best.values()))
+            sum(max(value - task.fitness_low, 0.0) for value in best.values())
+        )
         assert record[f"best_fitness/{task.name}"] == pytest.approx(max(fitness))
         assert record[f"mean_fitness/{task.name}"] == pytest.approx(sum(fitness) / len(fitness))

@@ -21,8 +21,14 @@ SAMPLES, NOISE = 3, {"genotype": 1e-3}
 
 @slow_fixture(scope="session")
 def sampling_run(registry, tmp_path_factory):
-    return tiny_run(registry, tmp_path_factory.mktemp("runs") / "sampling", iterations=5,
-                    components={"sim": "mujoco", "descriptor": "mes"}, samples=SAMPLES, noise=NOISE)
+    return tiny_run(
+        registry,
+        tmp_path_factory.mktemp("runs") / "sampling",
+        iterations=5,
+        components={"sim": "mujoco", "descriptor": "mes"},
+        samples=SAMPLES,
+        noise=NOISE,
+    )
 
 
 def test_medians_of_samples_are_those_of_a_loop_over_policies():
@@ -34,8 +40,13 @@ def test_medians_of_samples_are_those_of_a_loop_over_policies():
     descriptor = rng.normal(size=(samples * policies, 2)).astype(np.float32)
     valid = np.ones(samples * policies, bool)
     valid[1 + policies] = False  # policy 1's second sample
-    evaluation = Evaluation(jnp.asarray(observation), {"t": jnp.asarray(fitness)}, {"t": jnp.asarray(descriptor)},
-                            jnp.asarray(valid), jnp.asarray(features))
+    evaluation = Evaluation(
+        jnp.asarray(observation),
+        {"t": jnp.asarray(fitness)},
+        {"t": jnp.asarray(descriptor)},
+        jnp.asarray(valid),
+        jnp.asarray(features),
+    )
     reduced = medians_of_samples(evaluation, samples)
     for policy in range(policies):
         rows = [sample * policies + policy for sample in range(samples)]  # sample-major
@@ -56,8 +67,9 @@ def test_a_sampling_run_counts_k_evaluations_per_policy_and_stores_the_medians(s
     genotypes = jnp.asarray(sampling_run.arrays()["genotype"][:8])
     key = jax.random.PRNGKey(11)
     evaluation, fitness = engine.evaluate_sampled_jit(genotypes, state.encoder, key)
-    samples, _ = engine.evaluate_perturbed_jit(jnp.tile(genotypes, (SAMPLES, 1)), state.encoder, key,
-                                               engine.sampling.scales)
+    samples, _ = engine.evaluate_perturbed_jit(
+        jnp.tile(genotypes, (SAMPLES, 1)), state.encoder, key, engine.sampling.scales
+    )
     for task, values in samples.task_fitness.items():
         expected = np.median(np.asarray(values).reshape(SAMPLES, 8), axis=0)
         np.testing.assert_allclose(np.asarray(evaluation.task_fitness[task]), expected, rtol=1e-6)
@@ -71,16 +83,36 @@ def test_a_sampling_run_is_refused_an_exact_replay_and_reevaluates_under_noise(s
     assert summary["members"] == 4
 
 
-@pytest.mark.parametrize(("arguments", "message"), [
-    (["--samples", "3"], "samples = 3 needs noise"),
-    (["--samples", "2", "--noise", "wind=1"], "unknown perturbation 'wind'; this run's simulator can perturb: "
-                                              "genotype, actions, initial_joint_angles"),
-    (["--samples", "0", "--noise", "genotype=1"], "samples must be a positive integer, got 0"),
-])
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (["--samples", "3"], "samples = 3 needs noise"),
+        (
+            ["--samples", "2", "--noise", "wind=1"],
+            "unknown perturbation 'wind'; this run's simulator can perturb: genotype, actions, initial_joint_angles",
+        ),
+        (["--samples", "0", "--noise", "genotype=1"], "samples must be a positive integer, got 0"),
+    ],
+)
 def test_bad_sampling_settings_exit_2_before_a_run_directory_exists(tmp_path, arguments, message):
     out = tmp_path / "run"
-    result = runner.invoke(app, ["run", "--sim", "mujoco", "--descriptor", "mes", "--iterations", "1",
-                                 "--batch-size", "4", "--out", str(out), *arguments])
+    result = runner.invoke(
+        app,
+        [
+            "run",
+            "--sim",
+            "mujoco",
+            "--descriptor",
+            "mes",
+            "--iterations",
+            "1",
+            "--batch-size",
+            "4",
+            "--out",
+            str(out),
+            *arguments,
+        ],
+    )
     assert result.exit_code == 2, result.output
     assert message in result.output and "Traceback" not in result.output
     assert not out.exists()

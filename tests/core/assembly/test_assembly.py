@@ -50,19 +50,23 @@ def assembled(registry, **overrides):
 @pytest.fixture(scope="module")
 def flawed_registry():
     return registry_with(
-        plugin("task", "wide", WideTask), plugin("task", "crashing", CrashingTask),
+        plugin("task", "wide", WideTask),
+        plugin("task", "crashing", CrashingTask),
         plugin("task", "hollow", lambda: SimpleNamespace()),
         plugin("task", "misnamed", lambda: WideTask(name="other")),
         plugin("encoder", "narrow", NarrowEncoder),
     )
 
 
-@pytest.mark.parametrize("task, says", [
-    ("wide", "returns a task descriptor of shape (8, 3), expected (8, 2): its bounds and grid are 2-D"),
-    ("crashing", "failed to evaluate a rollout: AttributeError"),
-    ("hollow", "lacks name, needs, descriptor_low, descriptor_high, grid_shape, evaluate"),
-    ("misnamed", "registered as 'misnamed' but its Task.name is 'other'"),
-])
+@pytest.mark.parametrize(
+    "task, says",
+    [
+        ("wide", "returns a task descriptor of shape (8, 3), expected (8, 2): its bounds and grid are 2-D"),
+        ("crashing", "failed to evaluate a rollout: AttributeError"),
+        ("hollow", "lacks name, needs, descriptor_low, descriptor_high, grid_shape, evaluate"),
+        ("misnamed", "registered as 'misnamed' but its Task.name is 'other'"),
+    ],
+)
 def test_the_runs_own_flawed_task_is_an_error_naming_its_plugin(flawed_registry, task, says):
     with pytest.raises(ContractError) as caught:
         assembled(flawed_registry, components={"task": task, "descriptor": "mes"})
@@ -79,8 +83,11 @@ def test_flawed_tasks_the_run_does_not_use_are_skipped(flawed_registry):
 
 
 def test_an_encoder_narrower_than_its_latent_dim_is_named(flawed_registry):
-    with pytest.raises(ContractError, match=r"encoder 'narrow' from plugin .* returns latent codes of "
-                                            r"shape \(8, 3\), expected \(8, 10\).*latent_dim = 10"):
+    with pytest.raises(
+        ContractError,
+        match=r"encoder 'narrow' from plugin .* returns latent codes of "
+        r"shape \(8, 3\), expected \(8, 10\).*latent_dim = 10",
+    ):
         assembled(flawed_registry, components={"task": "nav", "encoder": "narrow"})
 
 
@@ -88,8 +95,11 @@ def test_a_component_that_raises_while_built_is_named():
     def explode(**options):
         raise RuntimeError("no GPU here")
 
-    with pytest.raises(ContractError, match=r"selector 'boom' from plugin 'throwaway-0' failed to build: "
-                                            r"RuntimeError: no GPU here"):
+    with pytest.raises(
+        ContractError,
+        match=r"selector 'boom' from plugin 'throwaway-0' failed to build: "
+        r"RuntimeError: no GPU here",
+    ):
         assembled(registry_with(plugin("selector", "boom", explode)), components={"selector": "boom"})
 
 
@@ -169,6 +179,8 @@ def test_a_container_with_half_of_the_size_control_protocol_is_refused(registry)
         def calibrate(self, state, descriptors, valid): ...
         def control_size(self, state): ...
 
-    with pytest.raises(ContractError, match="has calibrate, control_size of the optional SizeControlled "
-                                            "protocol but lacks target_size, threshold"):
+    with pytest.raises(
+        ContractError,
+        match="has calibrate, control_size of the optional SizeControlled protocol but lacks target_size, threshold",
+    ):
         assembled(registry_with(plugin("container", "half", HalfControlled)), components={"container": "half"})

@@ -32,8 +32,9 @@ def test_preset_can_come_from_the_file():
 
 
 def test_component_options_merge_per_section():
-    config = resolve_config(None, {"options": {"sim": {"pipeline": "generalized", "x": 1}}},
-                            {"options": {"sim": {"x": 2}}})
+    config = resolve_config(
+        None, {"options": {"sim": {"pipeline": "generalized", "x": 1}}}, {"options": {"sim": {"x": 2}}}
+    )
     assert config.component_options("sim") == {"pipeline": "generalized", "x": 2}
 
 
@@ -99,27 +100,38 @@ def test_one_layer_giving_two_values_of_one_setting_is_refused():
 def test_option_assignments_parse_as_toml_values():
     assert parse_option_assignments(
         ["encoder.latent_dim=7", "simulator.pipeline=generalized", "container.eps=0.5", "task.x=[1, 2]"]
-    ) == {"encoder": {"latent_dim": 7}, "sim": {"pipeline": "generalized"},
-          "container": {"eps": 0.5}, "task": {"x": [1, 2]}}
+    ) == {
+        "encoder": {"latent_dim": 7},
+        "sim": {"pipeline": "generalized"},
+        "container": {"eps": 0.5},
+        "task": {"x": [1, 2]},
+    }
 
 
-@pytest.mark.parametrize("assignment", ["latent_dim=7", "encoder.latent_dim", "encoder.=3", "container.grid.=3",
-                                        "container.a.b.c=1"])
+@pytest.mark.parametrize(
+    "assignment", ["latent_dim=7", "encoder.latent_dim", "encoder.=3", "container.grid.=3", "container.a.b.c=1"]
+)
 def test_malformed_option_assignment_is_refused(assignment):
     with pytest.raises(ConfigError, match="KIND.OPTION=VALUE or KIND.NAME.OPTION=VALUE"):
         parse_option_assignments([assignment])
 
 
 def test_an_option_qualified_by_a_component_name_applies_to_that_component_only():
-    flags = {"options": parse_option_assignments(["container.grid.cells=5", "container.grid.low=-2",
-                                                  "container.unstructured.k=3"])}
+    flags = {
+        "options": parse_option_assignments(
+            ["container.grid.cells=5", "container.grid.low=-2", "container.unstructured.k=3"]
+        )
+    }
     assert flags["options"] == {"container": {"grid": {"cells": 5, "low": -2}, "unstructured": {"k": 3}}}
     grid = resolve_config(None, None, {**flags, "components": {"container": "grid"}})
     assert grid.component_options("container") == {"cells": 5, "low": -2}
     assert resolve_config(None, None, flags).component_options("container") == {"size_gain": 0.1, "k": 3}
     # A later layer's plain option wins over an earlier layer's qualified one, and the reverse.
-    layered = resolve_config(None, {"options": {"container": {"grid": {"cells": 5}}}},
-                             {"options": {"container": {"cells": 7}}, "components": {"container": "grid"}})
+    layered = resolve_config(
+        None,
+        {"options": {"container": {"grid": {"cells": 5}}}},
+        {"options": {"container": {"cells": 7}}, "components": {"container": "grid"}},
+    )
     assert layered.component_options("container") == {"cells": 7}
     qualified_target = resolve_config(None, None, {"options": {"container": {"unstructured": {"target_size": 50}}}})
     assert qualified_target.target_size == 50 and "target_size" not in qualified_target.preset_settings

@@ -26,26 +26,35 @@ def check(**options):
 def test_a_dataclass_options_are_its_fields_less_the_runs_context():
     specs, open_ended = option_specs(Widget, BY_NAME["descriptor"])
     assert [(s.name, s.type_name, s.default) for s in specs] == [
-        ("size", "int", REQUIRED), ("rate", "float", 0.5), ("mode", "str", "fast"),
-        ("cap", "int | None", None), ("bounds", "tuple[float, ...]", (0.0, 1.0)),
+        ("size", "int", REQUIRED),
+        ("rate", "float", 0.5),
+        ("mode", "str", "fast"),
+        ("cap", "int | None", None),
+        ("bounds", "tuple[float, ...]", (0.0, 1.0)),
     ]
     assert not open_ended
 
 
 def test_values_are_conformed_to_their_types():
     assert check(size=3, rate=1, bounds=[1, 2], cap=None) == {
-        "size": 3, "rate": 1.0, "bounds": (1.0, 2.0), "cap": None,
+        "size": 3,
+        "rate": 1.0,
+        "bounds": (1.0, 2.0),
+        "cap": None,
     }
     assert isinstance(check(rate=1)["rate"], float)
 
 
-@pytest.mark.parametrize("options, says", [
-    ({"size": "three"}, "descriptor.size of descriptor 'widget' must be int, got 'three'"),
-    ({"size": True}, "must be int"),
-    ({"rate": "fast"}, "must be float"),
-    ({"bounds": 3}, "must be tuple[float, ...]"),
-    ({"cap": 1.5}, "must be int | None"),
-])
+@pytest.mark.parametrize(
+    "options, says",
+    [
+        ({"size": "three"}, "descriptor.size of descriptor 'widget' must be int, got 'three'"),
+        ({"size": True}, "must be int"),
+        ({"rate": "fast"}, "must be float"),
+        ({"bounds": 3}, "must be tuple[float, ...]"),
+        ({"cap": 1.5}, "must be int | None"),
+    ],
+)
 def test_a_value_of_the_wrong_type_is_refused(options, says):
     with pytest.raises(ConfigError, match=says.replace("[", r"\[").replace("|", r"\|")):
         check(**options)

@@ -31,16 +31,12 @@ def test_registered_component_is_built_by_name_with_options():
 
 
 def test_string_factory_is_imported_only_when_built():
-    registry = load_registry(
-        [("lazy", selector_plugin(factory="collections:OrderedDict"))], entry_point_group=None
-    )
+    registry = load_registry([("lazy", selector_plugin(factory="collections:OrderedDict"))], entry_point_group=None)
     assert registry.create("selector", "toy", a=1) == {"a": 1}
 
 
 def test_unknown_name_lists_installed_names():
-    registry = load_registry(
-        [("a", selector_plugin("alpha")), ("b", selector_plugin("beta"))], entry_point_group=None
-    )
+    registry = load_registry([("a", selector_plugin("alpha")), ("b", selector_plugin("beta"))], entry_point_group=None)
     with pytest.raises(UnknownComponentError) as caught:
         registry.get("selector", "gamma")
     message = str(caught.value)
@@ -112,8 +108,11 @@ def test_hook_with_unknown_name_is_reported_and_the_plugin_s_other_hooks_are_kep
     def register_selector(registry):
         registry.add("kept", lambda: None, summary="the correct hook of a plugin with a typo")
 
-    plugin = make_plugin(register_robot=lambda registry: None, register_selectors=lambda registry: None,
-                         register_selector=register_selector)
+    plugin = make_plugin(
+        register_robot=lambda registry: None,
+        register_selectors=lambda registry: None,
+        register_selector=register_selector,
+    )
     registry = load_registry([("typo", plugin), ("good", selector_plugin())], entry_point_group=None)
     assert registry.names("selector") == ["kept", "toy"]
     [broken] = registry.broken
@@ -138,9 +137,14 @@ def test_each_load_uses_a_fresh_plugin_manager():
 def test_builtins_come_from_the_projects_own_entry_points():
     registry = load_registry()
     expected = {
-        "simulator": {"brax"}, "controller": {"mlp"}, "task": {"nav", "forw", "roll"},
-        "descriptor": {"hc", "mes", "ae"}, "encoder": {"conv-ae"}, "container": {"unstructured"},
-        "selector": {"uniform"}, "variation": {"polynomial"},
+        "simulator": {"brax"},
+        "controller": {"mlp"},
+        "task": {"nav", "forw", "roll"},
+        "descriptor": {"hc", "mes", "ae"},
+        "encoder": {"conv-ae"},
+        "container": {"unstructured"},
+        "selector": {"uniform"},
+        "variation": {"polynomial"},
     }
     for kind, names in expected.items():
         assert names <= set(registry.names(kind)), kind
@@ -156,3 +160,14 @@ def test_there_is_one_documented_hook_per_kind():
         assert hook.__doc__ == f"Add {kind.name} factories: {kind.role}."
         assert hasattr(hook, "aurora_spec")  # marked as a pluggy hookspec of the project
         assert list(inspect.signature(hook).parameters) == ["registry"]
+
+
+def test_the_static_restatements_of_the_kinds_agree_with_the_table():
+    import dataclasses
+
+    from aurora_core.algorithm.components import Components
+    from aurora_core.assembly.config import ComponentNames
+
+    assert [f.name for f in dataclasses.fields(ComponentNames)] == [kind.key for kind in KINDS]
+    component_fields = {f.name for f in dataclasses.fields(Components)}
+    assert component_fields >= {kind.key for kind in KINDS if kind.key not in ("sim", "encoder", "reporters")}

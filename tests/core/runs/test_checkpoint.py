@@ -16,8 +16,9 @@ def saved(tmp_path_factory, tiny_ae_run):
 
 def test_a_run_ends_with_a_checkpoint_of_its_exact_state(saved):
     content = checkpoint.load(saved.run_dir)
-    restored = checkpoint.restore_state(saved.engine.state_template(), content["state"],
-                                        checkpoint.checkpoint_path(saved.run_dir))
+    restored = checkpoint.restore_state(
+        saved.engine.state_template(), content["state"], checkpoint.checkpoint_path(saved.run_dir)
+    )
     assert jax.tree.structure(restored) == jax.tree.structure(saved.state)
     for a, b in zip(jax.tree.leaves(restored), jax.tree.leaves(saved.state), strict=False):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
@@ -31,12 +32,16 @@ def damaged_copy(saved, tmp_path, damage):
     return tmp_path
 
 
-@pytest.mark.parametrize("damage", [
-    lambda data: data[: len(data) // 2],
-    lambda data: data[:10],
-    lambda data: data[:100] + bytes([data[100] ^ 0xFF]) + data[101:],
-    lambda data: b"",
-], ids=["half", "ten-bytes", "one-flipped-byte", "empty"])
+@pytest.mark.parametrize(
+    "damage",
+    [
+        lambda data: data[: len(data) // 2],
+        lambda data: data[:10],
+        lambda data: data[:100] + bytes([data[100] ^ 0xFF]) + data[101:],
+        lambda data: b"",
+    ],
+    ids=["half", "ten-bytes", "one-flipped-byte", "empty"],
+)
 def test_a_damaged_checkpoint_is_refused_naming_the_file(saved, tmp_path, damage):
     run_dir = damaged_copy(saved, tmp_path, damage)
     with pytest.raises(ConfigError, match=r"checkpoint.msgpack' is corrupt or truncated"):
@@ -68,8 +73,9 @@ def test_observations_an_older_checkpoint_stored_are_dropped_where_this_run_keep
     from aurora_core.records import Evaluation
 
     def evaluation(samples):
-        return Evaluation(jnp.ones((4, samples, 3)), {"t": jnp.arange(4.0)}, {"t": jnp.zeros((4, 2))},
-                          jnp.ones(4, bool))
+        return Evaluation(
+            jnp.ones((4, samples, 3)), {"t": jnp.arange(4.0)}, {"t": jnp.zeros((4, 2))}, jnp.ones(4, bool)
+        )
 
     from flax import serialization
 

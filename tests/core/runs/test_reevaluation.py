@@ -64,8 +64,21 @@ def test_a_member_that_does_not_replay_exits_1_and_is_counted(tiny_ae_run, tmp_p
 def test_reevaluate_under_noise_writes_each_members_stay_and_the_corrected_coverage(tiny_ae_run, tmp_path):
     run_dir = tmp_path / "noisy"
     shutil.copytree(tiny_ae_run.run_dir, run_dir)
-    result = runner.invoke(app, ["reevaluate", str(run_dir), "--samples", "3", "--noise", "genotype=1e-3",
-                                 "--noise", "initial_joint_angles=0.01", "--limit", "10"])
+    result = runner.invoke(
+        app,
+        [
+            "reevaluate",
+            str(run_dir),
+            "--samples",
+            "3",
+            "--noise",
+            "genotype=1e-3",
+            "--noise",
+            "initial_joint_angles=0.01",
+            "--limit",
+            "10",
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert "10 members re-evaluated 3 times each under genotype=0.001, initial_joint_angles=0.01" in result.output
     stem = "genotype=0.001-initial_joint_angles=0.01-k3-b8"
@@ -77,27 +90,51 @@ def test_reevaluate_under_noise_writes_each_members_stay_and_the_corrected_cover
         assert part["mean_stay"] == pytest.approx(float(stay.mean()))
         assert (members[f"fitness_q1/{task}"] <= members[f"fitness_median/{task}"]).all()
         assert (members[f"fitness_median/{task}"] <= members[f"fitness_q3/{task}"]).all()
-    again = runner.invoke(app, ["reevaluate", str(run_dir), "--samples", "3", "--noise", "genotype=1e-3",
-                                "--noise", "initial_joint_angles=0.01", "--limit", "10"])
+    again = runner.invoke(
+        app,
+        [
+            "reevaluate",
+            str(run_dir),
+            "--samples",
+            "3",
+            "--noise",
+            "genotype=1e-3",
+            "--noise",
+            "initial_joint_angles=0.01",
+            "--limit",
+            "10",
+        ],
+    )
     assert again.output == result.output  # one seed, one draw of the noise
 
 
-@pytest.mark.parametrize(("arguments", "message"), [
-    (["--noise", "wind=1"], "unknown perturbation 'wind'; this run's simulator can perturb: genotype, actions, "
-                            "initial_joint_angles"),
-    (["--noise", "genotype"], "--noise 'genotype' is not NAME=SCALE"),
-    (["--noise", "genotype=-1"], "perturbation genotype=-1.0 must be a finite number >= 0"),
-    (["--samples", "3"], "--samples needs a perturbation"),
-    (["--batch-size", "0"], "--batch-size must be a positive integer, got 0"),
-])
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (
+            ["--noise", "wind=1"],
+            "unknown perturbation 'wind'; this run's simulator can perturb: genotype, actions, initial_joint_angles",
+        ),
+        (["--noise", "genotype"], "--noise 'genotype' is not NAME=SCALE"),
+        (["--noise", "genotype=-1"], "perturbation genotype=-1.0 must be a finite number >= 0"),
+        (["--samples", "3"], "--samples needs a perturbation"),
+        (["--batch-size", "0"], "--batch-size must be a positive integer, got 0"),
+    ],
+)
 def test_bad_reevaluation_arguments_exit_2_naming_the_value(tiny_ae_run, arguments, message):
-    before = sorted((tiny_ae_run.run_dir / "reevaluations").glob("*")) \
-        if (tiny_ae_run.run_dir / "reevaluations").exists() else []
+    before = (
+        sorted((tiny_ae_run.run_dir / "reevaluations").glob("*"))
+        if (tiny_ae_run.run_dir / "reevaluations").exists()
+        else []
+    )
     result = runner.invoke(app, ["reevaluate", str(tiny_ae_run.run_dir), *arguments])
     assert result.exit_code == 2
     assert message in result.output and "Traceback" not in result.output
-    after = sorted((tiny_ae_run.run_dir / "reevaluations").glob("*")) \
-        if (tiny_ae_run.run_dir / "reevaluations").exists() else []
+    after = (
+        sorted((tiny_ae_run.run_dir / "reevaluations").glob("*"))
+        if (tiny_ae_run.run_dir / "reevaluations").exists()
+        else []
+    )
     assert after == before
 
 
@@ -130,11 +167,11 @@ def test_the_stay_and_the_corrected_coverage_are_those_of_a_loop_over_members():
     medians = [(np.median(sampled_descriptors[:, i], axis=0), np.median(sampled_fitness[:, i])) for i in range(30)]
     corrected = [len({cell(d) for d, f in medians if f > t}) for t in thresholds]
     assert summary["corrected_coverage"] == corrected
-    reproducible = [len({cell(descriptors[i]) for i in range(30) if stay[i] >= 0.5 and fitness[i] > t})
-                    for t in thresholds]
+    reproducible = [
+        len({cell(descriptors[i]) for i in range(30) if stay[i] >= 0.5 and fitness[i] > t}) for t in thresholds
+    ]
     assert summary["reproducible_coverage"] == reproducible
-    assert summary["coverage"] == [len({cell(descriptors[i]) for i in range(30) if fitness[i] > t})
-                                   for t in thresholds]
+    assert summary["coverage"] == [len({cell(descriptors[i]) for i in range(30) if fitness[i] > t}) for t in thresholds]
     assert summary["total"] == summary["coverage"][0]  # the first threshold is -inf here
     assert summary["corrected_total"] == corrected[0]
     assert summary["reproducible_total"] == reproducible[0]
@@ -145,8 +182,9 @@ def test_a_result_made_in_memory_and_one_read_from_disk_reevaluate_exactly(tiny_
 
     loaded = aurora.load_run(tiny_ae_run.run_dir)
     assert aurora.reevaluate(loaded, batch_size=5)["exact"]
-    components = aurora.build_components(sim="mujoco", descriptor="mes", options={"sim": {"episode_steps": 10}},
-                                         batch_size=8, target_size=20)
+    components = aurora.build_components(
+        sim="mujoco", descriptor="mes", options={"sim": {"episode_steps": 10}}, batch_size=8, target_size=20
+    )
     result = aurora.evolve(components, iterations=5, batch_size=8, log_every=5)
     summary = aurora.reevaluate(result, noise={"actions": 0.05}, samples=2)
     assert summary["members"] == result.size and set(summary["tasks"]) == set(result.tasks)

@@ -36,10 +36,21 @@ def test_run_directory_holds_the_contract(tiny_ae_run):
 
     records = rundir.read_metrics(tiny_ae_run.run_dir)
     assert [r["iteration"] for r in records] == [0, 5, 10, 15, 20]
-    for field in ("evaluations", "archive_size", "l", "max_fitness", "coverage/nav",
-                  "coverage/forw", "coverage/roll", "elapsed_s", "evals_per_s", "added",
-                  "replaced", "invalid"):
-        assert field in records[-1], field
+    for name in (
+        "evaluations",
+        "archive_size",
+        "l",
+        "max_fitness",
+        "coverage/nav",
+        "coverage/forw",
+        "coverage/roll",
+        "elapsed_s",
+        "evals_per_s",
+        "added",
+        "replaced",
+        "invalid",
+    ):
+        assert name in records[-1], name
     assert "encoder_loss" in records[2] and "encoder_loss" not in records[1]
     assert records[2]["encoder_update_s"] > 0 and "encoder_update_s" not in records[1]
     assert records[2]["archive_size_before_update"] > 0
@@ -63,14 +74,20 @@ class GridContainer:
     cells_per_axis: int = 8
 
     def init(self, genotype_size, descriptor_size, evaluation, capacity):
-        cells = self.cells_per_axis ** 2
+        cells = self.cells_per_axis**2
         empty = jax.tree.map(lambda x: jnp.zeros((cells, *x.shape[1:]), x.dtype), evaluation)
-        return Population(jnp.zeros((cells, genotype_size)), jnp.zeros((cells, descriptor_size)),
-                          jnp.full((cells,), -jnp.inf), empty, jnp.zeros(cells, bool))
+        return Population(
+            jnp.zeros((cells, genotype_size)),
+            jnp.zeros((cells, descriptor_size)),
+            jnp.full((cells,), -jnp.inf),
+            empty,
+            jnp.zeros(cells, bool),
+        )
 
     def _cell(self, descriptor):
-        index = jnp.clip(((descriptor + 1.25) / 2.5 * self.cells_per_axis).astype(jnp.int32), 0,
-                         self.cells_per_axis - 1)
+        index = jnp.clip(
+            ((descriptor + 1.25) / 2.5 * self.cells_per_axis).astype(jnp.int32), 0, self.cells_per_axis - 1
+        )
         return index[0] * self.cells_per_axis + index[1]
 
     def _add_one(self, state, candidate):
@@ -82,9 +99,13 @@ class GridContainer:
         def put(stored, value):
             return stored.at[cell].set(jnp.where(better, value, stored[cell]))
 
-        state = Population(put(state.genotypes, genotype), put(state.descriptors, descriptor),
-                           put(state.fitness, fitness), jax.tree.map(put, state.evaluation, evaluation),
-                           state.occupied.at[cell].set(state.occupied[cell] | better))
+        state = Population(
+            put(state.genotypes, genotype),
+            put(state.descriptors, descriptor),
+            put(state.fitness, fitness),
+            jax.tree.map(put, state.evaluation, evaluation),
+            state.occupied.at[cell].set(state.occupied[cell] | better),
+        )
         return state, status.astype(jnp.int32)
 
     def add(self, state, genotypes, descriptors, fitness, evaluation):
@@ -92,8 +113,7 @@ class GridContainer:
         return state, AddInfo(status)
 
     def rebuild(self, state, descriptors, evaluation):
-        empty = state.replace(fitness=jnp.full_like(state.fitness, -jnp.inf),
-                              occupied=jnp.zeros_like(state.occupied))
+        empty = state.replace(fitness=jnp.full_like(state.fitness, -jnp.inf), occupied=jnp.zeros_like(state.occupied))
         members = evaluation.replace(valid=state.occupied & evaluation.valid)
         return self.add(empty, state.genotypes, descriptors, state.fitness, members)[0]
 
@@ -123,7 +143,10 @@ def throwaway(kind, name, factory):
 
 
 MUJOCO_TINY = {
-    "iterations": 10, "batch_size": 8, "log_every": 5, "components": {"sim": "mujoco", "task": "nav"},
+    "iterations": 10,
+    "batch_size": 8,
+    "log_every": 5,
+    "components": {"sim": "mujoco", "task": "nav"},
     "options": {"sim": {"episode_steps": 10}},
 }
 
@@ -134,8 +157,11 @@ def test_a_container_with_only_the_core_protocol_runs_through_the_engine(tmp_pat
 
     check_container(GridContainer())
     registry = load_registry([("grid-plugin", throwaway("container", "toy-grid", GridContainer))])
-    config = resolve_config(None, MUJOCO_TINY, {"components": {"container": "toy-grid", "descriptor": "hc",
-                                                               "reporters": ("run-directory",)}})
+    config = resolve_config(
+        None,
+        MUJOCO_TINY,
+        {"components": {"container": "toy-grid", "descriptor": "hc", "reporters": ("run-directory",)}},
+    )
     result = run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
     records = rundir.read_metrics(tmp_path)
     assert [r["iteration"] for r in records] == [0, 5, 10]
@@ -150,8 +176,7 @@ def test_a_third_party_reporter_registered_through_the_hook_gets_every_record(tm
     recorder = RecordingReporter()
     registry = load_registry([("recorder-plugin", throwaway("reporter", "recorder", lambda: recorder))])
     assert registry.get("reporter", "recorder").provider.plugin == "recorder-plugin"
-    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc",
-                                                               "reporters": ("recorder",)}})
+    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("recorder",)}})
     run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
     assert recorder.calls == [("start", 0), ("report", 0), ("report", 5), ("report", 10), ("finish", 10, False)]
     # No run-directory reporter: no files but the runner's own checkpoint.
@@ -168,8 +193,9 @@ def test_reporters_finish_when_the_run_is_interrupted(tmp_path):
 
     recorder = Interrupting()
     registry = load_registry([("recorder-plugin", throwaway("reporter", "recorder", lambda: recorder))])
-    config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc",
-                                                               "reporters": ("recorder", "run-directory")}})
+    config = resolve_config(
+        None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("recorder", "run-directory")}}
+    )
     reporters = build_reporters(config, registry)
     with pytest.raises(KeyboardInterrupt):
         run(config, assemble(config, registry), tmp_path, reporters)
@@ -188,10 +214,14 @@ def test_a_component_raising_mid_run_is_named_with_its_plugin(tmp_path):
             raise RuntimeError("out of GPU memory")
 
     registry = load_registry([("exploding-plugin", throwaway("encoder", "exploding", ExplodingEncoder))])
-    config = resolve_config(None, MUJOCO_TINY, {"iterations": 12, "components": {
-        "encoder": "exploding", "reporters": ("run-directory",)}})
-    with pytest.raises(ComponentFailure, match=r"during encoder training at iteration 10, in encoder "
-                                               r"'exploding' from plugin 'exploding-plugin': RuntimeError: out of GPU memory"):
+    config = resolve_config(
+        None, MUJOCO_TINY, {"iterations": 12, "components": {"encoder": "exploding", "reporters": ("run-directory",)}}
+    )
+    with pytest.raises(
+        ComponentFailure,
+        match=r"during encoder training at iteration 10, in encoder "
+        r"'exploding' from plugin 'exploding-plugin': RuntimeError: out of GPU memory",
+    ):
         run(config, assemble(config, registry), tmp_path, build_reporters(config, registry))
     assert rundir.read_metrics(tmp_path)[-1]["iteration"] == 5  # what ran before it is kept
 
@@ -206,10 +236,18 @@ def test_a_reporter_raising_is_named(tmp_path):
 
     registry = load_registry([("broken-plugin", throwaway("reporter", "broken", Broken))])
     config = resolve_config(None, MUJOCO_TINY, {"components": {"descriptor": "hc", "reporters": ("broken",)}})
-    with pytest.raises(ComponentFailure, match=r"^reporter 'broken' from plugin 'broken-plugin' failed in report: "
-                                               r"OSError: disk full$") as raised:
-        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry),
-            reporter_owners=reporter_owners(config, registry))
+    with pytest.raises(
+        ComponentFailure,
+        match=r"^reporter 'broken' from plugin 'broken-plugin' failed in report: "
+        r"OSError: disk full$",
+    ) as raised:
+        run(
+            config,
+            assemble(config, registry),
+            tmp_path,
+            build_reporters(config, registry),
+            reporter_owners=reporter_owners(config, registry),
+        )
     assert raised.value.resumable  # a full disk is past once space is freed
 
 
@@ -240,8 +278,13 @@ def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tm
         return True
 
     with pytest.raises(KeyboardInterrupt):
-        run(config, assemble(config, registry), tmp_path, build_reporters(config, registry),
-            stop_requested=stop_after_the_first_chunk)
+        run(
+            config,
+            assemble(config, registry),
+            tmp_path,
+            build_reporters(config, registry),
+            stop_requested=stop_after_the_first_chunk,
+        )
     assert len(asked) == 1
     assert int(checkpoint.load(tmp_path)["state"]["iteration"]) == 5  # chunks of gcd(5, 10) = 5
 
@@ -252,8 +295,10 @@ def half_rolls_by_hand(yaw_roll, fitness, threshold, cells_per_axis=50):
     for (yaw, roll), value in zip(yaw_roll, fitness, strict=False):
         if value > threshold:
             count += 1
-            cell = tuple(min(cells_per_axis - 1, max(0, int(np.floor((a + np.pi) / (2 * np.pi) * cells_per_axis))))
-                         for a in (yaw, roll))
+            cell = tuple(
+                min(cells_per_axis - 1, max(0, int(np.floor((a + np.pi) / (2 * np.pi) * cells_per_axis))))
+                for a in (yaw, roll)
+            )
             cells.add(cell)
     return count, len(cells)
 
@@ -266,7 +311,9 @@ def test_a_tasks_summaries_are_logged_at_every_record(registry, tmp_path):
     # back), so that both counts are neither zero nor everything.
     threshold = -3.1
     options = {**TINY["options"], "task": {"half_roll_fitness": threshold}}
-    result = tiny_run(registry, tmp_path / "summaries", options=options, components={"sim": "mujoco", "descriptor": "hc"})
+    result = tiny_run(
+        registry, tmp_path / "summaries", options=options, components={"sim": "mujoco", "descriptor": "hc"}
+    )
     records = rundir.read_metrics(result.run_dir)
     assert all("summary/roll/half_rolls" in r and "summary/roll/half_roll_cells" in r for r in records)
     assert "summary/nav/half_rolls" not in records[-1]

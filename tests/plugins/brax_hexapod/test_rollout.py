@@ -30,8 +30,9 @@ def test_batch_128_rollout_in_scan_returns_and_is_bit_for_bit_deterministic(
 
 
 def test_exploded_state_is_invalid():
-    calm = dict(q=jnp.zeros((5, 18)), position=jnp.zeros((5, 3)),
-                quaternion=jnp.ones((5, 4)), root_velocity=jnp.zeros((5, 6)))
+    calm = dict(
+        q=jnp.zeros((5, 18)), position=jnp.zeros((5, 3)), quaternion=jnp.ones((5, 4)), root_velocity=jnp.zeros((5, 6))
+    )
     assert bool(is_valid(**calm))
     assert not bool(is_valid(**{**calm, "root_velocity": calm["root_velocity"].at[3, 0].set(1e3)}))
     assert not bool(is_valid(**{**calm, "position": calm["position"].at[2, 2].set(50.0)}))
@@ -40,9 +41,11 @@ def test_exploded_state_is_invalid():
 
 @pytest.mark.parametrize(
     ("options", "fragment"),
-    [({"pipeline": "bullet"}, "valid pipelines: mjx, generalized, positional, spring"),
-     ({"episode_steps": 0}, "episode_steps must be a positive integer"),
-     ({"episode_steps": 151}, "must be a multiple of observation_every")],
+    [
+        ({"pipeline": "bullet"}, "valid pipelines: mjx, generalized, positional, spring"),
+        ({"episode_steps": 0}, "episode_steps must be a positive integer"),
+        ({"episode_steps": 151}, "must be a multiple of observation_every"),
+    ],
 )
 def test_bad_options_are_named(options, fragment):
     with pytest.raises(ConfigError, match=fragment):

@@ -16,8 +16,13 @@ def archive_with(points, fitness, threshold=1.0, k=2, capacity=16):
     container = UnstructuredContainer(target_size=10, k=k)
     state = container.init(1, 2, evaluations(1), capacity).replace(threshold=jnp.float32(threshold))
     points = jnp.asarray(points, jnp.float32)
-    state, _ = container.add(state, jnp.arange(len(points), dtype=jnp.float32)[:, None], points,
-                             jnp.asarray(fitness, jnp.float32), evaluations(len(points)))
+    state, _ = container.add(
+        state,
+        jnp.arange(len(points), dtype=jnp.float32)[:, None],
+        points,
+        jnp.asarray(fitness, jnp.float32),
+        evaluations(len(points)),
+    )
     return container, state
 
 
@@ -26,8 +31,13 @@ def add(container, state, point, fitness, genotype=99.0, valid=True):
 
 
 def add_with_status(container, state, point, fitness, genotype=99.0, valid=True):
-    state, info = container.add(state, jnp.array([[genotype]]), jnp.array([point], jnp.float32),
-                                jnp.array([fitness], jnp.float32), evaluations(1, valid))
+    state, info = container.add(
+        state,
+        jnp.array([[genotype]]),
+        jnp.array([point], jnp.float32),
+        jnp.array([fitness], jnp.float32),
+        evaluations(1, valid),
+    )
     return state, int(info.status[0])
 
 
@@ -121,7 +131,9 @@ def test_size_control_drives_the_container_to_the_target(start_threshold):
         state, _ = container.add(state, jnp.zeros((32, 1)), points, jnp.zeros(32), evaluations(32))
         state = container.control_size(state)
         step = step + 1
-        state = jax.lax.cond(step % 10 == 0, lambda s: container.rebuild(s, s.descriptors, s.evaluation), lambda s: s, state)
+        state = jax.lax.cond(
+            step % 10 == 0, lambda s: container.rebuild(s, s.descriptors, s.evaluation), lambda s: s, state
+        )
         return (state, step), state.size
 
     keys = jax.random.split(jax.random.PRNGKey(1), 500)
@@ -149,7 +161,9 @@ def test_blockwise_nearest_search_is_argmin_over_the_stored_slots():
     search = jax.jit(nearest_two)
     for size in (0, 1, 2, 8, SEARCH_BLOCK - 1, SEARCH_BLOCK, SEARCH_BLOCK + 1, twin + 1, capacity - 1, capacity):
         for point in (descriptors[5] + 1e-3, jax.random.normal(jax.random.PRNGKey(size), (3,))):
-            distances = np.where(np.arange(capacity) < size, np.linalg.norm(np.asarray(descriptors - point), axis=1), np.inf)
+            distances = np.where(
+                np.arange(capacity) < size, np.linalg.norm(np.asarray(descriptors - point), axis=1), np.inf
+            )
             index, nearest, second = (np.asarray(x) for x in search(descriptors, jnp.int32(size), point))
             expected = int(np.argmin(distances)) if size else 0
             assert int(index) == expected, size

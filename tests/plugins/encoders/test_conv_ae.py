@@ -14,8 +14,9 @@ from aurora_plugins.encoders.conv_ae import Conv1D, ConvAutoEncoder, ConvTranspo
 
 
 def parameter_shapes(params):
-    return {"/".join(str(k.key) for k in path): leaf.shape
-            for path, leaf in jax.tree_util.tree_flatten_with_path(params)[0]}
+    return {
+        "/".join(str(k.key) for k in path): leaf.shape for path, leaf in jax.tree_util.tree_flatten_with_path(params)[0]
+    }
 
 
 def test_architecture_is_the_papers():
@@ -52,8 +53,9 @@ def test_standardisation_uses_only_the_stored_rows(random_policy_rollout):
     observations = random_policy_rollout.observation.at[-1].set(1e6)
     valid = jnp.ones(128, bool).at[-1].set(False)
     encoder = ConvAutoEncoder(max_epochs=1)
-    trained, _ = encoder.train(encoder.init(jax.random.PRNGKey(0), (30, 18)), observations, valid,
-                               jax.random.PRNGKey(1))
+    trained, _ = encoder.train(
+        encoder.init(jax.random.PRNGKey(0), (30, 18)), observations, valid, jax.random.PRNGKey(1)
+    )
     assert float(jnp.abs(trained.mean).max()) < 1e3
 
 
@@ -97,7 +99,9 @@ def test_a_runs_trainings_compile_once(random_policy_rollout):
     _, loss_of, epoch = _training_functions(encoder, tuple(observations.shape[1:]))
     sizes = []
     for count in (20, 70, 128):  # below and above the split
-        state, _ = encoder.train(state, *stored(observations[:count], 200, jnp.arange(count)), jax.random.PRNGKey(count))
+        state, _ = encoder.train(
+            state, *stored(observations[:count], 200, jnp.arange(count)), jax.random.PRNGKey(count)
+        )
         sizes.append((epoch._cache_size(), loss_of._cache_size()))
     # Compiled at the first training (so these are the functions train uses), never again.
     assert sizes[0][0] >= 1 and sizes[0][1] >= 1, sizes

@@ -19,12 +19,15 @@ from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 HIPS, KNEES, ANKLES = slice(0, None, 3), slice(1, None, 3), slice(2, None, 3)
 
 
-@pytest.mark.parametrize(("text", "expected"), [
-    ("full", (JOINT_LIMIT, JOINT_LIMIT)),
-    ("original", (math.pi / 8, math.pi / 4)),
-    ("0.3,0.6", (0.3, 0.6)),
-    (f"{JOINT_LIMIT},0.1", (JOINT_LIMIT, 0.1)),
-])
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("full", (JOINT_LIMIT, JOINT_LIMIT)),
+        ("original", (math.pi / 8, math.pi / 4)),
+        ("0.3,0.6", (0.3, 0.6)),
+        (f"{JOINT_LIMIT},0.1", (JOINT_LIMIT, 0.1)),
+    ],
+)
 def test_named_and_explicit_amplitudes(text, expected):
     assert parse_amplitudes(text) == pytest.approx(expected)
 
@@ -37,8 +40,9 @@ def test_bad_amplitudes_name_the_value_and_the_valid_choices(text):
 
 
 @pytest.mark.parametrize("simulator", [MujocoHexapod, BraxHexapod])
-@pytest.mark.parametrize(("text", "hip", "knee"), [("full", JOINT_LIMIT, JOINT_LIMIT),
-                                                   ("original", math.pi / 8, math.pi / 4)])
+@pytest.mark.parametrize(
+    ("text", "hip", "knee"), [("full", JOINT_LIMIT, JOINT_LIMIT), ("original", math.pi / 8, math.pi / 4)]
+)
 def test_action_scale_is_the_amplitude_of_each_action(simulator, text, hip, knee):
     scale = simulator(amplitudes=text).action_scale
     assert scale == pytest.approx((hip, knee) * 6)
@@ -62,8 +66,9 @@ def test_the_mlp_follows_the_simulators_amplitudes():
     assert controller.output_scale == simulator.action_scale
     genotypes = jax.random.uniform(jax.random.PRNGKey(2), (256, controller.genotype_size))
     inputs = jax.random.normal(jax.random.PRNGKey(3), (256, 24)) * 3
-    actions = np.abs(np.asarray(jax.vmap(controller.act, in_axes=(0, 0, None))(
-        controller.decode(genotypes), inputs, 0.0)))
+    actions = np.abs(
+        np.asarray(jax.vmap(controller.act, in_axes=(0, 0, None))(controller.decode(genotypes), inputs, 0.0))
+    )
     assert actions[:, 0::2].max() <= math.pi / 8 + 1e-6 < actions[:, 1::2].max() <= math.pi / 4 + 1e-6
 
 
@@ -79,8 +84,7 @@ def test_bad_action_scale_declarations_are_contract_errors(scale):
         check_action_scale(simulator, "simulator bad (plugin x)")
 
 
-@pytest.mark.parametrize(("simulator", "ranges"), [(MujocoHexapod, ("full", "original")),
-                                                   (BraxHexapod, ("original",))])
+@pytest.mark.parametrize(("simulator", "ranges"), [(MujocoHexapod, ("full", "original")), (BraxHexapod, ("original",))])
 def test_joints_stay_within_the_original_amplitudes(simulator, ranges):
     genotypes = jax.random.uniform(jax.random.PRNGKey(4), (8, 308))
     angles = {}

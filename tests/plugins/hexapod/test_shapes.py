@@ -29,8 +29,11 @@ def test_the_shapes_are_the_robot_s_geometry_where_its_links_are(simulator):
     assert shapes.capsules.shape == (2, 5, 18, 2, 3) and shapes.spheres.shape == (2, 5, 6, 3)
     assert shapes.boxes.shape == (2, 5, 1, 4, 3) and shapes.frame_dt == pytest.approx(30 * simulator.control_dt)
     # The torso box has the model's half sizes, and its centre is where the path is.
-    np.testing.assert_allclose(np.linalg.norm(shapes.boxes[..., 0, 1:, :], axis=-1),
-                               np.broadcast_to([0.114, 0.0905, 0.021], (2, 5, 3)), atol=1e-5)
+    np.testing.assert_allclose(
+        np.linalg.norm(shapes.boxes[..., 0, 1:, :], axis=-1),
+        np.broadcast_to([0.114, 0.0905, 0.021], (2, 5, 3)),
+        atol=1e-5,
+    )
     np.testing.assert_allclose(shapes.boxes[..., 0, 0, :2], shapes.path, atol=2e-3)
     # Each foot sphere sits at an end of a tibia capsule, and every capsule keeps its length.
     ends = shapes.capsules.reshape(2, 5, 36, 3)

@@ -47,7 +47,9 @@ def test_it_runs_inside_a_jitted_scan(genotypes):
     controller, simulator = MLPController.sized_for(HexapodEpisode()), MujocoHexapod(**SHORT)
 
     def body(carry, g):
-        return carry + simulator.rollout(controller, controller.decode(g)).extras["torso_position"][:, -1, 0].sum(), None
+        return carry + simulator.rollout(controller, controller.decode(g)).extras["torso_position"][
+            :, -1, 0
+        ].sum(), None
 
     total, _ = jax.jit(lambda gs: jax.lax.scan(body, 0.0, gs))(genotypes.reshape(2, 8, -1))
     assert np.isfinite(float(total))
@@ -55,9 +57,11 @@ def test_it_runs_inside_a_jitted_scan(genotypes):
 
 @pytest.mark.parametrize(
     ("options", "fragment"),
-    [({"threads": 0}, "threads must be a positive integer"),
-     ({"episode_steps": 0}, "episode_steps must be a positive integer"),
-     ({"episode_steps": 151}, "must be a multiple of observation_every")],
+    [
+        ({"threads": 0}, "threads must be a positive integer"),
+        ({"episode_steps": 0}, "episode_steps must be a positive integer"),
+        ({"episode_steps": 151}, "must be a multiple of observation_every"),
+    ],
 )
 def test_bad_options_are_named(options, fragment):
     with pytest.raises(ConfigError, match=fragment):

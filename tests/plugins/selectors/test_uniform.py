@@ -11,8 +11,13 @@ from aurora_plugins.selectors.uniform import UniformSelector
 def population(occupied):
     occupied = jnp.asarray(occupied)
     count = occupied.shape[0]
-    return Population(genotypes=jnp.arange(float(count))[:, None], descriptors=jnp.zeros((count, 2)),
-                      fitness=jnp.zeros(count), evaluation=None, occupied=occupied)
+    return Population(
+        genotypes=jnp.arange(float(count))[:, None],
+        descriptors=jnp.zeros((count, 2)),
+        fitness=jnp.zeros(count),
+        evaluation=None,
+        occupied=occupied,
+    )
 
 
 def test_selects_only_stored_individuals_and_all_of_them():

@@ -27,8 +27,9 @@ def test_edges_are_clipped_and_steps_are_small():
 def test_same_key_same_children():
     parents = jnp.full((4, 8), 0.5)
     mutation = PolynomialMutation()
-    np.testing.assert_array_equal(mutation.vary(jax.random.PRNGKey(5), parents),
-                                  mutation.vary(jax.random.PRNGKey(5), parents))
+    np.testing.assert_array_equal(
+        mutation.vary(jax.random.PRNGKey(5), parents), mutation.vary(jax.random.PRNGKey(5), parents)
+    )
 
 
 def test_rate_outside_unit_interval_is_rejected():

@@ -11,5 +11,8 @@ def register_tasks(registry):
 
 @hookimpl
 def register_selector(registry):
-    registry.add("kept-uniform", "aurora_plugins.selectors.uniform:UniformSelector",
-                 summary="the correct hook of a plugin with a misspelled one")
+    registry.add(
+        "kept-uniform",
+        "aurora_plugins.selectors.uniform:UniformSelector",
+        summary="the correct hook of a plugin with a misspelled one",
+    )
