@@ -94,5 +94,5 @@ def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:
 
 
 def bare_name(name: str) -> str:
-    """A component's name without the plugin that qualifies it: ``mine:roll`` -> ``roll``."""
+    """A component's name without the plugin that qualifies it: ``mine:conv-ae`` -> ``conv-ae``."""
     return str(name).rpartition(":")[2]

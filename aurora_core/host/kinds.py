@@ -26,6 +26,9 @@ class Kind:
     multiple: bool = False
 
 
+# The run task when none is chosen (a run names its task with --task).
+DEFAULT_TASK = "roll"
+
 KINDS: tuple[Kind, ...] = (
     Kind("simulator", "sim", "Simulator", "brax", "physics that rolls policies out"),
     Kind(
@@ -40,7 +43,7 @@ KINDS: tuple[Kind, ...] = (
         "task",
         "task",
         "Task",
-        "roll",
+        DEFAULT_TASK,
         "fitness and task descriptor of a rollout; the run's task gives the container's fitness",
     ),
     Kind(

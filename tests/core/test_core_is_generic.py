@@ -13,7 +13,7 @@ ROBOT_WORDS = re.compile(
 # The built-in tasks' names; the core names one only as the default task of a run.
 TASK_NAMES = re.compile(r"\b(nav|forw|roll(?! out)|half-rolls?)\b")
 DEFAULT_TASK_LINES = {
-    "host/kinds.py": 'Kind("task", "task", "Task", "roll",',
+    "host/kinds.py": 'DEFAULT_TASK = "roll"',
     "assembly/config.py": 'task: str = "roll"',
 }
 
