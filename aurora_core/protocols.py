@@ -29,9 +29,12 @@ PyTree = Any
 class Controller(Protocol):
     """Maps genotypes in [0, 1]^G to policy parameters, and (inputs, time in s) to actions."""
 
-    genotype_size: int
-    input_size: int
-    output_size: int
+    @property
+    def genotype_size(self) -> int: ...
+    @property
+    def input_size(self) -> int: ...
+    @property
+    def output_size(self) -> int: ...
 
     def decode(self, genotypes: Array) -> PyTree: ...
 
@@ -42,13 +45,18 @@ class Controller(Protocol):
 class Simulator(Protocol):
     """Rolls a batch of policies out and returns their Rollout, extras as declared."""
 
-    controller_input_size: int
-    action_size: int
+    @property
+    def controller_input_size(self) -> int: ...
+    @property
+    def action_size(self) -> int: ...
     # The largest action magnitude it uses: one number for every action, or a tuple of
     # one per action (a different range for each). The controller is scaled to it.
-    action_scale: float | tuple[float, ...]
-    observation_shape: tuple[int, int]  # (samples, streams) of Rollout.observation
-    extras: Mapping[str, tuple[int, ...]]  # Rollout.extras: name -> per-episode shape
+    @property
+    def action_scale(self) -> float | tuple[float, ...]: ...
+    @property
+    def observation_shape(self) -> tuple[int, int]: ...  # (samples, streams) of Rollout.observation
+    @property
+    def extras(self) -> Mapping[str, tuple[int, ...]]: ...  # Rollout.extras: name -> per-episode shape
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout: ...
 
@@ -82,7 +90,8 @@ class Positioned(Protocol):
     """A simulator that names the Rollout extra holding the body's ground position [B, T, 2 or more] (optional)."""
 
     # Pages without a Drawable body draw each policy's path from it.
-    position_extra: str
+    @property
+    def position_extra(self) -> str: ...
 
 
 @runtime_checkable
@@ -90,7 +99,8 @@ class PositionObserved(Protocol):
     """A simulator whose observation holds the body's ground position, in two named columns (optional)."""
 
     # (x, y): the explorer draws the path the run itself recorded from a member's observation.
-    position_observation_columns: tuple[int, int]
+    @property
+    def position_observation_columns(self) -> tuple[int, int]: ...
 
 
 @runtime_checkable
@@ -98,7 +108,8 @@ class Perturbable(Protocol):
     """A simulator that rolls policies out from a noisy initial state, to re-evaluate under noise (optional)."""
 
     # Each perturbation's name and the per-episode shape of its noise.
-    initial_state_noise: Mapping[str, tuple[int, ...]]
+    @property
+    def initial_state_noise(self) -> Mapping[str, tuple[int, ...]]: ...
 
     def perturbed_rollout(self, controller: Controller, params: PyTree, noise: Mapping[str, Array]) -> Rollout: ...
 
@@ -107,11 +118,16 @@ class Perturbable(Protocol):
 class Task(Protocol):
     """Scores rollouts: a fitness [B] and a task descriptor [B, k] for each policy."""
 
-    name: str  # the name it is registered under
-    needs: tuple[str, ...]  # the Rollout extras it reads
-    descriptor_low: tuple[float, ...]  # k lower bounds
-    descriptor_high: tuple[float, ...]  # k upper bounds
-    grid_shape: tuple[int, ...]  # k cell counts: the grid coverage is counted in
+    @property
+    def name(self) -> str: ...  # the name it is registered under
+    @property
+    def needs(self) -> tuple[str, ...]: ...  # the Rollout extras it reads
+    @property
+    def descriptor_low(self) -> tuple[float, ...]: ...  # k lower bounds
+    @property
+    def descriptor_high(self) -> tuple[float, ...]: ...  # k upper bounds
+    @property
+    def grid_shape(self) -> tuple[int, ...]: ...  # k cell counts: the grid coverage is counted in
 
     def evaluate(self, rollout: Rollout) -> tuple[Array, Array]: ...
 
@@ -120,21 +136,24 @@ class Task(Protocol):
 class Labelled(Protocol):
     """A task that names each axis of its task descriptor, for figures and pages (optional)."""
 
-    descriptor_labels: tuple[str, ...]  # one per axis of the grid
+    @property
+    def descriptor_labels(self) -> tuple[str, ...]: ...  # one per axis of the grid
 
 
 @runtime_checkable
 class TargetSized(Protocol):
     """A task that sets the container's target size when the run gives none (optional; 5,000 otherwise)."""
 
-    default_target_size: int
+    @property
+    def default_target_size(self) -> int: ...
 
 
 @runtime_checkable
 class FitnessBounded(Protocol):
     """A task that declares its lowest fitness, the offset of its QD-score (optional)."""
 
-    fitness_low: float
+    @property
+    def fitness_low(self) -> float: ...
 
 
 @runtime_checkable
@@ -148,7 +167,8 @@ class Summarised(Protocol):
 class Encoder(Protocol):
     """Learns a latent code [B, latent_dim] of observations [B, T, S]; trains on the host."""
 
-    latent_dim: int
+    @property
+    def latent_dim(self) -> int: ...
 
     def init(self, key: PRNGKey, observation_shape: tuple[int, int]) -> PyTree: ...
 
@@ -161,11 +181,14 @@ class Encoder(Protocol):
 class Descriptor(Protocol):
     """Turns evaluations into features [B, dimension]; the BD, standardised if ``standardised``."""
 
-    dimension: int
-    encoder: Encoder | None
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def encoder(self) -> Encoder | None: ...
     # True: the engine centres each feature and divides it by its standard deviation
     # over the container before the container sees it (AURORA's latent codes).
-    standardised: bool
+    @property
+    def standardised(self) -> bool: ...
 
     def describe(self, evaluation: Evaluation, encoder_state: PyTree | None) -> Array: ...
 
@@ -174,7 +197,8 @@ class Descriptor(Protocol):
 class Gridded(Protocol):
     """A descriptor whose BDs come with a grid, which a grid container uses unless told otherwise (optional)."""
 
-    grid: Grid
+    @property
+    def grid(self) -> Grid: ...
 
 
 @runtime_checkable
@@ -182,7 +206,8 @@ class ObservationKeeping(Protocol):
     """A descriptor that says whether the container keeps its members' observations (optional)."""
 
     # Without it, the container keeps them when the descriptor has an encoder to train.
-    needs_member_observations: bool
+    @property
+    def needs_member_observations(self) -> bool: ...
 
 
 @runtime_checkable
@@ -212,7 +237,8 @@ class Container(Protocol):
 class SizeControlled(Protocol):
     """A container whose novelty threshold is steered toward a target size (optional)."""
 
-    target_size: int
+    @property
+    def target_size(self) -> int: ...
 
     def calibrate(self, state: PyTree, descriptors: Array, valid: Array) -> PyTree: ...
 
@@ -225,7 +251,8 @@ class SizeControlled(Protocol):
 class Growable(Protocol):
     """A container whose capacity the engine grows on the host before it fills (optional)."""
 
-    initial_capacity: int
+    @property
+    def initial_capacity(self) -> int: ...
 
     def grow(self, state: PyTree, capacity: int) -> PyTree: ...
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 
@@ -15,7 +14,7 @@ class ForwardTask:
     """b_T = duty factor of each foot (6-D, [0, 1]); f = final x displacement (m)."""
 
     name: str = "forw"
-    needs: ClassVar[tuple[str, ...]] = ("foot_contact", "torso_position")
+    needs = ("foot_contact", "torso_position")
     bins_per_leg: int = 5  # the duty-factor grid of Cully et al. (2014)
     legs: int = 6
     default_target_size: int = 5000

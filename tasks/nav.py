@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -37,7 +36,7 @@ class NavigationTask:
     """b_T = final (x, y) in the initial body frame; f = orientation error (<= 0)."""
 
     name: str = "nav"
-    needs: ClassVar[tuple[str, ...]] = ("torso_position", "torso_euler")
+    needs = ("torso_position", "torso_euler")
     # Measured (docs/benchmarks.md): 2,048 random policies end within 0.64 m, the
     # policies of ten quick-preset archives within 1.02 m, as does the hand-written
     # tripod gait; 1.25 m leaves room for longer runs. Cells are 5 cm.
@@ -46,7 +45,7 @@ class NavigationTask:
     default_target_size: int = 1500
     # The orientation error is an angle: never below -pi. The QD-score's offset.
     fitness_low: float = -math.pi
-    descriptor_labels: ClassVar[tuple[str, ...]] = ("final x (m)", "final y (m)")
+    descriptor_labels = ("final x (m)", "final y (m)")
 
     @property
     def descriptor_low(self) -> tuple[float, ...]:

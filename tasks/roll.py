@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -57,8 +56,8 @@ class HalfRollTask:
     """b_T = final (yaw, roll); f = -|pitch_T + pi/2|: -pi upright, 0 on the back."""
 
     name: str = "roll"
-    descriptor_labels: ClassVar[tuple[str, ...]] = ("final yaw (rad)", "final roll (rad)")
-    needs: ClassVar[tuple[str, ...]] = ("torso_quaternion",)
+    descriptor_labels = ("final yaw (rad)", "final roll (rad)")
+    needs = ("torso_quaternion",)
     cells_per_axis: int = 50
     default_target_size: int = 5000
     # A policy counts as a half-roll when its fitness is above this: its final pitch is

@@ -19,12 +19,13 @@ from aurora_core.host.kinds import BY_NAME
 
 
 def protocol_members(protocol: type) -> list[str]:
-    """The attributes and methods a protocol requires, in declaration order."""
-    members = list(getattr(protocol, "__annotations__", {}))
-    members += [
-        name for name, value in vars(protocol).items() if not name.startswith("_") and inspect.isfunction(value)
+    """The attributes and methods a protocol requires, in declaration order: its
+    attributes are read-only properties, so a frozen dataclass field satisfies one."""
+    return [
+        name
+        for name, value in vars(protocol).items()
+        if not name.startswith("_") and (inspect.isfunction(value) or isinstance(value, property))
     ]
-    return members
 
 
 # Protocols a component of a kind may implement as a whole, or not at all.

@@ -9,7 +9,7 @@ import io
 import logging
 import warnings
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -89,7 +89,7 @@ class BraxHexapod(HexapodEpisode):
 
     # Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
     # the 18 joint angles of the start pose, in rad.
-    initial_state_noise: ClassVar[dict[str, tuple[int, ...]]] = {"initial_joint_angles": (JOINT_COUNT,)}
+    initial_state_noise = {"initial_joint_angles": (JOINT_COUNT,)}
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout:
         simulate = functools.partial(self._simulate, controller, record_links=False)

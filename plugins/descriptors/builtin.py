@@ -9,7 +9,6 @@ A descriptor factory is given the part of the run's context (``task``, ``encoder
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 
@@ -25,10 +24,10 @@ class HandCodedDescriptor:
 
     task: Task
     standardised: bool = False
-    encoder: ClassVar[None] = None
+    encoder = None
 
     # The container's members are never re-described from their observations.
-    needs_member_observations: ClassVar[bool] = False
+    needs_member_observations = False
 
     @property
     def dimension(self) -> int:
@@ -49,10 +48,10 @@ class MeanStreamsDescriptor:
 
     observation_shape: tuple[int, int]
     standardised: bool = False
-    encoder: ClassVar[None] = None
+    encoder = None
 
     # The offspring's observations are averaged as they arrive; the members' are never read again.
-    needs_member_observations: ClassVar[bool] = False
+    needs_member_observations = False
 
     @property
     def dimension(self) -> int:
@@ -82,7 +81,7 @@ class LatentDescriptor:
             raise ConfigError(NO_ENCODER)
 
     # The encoder trains on the members' observations and re-encodes them.
-    needs_member_observations: ClassVar[bool] = True
+    needs_member_observations = True
 
     @property
     def _encoder(self) -> Encoder:

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -108,13 +107,14 @@ class HexapodEpisode:
     # follows it through action_scale.
     amplitudes: str = "full"
 
-    # The robot's, not settings: ClassVar keeps them out of the options.
-    controller_input_size: ClassVar[int] = 2 * len(CONTROLLED_JOINTS)
-    action_size: ClassVar[int] = len(CONTROLLED_JOINTS)
+    # The robot's, not settings: unannotated, they are class constants, not fields, so not
+    # options (a ClassVar would not satisfy the protocols' read-only properties in pyright).
+    controller_input_size = 2 * len(CONTROLLED_JOINTS)
+    action_size = len(CONTROLLED_JOINTS)
     # The extra whose first two columns are where the body is over the ground: pictures draw its path.
-    position_extra: ClassVar[str] = "torso_position"
+    position_extra = "torso_position"
     # The observation's columns of the same position (x, y): after the controlled joints.
-    position_observation_columns: ClassVar[tuple[int, int]] = (len(CONTROLLED_JOINTS), len(CONTROLLED_JOINTS) + 1)
+    position_observation_columns = (len(CONTROLLED_JOINTS), len(CONTROLLED_JOINTS) + 1)
 
     def __post_init__(self) -> None:
         require_positive_integers(self, ("episode_steps", "substeps", "observation_every"))

@@ -28,7 +28,6 @@ import functools
 import os
 import threading
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -127,7 +126,7 @@ class MujocoHexapod(HexapodEpisode):
 
     # Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
     # the 18 joint angles of the start pose, in rad.
-    initial_state_noise: ClassVar[dict[str, tuple[int, ...]]] = {"initial_joint_angles": (JOINT_COUNT,)}
+    initial_state_noise = {"initial_joint_angles": (JOINT_COUNT,)}
 
     def perturbed_rollout(self, controller: Controller, params: PyTree, noise) -> Rollout:
         """``rollout`` from start poses whose joint angles carry ``noise["initial_joint_angles"]`` [B, 18]."""

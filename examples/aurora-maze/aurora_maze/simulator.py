@@ -5,7 +5,6 @@ bumpers in, two wheel speeds out."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -35,10 +34,10 @@ class MazeSimulator:
     laser_range: float = 100.0
 
     # The extra holding where the robot is, so pages and pictures draw its path.
-    position_extra: ClassVar[str] = "position"
-    controller_input_size: ClassVar[int] = len(LASER_ANGLES) + 2
-    action_size: ClassVar[int] = 2
-    action_scale: ClassVar[float] = 5.0
+    position_extra = "position"
+    controller_input_size = len(LASER_ANGLES) + 2
+    action_size = 2
+    action_scale = 5.0
 
     def __post_init__(self) -> None:
         if self.steps < 1 or self.sample_every < 1 or self.steps % self.sample_every:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
 
 import jax
 
@@ -17,7 +16,7 @@ class MazeTask:
     both controller outputs (the wheel speeds over their range of 5, so each in [-1, 1])."""
 
     name: str = "maze"
-    needs: ClassVar[tuple[str, ...]] = ("position", "wheel_speeds")
+    needs = ("position", "wheel_speeds")
     cells_per_axis: int = 50  # 4 x 4 map units per cell
     default_target_size: int = 1000
 
