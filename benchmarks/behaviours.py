@@ -62,7 +62,7 @@ def study(weight: float, count: int, batch: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--weights", nargs="+", type=float, default=[1.0, 2.0, 5.0, 10.0])
     parser.add_argument("--count", type=int, default=512)
     parser.add_argument("--batch", type=int, default=128)

@@ -43,7 +43,7 @@ def checkpoint_bytes(components, iterations: int, batch_size: int) -> tuple[int,
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--iterations", type=int, default=10)
     args = parser.parse_args()
     components = build_components(sim="mujoco", task="nav", descriptor="hc", container="grid")

@@ -10,6 +10,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
@@ -28,7 +29,7 @@ def header() -> dict:
     }
 
 
-def timed(function, *args, repeats: int) -> tuple[float, float, object]:
+def timed(function, *args, repeats: int) -> tuple[float, float, Any]:
     """(first call s, median of ``repeats`` later calls s, result); JAX results are waited for."""
     import jax
 

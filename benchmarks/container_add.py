@@ -70,7 +70,7 @@ def measure(capacity: int, batch: int, dimension: int, repeats: int, scenario: s
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--capacities", nargs="+", type=int, default=[1024, 2048, 5000, 10000])
     parser.add_argument("--batch", type=int, default=128)
     parser.add_argument("--dimensions", nargs="+", type=int, default=[10])

@@ -118,7 +118,8 @@ def jax_figures(data: np.ndarray, repeats: int) -> dict:
     # A run trains on the container's arrays, whose shape stays while it fills.
     at_sizes = []
     for size in sorted({min(size, len(data)) for size in (500, 1200, 2500, len(data))}):
-        compiled = epoch._cache_size()
+        # JAX has no public count of a function's compiled versions.
+        compiled = epoch._cache_size()  # pyright: ignore[reportAttributeAccessIssue]
         start = time.perf_counter()
         encoder.train(trained, jnp.asarray(data), jnp.arange(len(data)) < size, jax.random.PRNGKey(size))
         at_sizes.append(
@@ -126,7 +127,7 @@ def jax_figures(data: np.ndarray, repeats: int) -> dict:
                 "stored": size,
                 "slots": len(data),
                 "train_s": round(time.perf_counter() - start, 2),
-                "recompiled": epoch._cache_size() > compiled,
+                "recompiled": epoch._cache_size() > compiled,  # pyright: ignore[reportAttributeAccessIssue]
             }
         )
     return {
@@ -148,11 +149,11 @@ def jax_figures(data: np.ndarray, repeats: int) -> dict:
 
 def torch_figures(data: np.ndarray, repeats: int) -> dict | None:
     try:
-        import torch
+        import torch  # pyright: ignore[reportMissingImports]  (optional: the benchmarks extra)
     except ImportError:
         print("PyTorch is not installed: pip install -e '.[benchmarks]' for the side-by-side", flush=True)
         return None
-    from torch import nn
+    from torch import nn  # pyright: ignore[reportMissingImports]
 
     torch.set_num_threads(os.cpu_count())
     torch.manual_seed(0)
@@ -224,7 +225,7 @@ def torch_figures(data: np.ndarray, repeats: int) -> dict | None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--samples", type=int, default=5000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--out", type=type(RESULTS), default=RESULTS / "encoder.json")

@@ -68,7 +68,7 @@ def measure(simulator: str, batch: int, repeats: int, registry) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--simulators", default="mujoco,brax")
     parser.add_argument("--batches", default="64,8")
     parser.add_argument("--repeats", type=int, default=5)

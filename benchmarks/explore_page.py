@@ -64,7 +64,7 @@ def browser_timings(page_path: Path, loads: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("--sim", default=None)
     parser.add_argument("--loads", type=int, default=5)

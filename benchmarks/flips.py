@@ -56,7 +56,7 @@ def study(scale: float, count: int, seed: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--count", type=int, default=1024)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/flips.json")
     args = parser.parse_args()

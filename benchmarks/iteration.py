@@ -42,9 +42,10 @@ from common import RESULTS, header, peak_rss_mb, timed, write
 from aurora_core.algorithm.engine import CONTAINER_UPDATE_EVERY, Engine, RunState  # noqa: E402
 from aurora_core.algorithm.evolution import make_record  # noqa: E402
 from aurora_core.algorithm.schedule import encoder_update_iterations  # noqa: E402
-from aurora_core.assembly.building import assemble  # noqa: E402
-from aurora_core.assembly.config import resolve_config  # noqa: E402
+from aurora_core.assembly.building import Assembly, assemble  # noqa: E402
+from aurora_core.assembly.config import RunConfig, resolve_config  # noqa: E402
 from aurora_core.host.registry import load_registry  # noqa: E402
+from aurora_core.protocols import SizeControlled  # noqa: E402
 from aurora_core.runs import checkpoint  # noqa: E402
 from aurora_core.runs.runner import Run  # noqa: E402
 
@@ -61,18 +62,21 @@ class EvaluationFree(Engine):
     everything an iteration does but the evaluation, fused as in a run."""
 
     def evaluate(self, genotypes, encoder_state):
-        evaluation, fitness = _STORED_BATCH["batch"]
+        # The engine may pad a small batch to EVALUATED_ROWS: the stored rows repeat to fit.
+        rows = genotypes.shape[0]
+        evaluation, fitness = jax.tree.map(lambda leaf: jnp.resize(leaf, (rows, *leaf.shape[1:])), _STORED_BATCH["batch"])
         moved = evaluation.features + genotypes[:, : evaluation.features.shape[1]] - 0.5
         return evaluation.replace(features=moved), fitness
 
 
-def engine_for(simulator: str, batch: int, container: int, latent: int, registry) -> Engine:
+def engine_for(simulator: str, batch: int, container: int, latent: int, registry) -> tuple[Engine, Assembly, RunConfig]:
     config = resolve_config(
         "paper",
         {"components": {"sim": simulator, "descriptor": "ae", "task": "roll"}},
         {"batch_size": batch, "target_size": container, "latent_dim": latent},
     )
-    return Engine(assemble(config, registry).components, batch, CONTAINER_UPDATE_EVERY), config
+    assembly = assemble(config, registry)
+    return Engine(assembly.components, batch, CONTAINER_UPDATE_EVERY), assembly, config
 
 
 def filled(engine: Engine, filler: Engine, size: int) -> RunState:
@@ -101,7 +105,7 @@ def filled(engine: Engine, filler: Engine, size: int) -> RunState:
 
 
 def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
-    a, population = engine.assembly, engine.population(state)
+    a, population = engine.components, engine.population(state)
     key = jax.random.PRNGKey(2)
     select_vary = jax.jit(
         lambda key, population: a.variation.vary(
@@ -120,11 +124,12 @@ def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
         )
     )
     _, add_s, _ = timed(add, state.archive, offspring, evaluation, fitness, repeats=repeats)
+    assert isinstance(a.container, SizeControlled)  # the unstructured container, AURORA's
     _, size_control_s, _ = timed(jax.jit(a.container.control_size), state.archive, repeats=repeats)
     _, rebuild_s, _ = timed(jax.jit(engine.rebuild), state.archive, repeats=repeats)
     chunk_compile_s, chunk_s, _ = timed(engine.run_chunk, state, CONTAINER_UPDATE_EVERY, repeats=repeats)
     _STORED_BATCH["batch"] = (evaluation, fitness)
-    free = EvaluationFree(engine.assembly, engine.batch_size, engine.chunk_length)
+    free = EvaluationFree(engine.components, engine.batch_size, engine.chunk_length)
     _, free_chunk_s, _ = timed(free.run_chunk, state, CONTAINER_UPDATE_EVERY, repeats=repeats)
     return {
         "evaluation_s": round(evaluation_s, 4),
@@ -138,7 +143,7 @@ def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
     }
 
 
-def encoder_times(engine: Engine, state: RunState, moved: int) -> dict:
+def encoder_times(engine: Engine, state: RunState, moved: int) -> tuple[dict, RunState]:
     start = time.perf_counter()
     state, first = engine.update_encoder(state, first=True)
     first_s = time.perf_counter() - start
@@ -156,12 +161,14 @@ def encoder_times(engine: Engine, state: RunState, moved: int) -> dict:
     }, state
 
 
-def record_times(engine: Engine, config, state: RunState, registry, repeats: int) -> dict:
+def record_times(
+    engine: Engine, assembly: Assembly, config: RunConfig, state: RunState, registry, repeats: int
+) -> dict:
     """One record as the runner writes it, with the built-in file reporters, and the
     host read every chunk does."""
     reporters = [registry.create("reporter", name) for name in ("run-directory", "tensorboard")]
     with tempfile.TemporaryDirectory() as directory:
-        run = Run(config, engine.assembly, engine, Path(directory), state=state)
+        run = Run(config, assembly, engine, Path(directory), state=state)
         for reporter in reporters:
             reporter.start(run)
         times = []
@@ -202,7 +209,7 @@ def paper_shares(stages: dict, encoder: dict, records: dict) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--simulators", nargs="+", default=["mujoco", "brax"])
     parser.add_argument("--container", type=int, default=5000)
     parser.add_argument("--batch", type=int, default=128)
@@ -215,20 +222,23 @@ def main() -> None:
     registry = load_registry()
     results = {**header(), "container": args.container, "batch": args.batch, "latent": args.latent, "simulators": {}}
     filler = engine_for(args.fill_with, args.batch, args.container, args.latent, registry)[0]
-    shared = None
+    shared: dict | None = None
     for name in args.simulators:
-        engine, config = engine_for(name, args.batch, args.container, args.latent, registry)
+        engine, assembly, config = engine_for(name, args.batch, args.container, args.latent, registry)
         state = filled(engine, filler, args.container)
         stages = stage_times(engine, state, args.repeats)
         stages["container_size"] = int(engine.population(state).size)
         print(name, stages, flush=True)
         if shared is None:  # the encoder and the records cost the same on any simulator
             encoder, moved_state = encoder_times(engine, state, args.moved)
-            shared = {"encoder": encoder, "records": record_times(engine, config, moved_state, registry, args.repeats)}
+            shared = {
+                "encoder": encoder,
+                "records": record_times(engine, assembly, config, moved_state, registry, args.repeats),
+            }
             print(shared, flush=True)
         results["simulators"][name] = {"stages": stages, "paper_run": paper_shares(stages, **shared)}
         print(name, results["simulators"][name]["paper_run"], flush=True)
-    results.update(shared, peak_rss_mb=peak_rss_mb())
+    results.update(shared or {}, peak_rss_mb=peak_rss_mb())
     write(args.out, results)
 
 

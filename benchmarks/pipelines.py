@@ -71,7 +71,7 @@ def fidelity(pipeline: str) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--pipelines", nargs="+", default=list(PIPELINES))
     parser.add_argument("--batches", nargs="+", type=int, default=[1, 32, 128, 512])
     parser.add_argument("--repeats", type=int, default=3)

@@ -28,7 +28,8 @@ GENOTYPE_SIZE = 308  # the hexapod MLP's
 
 
 def measure(capacity: int, dimension: int, batch: int, repeats: int, memory_gb: float, results) -> None:
-    resource.setrlimit(resource.RLIMIT_AS, (int(memory_gb * 2**30),) * 2)
+    limit = int(memory_gb * 2**30)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     try:
         results.put(timed_add(capacity, dimension, batch, repeats))
     except Exception as error:  # noqa: BLE001 - the failure is the measurement
@@ -38,7 +39,11 @@ def measure(capacity: int, dimension: int, batch: int, repeats: int, memory_gb: 
 def timed_add(capacity: int, dimension: int, batch: int, repeats: int) -> dict:
     import jax
     import jax.numpy as jnp
-    from qdax.core.containers.unstructured_repertoire import UnstructuredRepertoire
+
+    # QDax is not a dependency: the docstring says how to install it beside aurora.
+    from qdax.core.containers.unstructured_repertoire import (  # pyright: ignore[reportMissingImports]
+        UnstructuredRepertoire,
+    )
 
     key = jax.random.PRNGKey(0)
     stored = capacity - batch
@@ -60,7 +65,7 @@ def timed_add(capacity: int, dimension: int, batch: int, repeats: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--capacities", nargs="+", type=int, default=[1000, 2048, 5000, 20000])
     parser.add_argument("--dimensions", nargs="+", type=int, default=[2, 10, 18])
     parser.add_argument("--batch", type=int, default=128)
@@ -69,7 +74,7 @@ def main() -> None:
     parser.add_argument("--timeout-s", type=float, default=300.0)
     parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results" / "qdax_container.json")
     args = parser.parse_args()
-    import qdax
+    import qdax  # pyright: ignore[reportMissingImports]
 
     results = {**header(), "qdax": qdax.__version__, "memory_limit_gb": args.memory_gb, "runs": []}
     context = multiprocessing.get_context("spawn")

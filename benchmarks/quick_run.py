@@ -53,7 +53,7 @@ def timed_run(simulator: str, run_dir: Path, cache: Path, extra: list[str]) -> d
     _, status, usage = os.wait4(child.pid, 0)
     wall = time.perf_counter() - start
     if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"{' '.join(command)} failed:\n{child.stderr.read().decode()[-2000:]}")
+        raise SystemExit(f"{' '.join(command)} failed:\n{child.communicate()[1].decode()[-2000:]}")
     records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     elapsed = [record["elapsed_s"] for record in records]
     steps = [later - earlier for earlier, later in zip(elapsed[1:], elapsed[2:], strict=False)]
@@ -72,7 +72,7 @@ def timed_run(simulator: str, run_dir: Path, cache: Path, extra: list[str]) -> d
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--simulators", nargs="+", default=["brax", "mujoco"])
     parser.add_argument("--out", type=Path, default=RESULTS / "quick_run.json")
     parser.add_argument("extra", nargs="*", help="more `aurora run` options, after --")

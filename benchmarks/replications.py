@@ -50,7 +50,7 @@ def measure(simulator: str, seeds: int, batch: int, chunk: int, repeats: int, re
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--simulators", nargs="+", default=["mujoco", "brax"])
     parser.add_argument("--seeds", nargs="+", type=int, default=[2, 4])
     parser.add_argument("--batch", type=int, default=128)

@@ -74,7 +74,9 @@ def speed(name: str, batch: int, repeats: int, registry) -> dict:
     config = resolve_config(None, {"components": {"sim": name, "descriptor": "ae"}}, {"batch_size": batch})
     assembly = assemble(config, registry)
     engine = Engine(assembly.components, batch, 5)
-    encoder_state = assembly.components.encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
+    encoder = assembly.components.encoder
+    assert encoder is not None  # the AE descriptor has one
+    encoder_state = encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
     _, evaluation_s, _ = timed(engine.evaluate_jit, genotypes, encoder_state, repeats=repeats)
     stepping_s = raw_stepping(name, batch, repeats)
     return {
@@ -118,7 +120,7 @@ def parity(batch: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--simulators", nargs="+", choices=list(SIMULATORS), default=list(SIMULATORS))
     parser.add_argument("--batches", nargs="+", type=int, default=[128, 512])
     parser.add_argument("--repeats", type=int, default=2)

@@ -37,7 +37,7 @@ def rss_mb(pid: int) -> float | None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=str(__doc__).splitlines()[0])
     parser.add_argument("--iterations", type=int, default=1000)
     parser.add_argument("--out", type=Path, default=None, help="the run directory (default: a temporary one)")
     args = parser.parse_args()

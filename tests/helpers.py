@@ -3,6 +3,7 @@ subprocess, the browser check and the mark of fixtures that make a test slow. Te
 modules import these from here; conftest.py holds only fixtures and hooks."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -97,19 +98,25 @@ def require_browser(playwright=False):
     pytest.skip(reason)
 
 
-def evaluations(count, valid=True):
+def found(pattern: str, text: str, flags: int = 0) -> str:
+    """The first group of ``pattern``'s first match in ``text``; fails the test when none."""
+    match = re.search(pattern, text, flags)
+    assert match is not None, f"no match of {pattern!r}"
+    return match.group(1)
+
+
+def evaluations(count, valid: bool | list[bool] = True):
     """An Evaluation of ``count`` individuals with 2 x 3 observations and one task "t";
     ``valid`` is one flag for all or one per individual."""
     import jax.numpy as jnp
 
     from aurora_core.records import Evaluation
 
-    valid = jnp.full(count, valid) if isinstance(valid, bool) else jnp.asarray(valid)
     return Evaluation(
         observation=jnp.zeros((count, 2, 3)),
         task_fitness={"t": jnp.zeros(count)},
         task_descriptor={"t": jnp.zeros((count, 2))},
-        valid=valid,
+        valid=jnp.full(count, valid) if isinstance(valid, bool) else jnp.asarray(valid),
     )
 
 

@@ -10,6 +10,9 @@ from tensorboardX.proto import event_pb2
 
 from aurora_core.runs import rundir
 
+# protobuf builds its message classes at import time, so no stub declares them.
+EVENT = event_pb2.Event  # pyright: ignore[reportAttributeAccessIssue]
+
 TINY_TOML = """
 iterations = 12
 batch_size = 8
@@ -30,7 +33,7 @@ def read_events(tb_dir):
         offset = 0
         while offset < len(data):
             (length,) = struct.unpack("<Q", data[offset : offset + 8])
-            events.append(event_pb2.Event.FromString(data[offset + 12 : offset + 12 + length]))
+            events.append(EVENT.FromString(data[offset + 12 : offset + 12 + length]))
             offset += 12 + length + 4
     return events
 
@@ -164,6 +167,7 @@ def test_a_taken_run_directory_is_refused_before_anything_is_assembled(tmp_path,
     from aurora_cli import running
     from aurora_core.assembly.config import resolve_config
     from aurora_core.errors import ConfigError
+    from aurora_core.host.registry import Registry
 
     def assemble(*args):
         raise AssertionError("assembled before the run directory was checked")
@@ -171,7 +175,7 @@ def test_a_taken_run_directory_is_refused_before_anything_is_assembled(tmp_path,
     monkeypatch.setattr(running, "assemble", assemble)
     (tmp_path / "archive.npz").write_text("precious")
     with pytest.raises(ConfigError, match="already exists"):
-        running.run_from_terminal(resolve_config(None, {"out": str(tmp_path)}), registry=None)
+        running.run_from_terminal(resolve_config(None, {"out": str(tmp_path)}), registry=Registry())
     assert (tmp_path / "archive.npz").read_text() == "precious"
 
 

@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+from typing import Any
 
 import numpy as np
 import pytest
@@ -9,8 +10,8 @@ import pytest
 import aurora_core as aurora
 from aurora_core.errors import AuroraError, ContractError
 
-EPISODE = {"episode_steps": 10}
-SETTINGS = {"iterations": 12, "batch_size": 8, "seed": 0, "log_every": 5}
+EPISODE: dict[str, Any] = {"episode_steps": 10}
+SETTINGS: dict[str, Any] = {"iterations": 12, "batch_size": 8, "seed": 0, "log_every": 5}
 
 
 def by_hand():

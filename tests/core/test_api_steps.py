@@ -113,10 +113,12 @@ def test_a_train_that_returns_no_loss_fails_before_the_first_iteration(mes_compo
 
 
 def test_check_encoder_names_a_train_that_returns_no_loss():
+    import jax.numpy as jnp
+
     from aurora_core.testing import check_encoder
 
     with pytest.raises(ContractError, match=r"train returned a dict, not a \(state, loss\) pair"):
-        check_encoder(StateOnlyEncoder(), np.zeros((4, 3, 2), np.float32))
+        check_encoder(StateOnlyEncoder(), jnp.zeros((4, 3, 2), jnp.float32))
 
 
 @pytest.mark.slow
@@ -145,11 +147,12 @@ def test_a_result_continues_only_with_its_own_components_and_batch(mes_component
 
 
 def test_iterate_lets_a_custom_rule_stop_the_run_and_evolve_continue_it(mes_components):
-    seen = []
+    seen, step = [], None
     for step in aurora.iterate(mes_components, iterations=20, batch_size=8, log_every=2):
         seen.append(step.record["iteration"])
         if step.record["archive_size"] >= 20 or step.record["iteration"] >= 6:  # a stopping rule of one's own
             break
+    assert step is not None
     stopped = step.result()
     assert seen[-1] == stopped.records[-1]["iteration"] < 20
     finished = aurora.evolve(mes_components, iterations=8, batch_size=8, log_every=2, init=stopped)

@@ -25,7 +25,6 @@ def install_package(tmp_path):
         pip("install", "--no-deps", "--no-build-isolation", str(copy))
         installed.append(distribution)
 
-    install.tmp_path = tmp_path
     yield install
     for distribution in installed:
         pip("uninstall", "-y", distribution)

@@ -30,7 +30,7 @@ def encoders(listing):
 
 
 @pytest.mark.slow
-def test_pca_example_appears_after_install_and_disappears_after_uninstall(install_package):
+def test_pca_example_appears_after_install_and_disappears_after_uninstall(install_package, tmp_path):
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
     install_package(ROOT / "examples" / "aurora-pca-encoder", "aurora-pca-encoder")
     assert ("pca", "aurora-pca-encoder") in encoders(plugins_list_json())
@@ -39,7 +39,7 @@ def test_pca_example_appears_after_install_and_disappears_after_uninstall(instal
     encoder = load_registry().create("encoder", "pca", latent_dim=3)
     assert type(encoder).__name__ == "PCAEncoder"
     check_encoder(encoder, jax.random.normal(jax.random.PRNGKey(0), (32, 30, 18)))
-    run_with_pca(install_package.tmp_path)
+    run_with_pca(tmp_path)  # the same folder install_package built in: one per test
     uninstall("aurora-pca-encoder")
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
 

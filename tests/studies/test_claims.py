@@ -70,6 +70,7 @@ def test_a_budget_only_some_runs_reached_is_left_out():
 
 def test_curves_are_medians_and_quartiles_over_seeds():
     curve = claims.container_curve(study(VALUES), "hc-b", "coverage/b")
+    assert curve is not None
     np.testing.assert_array_equal(curve.evaluations, BUDGETS)
     np.testing.assert_array_equal(curve.median, [25, 35, 45])
     np.testing.assert_array_equal(curve.low, [24.5, 34.5, 44.5])
@@ -80,9 +81,11 @@ def test_crossings_are_interpolated_between_budgets():
     runs = study(VALUES)
     aurora = claims.container_curve(runs, "aurora-b", "coverage/b")
     hc = claims.container_curve(runs, "hc-b", "coverage/b")
+    mes = claims.container_curve(runs, "mes-b", "coverage/b")
+    assert aurora is not None and hc is not None and mes is not None
     # 30 against 25 -> 35: the lines meet half-way between 100 and 200, at 30.
     assert claims.crossings(aurora, hc) == [(150.0, 30.0)]
-    assert claims.crossings(aurora, claims.container_curve(runs, "mes-b", "coverage/b")) == []
+    assert claims.crossings(aurora, mes) == []
 
 
 def test_panels_put_the_claims_container_first():

@@ -45,7 +45,7 @@ def test_a_large_container_keeps_the_best_of_each_cell_of_every_grid():
     for task, grid in GRIDS.items():  # a second implementation: a loop over the cells
         cells = metrics.grid_cells(run.archive[f"task_bd/{task}"], grid.low, grid.high, grid.shape)
         fitness = run.archive[f"task_fitness/{task}"]
-        finite = np.isfinite(run.archive[f"task_bd/{task}"]).all(axis=1)
+        finite = np.asarray(np.isfinite(run.archive[f"task_bd/{task}"]).all(axis=1))
         for cell in {tuple(c) for c, ok in zip(cells, finite, strict=True) if ok}:
             members = [i for i in range(len(fitness)) if finite[i] and tuple(cells[i]) == cell]
             expected.add(max(members, key=lambda i: (fitness[i], -i)))

@@ -14,16 +14,14 @@ from aurora_cli.app import app
 from aurora_core.algorithm import metrics
 from aurora_core.runs import rundir
 from aurora_studies import report
-from tests.helpers import chromium, require_browser, slow_fixture
+from tests.helpers import chromium, found, require_browser, slow_fixture
 
 runner = CliRunner()
 
 
 def page_data(path):
     text = path.read_text()
-    return json.loads(
-        re.search(r'<script type="application/json" id="explorer-data">(.*?)</script>', text, re.S).group(1)
-    )
+    return json.loads(found(r'<script type="application/json" id="explorer-data">(.*?)</script>', text, re.S))
 
 
 @slow_fixture(scope="module")

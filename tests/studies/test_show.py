@@ -7,13 +7,14 @@ import re
 import shutil
 import subprocess
 import zlib
+from typing import Any
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 from aurora_cli.app import app
-from tests.helpers import chromium, require_browser, slow_fixture
+from tests.helpers import chromium, found, require_browser, slow_fixture
 
 runner = CliRunner()
 
@@ -61,7 +62,7 @@ def test_a_simulator_that_cannot_render_says_to_pick_another(tmp_path):
 
 
 def scene_of(page):
-    encoded = re.search(r'atob\("([A-Za-z0-9+/=]+)"\)', page.read_text()).group(1)
+    encoded = found(r'atob\("([A-Za-z0-9+/=]+)"\)', page.read_text())
     return json.loads(zlib.decompress(base64.b64decode(encoded)))
 
 
@@ -85,7 +86,7 @@ def test_show_renders_a_genotype_file_to_the_same_episode(page, genotype_file, t
 def test_the_page_loads_nothing_from_the_network(page):
     text = page.read_text()
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", text)
-    import_map = json.loads(re.search(r'<script type="importmap">(.*?)</script>', text, re.S).group(1))
+    import_map = json.loads(found(r'<script type="importmap">(.*?)</script>', text, re.S))
     assert import_map["imports"] and all(url.startswith("data:") for url in import_map["imports"].values())
     assert "default-src 'none'" in text  # and the browser is told to refuse any request
 
@@ -176,8 +177,9 @@ def sources(tmp_path):
     width, and a file that is neither."""
     run = mujoco_run(tmp_path)
     with np.load(run / "archive.npz") as data:
-        arrays = dict(data)
-    np.savez(run / "archive.npz", **arrays, **{"task_fitness/nav": np.array([0.1, 0.3, 0.2], np.float32)})
+        arrays: dict[str, Any] = dict(data)  # Any: savez would match an array to allow_pickle
+    arrays["task_fitness/nav"] = np.array([0.1, 0.3, 0.2], np.float32)
+    np.savez(run / "archive.npz", **arrays)
     empty = tmp_path / "empty-run"
     shutil.copytree(run, empty)
     np.savez(empty / "archive.npz", genotype=np.zeros((0, 308), np.float32), fitness=np.zeros(0, np.float32))

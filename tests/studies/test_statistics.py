@@ -1,6 +1,5 @@
 """The statistics of aurora report on synthetic samples with known outcomes."""
 
-import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
@@ -8,7 +7,7 @@ from aurora_studies import statistics
 
 
 def test_separated_samples_of_ten_give_the_exact_two_sided_p_and_a12_of_one():
-    high, low = np.arange(10, 20), np.arange(10)
+    high, low = list(range(10, 20)), list(range(10))
     # Exact: only 1 of the C(20, 10) orderings puts every high value above every low one.
     assert statistics.mann_whitney(high, low) == pytest.approx(2 / 184756)
     assert statistics.a12(high, low) == 1.0 and statistics.a12(low, high) == 0.0

@@ -65,7 +65,7 @@ def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
     run_dir = out / "runs" / "roll-hc-0"
     deadline = time.monotonic() + 300
     while sweep.latest_iteration(run_dir) < 4 if run_dir.exists() else True:
-        assert process.poll() is None, process.stderr.read()[-2000:]
+        assert process.poll() is None, process.communicate()[1][-2000:]
         assert time.monotonic() < deadline
         time.sleep(0.05)
     process.send_signal(signal.SIGTERM)

@@ -30,7 +30,7 @@ def run_on_one_and_two_devices(simulator: str, folder: Path) -> tuple[dict, dict
         stdout, stderr = process.communicate(timeout=600)
         assert process.returncode == 0, stderr[-3000:]
         assert f"devices {devices}" in stdout
-    return tuple(rundir.read_archive(folder / f"devices-{devices}") for devices in (1, 2))
+    return rundir.read_archive(folder / "devices-1"), rundir.read_archive(folder / "devices-2")
 
 
 @pytest.mark.slow

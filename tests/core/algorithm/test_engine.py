@@ -108,4 +108,4 @@ def test_replications_run_each_seed_as_its_own_run(registry):
         np.testing.assert_allclose(ours.genotypes, theirs.genotypes, atol=1e-6)
         np.testing.assert_allclose(ours.fitness, theirs.fitness, atol=1e-5)
     genotypes = [np.asarray(engine.population(state).genotypes) for state in alone]
-    assert not np.array_equal(*genotypes)  # the seeds differ
+    assert not np.array_equal(genotypes[0], genotypes[1])  # the seeds differ

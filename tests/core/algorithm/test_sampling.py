@@ -48,6 +48,7 @@ def test_medians_of_samples_are_those_of_a_loop_over_policies():
         jnp.asarray(features),
     )
     reduced = medians_of_samples(evaluation, samples)
+    assert reduced.features is not None
     for policy in range(policies):
         rows = [sample * policies + policy for sample in range(samples)]  # sample-major
         median_features = np.median(features[rows], axis=0)

@@ -14,6 +14,7 @@ from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError, ContractError, DuplicateComponentError
 from aurora_core.host.registry import load_registry
+from aurora_core.protocols import SizeControlled
 
 # The installable fixture's flawed components, used here in-process, without installing.
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "data" / "flawed-plugins"))
@@ -122,12 +123,14 @@ def registry():
 
 def test_the_encoders_latent_dim_option_reaches_the_encoder_and_the_descriptor(registry):
     assembly = assembled(registry, options={**TINY["options"], "encoder": {"latent_dim": 7}})
+    assert assembly.components.encoder is not None
     assert assembly.components.encoder.latent_dim == 7 and assembly.components.descriptor.dimension == 7
 
 
 def test_the_containers_target_size_option_reaches_the_container(registry):
     assembly = assembled(registry, options={**TINY["options"], "container": {"target_size": 50}})
-    assert assembly.components.container.target_size == 50
+    container = assembly.components.container
+    assert isinstance(container, SizeControlled) and container.target_size == 50
 
 
 def test_an_unknown_component_option_suggests_the_closest(registry):

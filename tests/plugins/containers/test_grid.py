@@ -21,7 +21,7 @@ from tests.helpers import TINY, evaluations
 SQUARE = GridContainer(low=0.0, high=1.0, cells=2)
 
 
-def add(state, points, fitness, valid=True, first_genotype=0):
+def add(state, points, fitness, valid: bool | list[bool] = True, first_genotype=0):
     count = len(points)
     genotypes = jnp.arange(first_genotype, first_genotype + count, dtype=jnp.float32)[:, None]
     return SQUARE.add(
@@ -156,8 +156,9 @@ def grid_config(**flags):
 def test_an_hc_run_gets_its_task_s_grid_with_no_options(registry):
     for task in ("nav", "forw"):
         assembly = assemble(grid_config(components={"descriptor": "hc", "task": task}), registry)
-        run_task = assembly.components.task
-        assert assembly.components.container.grid(len(run_task.descriptor_low)) == Grid.of(run_task)
+        run_task, container = assembly.components.task, assembly.components.container
+        assert isinstance(container, GridContainer)
+        assert container.grid(len(run_task.descriptor_low)) == Grid.of(run_task)
 
 
 def test_target_size_is_refused_by_a_container_without_size_control_unless_the_preset_gave_it(registry):

@@ -102,7 +102,8 @@ def test_a_runs_trainings_compile_once(random_policy_rollout):
         state, _ = encoder.train(
             state, *stored(observations[:count], 200, jnp.arange(count)), jax.random.PRNGKey(count)
         )
-        sizes.append((epoch._cache_size(), loss_of._cache_size()))
+        # jax's jitted functions declare no _cache_size, the one count of their compilations.
+        sizes.append((epoch._cache_size(), loss_of._cache_size()))  # pyright: ignore[reportAttributeAccessIssue]
     # Compiled at the first training (so these are the functions train uses), never again.
     assert sizes[0][0] >= 1 and sizes[0][1] >= 1, sizes
     assert sizes == [sizes[0]] * 3, sizes

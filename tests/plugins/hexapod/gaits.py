@@ -13,8 +13,12 @@ TRIPOD_PHASE = jnp.array([0.0, jnp.pi, 0.0, jnp.pi, 0.0, jnp.pi])
 class StandStill:
     """All-zero targets: the neutral pose."""
 
+    genotype_size: int = 0  # no parameters: the gait is written out
     input_size: int = 24
     output_size: int = 12
+
+    def decode(self, genotypes):
+        return genotypes
 
     def act(self, params, inputs, time):
         return jnp.zeros(12)
@@ -24,11 +28,15 @@ class StandStill:
 class TripodGait:
     """Alternating tripods: each leg sweeps back on the ground and lifts to swing forward."""
 
+    genotype_size: int = 0
     input_size: int = 24
     output_size: int = 12
     frequency: float = 2.0
     hip_amplitude: float = 0.35
     knee_lift: float = 0.5
+
+    def decode(self, genotypes):
+        return genotypes
 
     def act(self, params, inputs, time):
         phase = 2 * jnp.pi * self.frequency * time + TRIPOD_PHASE

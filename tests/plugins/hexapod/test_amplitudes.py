@@ -66,9 +66,8 @@ def test_the_mlp_follows_the_simulators_amplitudes():
     assert controller.output_scale == simulator.action_scale
     genotypes = jax.random.uniform(jax.random.PRNGKey(2), (256, controller.genotype_size))
     inputs = jax.random.normal(jax.random.PRNGKey(3), (256, 24)) * 3
-    actions = np.abs(
-        np.asarray(jax.vmap(controller.act, in_axes=(0, 0, None))(controller.decode(genotypes), inputs, 0.0))
-    )
+    act = jax.vmap(controller.act, in_axes=(0, 0, None))
+    actions = np.abs(np.asarray(act(controller.decode(genotypes), inputs, jnp.asarray(0.0))))
     assert actions[:, 0::2].max() <= math.pi / 8 + 1e-6 < actions[:, 1::2].max() <= math.pi / 4 + 1e-6
 
 

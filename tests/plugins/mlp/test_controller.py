@@ -24,7 +24,7 @@ def test_genotype_maps_linearly_onto_the_weight_range():
 def test_outputs_stay_within_the_joint_range():
     controller = MLPController.sized_for(HexapodEpisode())
     genotype = jax.random.uniform(jax.random.PRNGKey(1), (308,))
-    action = controller.act(controller.decode(genotype), 10 * jnp.ones(24), 0.0)
+    action = controller.act(controller.decode(genotype), 10 * jnp.ones(24), jnp.asarray(0.0))
     assert action.shape == (12,)
     assert np.all(np.abs(np.asarray(action)) <= controller.output_scale)
 

@@ -1,5 +1,7 @@
 """The mujoco simulator: deterministic whatever its threads, the brax simulator's record."""
 
+from typing import Any
+
 import jax
 import numpy as np
 import pytest
@@ -10,7 +12,7 @@ from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
-SHORT = {"episode_steps": 20}
+SHORT: dict[str, Any] = {"episode_steps": 20}
 
 
 def short_rollout(genotypes, **options):

@@ -2,11 +2,13 @@
 loss only for runs that have them."""
 
 from types import SimpleNamespace
+from typing import cast
 
 import pytest
 
 from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
+from aurora_core.protocols import RunView
 from aurora_plugins.reporters.progress import ProgressReporter
 from tests.helpers import TINY
 
@@ -17,7 +19,8 @@ def shown(registry, descriptor, container="unstructured", task="nav"):
     config = resolve_config(
         None, values, {"components": {"descriptor": descriptor, "container": container, "task": task}}
     )
-    run = SimpleNamespace(config=config, components=assemble(config, registry).components)
+    # The columns read only the config and the components of a RunView.
+    run = cast(RunView, SimpleNamespace(config=config, components=assemble(config, registry).components))
     columns = ProgressReporter().columns(run)
     return [column.text_format for column in columns if hasattr(column, "text_format")]
 

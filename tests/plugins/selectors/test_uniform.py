@@ -1,8 +1,10 @@
+from typing import cast
+
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.records import Population
+from aurora_core.records import Evaluation, Population
 from aurora_core.testing import check_container, check_selector
 from aurora_plugins.containers.unstructured import UnstructuredContainer
 from aurora_plugins.selectors.uniform import UniformSelector
@@ -15,7 +17,7 @@ def population(occupied):
         genotypes=jnp.arange(float(count))[:, None],
         descriptors=jnp.zeros((count, 2)),
         fitness=jnp.zeros(count),
-        evaluation=None,
+        evaluation=cast(Evaluation, None),  # a selector reads only which slots are occupied
         occupied=occupied,
     )
 
