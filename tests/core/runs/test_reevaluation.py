@@ -64,21 +64,9 @@ def test_a_member_that_does_not_replay_exits_1_and_is_counted(tiny_ae_run, tmp_p
 def test_reevaluate_under_noise_writes_each_members_stay_and_the_corrected_coverage(tiny_ae_run, tmp_path):
     run_dir = tmp_path / "noisy"
     shutil.copytree(tiny_ae_run.run_dir, run_dir)
-    result = runner.invoke(
-        app,
-        [
-            "reevaluate",
-            str(run_dir),
-            "--samples",
-            "3",
-            "--noise",
-            "genotype=1e-3",
-            "--noise",
-            "initial_joint_angles=0.01",
-            "--limit",
-            "10",
-        ],
-    )
+    noisy = ["reevaluate", str(run_dir), "--samples", "3", "--noise", "genotype=1e-3"]
+    noisy += ["--noise", "initial_joint_angles=0.01", "--limit", "10"]
+    result = runner.invoke(app, noisy)
     assert result.exit_code == 0, result.output
     assert "10 members re-evaluated 3 times each under genotype=0.001, initial_joint_angles=0.01" in result.output
     stem = "genotype=0.001-initial_joint_angles=0.01-k3-b8"
@@ -90,21 +78,7 @@ def test_reevaluate_under_noise_writes_each_members_stay_and_the_corrected_cover
         assert part["mean_stay"] == pytest.approx(float(stay.mean()))
         assert (members[f"fitness_q1/{task}"] <= members[f"fitness_median/{task}"]).all()
         assert (members[f"fitness_median/{task}"] <= members[f"fitness_q3/{task}"]).all()
-    again = runner.invoke(
-        app,
-        [
-            "reevaluate",
-            str(run_dir),
-            "--samples",
-            "3",
-            "--noise",
-            "genotype=1e-3",
-            "--noise",
-            "initial_joint_angles=0.01",
-            "--limit",
-            "10",
-        ],
-    )
+    again = runner.invoke(app, noisy)
     assert again.output == result.output  # one seed, one draw of the noise
 
 
