@@ -1,4 +1,5 @@
-"""docs/reproduction.md's tables, regenerated from the studies' committed data.
+"""The tables of docs/reproduction.md and docs/reevaluation.md, regenerated from the
+studies' committed data.
 
 A table sits between ``<!-- table: KIND FILE -->`` and ``<!-- /table -->``, FILE
 relative to the page. Kinds:
@@ -6,15 +7,20 @@ relative to the page. Kinds:
 - ``coverage``: from a study's coverage.csv, every container's total coverage in
   every grid, median [first quartile, third] over seeds, the own task's column bold;
 - ``tests``: from a study's claims.csv, every claim cell at the final budget with its
-  medians, p, Holm-corrected p, A12 and reading.
+  medians, p, Holm-corrected p, A12 and reading;
+- ``reevaluations``: from a folder of runs' config.json and re-evaluation summary
+  (``aurora reevaluate``'s JSON, one perturbation for all), each container and search
+  (samples K, batch) with its own task's coverage, corrected coverage, reproducible
+  cells, mean stay and half-rolls, raw and corrected, median [IQR] over seeds.
 
-``python -m aurora_studies.tables docs/reproduction.md`` rewrites them;
-tests/docs/test_reproduction_tables.py fails on any table that differs.
+``python -m aurora_studies.tables docs/reproduction.md docs/reevaluation.md`` rewrites
+them; tests/docs/test_reproduction_tables.py fails on any table that differs.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import re
 import sys
 from pathlib import Path
@@ -23,6 +29,7 @@ import numpy as np
 
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
 LABELS = {"aurora": "AURORA", "mes": "MeS", "hc": "HC"}
+VARIANTS = {"ae": "aurora"}  # a descriptor's name -> its variant's, where they differ
 
 
 def number(value: float) -> str:
@@ -86,7 +93,49 @@ def tests_table(path: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-KINDS = {"coverage": coverage_table, "tests": tests_table}
+def _reevaluated_runs(folder: Path) -> list[tuple[dict, dict]]:
+    """Each run folder's (config, re-evaluation summary); all under one perturbation."""
+    runs = []
+    for run in sorted(path for path in folder.iterdir() if path.is_dir()):
+        summaries = sorted(path for path in run.glob("*.json") if path.name != "config.json")
+        if len(summaries) != 1:
+            raise ValueError(f"{run}: expected one re-evaluation summary beside config.json, found {len(summaries)}")
+        runs.append((json.loads((run / "config.json").read_text()), json.loads(summaries[0].read_text())))
+    perturbations = {json.dumps(summary["perturbation"], sort_keys=True) for _, summary in runs}
+    if len(perturbations) != 1:
+        raise ValueError(f"{folder}: the runs were re-evaluated under different perturbations: {sorted(perturbations)}")
+    return runs
+
+
+def reevaluations_table(folder: Path) -> str:
+    groups: dict[tuple[str, int, int], list[dict]] = {}
+    for config, summary in _reevaluated_runs(folder):
+        task, descriptor = config["components"]["task"]["name"], config["components"]["descriptor"]["name"]
+        container = f"{VARIANTS.get(descriptor, descriptor)}-{task}"
+        search = (container, int(config.get("samples", 1)), int(config["batch_size"]))
+        groups.setdefault(search, []).append(summary["tasks"][task] | {"roll": summary["tasks"].get("roll", {})})
+    lines = [
+        "| container | samples K | batch | seeds | coverage | corrected | reproducible cells | mean stay "
+        "| half-rolls | corrected half-rolls |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for (container, samples, batch), runs in sorted(groups.items()):
+        half_rolls = [run["roll"].get("summaries", {}).get("half_rolls") for run in runs]
+        corrected_half_rolls = [run["roll"].get("corrected_summaries", {}).get("half_rolls") for run in runs]
+        cells = [
+            _quartiles([run["total"] for run in runs]),
+            _quartiles([run["corrected_total"] for run in runs]),
+            _quartiles([run["reproducible_total"] for run in runs]),
+            f"{np.median([run['mean_stay'] for run in runs]):.2f}",
+            _quartiles(half_rolls) if None not in half_rolls else "",
+            _quartiles(corrected_half_rolls) if None not in corrected_half_rolls else "",
+        ]
+        search = f"| {container_label(container)} | {samples} | {batch} | {len(runs)} | "
+        lines.append(search + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+KINDS = {"coverage": coverage_table, "tests": tests_table, "reevaluations": reevaluations_table}
 
 
 def regenerated(page: Path) -> str:
@@ -103,7 +152,7 @@ def regenerated(page: Path) -> str:
 
 
 def main(argv: list[str]) -> int:
-    for name in argv or ["docs/reproduction.md"]:
+    for name in argv or ["docs/reproduction.md", "docs/reevaluation.md"]:
         page = Path(name)
         page.write_text(regenerated(page))
         print(f"rewrote the tables of {page}")

@@ -1,24 +1,26 @@
-"""docs/reproduction.md's tables are regenerated from the committed per-study data,
-and any table that differs fails, as the protocol docs' test does."""
+"""docs/reproduction.md's and docs/reevaluation.md's tables are regenerated from the
+committed per-study data, and any table that differs fails, as the protocol docs' test
+does."""
 
 import difflib
+import json
 from pathlib import Path
 
 import pytest
 
 from aurora_studies import tables
 
-PAGE = Path(__file__).resolve().parents[2] / "docs" / "reproduction.md"
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
-def test_every_marked_table_regenerates_from_its_data():
-    text = PAGE.read_text()
-    assert len(tables.MARKER.findall(text)) >= 3
-    regenerated = tables.regenerated(PAGE)
+@pytest.mark.parametrize(("page", "at_least"), [("reproduction.md", 3), ("reevaluation.md", 1)])
+def test_every_marked_table_regenerates_from_its_data(page, at_least):
+    text = (DOCS / page).read_text()
+    assert len(tables.MARKER.findall(text)) >= at_least
+    regenerated = tables.regenerated(DOCS / page)
     difference = "".join(difflib.unified_diff(text.splitlines(True), regenerated.splitlines(True), n=1))
     assert not difference, (
-        "docs/reproduction.md differs from its data; run "
-        "`python -m aurora_studies.tables docs/reproduction.md`:\n" + difference
+        f"docs/{page} differs from its data; run `python -m aurora_studies.tables docs/{page}`:\n" + difference
     )
 
 
@@ -41,5 +43,44 @@ def test_a_changed_number_is_caught(tmp_path):
 def test_an_unknown_kind_is_named(tmp_path):
     page = tmp_path / "page.md"
     page.write_text("<!-- table: verdicts x.csv -->\n<!-- /table -->\n")
-    with pytest.raises(ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests"):
+    with pytest.raises(ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests, reevaluations"):
+        tables.regenerated(page)
+
+
+def reevaluated_run(folder, name, samples, batch, total, corrected, half_rolls, perturbation=None):
+    run = folder / name
+    run.mkdir(parents=True)
+    components = {"task": {"name": "roll"}, "descriptor": {"name": "ae"}}
+    (run / "config.json").write_text(json.dumps({"components": components, "samples": samples, "batch_size": batch}))
+    roll = {
+        "total": total,
+        "corrected_total": corrected,
+        "reproducible_total": corrected // 2,
+        "mean_stay": 0.5,
+        "summaries": {"half_rolls": half_rolls},
+        "corrected_summaries": {"half_rolls": half_rolls - 1},
+    }
+    summary = {"perturbation": perturbation or {"genotype": 1e-7}, "tasks": {"roll": roll}}
+    (run / "genotype=1e-07-k8-b64.json").write_text(json.dumps(summary))
+
+
+def test_a_reevaluations_table_gives_each_search_s_medians_over_seeds(tmp_path):
+    for seed, (total, corrected) in enumerate([(10, 6), (12, 8), (20, 10)]):
+        reevaluated_run(tmp_path / "runs", f"k1-{seed}", 1, 64, total, corrected, half_rolls=seed + 3)
+    reevaluated_run(tmp_path / "runs", "k8-0", 8, 8, 5, 4, half_rolls=1)
+    page = tmp_path / "page.md"
+    page.write_text("<!-- table: reevaluations runs -->\n<!-- /table -->\n")
+    rows = tables.regenerated(page).splitlines()[3:5]
+    assert rows == [
+        "| AURORA-roll | 1 | 64 | 3 | 12 [11, 16] | 8 [7, 9] | 4 [3.5, 4.5] | 0.50 | 4 [3.5, 4.5] | 3 [2.5, 3.5] |",
+        "| AURORA-roll | 8 | 8 | 1 | 5 [5, 5] | 4 [4, 4] | 2 [2, 2] | 0.50 | 1 [1, 1] | 0 [0, 0] |",
+    ]
+
+
+def test_a_reevaluations_table_refuses_mixed_perturbations(tmp_path):
+    reevaluated_run(tmp_path / "runs", "a", 1, 64, 10, 6, 3)
+    reevaluated_run(tmp_path / "runs", "b", 1, 64, 10, 6, 3, perturbation={"actions": 0.01})
+    page = tmp_path / "page.md"
+    page.write_text("<!-- table: reevaluations runs -->\n<!-- /table -->\n")
+    with pytest.raises(ValueError, match="different perturbations"):
         tables.regenerated(page)
