@@ -64,7 +64,8 @@ class EvaluationFree(Engine):
     def evaluate(self, genotypes, encoder_state):
         # The engine may pad a small batch to EVALUATED_ROWS: the stored rows repeat to fit.
         rows = genotypes.shape[0]
-        evaluation, fitness = jax.tree.map(lambda leaf: jnp.resize(leaf, (rows, *leaf.shape[1:])), _STORED_BATCH["batch"])
+        repeated = jax.tree.map(lambda leaf: jnp.resize(leaf, (rows, *leaf.shape[1:])), _STORED_BATCH["batch"])
+        evaluation, fitness = repeated
         moved = evaluation.features + genotypes[:, : evaluation.features.shape[1]] - 0.5
         return evaluation.replace(features=moved), fitness
 
