@@ -33,7 +33,7 @@ def mujoco_run(folder):
     (run_dir / "config.json").write_text(
         json.dumps(
             {
-                "components": {"sim": {"name": "mujoco"}, "controller": {"name": "mlp"}},
+                "components": {"sim": {"name": "mujoco"}, "controller": {"name": "mlp"}, "task": {"name": "nav"}},
                 "options": {"sim": {"threads": 1}},
             }
         )
