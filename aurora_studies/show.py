@@ -203,9 +203,12 @@ def replay_fitness_lines(
     task = stored.task
     if task is None or shapes.rollout is None or not source.is_dir():
         return []
+    fitness = rundir.read_archive(source).get(f"task_fitness/{task}")
+    if fitness is None:  # an archive written without its task's fitness: nothing to compare
+        return []
     built = build(registry.get("task", task), stored.options_of("task"))
     again = float(np.asarray(scored(built, shapes.rollout))[0])
-    archived = float(rundir.read_archive(source)[f"task_fitness/{task}"][index])
+    archived = float(fitness[index])
     if again == archived:
         return [f"{task} fitness of the episode drawn: {again!r}, the archive's, bit for bit"]
     return [
