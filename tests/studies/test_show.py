@@ -40,7 +40,8 @@ def mujoco_run(folder):
     )
     genotypes = np.random.default_rng(0).uniform(size=(3, 308)).astype(np.float32)
     fitness = np.zeros(3, np.float32)
-    np.savez(run_dir / "archive.npz", genotype=genotypes, fitness=fitness, **{"task_fitness/nav": fitness})
+    arrays: dict[str, Any] = {"genotype": genotypes, "fitness": fitness, "task_fitness/nav": fitness}
+    np.savez(run_dir / "archive.npz", **arrays)
     return run_dir
 
 
