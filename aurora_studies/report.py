@@ -23,10 +23,10 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.metrics import Grid
-from aurora_core.errors import ConfigError, bare_name
+from aurora_core.errors import ConfigError
 from aurora_core.runs import rundir
 from aurora_core.runs.results import task_grid
-from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, VARIANT_DESCRIPTORS, container_suffix
+from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, container_suffix, variant_of
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
 HAND_CODED = "hc"
@@ -59,11 +59,6 @@ class RunResult:
         return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
 
 
-def _variant_of(descriptor: str) -> str:
-    descriptor = bare_name(descriptor)
-    return {d: v for v, d in VARIANT_DESCRIPTORS.items()}.get(descriptor, descriptor)
-
-
 def read_run(run_dir: Path) -> RunResult:
     stored = rundir.read_stored_config(run_dir)
     descriptor = stored.component("descriptor")
@@ -72,7 +67,7 @@ def read_run(run_dir: Path) -> RunResult:
     return RunResult(
         Path(run_dir),
         str(stored.task),
-        _variant_of(descriptor),
+        variant_of(descriptor),
         stored.seed,
         rundir.read_archive(run_dir),
         stored.options_of("task"),

@@ -49,6 +49,13 @@ OWNED_OPTIONS = ("--task", "--descriptor", "--container", "--seed", "--out", "--
 AXES = ("tasks", "variants", "containers", "seeds")
 
 
+def variant_of(descriptor: str) -> str:
+    """The variant a run of ``descriptor`` belongs to: ``ae`` -> ``aurora``; any other
+    descriptor is its own variant."""
+    descriptor = bare_name(descriptor)
+    return {d: v for v, d in VARIANT_DESCRIPTORS.items()}.get(descriptor, descriptor)
+
+
 def container_suffix(container: str) -> str:
     """``@<container>`` for any container but the default, in run names and report labels."""
     bare = bare_name(container)

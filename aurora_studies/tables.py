@@ -27,9 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
+from aurora_core.runs import rundir
+from aurora_studies.sweep import variant_of
+
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
 LABELS = {"aurora": "AURORA", "mes": "MeS", "hc": "HC"}
-VARIANTS = {"ae": "aurora"}  # a descriptor's name -> its variant's, where they differ
 
 
 def number(value: float) -> str:
@@ -93,14 +95,14 @@ def tests_table(path: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _reevaluated_runs(folder: Path) -> list[tuple[dict, dict]]:
+def _reevaluated_runs(folder: Path) -> list[tuple[rundir.StoredConfig, dict]]:
     """Each run folder's (config, re-evaluation summary); all under one perturbation."""
     runs = []
     for run in sorted(path for path in folder.iterdir() if path.is_dir()):
-        summaries = sorted(path for path in run.glob("*.json") if path.name != "config.json")
+        summaries = sorted(path for path in run.glob("*.json") if path.name != rundir.CONFIG)
         if len(summaries) != 1:
             raise ValueError(f"{run}: expected one re-evaluation summary beside config.json, found {len(summaries)}")
-        runs.append((json.loads((run / "config.json").read_text()), json.loads(summaries[0].read_text())))
+        runs.append((rundir.read_stored_config(run), json.loads(summaries[0].read_text())))
     perturbations = {json.dumps(summary["perturbation"], sort_keys=True) for _, summary in runs}
     if len(perturbations) != 1:
         raise ValueError(f"{folder}: the runs were re-evaluated under different perturbations: {sorted(perturbations)}")
@@ -108,25 +110,27 @@ def _reevaluated_runs(folder: Path) -> list[tuple[dict, dict]]:
 
 
 def reevaluations_table(folder: Path) -> str:
-    groups: dict[tuple[str, int, int], list[dict]] = {}
-    for config, summary in _reevaluated_runs(folder):
-        task, descriptor = config["components"]["task"]["name"], config["components"]["descriptor"]["name"]
-        container = f"{VARIANTS.get(descriptor, descriptor)}-{task}"
-        search = (container, int(config.get("samples", 1)), int(config["batch_size"]))
-        groups.setdefault(search, []).append(summary["tasks"][task] | {"roll": summary["tasks"].get("roll", {})})
+    # (container, samples, batch) -> each seed's (own task's summary, roll's summary)
+    groups: dict[tuple[str, int, int], list[tuple[dict, dict]]] = {}
+    for stored, summary in _reevaluated_runs(folder):
+        task = str(stored.task)
+        container = f"{variant_of(str(stored.component('descriptor')))}-{task}"
+        search = (container, int(stored.values.get("samples", 1)), int(stored.values["batch_size"]))
+        groups.setdefault(search, []).append((summary["tasks"][task], summary["tasks"].get("roll", {})))
     lines = [
         "| container | samples K | batch | seeds | coverage | corrected | reproducible cells | mean stay "
         "| half-rolls | corrected half-rolls |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for (container, samples, batch), runs in sorted(groups.items()):
-        half_rolls = [run["roll"].get("summaries", {}).get("half_rolls") for run in runs]
-        corrected_half_rolls = [run["roll"].get("corrected_summaries", {}).get("half_rolls") for run in runs]
+        own = [own for own, _ in runs]
+        half_rolls = [roll.get("summaries", {}).get("half_rolls") for _, roll in runs]
+        corrected_half_rolls = [roll.get("corrected_summaries", {}).get("half_rolls") for _, roll in runs]
         cells = [
-            _quartiles([run["total"] for run in runs]),
-            _quartiles([run["corrected_total"] for run in runs]),
-            _quartiles([run["reproducible_total"] for run in runs]),
-            f"{np.median([run['mean_stay'] for run in runs]):.2f}",
+            _quartiles([run["total"] for run in own]),
+            _quartiles([run["corrected_total"] for run in own]),
+            _quartiles([run["reproducible_total"] for run in own]),
+            f"{np.median([run['mean_stay'] for run in own]):.2f}",
             _quartiles(half_rolls) if None not in half_rolls else "",
             _quartiles(corrected_half_rolls) if None not in corrected_half_rolls else "",
         ]
