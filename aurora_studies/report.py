@@ -389,6 +389,26 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
     return corrected
 
 
+CLAIMS_RAW, CLAIMS_CORRECTED = "claims-raw-", "claims-corrected-"
+
+
+def survival_markdown(corrected_claims: Path, label: str, runs: int) -> str:
+    """summary.md's section: which claim cells keep their verdict on the corrected
+    coverage, against the raw reading of the same runs."""
+    from aurora_studies import tables
+
+    return "\n".join(
+        [
+            f"## Which verdicts survive under {label} ({runs} runs)",
+            "",
+            "Each cell read on the raw coverage of the re-evaluated runs and on their corrected coverage; "
+            "a verdict survives when it holds (or fails) in both, equally significant.",
+            "",
+            tables.survival_table(corrected_claims),
+        ]
+    )
+
+
 def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
     """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
     cells, tested), the three figures and summary.md for the finished runs at
@@ -430,10 +450,16 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
         write_rows(reevaluated, REEVALUATION_COLUMNS, written[-1])
         for label in sorted({label for per_run in found.values() for label in per_run}):
             corrected = corrected_runs(runs, found, label)
-            written.append(out / f"claims-corrected-{label}.csv")
+            # The same runs' raw claims: what a verdict on fewer re-evaluated runs
+            # than the study holds is compared with.
+            raw = [run for run in runs if label in found[run.run_dir] and run.records]
+            written.append(out / f"{CLAIMS_RAW}{label}.csv")
+            write_rows(claims.tests_rows(raw), claims.TESTS_COLUMNS, written[-1])
+            written.append(out / f"{CLAIMS_CORRECTED}{label}.csv")
             write_rows(claims.tests_rows(corrected), claims.TESTS_COLUMNS, written[-1])
             summary += "\n" + claims.tests_markdown(
                 corrected, f"Each claim's cells on the corrected coverage, under {label} ({len(corrected)} runs)"
             )
+            summary += "\n" + survival_markdown(written[-1], label, len(raw))
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
     return written, left_out

@@ -8,6 +8,9 @@ relative to the page. Kinds:
   every grid, median [first quartile, third] over seeds, the own task's column bold;
 - ``tests``: from a study's claims.csv, every claim cell at the final budget with its
   medians, p, Holm-corrected p, A12 and reading;
+- ``survival``: from a study's ``claims-corrected-LABEL.csv`` and, beside it,
+  ``claims-raw-LABEL.csv`` (the same re-evaluated runs' raw claims), every claim cell
+  read on the raw and on the corrected coverage, and whether its verdict survives;
 - ``reevaluations``: from a folder of runs' config.json and re-evaluation summary
   (``aurora reevaluate``'s JSON, one perturbation for all), each container and search
   (samples K, batch) with its own task's coverage, corrected coverage, reproducible
@@ -28,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from aurora_core.runs import rundir
+from aurora_studies.report import CLAIMS_CORRECTED, CLAIMS_RAW
 from aurora_studies.sweep import variant_of
 
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
@@ -77,21 +81,66 @@ def coverage_table(path: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def tests_table(path: Path) -> str:
+def _claim_rows(path: Path) -> list[dict[str, str]]:
     with open(path) as handle:
-        rows = list(csv.DictReader(handle))
+        return list(csv.DictReader(handle))
+
+
+def _values(row: dict[str, str], side: str) -> list[float]:
+    return [float(value) for value in row[f"{side}_values"].split(";")]
+
+
+def tests_table(path: Path) -> str:
+    rows = _claim_rows(path)
     lines = [
         "| claim | quantity | first | median [IQR] | second | median [IQR] | p | Holm p | A12 | reading |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
-        first = [float(v) for v in row["first_values"].split(";")]
-        second = [float(v) for v in row["second_values"].split(";")]
+        first, second = _values(row, "first"), _values(row, "second")
         lines.append(
             f"| {row['claim']} | {row['quantity']} | {container_label(row['first'])} | {_quartiles(first)} "
             f"| {container_label(row['second'])} | {_quartiles(second)} | {float(row['p']):.3g} "
             f"| {float(row['p_holm']):.3g} | {float(row['a12']):.2f} | {row['reading']} |"
         )
+    return "\n".join(lines) + "\n"
+
+
+def survival(raw: dict[str, str], corrected: dict[str, str]) -> str:
+    """Whether a cell's verdict survives the correction: the same holds-or-fails and
+    the same significance; else what changed."""
+    if raw["reading"] == corrected["reading"]:
+        return "survives"
+    if raw["holds"] != corrected["holds"]:
+        return f"reverses: now {corrected['reading'].split()[0]}"
+    significant = not corrected["reading"].endswith("not significantly")
+    return f"survives, {'now' if significant else 'no longer'} significant"
+
+
+def survival_table(path: Path) -> str:
+    if not path.name.startswith(CLAIMS_CORRECTED):
+        raise ValueError(f"{path}: a survival table reads a {CLAIMS_CORRECTED}LABEL.csv")
+    raw_path = path.with_name(CLAIMS_RAW + path.name.removeprefix(CLAIMS_CORRECTED))
+    key = ("claim", "quantity", "first", "second")
+    raw = {tuple(row[k] for k in key): row for row in _claim_rows(raw_path)}
+    lines = [
+        "| claim | quantity | first | second | seeds | raw medians | raw Holm p, A12 | raw reading "
+        "| corrected medians | corrected Holm p, A12 | corrected reading | verdict |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in _claim_rows(path):
+        before = raw.get(tuple(row[k] for k in key))
+        if before is None:
+            raise ValueError(f"{raw_path}: no raw cell for {', '.join(row[k] for k in key)} of {path.name}")
+        cells = [row["claim"], row["quantity"], container_label(row["first"]), container_label(row["second"])]
+        cells.append(f"{row['seeds_first']} / {row['seeds_second']}")
+        for reading in (before, row):
+            cells += [
+                f"{number(float(reading['first_median']))} vs {number(float(reading['second_median']))}",
+                f"{float(reading['p_holm']):.3g}, {float(reading['a12']):.2f}",
+                reading["reading"],
+            ]
+        lines.append("| " + " | ".join([*cells, survival(before, row)]) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -139,7 +188,12 @@ def reevaluations_table(folder: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-KINDS = {"coverage": coverage_table, "tests": tests_table, "reevaluations": reevaluations_table}
+KINDS = {
+    "coverage": coverage_table,
+    "tests": tests_table,
+    "survival": survival_table,
+    "reevaluations": reevaluations_table,
+}
 
 
 def regenerated(page: Path) -> str:

@@ -43,7 +43,9 @@ def test_a_changed_number_is_caught(tmp_path):
 def test_an_unknown_kind_is_named(tmp_path):
     page = tmp_path / "page.md"
     page.write_text("<!-- table: verdicts x.csv -->\n<!-- /table -->\n")
-    with pytest.raises(ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests, reevaluations"):
+    with pytest.raises(
+        ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests, survival, reevaluations"
+    ):
         tables.regenerated(page)
 
 
@@ -83,4 +85,47 @@ def test_a_reevaluations_table_refuses_mixed_perturbations(tmp_path):
     page = tmp_path / "page.md"
     page.write_text("<!-- table: reevaluations runs -->\n<!-- /table -->\n")
     with pytest.raises(ValueError, match="different perturbations"):
+        tables.regenerated(page)
+
+
+def claims_file(path, cells):
+    """A claims CSV of (quantity, first median, second median, holds, p_holm) cells."""
+    header = "claim,quantity,first,second,seeds_first,seeds_second,first_values,second_values,"
+    header += "first_median,second_median,holds,p,p_holm,a12,reading\n"
+    lines = []
+    for quantity, first, second, holds, p_holm in cells:
+        significance = "significantly" if p_holm < 0.05 else "not significantly"
+        reading = f"{'holds' if holds else 'fails'} {significance}"
+        lines.append(f"1,{quantity},hc-nav,aurora-nav,3,3,{first};{first};{first},{second};{second};{second},")
+        lines[-1] += f"{first},{second},{holds},{p_holm},{p_holm},0.9,{reading}\n"
+    path.write_text(header + "".join(lines))
+
+
+def test_a_survival_table_names_each_cells_raw_and_corrected_verdicts(tmp_path):
+    label = "genotype=1e-07-k8-b64"
+    claims_file(tmp_path / f"claims-raw-{label}.csv", [("coverage/nav", 30, 20, True, 0.01)] * 3)
+    claims_file(
+        tmp_path / f"claims-corrected-{label}.csv",
+        [
+            ("coverage/nav", 28, 19, True, 0.01),
+            ("coverage/nav", 25, 22, True, 0.2),
+            ("coverage/nav", 18, 20, False, 0.2),
+        ],
+    )
+    page = tmp_path / "page.md"
+    page.write_text(f"<!-- table: survival claims-corrected-{label}.csv -->\n<!-- /table -->\n")
+    rows = tables.regenerated(page).splitlines()[3:6]
+    assert rows[0] == (
+        "| 1 | coverage/nav | HC-nav | AURORA-nav | 3 / 3 | 30 vs 20 | 0.01, 0.90 | holds significantly "
+        "| 28 vs 19 | 0.01, 0.90 | holds significantly | survives |"
+    )
+    assert rows[1].endswith("| holds not significantly | survives, no longer significant |")
+    assert rows[2].endswith("| fails not significantly | reverses: now fails |")
+
+
+def test_a_survival_table_needs_the_raw_reading_beside_it(tmp_path):
+    claims_file(tmp_path / "claims-corrected-x.csv", [("coverage/nav", 1, 2, False, 1.0)])
+    page = tmp_path / "page.md"
+    page.write_text("<!-- table: survival claims-corrected-x.csv -->\n<!-- /table -->\n")
+    with pytest.raises(FileNotFoundError, match="claims-raw-x.csv"):
         tables.regenerated(page)

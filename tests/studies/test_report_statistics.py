@@ -93,7 +93,9 @@ def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_cov
 
     sweep = tmp_path / "sweep"
     shutil.copytree(tiny_sweep, sweep)
-    runs = sorted((sweep / "runs").iterdir())
+    # roll-hc-0 stays raw: the claims it decides leave the corrected reading and the
+    # raw reading of the same runs alike.
+    runs = [run for run in sorted((sweep / "runs").iterdir()) if run.name != "roll-hc-0"]
     for run_dir in runs:
         reevaluate_run(run_dir, registry, {"genotype": 1e-3}, samples=2)
     out = tmp_path / "report"
@@ -120,11 +122,24 @@ def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_cov
     with open(out / "claims-corrected-genotype=0.001-k2-b8.csv") as handle:
         corrected = list(csv.DictReader(handle))
     by_run = {(row["container"], row["grid"]): float(row["corrected_coverage"]) for row in rows}
+    by_raw = {(row["container"], row["grid"]): float(row["coverage"]) for row in rows}
     for cell in corrected:
         if cell["quantity"].startswith("coverage/"):
             grid = cell["quantity"].split("/")[1]
             assert float(cell["first_values"]) == by_run[(cell["first"], grid)]
-    assert (
-        "Each claim's cells on the corrected coverage, under genotype=0.001-k2-b8 (4 runs)"
-        in (out / "summary.md").read_text()
-    )
+    with open(out / "claims-raw-genotype=0.001-k2-b8.csv") as handle:
+        raw = list(csv.DictReader(handle))
+    with open(out / "claims.csv") as handle:
+        every = list(csv.DictReader(handle))
+    cell = ("claim", "quantity", "first", "second")
+    assert [[row[k] for k in cell] for row in raw] == [[row[k] for k in cell] for row in corrected]
+    assert any("hc-roll" in (row["first"], row["second"]) for row in every)
+    assert not any("hc-roll" in (row["first"], row["second"]) for row in raw)
+    for row in raw:
+        if row["quantity"].startswith("coverage/"):
+            grid = row["quantity"].split("/")[1]
+            assert float(row["first_values"]) == float(by_raw[(row["first"], grid)])
+    summary = (out / "summary.md").read_text()
+    assert "Each claim's cells on the corrected coverage, under genotype=0.001-k2-b8 (3 runs)" in summary
+    assert "## Which verdicts survive under genotype=0.001-k2-b8 (3 runs)" in summary
+    assert summary.count("| survives") + summary.count("| reverses") == len(corrected)
