@@ -2,6 +2,7 @@
 committed per-study data, and any table that differs fails, as the protocol docs' test
 does."""
 
+import csv
 import difflib
 import json
 from pathlib import Path
@@ -129,3 +130,18 @@ def test_a_survival_table_needs_the_raw_reading_beside_it(tmp_path):
     page.write_text("<!-- table: survival claims-corrected-x.csv -->\n<!-- /table -->\n")
     with pytest.raises(FileNotFoundError, match="claims-raw-x.csv"):
         tables.regenerated(page)
+
+
+def totals(study: str) -> dict[tuple[str, str, str], str]:
+    """(grid, container, seed) -> total coverage, from a committed study's coverage.csv."""
+    with open(DOCS / "reproduction" / study / "coverage.csv") as handle:
+        return {(r["task"], r["variant"], r["seed"]): r["coverage"] for r in csv.DictReader(handle) if r["f_min"] == ""}
+
+
+def test_the_10_seed_study_s_seeds_0_to_2_are_the_rerun_s_runs():
+    # docs/reproduction.md says the 10-seed study's first 3 seeds replay the rerun's
+    # runs exactly, AURORA's included (the same CPU, one core each).
+    ten, rerun = totals("quick-original-10"), totals("quick-original-rerun")
+    shared = [key for key in ten if int(key[2]) < 3]
+    assert len(shared) == 81
+    assert {key: ten[key] for key in shared} == {key: rerun.get(key) for key in shared}
