@@ -452,7 +452,8 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
             corrected = corrected_runs(runs, found, label)
             # The same runs' raw claims: what a verdict on fewer re-evaluated runs
             # than the study holds is compared with.
-            raw = [run for run in runs if label in found[run.run_dir] and run.records]
+            corrected_dirs = {run.run_dir for run in corrected}
+            raw = [run for run in runs if run.run_dir in corrected_dirs]
             written.append(out / f"{CLAIMS_RAW}{label}.csv")
             write_rows(claims.tests_rows(raw), claims.TESTS_COLUMNS, written[-1])
             written.append(out / f"{CLAIMS_CORRECTED}{label}.csv")
