@@ -145,3 +145,12 @@ def test_the_10_seed_study_s_seeds_0_to_2_are_the_rerun_s_runs():
     shared = [key for key in ten if int(key[2]) < 3]
     assert len(shared) == 81
     assert {key: ten[key] for key in shared} == {key: rerun.get(key) for key in shared}
+
+
+def test_the_10_seed_full_study_s_hc_and_mes_seeds_0_to_2_are_the_3_seed_study_s_runs():
+    # docs/reproduction.md says HC and MeS replay across CPUs (the 3-seed study ran on
+    # an Intel Xeon, the 10-seed one on an AMD EPYC); AURORA's encoder does not.
+    ten, three = totals("quick-full-10"), totals("quick-full")
+    shared = [key for key in three if not key[1].startswith("aurora")]
+    assert len(shared) == 54
+    assert {key: ten.get(key) for key in shared} == {key: three[key] for key in shared}
