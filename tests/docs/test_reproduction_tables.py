@@ -164,6 +164,6 @@ def test_the_long_full_study_s_seed_0_replays_the_xeon_s_hc_and_mes_nav_and_forw
     seed_0 = [key for key in epyc if key[2] == "0"]
     same = [key for key in seed_0 if key[1].startswith("hc") or key[1] in ("mes-nav", "mes-forw")]
     differ = [key for key in seed_0 if key[1] == "mes-roll"]
-    assert len(same) >= 12 and len(differ) == 3
+    assert len(same) >= 15 and len(differ) == 3
     assert {key: epyc[key] for key in same} == {key: xeon[key] for key in same}
     assert all(epyc[key] != xeon[key] for key in differ)
