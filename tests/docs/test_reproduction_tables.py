@@ -159,11 +159,11 @@ def test_the_10_seed_full_study_s_hc_and_mes_seeds_0_to_2_are_the_3_seed_study_s
 def test_the_long_full_study_s_seed_0_replays_the_xeon_s_hc_and_mes_nav_and_forw():
     # docs/reproduction.md says long-full's seed 0, run again on the AMD EPYC, gives the
     # Intel Xeon's HC totals and MeS-nav's and MeS-forw's exactly, and that MeS-roll's
-    # and AURORA's differ; runs are committed as they finish, so every one so far counts.
+    # and AURORA's all differ (9 runs x 3 grids; seeds 1 and 2 come on top).
     epyc, xeon = totals("long-full"), totals("long-full-xeon")
     seed_0 = [key for key in epyc if key[2] == "0"]
     same = [key for key in seed_0 if key[1].startswith("hc") or key[1] in ("mes-nav", "mes-forw")]
-    differ = [key for key in seed_0 if key[1] == "mes-roll"]
-    assert len(same) >= 15 and len(differ) == 3
+    differ = [key for key in seed_0 if key[1] == "mes-roll" or key[1].startswith("aurora")]
+    assert len(same) == 15 and len(differ) == 12
     assert {key: epyc[key] for key in same} == {key: xeon[key] for key in same}
     assert all(epyc[key] != xeon[key] for key in differ)
