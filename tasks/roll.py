@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -63,6 +64,10 @@ class HalfRollTask:
     # A policy counts as a half-roll when its fitness is above this: its final pitch is
     # within 0.5 rad of -pi/2, on its back (the paper's half-roll claim).
     half_roll_fitness: float = -0.5
+    # The paper says HC-nav and HC-forw find no solution "making the hexapod fall on its
+    # back" and names no tolerance: the summaries also count at these pitch margins
+    # (rad), keyed ``half_rolls@0.1rad``, so the claim can be read at each side by side.
+    reading_margins: ClassVar[tuple[float, ...]] = (0.1, 0.25)
     # -|pitch + pi/2| with pitch in [-pi, pi]: never below -3 pi / 2. The QD-score's offset.
     fitness_low: float = -1.5 * math.pi
 
@@ -80,14 +85,16 @@ class HalfRollTask:
 
     def summaries(self, descriptors: np.ndarray, fitness: np.ndarray) -> dict[str, int]:
         """A container's half-rolls (roll fitness above ``half_roll_fitness``) and the
-        cells of this task's grid they fill."""
+        cells of this task's grid they fill; then the same within each of
+        ``reading_margins`` of -pi/2 (``half_rolls@0.1rad``, ``half_roll_cells@0.1rad``)."""
         fitness = np.asarray(fitness, float)
-        return {
-            "half_rolls": int((fitness > self.half_roll_fitness).sum()),
-            "half_roll_cells": metrics.coverage(
-                descriptors, fitness, self.descriptor_low, self.descriptor_high, self.grid_shape, self.half_roll_fitness
-            ),
-        }
+        found = {}
+        for threshold, suffix in [(self.half_roll_fitness, ""), *((-m, f"@{m:g}rad") for m in self.reading_margins)]:
+            found[f"half_rolls{suffix}"] = int((fitness > threshold).sum())
+            found[f"half_roll_cells{suffix}"] = metrics.coverage(
+                descriptors, fitness, self.descriptor_low, self.descriptor_high, self.grid_shape, threshold
+            )
+        return found
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
         final = rollout.extras["torso_quaternion"][:, -1]

@@ -173,3 +173,21 @@ def test_descriptor_bounds_cover_all_angles():
 
 def test_passes_the_conformance_kit(short_rollout):
     check_task(HalfRollTask(), short_rollout, "roll")
+
+
+def test_summaries_count_half_rolls_at_each_pitch_margin_as_a_loop_does():
+    rng = np.random.default_rng(3)
+    final_pitch = rng.uniform(-PI, PI, 400)
+    fitness = -np.abs(final_pitch + PI / 2)
+    yaw_roll = rng.uniform(-PI, PI, (400, 2))
+    found = HalfRollTask().summaries(yaw_roll, fitness)
+
+    assert set(found) == {
+        f"{name}{suffix}" for name in ("half_rolls", "half_roll_cells") for suffix in ("", "@0.1rad", "@0.25rad")
+    }
+    for margin, suffix in [(0.5, ""), (0.25, "@0.25rad"), (0.1, "@0.1rad")]:
+        on_back = [i for i, pitch in enumerate(final_pitch) if abs(pitch + PI / 2) < margin]
+        cells = {tuple(min(49, int((a + PI) / (2 * PI) * 50)) for a in yaw_roll[i]) for i in on_back}
+        assert found[f"half_rolls{suffix}"] == len(on_back) > 0
+        assert found[f"half_roll_cells{suffix}"] == len(cells)
+    assert found["half_rolls@0.1rad"] < found["half_rolls@0.25rad"] < found["half_rolls"]
