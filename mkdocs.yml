@@ -34,6 +34,7 @@ nav:
   - Architecture: architecture.md
   - Re-evaluation: reevaluation.md
   - Reproduction: reproduction.md
+  - Pre-registrations: preregistrations.md
   - Experiments: experiments.md
   - Explorer: explore.md
   - Run directory: run-directory.md
