@@ -13,6 +13,11 @@ are the ones pre-registered in docs/reproduction.md:
 4. in each task's grid, every other task's hand-coded container covers at most as
    much as that task's AURORA container.
 
+At the final budget each cell is also tested, and read the ways the paper states
+the claims (docs/preregistrations.md): claim 2 over the whole coverage curve (its area
+and its top quarter), claim 4 as equivalence within a margin, and claim 3 at every
+threshold a task's summaries declare (``half_rolls@0.1rad``).
+
 Nothing here names a task: the claims are built from the tasks and summaries that
 the runs hold.
 """
@@ -20,13 +25,15 @@ the runs hold.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
+from aurora_core.algorithm.metrics import Grid
 from aurora_studies import statistics
-from aurora_studies.report import HAND_CODED, RunResult
+from aurora_studies.report import HAND_CODED, RunResult, thresholds
 
 AURORA, MEAN_STREAMS = "aurora", "mes"
 CLAIMS = {
@@ -40,6 +47,16 @@ CLAIMS = {
 # every task against the hand-coded container of the same task, whose fitness they
 # share, and the summary's own task's AURORA against its MeS and HC containers.
 LIKE_FOR_LIKE = "3 like for like"
+# A summary read at another threshold than the task's own: ``half_rolls@0.1rad``.
+# Each threshold's cells are claim 3's at that threshold, a Holm family of their own.
+THRESHOLD_MARK = "@"
+# Claim 2 over the coverage curve: its mean over the whole f_min range, and over the
+# range's top quarter (the paper: the gap is "even more apparent" at high f_min).
+CURVE_READINGS = {"2 area": ("coverage_area", 0.0), "2 top quarter": ("coverage_top_quarter", 0.75)}
+# Claim 4 read as equivalence: "at most equivalent, if not worse", within this share
+# of AURORA's median coverage.
+EQUIVALENCE = "4 equivalence"
+EQUIVALENCE_MARGIN = 0.10
 
 
 @dataclass(frozen=True)
@@ -89,9 +106,23 @@ def _tasks(runs: Sequence[RunResult]) -> list[str]:
     return list(dict.fromkeys(run.task for run in runs))
 
 
-def _summaries(runs: Sequence[RunResult], task: str) -> list[str]:
+def _summaries(runs: Sequence[RunResult], task: str, threshold: str = "") -> list[str]:
+    """``task``'s summary keys at its own threshold, or, given one (``@0.1rad``), at that."""
     prefix = f"{SUMMARY_PREFIX}{task}/"
-    return list(dict.fromkeys(key for run in runs for r in run.records[-1:] for key in r if key.startswith(prefix)))
+    keys = dict.fromkeys(key for run in runs for r in run.records[-1:] for key in r if key.startswith(prefix))
+    return [key for key in keys if _threshold(key) == threshold]
+
+
+def _threshold(key: str) -> str:
+    """``@0.1rad`` for ``summary/roll/half_rolls@0.1rad``, "" for a summary at its own threshold."""
+    mark = key.find(THRESHOLD_MARK)
+    return "" if mark < 0 else key[mark:]
+
+
+def _thresholds(runs: Sequence[RunResult]) -> list[str]:
+    """Every other threshold the runs' summaries are read at, in their order."""
+    found = (_threshold(key) for run in runs for r in run.records[-1:] for key in r if key.startswith(SUMMARY_PREFIX))
+    return [mark for mark in dict.fromkeys(found) if mark]
 
 
 def comparisons(runs: Sequence[RunResult]) -> list[Comparison]:
@@ -143,10 +174,12 @@ def _cells(runs: Sequence[RunResult]) -> dict[int | str, list[tuple[str, str, st
         off_task = [f"{HAND_CODED}-{t}" for t in tasks if t != task and f"{HAND_CODED}-{t}" in present]
         if aurora not in present:
             continue
-        for key in _summaries(runs, task):
-            for other in off_task:
-                cells["3 strict"].append((key, aurora, other, lambda a, b: a > 0 and b == 0))
-                cells["3 weak"].append((key, aurora, other, lambda a, b: a > b))
+        for mark in ["", *_thresholds(runs)]:
+            strict, weak = (f"{claim} {mark}".strip() for claim in ("3 strict", "3 weak"))
+            for key in _summaries(runs, task, mark):
+                for other in off_task:
+                    cells.setdefault(strict, []).append((key, aurora, other, lambda a, b: a > 0 and b == 0))
+                    cells.setdefault(weak, []).append((key, aurora, other, lambda a, b: a > b))
         for other in off_task:
             cells[4].append((coverage, other, aurora, lambda a, b: a <= b))
     cells[LIKE_FOR_LIKE] = []
@@ -239,7 +272,8 @@ def verdict_markdown(runs: Sequence[RunResult]) -> str:
 class CellTest:
     """One cell of a claim at the study's final budget: each container's value per
     seed, whether the rule holds on their medians, the two-sided Mann-Whitney p (and
-    Holm-corrected across the claim's cells) and A12 (first against second)."""
+    Holm-corrected across the claim's cells) and A12 (first against second). A cell of
+    claim 4 read as equivalence also carries its one-sided tests, raw and Holm-corrected."""
 
     claim: int | str
     quantity: str
@@ -251,10 +285,22 @@ class CellTest:
     p: float
     p_holm: float
     a12: float
+    equivalence: statistics.Equivalence | None = None
+    equivalence_holm: statistics.Equivalence | None = None
 
     @property
     def reading(self) -> str:
-        """``holds`` or ``fails``, and whether the difference is significant."""
+        """``holds`` or ``fails``, and whether the difference is significant; for an
+        equivalence cell, which one-sided test decided it, or ``undecided``."""
+        corrected = self.equivalence_holm
+        if corrected is not None:
+            if corrected.below < statistics.ALPHA:
+                return "holds significantly (below)"
+            if corrected.equivalent < statistics.ALPHA:
+                return "holds significantly (equivalent)"
+            if corrected.above_margin < statistics.ALPHA:
+                return "fails significantly (above the margin)"
+            return "undecided"
         significant = "significantly" if self.p_holm < statistics.ALPHA else "not significantly"
         return f"{'holds' if self.holds else 'fails'} {significant}"
 
@@ -269,9 +315,71 @@ def _values_at(runs: Sequence[RunResult], container: str, quantity: str, budget:
     return tuple(values)
 
 
-def final_tests(runs: Sequence[RunResult]) -> tuple[int | None, list[CellTest]]:
-    """Every cell of every claim (and claim 3 like for like) at the last evaluation
-    count all the compared runs recorded, tested; None and [] when none can be read."""
+def curve_mean(thresholds: np.ndarray, coverage: Sequence[float], start: float = 0.0) -> float:
+    """A coverage curve's mean over its minimum performances from ``start`` of the way
+    up their range: the trapezoidal area, the curve interpolated linearly at the
+    lower end, divided by that part's width."""
+    x, y = np.asarray(thresholds, float), np.asarray(coverage, float)
+    lower = x[0] + start * (x[-1] - x[0])
+    inside = x > lower
+    xs = np.concatenate([[lower], x[inside]])
+    ys = np.concatenate([[np.interp(lower, x, y)], y[inside]])
+    return float(np.trapezoid(ys, xs) / (xs[-1] - xs[0]))
+
+
+def _curve_values(runs: Sequence[RunResult], grids: dict[str, Grid], container: str, task: str, start: float):
+    """Per seed, in seed order, ``container``'s curve mean in ``task``'s grid, read at
+    the minimum performances of ``task``'s own containers."""
+    points = thresholds(runs, task)
+    grid = grids[task]
+    values = []
+    for run in sorted((r for r in runs if r.container == container), key=lambda r: r.seed):
+        bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
+        values.append(
+            curve_mean(points, metrics.coverage_curve(bd, fitness, grid.low, grid.high, grid.shape, points), start)
+        )
+    return tuple(values)
+
+
+def _tested(claim, found) -> list[CellTest]:
+    """The cells ``found`` of one claim, (quantity, first, second, a, b, holds), tested
+    and Holm-corrected together."""
+    p = [statistics.mann_whitney(a, b) for *_, a, b, _ in found]
+    return [
+        CellTest(claim, quantity, first, second, a, b, holds, p_cell, corrected, statistics.a12(a, b))
+        for (quantity, first, second, a, b, holds), p_cell, corrected in zip(found, p, statistics.holm(p), strict=True)
+    ]
+
+
+def _equivalence_tests(cells: list[CellTest]) -> list[CellTest]:
+    """Claim 4's cells read as equivalence: each HC container against AURORA's, with
+    a margin of ``EQUIVALENCE_MARGIN`` of AURORA's median, each one-sided test
+    Holm-corrected across the cells."""
+    found = [
+        statistics.equivalence(
+            c.first_values, c.second_values, EQUIVALENCE_MARGIN * statistics.median_iqr(c.second_values)[1]
+        )
+        for c in cells
+    ]
+    below, equivalent, above = (
+        statistics.holm([getattr(e, name) for e in found]) for name in ("below", "equivalent", "above_margin")
+    )
+    return [
+        replace(
+            cell,
+            claim=EQUIVALENCE,
+            equivalence=raw,
+            equivalence_holm=statistics.Equivalence(raw.margin, b, e, a),
+        )
+        for cell, raw, b, e, a in zip(cells, found, below, equivalent, above, strict=True)
+    ]
+
+
+def final_tests(runs: Sequence[RunResult], grids: dict[str, Grid] | None = None) -> tuple[int | None, list[CellTest]]:
+    """Every cell of every claim (and claim 3 like for like, and at every other
+    threshold the summaries declare) at the last evaluation count all the compared runs
+    recorded, tested; claim 4 read as equivalence; and, given the tasks' grids, claim 2
+    over the coverage curve of each run's archive. None and [] when none can be read."""
     table = verdicts(runs)
     if not table:
         return None, []
@@ -282,13 +390,36 @@ def final_tests(runs: Sequence[RunResult]) -> tuple[int | None, list[CellTest]]:
         for quantity, first, second, rule in claim_cells:
             a, b = _values_at(runs, first, quantity, budget), _values_at(runs, second, quantity, budget)
             if a and b:
-                holds = bool(rule(statistics.median_iqr(a)[1], statistics.median_iqr(b)[1]))
-                found.append((quantity, first, second, a, b, holds, statistics.mann_whitney(a, b)))
-        adjusted = statistics.holm([cell[-1] for cell in found])
-        tests += [
-            CellTest(claim, quantity, first, second, a, b, holds, p, corrected, statistics.a12(a, b))
-            for (quantity, first, second, a, b, holds, p), corrected in zip(found, adjusted, strict=True)
-        ]
+                found.append(
+                    (
+                        quantity,
+                        first,
+                        second,
+                        a,
+                        b,
+                        bool(rule(statistics.median_iqr(a)[1], statistics.median_iqr(b)[1])),
+                    )
+                )
+        tests += _tested(claim, found)
+        if claim == 2 and grids is not None:
+            for reading, (name, start) in CURVE_READINGS.items():
+                curves = []
+                for quantity, first, second, *_ in found:
+                    task = quantity.split("/", 1)[1]
+                    a, b = (_curve_values(runs, grids, c, task, start) for c in (first, second))
+                    curves.append(
+                        (
+                            f"{name}/{task}",
+                            first,
+                            second,
+                            a,
+                            b,
+                            statistics.median_iqr(a)[1] >= statistics.median_iqr(b)[1],
+                        )
+                    )
+                tests += _tested(reading, curves)
+        if claim == 4:
+            tests += _equivalence_tests([t for t in tests if t.claim == 4])
     return budget, tests
 
 
@@ -297,9 +428,14 @@ def _median_text(values: Sequence[float]) -> str:
     return f"{median:g} [{low:g}, {high:g}]"
 
 
-def tests_markdown(runs: Sequence[RunResult], heading: str = "Each claim's cells at the final budget, tested") -> str:
-    """summary.md's section: each claim's cells at the final budget, with their tests."""
-    budget, tests = final_tests(runs)
+def tests_markdown(
+    runs: Sequence[RunResult],
+    heading: str = "Each claim's cells at the final budget, tested",
+    grids: dict[str, Grid] | None = None,
+) -> str:
+    """summary.md's section: each claim's cells at the final budget, with their tests,
+    and claim 4's cells read as equivalence."""
+    budget, tests = final_tests(runs, grids)
     lines = [f"## {heading}", ""]
     if budget is None:
         return "\n".join(lines + ["No claim can be read: the runs lack a container it compares.", ""])
@@ -307,21 +443,54 @@ def tests_markdown(runs: Sequence[RunResult], heading: str = "Each claim's cells
         f"At {budget:,} evaluations. Median [first quartile, third] over seeds; p is the two-sided "
         "Mann-Whitney U test's, Holm-corrected across each claim's cells; A12 is the first "
         f"container's against the second; a cell is significant at corrected p < {statistics.ALPHA} "
-        "(docs/experiments.md).",
+        "(docs/experiments.md). Claim 2's area and top quarter are the mean coverage over the whole "
+        "f_min range and over its top quarter; a claim 3 marked @ counts within that pitch margin.",
         "",
         "| claim | quantity | first | median [IQR] | second | median [IQR] | holds on medians | p | "
         "Holm p | A12 | reading |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for test in tests:
-        lines.append(
-            f"| {test.claim} | {test.quantity} | {test.first} | {_median_text(test.first_values)} | "
-            f"{test.second} | {_median_text(test.second_values)} | {'yes' if test.holds else 'no'} | "
-            f"{test.p:.3g} | {test.p_holm:.3g} | {test.a12:.2f} | {test.reading} |"
-        )
+        if test.equivalence is None:
+            lines.append(
+                f"| {test.claim} | {test.quantity} | {test.first} | {_median_text(test.first_values)} | "
+                f"{test.second} | {_median_text(test.second_values)} | {'yes' if test.holds else 'no'} | "
+                f"{test.p:.3g} | {test.p_holm:.3g} | {test.a12:.2f} | {test.reading} |"
+            )
+    equivalence = [t for t in tests if t.equivalence is not None]
+    if equivalence:
+        lines += [
+            "",
+            f"Claim 4 as equivalence: the margin is {EQUIVALENCE_MARGIN:.0%} of AURORA's median; one-sided "
+            "Mann-Whitney p-values, each Holm-corrected across the cells (below: HC under AURORA; "
+            "equivalent: the larger of the two one-sided tests within the margin; above: HC over "
+            "AURORA plus the margin).",
+            "",
+            "| quantity | HC | median | AURORA | median | margin | below (Holm) | equivalent (Holm) | "
+            "above the margin (Holm) | reading |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for test in equivalence:
+            raw, held = test.equivalence, test.equivalence_holm
+            assert raw is not None and held is not None
+            lines.append(
+                f"| {test.quantity} | {test.first} | {_median_text(test.first_values)} | {test.second} | "
+                f"{_median_text(test.second_values)} | {raw.margin:g} | {raw.below:.3g} ({held.below:.3g}) | "
+                f"{raw.equivalent:.3g} ({held.equivalent:.3g}) | {raw.above_margin:.3g} ({held.above_margin:.3g}) | "
+                f"{test.reading} |"
+            )
     return "\n".join([*lines, ""])
 
 
+EQUIVALENCE_COLUMNS = (
+    "margin",
+    "p_below",
+    "p_below_holm",
+    "p_equivalent",
+    "p_equivalent_holm",
+    "p_above_margin",
+    "p_above_margin_holm",
+)
 TESTS_COLUMNS = (
     "claim",
     "quantity",
@@ -338,12 +507,24 @@ TESTS_COLUMNS = (
     "p_holm",
     "a12",
     "reading",
+    *EQUIVALENCE_COLUMNS,
 )
 
 
-def tests_rows(runs: Sequence[RunResult]) -> list[dict[str, object]]:
+def _equivalence_fields(test: CellTest) -> dict[str, str]:
+    raw, held = test.equivalence, test.equivalence_holm
+    if raw is None or held is None:
+        return dict.fromkeys(EQUIVALENCE_COLUMNS, "")
+    return {
+        "margin": repr(raw.margin),
+        **{f"p_{name}": repr(getattr(raw, name)) for name in ("below", "equivalent", "above_margin")},
+        **{f"p_{name}_holm": repr(getattr(held, name)) for name in ("below", "equivalent", "above_margin")},
+    }
+
+
+def tests_rows(runs: Sequence[RunResult], grids: dict[str, Grid] | None = None) -> list[dict[str, object]]:
     """claims.csv: one row per tested cell, with every seed's value."""
-    budget, tests = final_tests(runs)
+    budget, tests = final_tests(runs, grids)
     return [
         {
             "claim": t.claim,
@@ -361,6 +542,7 @@ def tests_rows(runs: Sequence[RunResult]) -> list[dict[str, object]]:
             "p_holm": repr(t.p_holm),
             "a12": repr(t.a12),
             "reading": t.reading,
+            **_equivalence_fields(t),
         }
         for t in tests
     ]

@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -152,7 +153,7 @@ def built_tasks(runs: list[RunResult], registry) -> dict[str, Any]:
     return {name: build(registry.get("task", name), options) for name, options in _task_options(runs).items()}
 
 
-def thresholds(runs: list[RunResult], task: str) -> np.ndarray:
+def thresholds(runs: Sequence[RunResult], task: str) -> np.ndarray:
     """The minimum performances of ``task``'s curves: from just below the lowest fitness
     of the task's own containers (where the curve reads the total coverage) to their
     highest (where it reaches 0)."""
@@ -370,10 +371,13 @@ def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[
 
 
 def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> list[RunResult]:
-    """The runs re-evaluated under ``label``, each with one final record that holds its
-    corrected container's coverage and summaries in place of its own: what the claims
-    are read on again under perturbation."""
+    """The runs re-evaluated under ``label``, each as its corrected container: one final
+    record that holds the corrected coverage and summaries in place of its own, and an
+    archive whose task descriptors and fitness are each member's medians over its
+    samples. That is what the claims are read on again under perturbation."""
     from dataclasses import replace
+
+    from aurora_core.runs.reevaluation import FOLDER
 
     corrected = []
     for run in runs:
@@ -381,11 +385,15 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
         if summary is None or not run.records:
             continue
         record = dict(run.records[-1])
-        for grid, part in summary["tasks"].items():
-            record[f"coverage/{grid}"] = part["corrected_total"]
-            for name, value in part.get("corrected_summaries", {}).items():
-                record[f"summary/{grid}/{name}"] = value
-        corrected.append(replace(run, records=(record,)))
+        archive = dict(run.archive)
+        with np.load(run.run_dir / FOLDER / f"{label}.npz") as members:
+            for grid, part in summary["tasks"].items():
+                record[f"coverage/{grid}"] = part["corrected_total"]
+                for name, value in part.get("corrected_summaries", {}).items():
+                    record[f"summary/{grid}/{name}"] = value
+                archive[f"task_bd/{grid}"] = members[f"descriptor_median/{grid}"]
+                archive[f"task_fitness/{grid}"] = members[f"fitness_median/{grid}"]
+        corrected.append(replace(run, records=(record,), archive=archive))
     return corrected
 
 
@@ -430,7 +438,7 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     ]
     write_csv(rows, written[0])
     write_rows(record_rows(runs), RECORD_COLUMNS, written[5])
-    write_rows(claims.tests_rows(runs), claims.TESTS_COLUMNS, written[6])
+    write_rows(claims.tests_rows(runs, grids), claims.TESTS_COLUMNS, written[6])
     figures.containers_figure(runs, grids, written[1])
     figures.coverage_figure(rows, grids, written[2])
     figures.budget_figure(runs, written[3])
@@ -439,7 +447,7 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
         + "\n"
         + claims.verdict_markdown(runs)
         + "\n"
-        + claims.tests_markdown(runs)
+        + claims.tests_markdown(runs, grids=grids)
         + "\n"
         + left_out_markdown(left_out)
     )
@@ -455,11 +463,11 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
             corrected_dirs = {run.run_dir for run in corrected}
             raw = [run for run in runs if run.run_dir in corrected_dirs]
             written.append(out / f"{CLAIMS_RAW}{label}.csv")
-            write_rows(claims.tests_rows(raw), claims.TESTS_COLUMNS, written[-1])
+            write_rows(claims.tests_rows(raw, grids), claims.TESTS_COLUMNS, written[-1])
             written.append(out / f"{CLAIMS_CORRECTED}{label}.csv")
-            write_rows(claims.tests_rows(corrected), claims.TESTS_COLUMNS, written[-1])
+            write_rows(claims.tests_rows(corrected, grids), claims.TESTS_COLUMNS, written[-1])
             summary += "\n" + claims.tests_markdown(
-                corrected, f"Each claim's cells on the corrected coverage, under {label} ({len(corrected)} runs)"
+                corrected, f"Each claim's cells on the corrected coverage, under {label} ({len(corrected)} runs)", grids
             )
             summary += "\n" + survival_markdown(written[-1], label, len(raw))
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))

@@ -1,10 +1,14 @@
-"""The tests a claim's cell is read with: medians and quartiles over seeds, a two-sided
-Mann-Whitney U test, Holm-Bonferroni correction across a claim's cells, and the
-Vargha-Delaney A12 effect size (docs/experiments.md says how to read them)."""
+"""The tests a claim's cell is read with: medians and quartiles over seeds, the
+Mann-Whitney U test (two-sided, or one-sided against a shifted sample), an equivalence
+test of two one-sided tests against a margin, Holm-Bonferroni correction across a
+claim's cells, and the Vargha-Delaney A12 effect size (docs/experiments.md says how to
+read them)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -18,11 +22,18 @@ def median_iqr(values: Sequence[float]) -> tuple[float, float, float]:
     return float(low), float(median), float(high)
 
 
-def mann_whitney(first: Sequence[float], second: Sequence[float]) -> float:
-    """The two-sided p-value of the Mann-Whitney U test of two samples, scipy's: exact
-    when no value is tied (10 seeds against 10 included), else the normal approximation
-    with the tie and continuity corrections; 1.0 when every value is the same. With 3
-    seeds a side the smallest exact p is 0.1: no 3-seed cell can be significant."""
+Alternative = Literal["two-sided", "less", "greater"]
+# A sample: seeds' values as a sequence or an array.
+Sample = Sequence[float] | np.ndarray
+
+
+def mann_whitney(first: Sample, second: Sample, alternative: Alternative = "two-sided") -> float:
+    """The p-value of the Mann-Whitney U test of two samples, scipy's: exact when no
+    value is tied (10 seeds against 10 included), else the normal approximation with
+    the tie and continuity corrections. ``less`` tests H1: ``first`` tends to be below
+    ``second``; ``greater``, above. It is 1.0 when every value is the same. With 3
+    seeds a side the smallest exact two-sided p is 0.1; with ties the approximation
+    goes lower, to 0.047 when each side's values are all equal."""
     from scipy.stats import mannwhitneyu
 
     a, b = np.asarray(first, float), np.asarray(second, float)
@@ -30,7 +41,35 @@ def mann_whitney(first: Sequence[float], second: Sequence[float]) -> float:
     if np.unique(pooled).size == 1:
         return 1.0
     method = "exact" if np.unique(pooled).size == pooled.size else "asymptotic"
-    return float(mannwhitneyu(a, b, alternative="two-sided", method=method).pvalue)
+    return float(mannwhitneyu(a, b, alternative=alternative, method=method).pvalue)
+
+
+@dataclass(frozen=True)
+class Equivalence:
+    """``first`` against ``second`` with a margin d: one-sided p-values of H1 first <
+    second (``below``), of the two one-sided tests H1 first > second - d and H1 first <
+    second + d (``equivalent``, the larger of the two), and of H1 first > second + d
+    (``above_margin``)."""
+
+    margin: float
+    below: float
+    equivalent: float
+    above_margin: float
+
+
+def equivalence(first: Sample, second: Sample, margin: float) -> Equivalence:
+    """The Mann-Whitney tests of ``first`` against ``second`` shifted by +-``margin``:
+    a shift of the second sample is the null hypothesis "the two differ by the margin"
+    of a two one-sided tests (TOST) procedure."""
+    a, b = np.asarray(first, float), np.asarray(second, float)
+    lower = mann_whitney(a, b - margin, "greater")
+    upper = mann_whitney(a, b + margin, "less")
+    return Equivalence(
+        margin=float(margin),
+        below=mann_whitney(a, b, "less"),
+        equivalent=max(lower, upper),
+        above_margin=mann_whitney(a, b + margin, "greater"),
+    )
 
 
 def holm(p_values: Sequence[float]) -> list[float]:

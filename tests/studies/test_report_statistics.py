@@ -23,11 +23,29 @@ def final_value(sweep, container, seed, quantity):
     return float(json.loads(lines[-1])[quantity])
 
 
+# Claim 2's curve readings are computed from the archives, not logged at the records.
+CURVE_QUANTITIES = ("coverage_area/", "coverage_top_quarter/")
+GRIDS = {"nav": ((-1.25, 1.25), 50), "roll": ((-np.pi, np.pi), 50)}
+
+
 def test_every_claim_cell_is_tested_on_the_seeds_own_numbers(statistics_report, three_seed_sweep):
     _, rows = statistics_report
     claims = {row["claim"] for row in rows}
-    assert {"1", "2", "3 strict", "3 weak", "4", "3 like for like"} <= claims
+    assert {
+        "1",
+        "2",
+        "3 strict",
+        "3 weak",
+        "4",
+        "3 like for like",
+        "2 area",
+        "2 top quarter",
+        "4 equivalence",
+    } <= claims
+    assert {"3 strict @0.1rad", "3 weak @0.1rad", "3 strict @0.25rad", "3 weak @0.25rad"} <= claims
     for row in rows:
+        if row["quantity"].startswith(CURVE_QUANTITIES):
+            continue
         first = [float(v) for v in row["first_values"].split(";")]
         second = [float(v) for v in row["second_values"].split(";")]
         assert len(first) == len(second) == 3
@@ -48,17 +66,24 @@ def test_p_values_and_a12_equal_scipys_and_a_direct_count(statistics_report):
         assert float(row["a12"]) == pytest.approx(wins / 9)
 
 
+def holm_by_hand(p):
+    order = sorted(range(len(p)), key=lambda i: p[i])
+    expected, running = [0.0] * len(p), 0.0
+    for rank, index in enumerate(order):
+        running = max(running, min(1.0, (len(p) - rank) * p[index]))
+        expected[index] = running
+    return expected
+
+
 def test_holm_corrects_across_each_claims_cells(statistics_report):
     _, rows = statistics_report
     for claim in {row["claim"] for row in rows}:
         cells = [row for row in rows if row["claim"] == claim]
-        p = [float(row["p"]) for row in cells]
-        order = sorted(range(len(p)), key=lambda i: p[i])
-        expected, running = [0.0] * len(p), 0.0
-        for rank, index in enumerate(order):
-            running = max(running, min(1.0, (len(p) - rank) * p[index]))
-            expected[index] = running
-        assert [float(row["p_holm"]) for row in cells] == pytest.approx(expected)
+        assert [float(row["p_holm"]) for row in cells] == pytest.approx(
+            holm_by_hand([float(row["p"]) for row in cells])
+        )
+        if claim == "4 equivalence":
+            continue
         for row in cells:
             significant = "not significantly" if float(row["p_holm"]) >= 0.05 else "significantly"
             assert row["reading"] == f"{'holds' if row['holds'] == 'True' else 'fails'} {significant}"
@@ -143,3 +168,104 @@ def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_cov
     assert "Each claim's cells on the corrected coverage, under genotype=0.001-k2-b8 (3 runs)" in summary
     assert "## Which verdicts survive under genotype=0.001-k2-b8 (3 runs)" in summary
     assert summary.count("| survives") + summary.count("| reverses") == len(corrected)
+
+
+def cells_above(bd, fitness, f_min, task):
+    """The coverage at f_min, counted a second way: a set of cells."""
+    (low, high), n = GRIDS[task]
+    return len(
+        {
+            tuple(min(n - 1, max(0, int(np.floor((x - low) / (high - low) * n)))) for x in b)
+            for b, f in zip(bd, fitness, strict=True)
+            if f > f_min
+        }
+    )
+
+
+def test_claim_2s_area_and_top_quarter_equal_a_direct_count_under_the_curve(statistics_report, three_seed_sweep):
+    from scipy.integrate import trapezoid
+
+    _, rows = statistics_report
+    archives = {run.name: np.load(run / "archive.npz") for run in (three_seed_sweep / "runs").iterdir()}
+    curves = [row for row in rows if row["quantity"].startswith(CURVE_QUANTITIES)]
+    assert len(curves) == 4  # nav and roll, each read two ways
+    for row in curves:
+        reading, task = row["quantity"].split("/")
+        own = [a[f"task_fitness/{task}"] for name, a in archives.items() if name.startswith(f"{task}-")]
+        low, high = float(min(f.min() for f in own)), float(max(f.max() for f in own))
+        points = np.linspace(low - max(1e-6, 1e-3 * (high - low)), high, 41)
+        start = points[0] + (0.75 if reading == "coverage_top_quarter" else 0.0) * (points[-1] - points[0])
+        for container, values in ((row["first"], row["first_values"]), (row["second"], row["second_values"])):
+            variant = container.split("-")[0]
+            for seed, value in enumerate(float(v) for v in values.split(";")):
+                archive = archives[f"{task}-{variant}-{seed}"]
+                bd, fitness = archive[f"task_bd/{task}"], archive[f"task_fitness/{task}"]
+                xs = np.concatenate([[start], points[points > start]])
+                ys = [cells_above(bd, fitness, f, task) for f in xs[1:]]
+                # The curve is a step function: at the quarter's start it is interpolated
+                # between the points on either side, as the pre-registration says.
+                before = points[points <= start][-1]
+                after = points[points > start][0]
+                at_start = np.interp(start, [before, after], [cells_above(bd, fitness, before, task), ys[0]])
+                expected = trapezoid([at_start, *ys], xs) / (xs[-1] - xs[0])
+                assert value == pytest.approx(expected, rel=1e-12)
+        holds = np.median([float(v) for v in row["first_values"].split(";")]) >= np.median(
+            [float(v) for v in row["second_values"].split(";")]
+        )
+        assert row["holds"] == str(bool(holds))
+
+
+def test_claim_4s_equivalence_tests_equal_scipys_on_the_shifted_samples(statistics_report):
+    _, rows = statistics_report
+    equivalence = [row for row in rows if row["claim"] == "4 equivalence"]
+    plain = [row for row in rows if row["claim"] == "4"]
+    assert [(r["quantity"], r["first"], r["second"]) for r in equivalence] == [
+        (r["quantity"], r["first"], r["second"]) for r in plain
+    ]
+    expected = {"below": [], "equivalent": [], "above_margin": []}
+
+    def one_sided(a, b, alternative):
+        pooled = np.concatenate([a, b])
+        if np.unique(pooled).size == 1:
+            return 1.0
+        method = "exact" if np.unique(pooled).size == pooled.size else "asymptotic"
+        return mannwhitneyu(a, b, alternative=alternative, method=method).pvalue
+
+    for row in equivalence:
+        hc = np.array([float(v) for v in row["first_values"].split(";")])
+        aurora_ = np.array([float(v) for v in row["second_values"].split(";")])
+        margin = 0.1 * np.median(aurora_)
+        assert float(row["margin"]) == pytest.approx(margin)
+        expected["below"].append(one_sided(hc, aurora_, "less"))
+        expected["equivalent"].append(
+            max(one_sided(hc, aurora_ - margin, "greater"), one_sided(hc, aurora_ + margin, "less"))
+        )
+        expected["above_margin"].append(one_sided(hc, aurora_ + margin, "greater"))
+    for name, p in expected.items():
+        assert [float(row[f"p_{name}"]) for row in equivalence] == pytest.approx(p, rel=1e-12)
+        assert [float(row[f"p_{name}_holm"]) for row in equivalence] == pytest.approx(holm_by_hand(p))
+    for row in equivalence:
+        held = {name: float(row[f"p_{name}_holm"]) for name in expected}
+        reading = (
+            "holds significantly (below)"
+            if held["below"] < 0.05
+            else "holds significantly (equivalent)"
+            if held["equivalent"] < 0.05
+            else "fails significantly (above the margin)"
+            if held["above_margin"] < 0.05
+            else "undecided"
+        )
+        assert row["reading"] == reading
+
+
+def test_claim_3_is_read_at_each_declared_threshold_on_its_own_counts(statistics_report, three_seed_sweep):
+    _, rows = statistics_report
+    for mark in ("@0.1rad", "@0.25rad"):
+        cells = [row for row in rows if row["claim"] in (f"3 strict {mark}", f"3 weak {mark}")]
+        assert cells and all(row["quantity"].endswith(mark) for row in cells)
+        for row in cells:
+            variant, task = row["first"].split("-")
+            values = [float(v) for v in row["first_values"].split(";")]
+            assert values == [final_value(three_seed_sweep, row["first"], seed, row["quantity"]) for seed in range(3)]
+    primary = [row for row in rows if row["claim"] in ("3 strict", "3 weak", "3 like for like")]
+    assert primary and not any("@" in row["quantity"] for row in primary)
