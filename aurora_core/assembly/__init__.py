@@ -5,6 +5,8 @@
 from __future__ import annotations
 
 import importlib
+import importlib.util
+from types import ModuleType
 from typing import Any
 
 
@@ -13,8 +15,12 @@ def __getattr__(name: str) -> Any:
     # they are in aurora_core.assembly.building now, and the old path works through 0.3.
     from aurora_core.deprecation import deprecated
 
+    # `from aurora_core.assembly import contracts` asks for a submodule before it is
+    # bound here: that is an import, never a deprecated alias.
+    if not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        return importlib.import_module(f"{__name__}.{name}")
     building = importlib.import_module("aurora_core.assembly.building")
-    if name.startswith("_") or not hasattr(building, name):
+    if name.startswith("_") or not hasattr(building, name) or isinstance(getattr(building, name), ModuleType):
         raise AttributeError(f"module 'aurora_core.assembly' has no attribute {name!r}")
     deprecated(f"aurora_core.assembly.{name}", f"aurora_core.assembly.building.{name}", "0.3", "0.4")
     return getattr(building, name)

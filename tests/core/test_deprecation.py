@@ -89,6 +89,32 @@ def test_the_assembly_functions_still_import_from_the_package_with_a_warning():
         aurora_core.assembly.nothing  # noqa: B018
 
 
+def test_a_from_import_of_an_old_name_names_the_importing_module_not_the_import_machinery():
+    importer = plugin_function(
+        "def call():\n    from aurora_core.assembly import assemble\n", "aurora_old_plugin.build"
+    )
+    with pytest.warns(AuroraDeprecationWarning) as caught:
+        importer()
+    messages = [str(w.message) for w in caught if "aurora_core.assembly.assemble" in str(w.message)]
+    assert messages, [str(w.message) for w in caught]
+    assert all(m.startswith("aurora_old_plugin.build uses") for m in messages), messages
+    assert messages[0].startswith("aurora_old_plugin.build uses aurora_core.assembly.assemble, deprecated since")
+
+
+def test_the_conformance_kit_and_the_assembly_submodules_import_under_warnings_as_errors():
+    import subprocess
+    import sys
+
+    code = (
+        "from aurora_core.assembly import contracts, building, config\n"
+        "import aurora_core.testing\n"
+        "import aurora_core as aurora\n"
+        "aurora.build_components\n"
+    )
+    result = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr[-2000:]
+
+
 def test_renamed_names_still_work_for_one_release_with_a_warning(tiny_ae_run, registry):
     import aurora_core as aurora
     from aurora_core.assembly import contracts
