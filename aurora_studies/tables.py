@@ -14,7 +14,10 @@ relative to the page. Kinds:
 - ``reevaluations``: from a folder of runs' config.json and re-evaluation summary
   (``aurora reevaluate``'s JSON, one perturbation for all), each container and search
   (samples K, batch) with its own task's coverage, corrected coverage, reproducible
-  cells, mean stay and half-rolls, raw and corrected, median [IQR] over seeds.
+  cells, mean stay and half-rolls, raw and corrected, median [IQR] over seeds;
+- ``leads``: a sentence, not a table, from ``coverage.csv#GRID:FIRST:SECOND``: which of
+  two containers leads on its median coverage at each minimum performance of a grid,
+  run by run of the same lead, so that no lead is written by hand.
 
 ``python -m aurora_studies.tables docs/reproduction.md docs/reevaluation.md`` rewrites
 them; tests/docs/test_reproduction_tables.py fails on any table that differs.
@@ -188,11 +191,55 @@ def reevaluations_table(folder: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def leads_sentence(source: Path) -> str:
+    """Who leads where along a grid's coverage curve: ``coverage.csv#GRID:FIRST:SECOND``."""
+    path, _, selection = str(source).partition("#")
+    grid, first, second = selection.split(":")
+    with open(path) as handle:
+        rows = [row for row in csv.DictReader(handle) if row["task"] == grid and row["f_min"] != ""]
+    points = sorted({float(row["f_min"]) for row in rows})
+
+    def median(container: str, f_min: float) -> float:
+        return float(
+            np.median([int(r["coverage"]) for r in rows if r["variant"] == container and float(r["f_min"]) == f_min])
+        )
+
+    runs: list[tuple[str, list[tuple[float, float, float]]]] = []
+    for f_min in points:
+        a, b = median(first, f_min), median(second, f_min)
+        leader = first if a > b else second if b > a else ""
+        if not runs or runs[-1][0] != leader:
+            runs.append((leader, []))
+        runs[-1][1].append((f_min, a, b))
+    seeds = len({row["seed"] for row in rows if row["variant"] == first})
+
+    def at(f_min: float) -> str:
+        return f"{round(f_min, 2) + 0.0:.2f}"  # + 0.0: no "-0.00"
+
+    parts = []
+    for leader, where in runs:
+        span = f"at {at(where[0][0])}" if len(where) == 1 else f"from {at(where[0][0])} to {at(where[-1][0])}"
+        f_min, a, b = where[0]
+        if not leader:
+            parts.append(f"they tie {span} ({number(a)})")
+        else:
+            mine, theirs = (a, b) if leader == first else (b, a)
+            parts.append(
+                f"{container_label(leader)} leads {span} ({number(mine)} against {number(theirs)} at {at(f_min)})"
+            )
+    return (
+        f"In the {grid} grid, on medians over {seeds} seeds at each of its {len(points)} minimum performances: "
+        + "; ".join(parts)
+        + ".\n"
+    )
+
+
 KINDS = {
     "coverage": coverage_table,
     "tests": tests_table,
     "survival": survival_table,
     "reevaluations": reevaluations_table,
+    "leads": leads_sentence,
 }
 
 

@@ -45,7 +45,7 @@ def test_an_unknown_kind_is_named(tmp_path):
     page = tmp_path / "page.md"
     page.write_text("<!-- table: verdicts x.csv -->\n<!-- /table -->\n")
     with pytest.raises(
-        ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests, survival, reevaluations"
+        ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests, survival, reevaluations, leads"
     ):
         tables.regenerated(page)
 

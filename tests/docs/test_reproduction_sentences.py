@@ -1,0 +1,158 @@
+"""The numbers that docs/reproduction.md and docs/reevaluation.md write in sentences,
+recomputed from the committed files: each sentence must say what the data says."""
+
+import csv
+import glob
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCS = ROOT / "docs"
+STUDIES = DOCS / "reproduction"
+
+
+def page(name: str) -> str:
+    """The page with its line breaks folded, so that a sentence can be matched whole."""
+    return re.sub(r"\s+", " ", (DOCS / name).read_text())
+
+
+def totals(study: str) -> dict[tuple[str, str, str], int]:
+    with open(STUDIES / study / "coverage.csv") as handle:
+        return {
+            (r["task"], r["variant"], r["seed"]): int(r["coverage"]) for r in csv.DictReader(handle) if not r["f_min"]
+        }
+
+
+def values(row: dict[str, str], side: str) -> list[float]:
+    return [float(v) for v in row[f"{side}_values"].split(";")]
+
+
+def test_the_reruns_aurora_totals_that_differ_are_counted_as_the_files_count_them():
+    committed, rerun = totals("quick-original"), totals("quick-original-rerun")
+    aurora = [key for key in rerun if key[1].startswith("aurora-")]
+    equal = [key for key in aurora if committed[key] == rerun[key]]
+    failed_runs = {key[1:] for key in aurora if committed[key] != rerun[key]}
+    text = page("reproduction.md")
+    assert f"{len(aurora) - len(equal)} of their {len(aurora)} totals differ" in text
+    [(task, variant, seed)] = equal
+    assert f"only AURORA-{task} seed {seed}'s {task}-grid total ({rerun[equal[0]]}) is equal" in text
+    assert f"for every one of the {len(failed_runs)} AURORA runs" in text
+    assert all(committed[key] == rerun[key] for key in rerun if not key[1].startswith("aurora-"))
+
+
+def test_the_half_roll_survival_under_joint_angle_noise_is_a_ratio_of_medians_and_a_per_run_range():
+    with open(STUDIES / "quick-original-10" / "reevaluation.csv") as handle:
+        rows = [r for r in csv.DictReader(handle) if r["grid"] == "roll" and "initial_joint" in r["perturbation"]]
+
+    def half_rolls(pairs: str) -> float:
+        return float(dict(p.split("=") for p in pairs.split(";"))["half_rolls"])
+
+    by_container: dict[str, list[tuple[float, float]]] = {}
+    for row in rows:
+        by_container.setdefault(row["container"], []).append(
+            (half_rolls(row["summaries"]), half_rolls(row["corrected_summaries"]))
+        )
+    ratios = [np.median([c for _, c in v]) / np.median([r for r, _ in v]) for v in by_container.values()]
+    per_run = [c / r for v in by_container.values() for r, c in v if r > 0]
+    text = page("reproduction.md")
+    assert f"fall to {min(ratios):.0%} to {max(ratios):.0%} of their raw medians".replace("%", " %") in text
+    assert f"per run, {min(per_run):.0%} to {max(per_run):.0%} survive".replace("%", " %") in text
+
+
+def test_the_flips_sentence_gives_the_benchmarks_fractions():
+    runs = {
+        run["output_scale"].split()[0]: run
+        for run in json.loads((ROOT / "benchmarks/results/flips.json").read_text())["runs"]
+    }
+    text = page("reproduction.md")
+    assert (
+        f"puts {runs['pi/4']['on_back_fraction']:.2%} on their backs at a uniform pi/4 against "
+        f"{runs['pi/2']['on_back_fraction']:.2%} at pi/2".replace("%", " %")
+        in text
+    )
+    assert runs["pi/8"]["on_back_fraction"] == 0 and "(none at pi/8)" in text
+
+
+def test_the_seven_seed_reversals_under_genotype_noise_are_counted_from_the_claims_files():
+    folder = STUDIES / "quick-original-10"
+    with open(folder / "claims-raw-genotype=1e-07-k8-b64.csv") as raw_file:
+        raw = list(csv.DictReader(raw_file))
+    with open(folder / "claims-corrected-genotype=1e-07-k8-b64.csv") as corrected_file:
+        corrected = list(csv.DictReader(corrected_file))
+    rules = {
+        "1": lambda a, b: a > b,
+        "2": lambda a, b: a >= b,
+        "3 strict": lambda a, b: a > 0 and b == 0,
+        "3 weak": lambda a, b: a > b,
+        "4": lambda a, b: a <= b,
+        "3 like for like": lambda a, b: a > b,
+    }
+
+    def reversed_cells(seeds: int) -> set[tuple[str, str, str, str]]:
+        found = set()
+        for r, c in zip(raw, corrected, strict=True):
+            rule = rules[r["claim"]]
+            on = [
+                rule(np.median(values(row, "first")[:seeds]), np.median(values(row, "second")[:seeds]))
+                for row in (r, c)
+            ]
+            if on[0] != on[1]:
+                found.add((r["claim"], r["quantity"], r["first"], r["second"]))
+        return found
+
+    at_seven, at_ten = reversed_cells(7), reversed_cells(10)
+    others = at_seven - at_ten
+    assert len(others) == 3 and len(at_ten) == 1
+    assert ("2", "coverage/roll", "aurora-roll", "mes-roll") in others
+    assert {
+        ("3 like for like", f"summary/roll/{q}", "aurora-roll", "hc-roll") for q in ("half_rolls", "half_roll_cells")
+    } <= others
+    assert (
+        "three other cells had reversed: claim 2 on roll, and AURORA-roll against HC-roll "
+        "in half-rolls and in half-roll cells" in page("reproduction.md")
+    )
+
+
+def test_the_smallest_p_of_the_three_seed_studies_is_what_the_correction_says():
+    three_seed = [
+        row
+        for path in glob.glob(str(STUDIES / "*" / "claims*.csv"))
+        for row in csv.DictReader(open(path))  # noqa: SIM115 - read whole, closed with the generator
+        if row["seeds_first"] == "3"
+    ]
+    smallest, smallest_holm = min(float(r["p"]) for r in three_seed), min(float(r["p_holm"]) for r in three_seed)
+    text = page("reproduction.md")
+    assert f"the smallest p is {smallest:.3g}" in text
+    assert f"the smallest Holm-corrected p is {smallest_holm:.1g}" in text and smallest_holm >= 0.05
+
+
+def test_the_mean_stay_sentence_spans_the_tables_nav_and_forw_stays():
+    text = (DOCS / "reevaluation.md").read_text()
+    stays = {
+        grid: [float(s) for s in re.findall(rf"^\| [^|]*, {grid} grid \| \d+ \| \d+ / \d+ \((\d\.\d+)\)", text, re.M)]
+        for grid in ("nav", "forw", "roll")
+    }
+    moving = stays["nav"] + stays["forw"]
+    assert len(moving) == 4 and len(stays["roll"]) == 2
+    folded = page("reevaluation.md")
+    assert f"{min(moving):.0%} to {max(moving):.0%} of the time on average".replace("%", " %") in folded
+    assert f"so {1 - max(moving):.0%} to {1 - min(moving):.0%} of the samples leave it".replace("%", " %") in folded
+    assert (
+        f"and {1 - max(stays['roll']):.0%} to {1 - min(stays['roll']):.0%} leave the roll cell".replace("%", " %")
+        in folded
+    )
+
+
+def test_hc_navs_lead_over_aurora_nav_grows_with_the_budget_as_written():
+    def lead(study: str) -> float:
+        found = totals(study)
+        hc = np.median([v for (task, variant, _), v in found.items() if task == "nav" and variant == "hc-nav"])
+        aurora = np.median([v for (task, variant, _), v in found.items() if task == "nav" and variant == "aurora-nav"])
+        return hc / aurora
+
+    text = page("reproduction.md")
+    quick, ten, long = lead("quick-original"), lead("quick-original-10"), lead("long-original")
+    assert f"from {quick:.1f}x at the quick budget ({ten:.1f}x at 10 seeds) to {long:.1f}x at the long one" in text
