@@ -12,6 +12,7 @@ engine, so the same settings and seed give the same archive (docs/python-api.md)
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -178,42 +179,42 @@ def evolve(
     ``samples`` and ``noise`` search under noise, as `aurora run --samples K --noise
     NAME=SCALE`: each policy is evaluated K times, and the container sees the medians
     (docs/reevaluation.md)."""
-    records = list(init.records) if init is not None else []
-    last = None  # only the last step's state is kept: each holds a whole container
-    for last in iterate(
-        components,
-        iterations=iterations,
-        batch_size=batch_size,
-        seed=seed,
-        log_every=log_every,
-        check=check,
-        init=init,
-        callback=callback,
-        samples=samples,
-        noise=noise,
-    ):
-        records.append(last.record)
-    if last is None:  # init is already at ``iterations``
-        assert init is not None
-        return init
-    return dataclasses.replace(last.result(), records=records)
+    # Only the last step is kept: each holds a whole container.
+    [last] = collections.deque(
+        iterate(
+            components,
+            iterations=iterations,
+            batch_size=batch_size,
+            seed=seed,
+            log_every=log_every,
+            check=check,
+            init=init,
+            callback=callback,
+            samples=samples,
+            noise=noise,
+        ),
+        maxlen=1,
+    )
+    return last.result()
 
 
 @dataclass(frozen=True)
 class Step:
     """One record of a run driven step by step (``iterate``), with the state it was
-    taken from; ``result()`` is the Result as it stands then."""
+    taken from and every record so far (a continued Result's own first);
+    ``result()`` is the Result as it stands then."""
 
     record: dict[str, Any]
     state: Any
     engine: Engine = dataclasses.field(repr=False)
+    history: tuple[dict[str, Any], ...] = dataclasses.field(default=(), repr=False)
 
     def result(self) -> Result:
         components = self.engine.components
         grids = {task.name: Grid.of(task) for task in components.tasks}
         return Result(
             population_arrays(self.engine.population(self.state)),
-            [self.record],
+            list(self.history) or [self.record],
             grids,
             components.task.name,
             state=self.state,
@@ -237,20 +238,40 @@ def iterate(
     """``evolve`` one record at a time: a Step after the initial population (unless
     continuing ``init``), every ``log_every`` iterations, after each encoder update
     and at the end. Stop whenever you like (``break``); continue later with
-    ``evolve(..., init=step.result())``."""
+    ``evolve(..., init=step.result())``. Each step's ``result()`` holds every record
+    so far."""
     require_positive_integers_of(
         "evolve", {"iterations": iterations, "batch_size": batch_size, "log_every": log_every, "samples": samples}
     )
     require_seed("evolve", seed)
+    if init is not None:
+        require_more_iterations(init, iterations)
     sampling = search_sampling(dict(noise or {}), samples, components.simulator)
     if check:
         check_components(components, batch_size)
     engine = Engine(components, batch_size, chunk_length(log_every), sampling=sampling)
     state = None if init is None else continued_state(engine, init)
+    history = list(init.records) if init is not None else []
     for reached, record in evolving(engine, seed, iterations, log_every, state=state):
         if callback is not None:
             callback(record)
-        yield Step(record, reached, engine)
+        history.append(record)
+        yield Step(record, reached, engine, tuple(history))
+
+
+def require_more_iterations(init: Result, iterations: int) -> None:
+    """``iterations`` is the total, as for `aurora run --resume --iterations`: one at or
+    below what ``init`` ran would do nothing, and is refused with the total to pass."""
+    if init.records:
+        done = int(init.records[-1]["iteration"])
+    else:
+        done = None if init.state is None else int(init.state.iteration)
+    if done is not None and iterations <= done:
+        raise ConfigError(
+            f"iterations={iterations} is not more than the {done} that init= already ran: iterations is the "
+            f"total, as for `aurora run --resume --iterations`; pass iterations={done + iterations} for "
+            f"{iterations} more"
+        )
 
 
 def continued_state(engine: Engine, init: Result) -> Any:

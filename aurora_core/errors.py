@@ -32,9 +32,12 @@ class ComponentFailure(AuroraError):  # noqa: N818  (a public name plugins may c
 
 
 def did_you_mean(given: str, choices: Iterable[str]) -> str:
-    """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing."""
-    close = difflib.get_close_matches(given, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing. Case is
+    ignored: ``AE`` suggests ``ae``."""
+    choices = list(choices)
+    by_folded = {choice.casefold(): choice for choice in choices}
+    close = difflib.get_close_matches(str(given).casefold(), list(by_folded), n=1, cutoff=0.6)
+    return f" (did you mean {by_folded[close[0]]!r}?)" if close else ""
 
 
 @contextlib.contextmanager
@@ -83,7 +86,21 @@ def require_positive_integer(name: str, value: Any) -> None:
     """A ConfigError, ``NAME must be a positive integer, got VALUE``, unless ``value``
     is an int >= 1 (a bool is not one)."""
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise ConfigError(f"{name} must be a positive integer, got {value!r}")
+        raise ConfigError(f"{name} must be a positive integer, got {value!r}{positive_integer_fix(name, value)}")
+
+
+def positive_integer_fix(name: str, value: Any) -> str:
+    """How to fix a value that should be a positive integer: ``; pass NAME=100`` for
+    the string "100", ``; pass NAME=1 or more`` for 0. ``name`` may say where it was
+    given first (``evolve: log_every``)."""
+    name = name.rpartition(": ")[2]
+    if isinstance(value, str) and value.strip().isdigit() and int(value) >= 1:
+        return f"; pass {name}={int(value)}"
+    if isinstance(value, float) and value.is_integer() and value >= 1:
+        return f"; pass {name}={int(value)}"
+    if isinstance(value, int) and not isinstance(value, bool) and value < 1:
+        return f"; pass {name}=1 or more"
+    return ""
 
 
 def require_positive_integers(source: Any, names: tuple[str, ...]) -> None:

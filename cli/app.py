@@ -230,6 +230,19 @@ def _comma_list(value: str) -> tuple[str, ...]:
     return tuple(part.strip() for part in value.split(",") if part.strip())
 
 
+# The run's count flags and the least each takes: checked here, so that the error
+# names the flag the user typed, not the configuration key behind it.
+COUNT_FLAGS = {"iterations": 1, "batch_size": 1, "checkpoint_every": 1, "latent_dim": 1, "samples": 1, "target_size": 2}
+
+
+def _check_counts(flags: dict) -> None:
+    for key, least in COUNT_FLAGS.items():
+        value = flags.get(key)
+        if value is not None and value < least:
+            kind = "a positive integer" if least == 1 else f"an integer of at least {least}"
+            raise AuroraError(f"--{key.replace('_', '-')} must be {kind}, got {value}; pass {least} or more")
+
+
 def resolve_run(
     registry,
     *,
@@ -272,6 +285,7 @@ def resolve_run(
         components=chosen,
         options=parse_option_assignments(option or []),
     )
+    _check_counts(flags)
     checkpoint = None
     if resume is not None:
         if config is not None:

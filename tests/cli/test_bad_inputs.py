@@ -19,10 +19,11 @@ def files(tmp_path):
 
 
 CASES = [
-    (["--iterations", "0"], "iterations must be a positive integer, got 0"),
-    (["--batch-size", "-3"], "batch_size must be a positive integer, got -3"),
-    (["--checkpoint-every", "0"], "checkpoint_every must be a positive integer, got 0"),
-    (["--target-size", "1"], "target_size must be an integer of at least 2, got 1"),
+    (["--iterations", "0"], "--iterations must be a positive integer, got 0; pass 1 or more"),
+    (["--batch-size", "-3"], "--batch-size must be a positive integer, got -3"),
+    (["--checkpoint-every", "0"], "--checkpoint-every must be a positive integer, got 0"),
+    (["--target-size", "1"], "--target-size must be an integer of at least 2, got 1; pass 2 or more"),
+    (["--descriptor", "AE"], "unknown descriptor 'AE' (did you mean 'ae'?)"),
     (["--iterations", "40000000", "--batch-size", "128"], "more than the counter holds"),
     (["--seed", "abc"], "Invalid value for '--seed'"),
     (["--preset", "huge"], "unknown preset 'huge'; valid presets: quick, paper"),
@@ -91,7 +92,7 @@ SWEEP_CASES = [
     (["--address", "10.0.0.1:6379"], "--address is for --executor ray"),
     (["--executor", "ray", "--address", "nonsense"], "--address 'nonsense' must look like HOST:PORT"),
     (["--seed", "4"], "--seed cannot be given to a sweep"),
-    (["--iterations", "0"], "run nav-aurora-0: iterations must be a positive integer, got 0"),
+    (["--iterations", "0"], "run nav-aurora-0: --iterations must be a positive integer, got 0"),
     (["--bogus", "3"], "No such option: --bogus"),
 ]
 

@@ -36,8 +36,8 @@ def one_line(error: BaseException) -> str:
     [
         ({"seed": "0"}, "evolve: seed must be an integer >= 0, got '0'; pass seed=0"),
         ({"seed": -1}, "evolve: seed must be an integer >= 0, got -1"),
-        ({"batch_size": 8.0}, "evolve: batch_size must be a positive integer, got 8.0"),
-        ({"log_every": 0}, "evolve: log_every must be a positive integer, got 0"),
+        ({"batch_size": 8.0}, "evolve: batch_size must be a positive integer, got 8.0; pass batch_size=8"),
+        ({"log_every": 0}, "evolve: log_every must be a positive integer, got 0; pass log_every=1 or more"),
         ({"iterations": True}, "evolve: iterations must be a positive integer, got True"),
     ],
 )
@@ -157,6 +157,27 @@ def test_iterate_lets_a_custom_rule_stop_the_run_and_evolve_continue_it(mes_comp
     assert seen[-1] == stopped.records[-1]["iteration"] < 20
     finished = aurora.evolve(mes_components, iterations=8, batch_size=8, log_every=2, init=stopped)
     assert finished.records[-1]["iteration"] == 8
+
+
+def test_iterate_keeps_every_record_in_each_steps_result(mes_components):
+    pandas = pytest.importorskip("pandas")
+    steps = list(aurora.iterate(mes_components, iterations=6, batch_size=8, log_every=2))
+    assert [step.record["iteration"] for step in steps] == [0, 2, 4, 6]
+    frame = steps[-1].result().records_frame()
+    assert isinstance(frame, pandas.DataFrame) and list(frame.index) == [0, 2, 4, 6]
+    assert len(steps[1].result().records_frame()) == 2
+    continued = aurora.evolve(mes_components, iterations=8, batch_size=8, log_every=2, init=steps[-1].result())
+    assert [r["iteration"] for r in continued.records] == [0, 2, 4, 6, 8]
+
+
+def test_continuing_with_no_more_iterations_is_refused_with_the_total_to_pass(mes_components):
+    half = aurora.evolve(mes_components, iterations=3, batch_size=8)
+    with pytest.raises(ConfigError) as raised:
+        aurora.evolve(mes_components, iterations=3, batch_size=8, init=half)
+    assert one_line(raised.value) == (
+        "iterations=3 is not more than the 3 that init= already ran: iterations is the total, as for "
+        "`aurora run --resume --iterations`; pass iterations=6 for 3 more"
+    )
 
 
 def test_frames_and_grid_sizes(mes_components):
