@@ -1,5 +1,13 @@
-"""Install real packages into the test environment, and always uninstall them."""
+"""Install real packages where only the installing test can see them.
 
+Each package goes into a folder of its own (``pip install --target``), put on
+``sys.path`` for this process and on ``PYTHONPATH`` for the commands it runs, and
+taken off again after. Nothing is installed into the shared environment, so tests
+running beside it in other processes (``pytest -n 2``) never meet these plugins."""
+
+import contextlib
+import importlib
+import os
 import shutil
 import subprocess
 import sys
@@ -14,21 +22,59 @@ def pip(*args):
     subprocess.run([sys.executable, "-m", "pip", "--disable-pip-version-check", "-q", *args], check=True, timeout=240)
 
 
+class PrivateSites:
+    """Packages installed each into its own folder, seen by this process and its children."""
+
+    def __init__(self, root: Path, patch: pytest.MonkeyPatch):
+        self.root, self.patch, self.sites = root, patch, {}
+        self.original_path = os.environ.get("PYTHONPATH")
+
+    def install(self, source: Path, distribution: str) -> None:
+        # Build from a copy so the tree gains no build/ or egg-info folders.
+        copy = self.root / "sources" / source.name
+        shutil.copytree(source, copy)
+        site = self.root / f"site-{distribution}"
+        pip("install", "--no-deps", "--no-build-isolation", "--target", str(site), str(copy))
+        self.sites[distribution] = site
+        sys.path.insert(0, str(site))
+        self._expose()
+
+    def uninstall(self, distribution: str) -> None:
+        site = self.sites.pop(distribution)
+        with contextlib.suppress(ValueError):
+            sys.path.remove(str(site))
+        for name, module in list(sys.modules.items()):
+            if str(getattr(module, "__file__", None) or "").startswith(str(site)):
+                del sys.modules[name]
+        shutil.rmtree(site)
+        self._expose()
+
+    def close(self) -> None:
+        for distribution in list(self.sites):
+            self.uninstall(distribution)
+
+    def _expose(self) -> None:
+        paths = [str(site) for site in self.sites.values()]
+        if self.original_path:
+            paths.append(self.original_path)
+        if paths:
+            self.patch.setenv("PYTHONPATH", os.pathsep.join(paths))
+        else:
+            self.patch.delenv("PYTHONPATH", raising=False)
+        importlib.invalidate_caches()
+
+
+@contextlib.contextmanager
+def private_sites(root: Path):
+    with pytest.MonkeyPatch.context() as patch:
+        sites = PrivateSites(root, patch)
+        try:
+            yield sites
+        finally:
+            sites.close()
+
+
 @pytest.fixture
 def install_package(tmp_path):
-    installed = []
-
-    def install(source: Path, distribution: str):
-        # Build from a copy so the tree gains no build/ or egg-info folders.
-        copy = tmp_path / source.name
-        shutil.copytree(source, copy)
-        pip("install", "--no-deps", "--no-build-isolation", str(copy))
-        installed.append(distribution)
-
-    yield install
-    for distribution in installed:
-        pip("uninstall", "-y", distribution)
-
-
-def uninstall(distribution):
-    pip("uninstall", "-y", distribution)
+    with private_sites(tmp_path / "installed") as sites:
+        yield sites

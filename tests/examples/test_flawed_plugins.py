@@ -3,7 +3,6 @@ the flawed component exits 2 with one line naming it, its plugin and its
 distribution, and no traceback; runs that do not use it keep working."""
 
 import json
-import shutil
 import subprocess
 import sys
 
@@ -12,7 +11,7 @@ import pytest
 from aurora_core.runs import rundir
 from tests.helpers import aurora
 
-from .conftest import ROOT, pip
+from .conftest import ROOT, private_sites
 
 DISTRIBUTION = "aurora-flawed-plugins"
 TINY = [
@@ -31,11 +30,9 @@ TINY = [
 
 @pytest.fixture(scope="module")
 def flawed_plugins(tmp_path_factory):
-    copy = tmp_path_factory.mktemp("flawed") / "flawed-plugins"
-    shutil.copytree(ROOT / "tests" / "data" / "flawed-plugins", copy)
-    pip("install", "--no-deps", "--no-build-isolation", str(copy))
-    yield
-    pip("uninstall", "-y", DISTRIBUTION)
+    with private_sites(tmp_path_factory.mktemp("flawed")) as sites:
+        sites.install(ROOT / "tests" / "data" / "flawed-plugins", DISTRIBUTION)
+        yield
 
 
 def error_line(result):

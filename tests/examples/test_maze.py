@@ -2,7 +2,6 @@
 nothing with the hexapod runs AURORA end to end through the same core."""
 
 import json
-import shutil
 import subprocess
 import sys
 
@@ -11,7 +10,7 @@ import pytest
 from aurora_core.runs import rundir
 from tests.helpers import aurora
 
-from .conftest import ROOT, pip
+from .conftest import ROOT, private_sites
 
 TINY = [
     "--iterations",
@@ -31,11 +30,9 @@ TINY = [
 
 @pytest.fixture(scope="module")
 def maze_installed(tmp_path_factory):
-    copy = tmp_path_factory.mktemp("maze") / "aurora-maze"
-    shutil.copytree(ROOT / "examples" / "aurora-maze", copy)
-    pip("install", "--no-deps", "--no-build-isolation", str(copy))
-    yield
-    pip("uninstall", "-y", "aurora-maze")
+    with private_sites(tmp_path_factory.mktemp("maze")) as sites:
+        sites.install(ROOT / "examples" / "aurora-maze", "aurora-maze")
+        yield
 
 
 def python_output(script):

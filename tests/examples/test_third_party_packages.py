@@ -11,7 +11,7 @@ from aurora_core.host.registry import load_registry
 from aurora_core.runs import rundir
 from aurora_core.testing import check_encoder
 
-from .conftest import ROOT, uninstall
+from .conftest import ROOT
 
 
 def plugins_list_json():
@@ -32,7 +32,7 @@ def encoders(listing):
 @pytest.mark.slow
 def test_pca_example_appears_after_install_and_disappears_after_uninstall(install_package, tmp_path):
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
-    install_package(ROOT / "examples" / "aurora-pca-encoder", "aurora-pca-encoder")
+    install_package.install(ROOT / "examples" / "aurora-pca-encoder", "aurora-pca-encoder")
     assert ("pca", "aurora-pca-encoder") in encoders(plugins_list_json())
     entry = load_registry().get("encoder", "pca")
     assert entry.provider.distribution == "aurora-pca-encoder"
@@ -40,7 +40,7 @@ def test_pca_example_appears_after_install_and_disappears_after_uninstall(instal
     assert type(encoder).__name__ == "PCAEncoder"
     check_encoder(encoder, jax.random.normal(jax.random.PRNGKey(0), (32, 30, 18)))
     run_with_pca(tmp_path)  # the same folder install_package built in: one per test
-    uninstall("aurora-pca-encoder")
+    install_package.uninstall("aurora-pca-encoder")
     assert ("pca", "aurora-pca-encoder") not in encoders(plugins_list_json())
 
 
@@ -80,7 +80,7 @@ def run_with_pca(tmp_path):
 
 
 def test_plugin_whose_import_raises_is_listed_as_broken(install_package):
-    install_package(ROOT / "tests" / "data" / "broken-plugin", "aurora-broken-plugin")
+    install_package.install(ROOT / "tests" / "data" / "broken-plugin", "aurora-broken-plugin")
     listing = plugins_list_json()
     broken = {b["plugin"]: b for b in listing["broken"]}
     assert "this plugin is broken on purpose" in broken["broken"]["error"]
