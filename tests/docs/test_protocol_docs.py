@@ -57,3 +57,18 @@ def test_the_check_catches_a_drifted_block():
 if __name__ == "__main__":
     PLUGINS_MD.write_text(rewritten(PLUGINS_MD.read_text()))
     sys.exit(0)
+
+
+def test_every_member_of_every_protocol_has_a_docstring_for_the_reference():
+    # mkdocstrings leaves out a member without a docstring: the reference page would
+    # not show what a plugin must implement.
+    missing = []
+    for name in declared_protocols():
+        protocol = getattr(protocols, name)
+        for member, value in vars(protocol).items():
+            if member.startswith("_"):
+                continue
+            function = value.fget if isinstance(value, property) else value
+            if callable(function) and not (inspect.getdoc(function) or "").strip():
+                missing.append(f"{name}.{member}")
+    assert not missing, f"protocol members without a docstring: {', '.join(missing)}"
