@@ -15,7 +15,7 @@ plugins:
             show_source: false
             show_root_heading: true
             members_order: source
-            docstring_style: sphinx
+            docstring_style: google
             show_signature_annotations: true
             separate_signature: true
 nav:

@@ -1,10 +1,10 @@
 """The conformance kit: checks a plugin's own tests call on its components.
 
 Each ``check_<kind>`` runs the component on small real arrays, jitted as the engine
-runs it, and raises :class:`~aurora_core.errors.ContractError` with what is wrong.
+runs it, and raises ``ContractError`` with what is wrong.
 They check what the engine relies on: the protocol's members, shapes and dtypes,
 finite values, determinism, and for a container the bookkeeping the selector and the
-run directory read. The built-in plugins' tests use them too::
+run directory read. The built-in plugins' tests use them too:
 
     from aurora_core.testing import check_task
 

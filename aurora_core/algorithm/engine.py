@@ -7,7 +7,7 @@ iterations re-describes and re-adds the whole container. ``evaluate`` is one pro
 the same for the run's offspring, its initial population and every replay of a
 member (``Engine.evaluate_jit``): a policy's fitness, task descriptors and features
 do not depend on where it was evaluated (docs/reevaluation.md). Encoder training (on
-the host) re-encodes and rebuilds. All run state is one pytree, :class:`RunState`,
+the host) re-encodes and rebuilds. All run state is one pytree, ``RunState``,
 PRNG key included. aurora_core.algorithm.evolution.chunks decides when each runs.
 """
 

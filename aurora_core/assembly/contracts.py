@@ -2,7 +2,7 @@
 
 Declarations are read from the components; shapes come from tracing the whole
 evaluation with ``jax.eval_shape``, which runs no physics and compiles nothing. Each
-failure is a :class:`ContractError` whose message names the component and its
+failure is a ``ContractError`` whose message names the component and its
 plugin, so the author of that plugin knows what to fix.
 """
 

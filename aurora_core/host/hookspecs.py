@@ -1,7 +1,7 @@
 """The hooks a plugin implements: one ``register_<kind>`` hook per kind of component
 (aurora_core.host.kinds.KINDS; a test checks that the two agree).
 
-Each hook receives a :class:`~aurora_core.host.registry.ComponentRegistrar` and calls
+Each hook receives a ``ComponentRegistrar`` and calls
 ``registry.add(name, factory, summary=...)`` once per component it provides. A factory
 is a callable, or a ``"module:attribute"`` string that is imported only when the
 component is built, so listing plugins never imports jax.

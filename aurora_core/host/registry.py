@@ -2,7 +2,7 @@
 
 Built-in components are declared through this project's own entry points, so they
 travel exactly the path a third-party package does. Only this module talks to
-pluggy; the rest of the code asks a :class:`Registry` for components by name.
+pluggy; the rest of the code asks a ``Registry`` for components by name.
 """
 
 from __future__ import annotations

@@ -50,7 +50,7 @@ class _Correlation(nn.Module):
 
 class Conv1D(_Correlation):
     """``nn.Conv(features, (width,), strides=(stride,), padding="SAME")``: its parameters,
-    initialisation and results, computed by :func:`_correlate`."""
+    initialisation and results, computed by ``_correlate``."""
 
     @nn.compact
     def __call__(self, x: jax.Array) -> jax.Array:
@@ -63,7 +63,7 @@ class Conv1D(_Correlation):
 class ConvTranspose1D(_Correlation):
     """``nn.ConvTranspose(features, (width,), strides=(stride,), padding="SAME")``: its
     parameters, initialisation and results (``stride`` x longer), computed by
-    :func:`_correlate` with the padding of ``jax.lax.conv_transpose``."""
+    ``_correlate`` with the padding of ``jax.lax.conv_transpose``."""
 
     @nn.compact
     def __call__(self, x: jax.Array) -> jax.Array:
