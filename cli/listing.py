@@ -45,12 +45,17 @@ def plugin_listing(registry: Registry) -> dict[str, list[dict[str, Any]]]:
     return {"components": components, "broken": broken}
 
 
+def _plugin_and_distribution(row: dict[str, Any]) -> str:
+    """The entry-point name (what `PLUGIN:NAME` picks with) and the package that ships it."""
+    return f"{row['plugin']} ({row['distribution']})" if row["distribution"] else row["plugin"]
+
+
 def render_plugin_table(listing: dict[str, list[dict[str, Any]]]) -> None:
     from rich.console import Console
     from rich.table import Table
 
     table = Table(title="aurora components")
-    for column in ("kind", "name", "provider", "version", "summary"):
+    for column in ("kind", "name", "plugin (distribution)", "version", "summary"):
         table.add_column(column)
     for row in listing["components"]:
         summary = row["summary"]
@@ -62,7 +67,7 @@ def render_plugin_table(listing: dict[str, list[dict[str, Any]]]) -> None:
         table.add_row(
             row["kind"],
             row["name"],
-            row["distribution"] or row["plugin"],
+            _plugin_and_distribution(row),
             row["version"] or "-",
             summary,
         )

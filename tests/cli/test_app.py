@@ -52,10 +52,12 @@ def test_plugins_list_json_shows_every_builtin_with_its_provider():
     assert ("task", "roll") in builtins and ("descriptor", "ae") in builtins
 
 
-def test_plugins_list_table_shows_components():
-    result = runner.invoke(app, ["plugins", "list"])
+def test_plugins_list_table_shows_components_with_their_plugin_and_distribution():
+    result = runner.invoke(app, ["plugins", "list"], env={"COLUMNS": "200"})
     assert result.exit_code == 0
-    assert "unstructured" in result.output and "aurora-qd" in result.output
+    assert "unstructured" in result.output and "plugin (distribution)" in result.output
+    # The entry-point name is what PLUGIN:NAME picks with, beside the package that ships it.
+    assert "mlp (aurora-qd)" in result.output and "containers (aurora-qd)" in result.output
 
 
 def test_run_with_unknown_task_exits_2_and_lists_tasks():
