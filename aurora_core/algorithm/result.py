@@ -116,6 +116,7 @@ def _pandas() -> Any:
         import pandas
     except ModuleNotFoundError:
         raise ModuleNotFoundError(
-            "Result's frames need pandas, which is not installed: pip install 'aurora-qd[tables]'"
+            "Result's frames need pandas, which is not installed: pip install 'pandas>=2.2' "
+            "(aurora's 'tables' extra; from a clone of aurora, pip install -e '.[tables]')"
         ) from None
     return pandas

@@ -206,7 +206,10 @@ def test_frames_without_pandas_say_how_to_install_it(mes_components, monkeypatch
 
     result = aurora.Result({"fitness": np.zeros(1)}, [{"iteration": 0}], {}, "roll")
     monkeypatch.setattr(builtins, "__import__", without_pandas)
-    with pytest.raises(ModuleNotFoundError, match=r"pip install 'aurora-qd\[tables\]'"):
+    says = (
+        r"pip install 'pandas>=2.2' \(aurora's 'tables' extra; from a clone of aurora, pip install -e '\.\[tables\]'\)"
+    )
+    with pytest.raises(ModuleNotFoundError, match=says):
         result.records_frame()
 
 
