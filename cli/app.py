@@ -450,6 +450,8 @@ def show(
 
     indices = list(index or [])
     try:
+        if not source.exists():
+            raise AuroraError(f"{str(source)!r} does not exist; give a run directory or a genotype .npy file")
         outputs = [(flag, path) for flag, path in (("--out", out), ("--png", png), ("--paths", paths)) if path]
         if not outputs:
             raise AuroraError("give --out PAGE.html, --png FILM.png or --paths PATHS.png (docs/cli.md)")

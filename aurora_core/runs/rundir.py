@@ -213,7 +213,14 @@ def read_archive(run_dir: Path) -> dict[str, np.ndarray]:
     except FileNotFoundError:
         raise ConfigError(f"{str(path)!r} does not exist") from None
     except Exception as error:
-        raise ConfigError(f"{str(path)!r} is corrupt or truncated: {type(error).__name__}: {error}") from None
+        # The checkpoint is written apart from the archive: a run killed while its
+        # archive was written can still be resumed, and resuming rewrites the archive.
+        fix = (
+            f"; the run has a checkpoint: `aurora run --resume {str(run_dir)!r}` writes the archive again"
+            if (Path(run_dir) / CHECKPOINT).exists()
+            else ""
+        )
+        raise ConfigError(f"{str(path)!r} is corrupt or truncated: {type(error).__name__}: {error}{fix}") from None
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
@@ -285,6 +292,13 @@ def read_config(run_dir: Path) -> dict[str, Any]:
     try:
         return json.loads(path.read_text())
     except FileNotFoundError:
+        if Path(run_dir).is_dir() and not (Path(run_dir) / ARCHIVE).exists():
+            raise ConfigError(
+                f"{str(run_dir)!r} is not a run directory: it has neither {CONFIG} nor {ARCHIVE} "
+                "(`aurora run --out DIR` writes one)"
+            ) from None
+        if not Path(run_dir).exists():
+            raise ConfigError(f"{str(run_dir)!r} does not exist") from None
         raise ConfigError(f"{str(path)!r} does not exist") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
         raise ConfigError(f"{str(path)!r} is corrupt or truncated: {error}") from None

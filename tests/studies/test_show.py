@@ -255,6 +255,11 @@ def test_show_asks_for_pictures_it_can_write(sources, args, says):
     assert (tmp / "taken.png").read_text() == "keep me" and not (tmp / "f.png").exists()
 
 
+def test_show_names_a_source_that_does_not_exist_before_asking_for_an_output(tmp_path):
+    line = one_error_line(runner.invoke(app, ["show", str(tmp_path / "absent")]))
+    assert line.endswith("absent' does not exist; give a run directory or a genotype .npy file"), line
+
+
 def test_a_mujoco_runs_filmstrip_is_drawn_by_mujoco_with_the_archives_fitness(tiny_ae_run, tmp_path):
     png = tmp_path / "film.png"
     result = runner.invoke(app, ["show", str(tiny_ae_run.run_dir), "--index", "3", "--png", str(png)])

@@ -6,6 +6,7 @@ import os
 
 import pytest
 
+from aurora_core.errors import ConfigError
 from aurora_core.runs import rundir
 
 
@@ -48,3 +49,28 @@ def test_a_file_replaced_atomically_keeps_the_old_one_and_no_partial_file_when_t
         rundir.replace_atomically(target, full_disk)
     assert target.read_bytes() == b"old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["checkpoint.msgpack"]
+
+
+def test_a_truncated_archive_beside_a_checkpoint_says_the_run_can_be_resumed(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / rundir.ARCHIVE).write_bytes(b"PK\x03\x04 cut short")
+    with pytest.raises(ConfigError) as raised:
+        rundir.read_archive(run)
+    assert "is corrupt or truncated" in str(raised.value) and "--resume" not in str(raised.value)
+    (run / rundir.CHECKPOINT).write_bytes(b"a checkpoint")
+    with pytest.raises(ConfigError) as raised:
+        rundir.read_archive(run)
+    assert str(raised.value).endswith(
+        f"the run has a checkpoint: `aurora run --resume {str(run)!r}` writes the archive again"
+    )
+
+
+def test_a_folder_that_is_no_run_is_named_as_such_not_by_a_missing_file(tmp_path):
+    with pytest.raises(ConfigError, match=r"is not a run directory: it has neither config.json nor archive.npz"):
+        rundir.read_config(tmp_path)
+    with pytest.raises(ConfigError, match=r"^'.*absent' does not exist$"):
+        rundir.read_config(tmp_path / "absent")
+    (tmp_path / rundir.ARCHIVE).write_bytes(b"")
+    with pytest.raises(ConfigError, match=r"config.json' does not exist$"):
+        rundir.read_config(tmp_path)
