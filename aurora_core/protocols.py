@@ -32,20 +32,25 @@ class Controller(Protocol):
     @property
     def genotype_size(self) -> int:
         """G, the length of a genotype: the number of the policy's parameters."""
+        ...
 
     @property
     def input_size(self) -> int:
         """The length of the inputs ``act`` takes (the simulator's ``controller_input_size``)."""
+        ...
 
     @property
     def output_size(self) -> int:
         """The length of the actions ``act`` returns (the simulator's ``action_size``)."""
+        ...
 
     def decode(self, genotypes: Array) -> PyTree:
         """Genotypes [B, G] in [0, 1] to the policies' parameters, batched along B."""
+        ...
 
     def act(self, params: PyTree, inputs: Array, time: Array) -> Array:
         """One policy's action [output_size] from its ``params``, ``inputs`` [input_size] and the time in s."""
+        ...
 
 
 @runtime_checkable
@@ -55,25 +60,31 @@ class Simulator(Protocol):
     @property
     def controller_input_size(self) -> int:
         """The length of the inputs it gives the controller at each control step."""
+        ...
 
     @property
     def action_size(self) -> int:
         """The length of the action it takes at each control step."""
+        ...
 
     @property
     def action_scale(self) -> float | tuple[float, ...]:
         """The largest action magnitude, one for all actions or one per action; the controller is scaled to it."""
+        ...
 
     @property
     def observation_shape(self) -> tuple[int, int]:
         """(samples, streams) of ``Rollout.observation``: the full-state trajectory an encoder sees."""
+        ...
 
     @property
     def extras(self) -> Mapping[str, tuple[int, ...]]:
         """``Rollout.extras`` it fills: each name and its per-episode shape."""
+        ...
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout:
         """The episodes of a batch of policies (``params`` batched along B), as one Rollout."""
+        ...
 
 
 # The policy every offline page carries (a Renderable's, the explorer's, `aurora show`'s):
@@ -92,6 +103,7 @@ class Renderable(Protocol):
 
     def render_html(self, controller: Controller, params: PyTree) -> str:
         """One policy's episode (``params`` unbatched) as a self-contained HTML page."""
+        ...
 
 
 @runtime_checkable
@@ -100,6 +112,7 @@ class Drawable(Protocol):
 
     def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes:
         """The body's shapes posed at every control step of each episode of a batch."""
+        ...
 
 
 @runtime_checkable
@@ -109,6 +122,7 @@ class Positioned(Protocol):
     @property
     def position_extra(self) -> str:
         """The extra's name; pages without a Drawable body draw each policy's path from it."""
+        ...
 
 
 @runtime_checkable
@@ -118,6 +132,7 @@ class PositionObserved(Protocol):
     @property
     def position_observation_columns(self) -> tuple[int, int]:
         """The (x, y) columns; the explorer draws the path a member's own observation recorded."""
+        ...
 
 
 @runtime_checkable
@@ -127,9 +142,11 @@ class Perturbable(Protocol):
     @property
     def initial_state_noise(self) -> Mapping[str, tuple[int, ...]]:
         """Each perturbation's name and the per-episode shape of its noise."""
+        ...
 
     def perturbed_rollout(self, controller: Controller, params: PyTree, noise: Mapping[str, Array]) -> Rollout:
         """``rollout`` from start states perturbed by ``noise`` (name -> [B, *shape])."""
+        ...
 
 
 @runtime_checkable
@@ -139,25 +156,31 @@ class Task(Protocol):
     @property
     def name(self) -> str:
         """The name it is registered under."""
+        ...
 
     @property
     def needs(self) -> tuple[str, ...]:
         """The Rollout extras it reads; a simulator without them does not serve it."""
+        ...
 
     @property
     def descriptor_low(self) -> tuple[float, ...]:
         """The k lower bounds of its task descriptor."""
+        ...
 
     @property
     def descriptor_high(self) -> tuple[float, ...]:
         """The k upper bounds of its task descriptor."""
+        ...
 
     @property
     def grid_shape(self) -> tuple[int, ...]:
         """The k cell counts of the grid its coverage is counted in."""
+        ...
 
     def evaluate(self, rollout: Rollout) -> tuple[Array, Array]:
         """Each policy's fitness [B] and task descriptor [B, k]."""
+        ...
 
 
 @runtime_checkable
@@ -167,6 +190,7 @@ class Labelled(Protocol):
     @property
     def descriptor_labels(self) -> tuple[str, ...]:
         """One label per axis of its grid."""
+        ...
 
 
 @runtime_checkable
@@ -176,6 +200,7 @@ class TargetSized(Protocol):
     @property
     def default_target_size(self) -> int:
         """The container's target size for a run of this task that gives none."""
+        ...
 
 
 @runtime_checkable
@@ -185,6 +210,7 @@ class FitnessBounded(Protocol):
     @property
     def fitness_low(self) -> float:
         """The lowest fitness it gives: the QD-score counts each member's fitness above it."""
+        ...
 
 
 @runtime_checkable
@@ -193,6 +219,16 @@ class Summarised(Protocol):
 
     def summaries(self, descriptors: Any, fitness: Any) -> Mapping[str, float]:
         """Named scalars of a container's task descriptors [N, k] and fitness [N], on the host."""
+        ...
+
+
+@runtime_checkable
+class SimulatorFitted(Protocol):
+    """A task that sizes itself to the shapes of the simulator's extras when a run is assembled (optional)."""
+
+    def fitted_to(self, extras: Mapping[str, tuple[int, ...]]) -> Any:
+        """The task for a simulator recording ``extras`` (name: per-episode shape); a ConfigError when it cannot be."""
+        ...
 
 
 @runtime_checkable
@@ -202,15 +238,19 @@ class Encoder(Protocol):
     @property
     def latent_dim(self) -> int:
         """The length of the latent code."""
+        ...
 
     def init(self, key: PRNGKey, observation_shape: tuple[int, int]) -> PyTree:
         """A fresh encoder state for observations of ``observation_shape`` (T, S)."""
+        ...
 
     def train(self, state: PyTree, observations: Array, valid: Array, key: PRNGKey) -> tuple[PyTree, float]:
         """The state trained on the ``valid`` rows of ``observations`` [N, T, S], and its final loss; on the host."""
+        ...
 
     def encode(self, state: PyTree, observations: Array) -> Array:
         """The latent codes [B, latent_dim] of ``observations`` [B, T, S]."""
+        ...
 
 
 @runtime_checkable
@@ -220,17 +260,21 @@ class Descriptor(Protocol):
     @property
     def dimension(self) -> int:
         """The length of a feature vector, and so of the BD."""
+        ...
 
     @property
     def encoder(self) -> Encoder | None:
         """The encoder it trains and describes with, or None."""
+        ...
 
     @property
     def standardised(self) -> bool:
         """True: the engine centres each feature and divides it by its std over the container (AURORA)."""
+        ...
 
     def describe(self, evaluation: Evaluation, encoder_state: PyTree | None) -> Array:
         """The features [B, dimension] of a batch of evaluations."""
+        ...
 
 
 @runtime_checkable
@@ -240,6 +284,7 @@ class Gridded(Protocol):
     @property
     def grid(self) -> Grid:
         """The grid of its BD space: bounds and cells per axis."""
+        ...
 
 
 @runtime_checkable
@@ -249,6 +294,7 @@ class ObservationKeeping(Protocol):
     @property
     def needs_member_observations(self) -> bool:
         """Whether members' observations are kept; without it, kept when there is an encoder to train."""
+        ...
 
 
 @runtime_checkable
@@ -257,6 +303,7 @@ class Container(Protocol):
 
     def init(self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int) -> PyTree:
         """An empty container's state for ``capacity`` members shaped like ``evaluation``'s rows."""
+        ...
 
     def add(
         self,
@@ -267,6 +314,7 @@ class Container(Protocol):
         evaluation: Evaluation,
     ) -> tuple[PyTree, AddInfo]:
         """Offer a batch of candidates [B, ...]; the new state, and per candidate whether it was added."""
+        ...
 
     def rebuild(self, state: PyTree, descriptors: Array, evaluation: Evaluation) -> PyTree:
         """Empty the container and add every member again with ``descriptors`` (the
@@ -275,6 +323,7 @@ class Container(Protocol):
 
     def population(self, state: PyTree) -> Population:
         """Every slot of the container and which are occupied: all the core reads of it."""
+        ...
 
 
 @runtime_checkable
@@ -284,15 +333,19 @@ class SizeControlled(Protocol):
     @property
     def target_size(self) -> int:
         """The size the control steers the container toward."""
+        ...
 
     def calibrate(self, state: PyTree, descriptors: Array, valid: Array) -> PyTree:
         """The threshold set from the extent of ``descriptors`` (at the first encoder update)."""
+        ...
 
     def control_size(self, state: PyTree) -> PyTree:
         """The threshold moved toward the target size, once an iteration."""
+        ...
 
     def threshold(self, state: PyTree) -> Array:
         """The novelty threshold now (l, logged at every record)."""
+        ...
 
 
 @runtime_checkable
@@ -302,9 +355,11 @@ class Growable(Protocol):
     @property
     def initial_capacity(self) -> int:
         """The capacity ``init`` is given."""
+        ...
 
     def grow(self, state: PyTree, capacity: int) -> PyTree:
         """The same members with room for ``capacity``; on the host, between compiled chunks."""
+        ...
 
 
 @runtime_checkable
@@ -313,6 +368,7 @@ class Selector(Protocol):
 
     def select(self, key: PRNGKey, population: Population, count: int) -> Array:
         """``count`` parent genotypes drawn from the occupied slots of ``population``."""
+        ...
 
 
 @runtime_checkable
@@ -321,6 +377,7 @@ class Variation(Protocol):
 
     def vary(self, key: PRNGKey, parents: Array) -> Array:
         """One offspring per parent, in [0, 1]."""
+        ...
 
 
 class RunView(Protocol):
@@ -329,36 +386,45 @@ class RunView(Protocol):
     @property
     def config(self) -> Any:
         """The resolved RunConfig (aurora_core.assembly.config)."""
+        ...
 
     @property
     def components(self) -> Any:
         """The run's Components (aurora_core.algorithm.components)."""
+        ...
 
     @property
     def run_dir(self) -> Path:
         """The run directory."""
+        ...
 
     @property
     def iteration(self) -> int:
         """The iterations completed."""
+        ...
 
     @property
     def records(self) -> Sequence[Mapping[str, Any]]:
         """Every record so far."""
+        ...
 
     @property
     def resumed_from(self) -> int | None:
         """The checkpoint's iteration, for a resumed run; None otherwise."""
+        ...
 
     @property
     def wall_s(self) -> float:
         """Seconds since the run (or this resumption) started."""
+        ...
 
     def arrays(self) -> Mapping[str, Any]:
         """The population's archive.npz arrays now."""
+        ...
 
     def description(self) -> dict[str, Any]:
         """config.json's content."""
+        ...
 
 
 @runtime_checkable
@@ -367,9 +433,12 @@ class Reporter(Protocol):
 
     def start(self, run: RunView) -> None:
         """Called once before the first record, also when a run resumes."""
+        ...
 
     def report(self, record: dict[str, Any], run: RunView) -> None:
         """Called with each record as it comes."""
+        ...
 
     def finish(self, run: RunView, interrupted: bool) -> None:
         """Called once at the end, ``interrupted`` when the run stopped early."""
+        ...
