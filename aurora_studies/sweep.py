@@ -36,6 +36,7 @@ from pathlib import Path
 from aurora_core.assembly.config import ComponentNames
 from aurora_core.errors import ConfigError, bare_name
 from aurora_core.runs import rundir
+from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
 SPEC, RUNS, LOGS, ABANDONED, LOCK, STOP = "sweep.json", "runs", "logs", "abandoned", ".lock", ".stop"
 STOP_POLL_S = 0.5
@@ -283,10 +284,6 @@ class Lost:
 # What a launch ended with: an exit code, None when stopped on request, or Lost.
 Outcome = int | None | Lost
 NODE_LINE = "[aurora sweep] on node "
-# Set for each run to the pid of the process that started it: a run whose parent is
-# gone (a killed sweep worker) stops at the end of its current chunk, with a checkpoint,
-# instead of writing its directory unseen (cli/running.py).
-PARENT_PID_VARIABLE = "AURORA_SWEEP_PARENT_PID"
 
 
 def run_process(command: Sequence[str], log: Path, stop_marker: Path) -> int | None:

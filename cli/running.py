@@ -13,7 +13,7 @@ from aurora_core.errors import ComponentFailure
 from aurora_core.host.registry import Registry
 from aurora_core.runs import compilation_cache, rundir
 from aurora_core.runs.runner import run
-from aurora_studies.sweep import PARENT_PID_VARIABLE
+from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
 
 class StopOnSignal:

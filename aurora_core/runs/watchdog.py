@@ -1,4 +1,5 @@
-"""A watchdog for long runs: says what the run has been waiting for when it stalls."""
+"""Watching over long runs: a watchdog that says what a run has been waiting for when
+it stalls, and the variable through which a run knows the process that started it."""
 
 from __future__ import annotations
 
@@ -7,6 +8,11 @@ import sys
 import threading
 import time
 from contextlib import contextmanager
+
+# Set for each run a sweep starts to the pid of the process that started it: a run whose
+# parent is gone (a killed sweep worker) stops at the end of its current chunk, with a
+# checkpoint, instead of writing its directory unseen (aurora_cli.running).
+PARENT_PID_VARIABLE = "AURORA_SWEEP_PARENT_PID"
 
 
 class Watchdog:

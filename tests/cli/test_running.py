@@ -10,7 +10,7 @@ import pytest
 from rich.console import Console
 
 from aurora_cli.running import StopOnSignal
-from aurora_studies.sweep import PARENT_PID_VARIABLE
+from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
 
 @pytest.fixture
