@@ -68,10 +68,20 @@ TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
 THREE_SEED_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,mes,hc", "--seeds", "3"]
 
 
-def aurora(*args, timeout=600, **kwargs):
-    """The console script, ``aurora ARGS``, in a subprocess; its CompletedProcess."""
+# A plugin's CI often runs with warnings as errors: the examples' tests run aurora so.
+WARNINGS_AS_ERRORS = ("-W", "error")
+
+
+def aurora(*args, timeout=600, warnings_as_errors=False, **kwargs):
+    """The console script, ``aurora ARGS``, in a subprocess (under ``python -W error``
+    with ``warnings_as_errors``); its CompletedProcess."""
+    strict = WARNINGS_AS_ERRORS if warnings_as_errors else ()
     return subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", *args], capture_output=True, text=True, timeout=timeout, **kwargs
+        [sys.executable, *strict, "-m", "aurora_cli.app", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        **kwargs,
     )
 
 

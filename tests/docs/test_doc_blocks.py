@@ -48,6 +48,7 @@ def test_the_first_run_takes_at_most_ten_lines():
 
 
 @pytest.mark.slow
+@pytest.mark.filterwarnings("error")  # aurora's own code warns of nothing on ordinary use
 @pytest.mark.parametrize(("name", "index"), [(name, index) for name in FILES for index in range(len(blocks(name)))])
 def test_the_block_runs(name, index, tiny_ae_run, tmp_path, monkeypatch):
     (tmp_path / "runs").mkdir()

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from aurora_core.runs import rundir
-from tests.helpers import aurora
+from tests.helpers import WARNINGS_AS_ERRORS, aurora
 
 from .conftest import ROOT, private_sites
 
@@ -37,7 +37,9 @@ def maze_installed(tmp_path_factory):
 
 def python_output(script):
     """The stdout of ``script`` run by this environment's python, which must succeed."""
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, *WARNINGS_AS_ERRORS, "-c", script], capture_output=True, text=True, timeout=300
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     return result.stdout
 
@@ -45,7 +47,19 @@ def python_output(script):
 @pytest.mark.slow
 def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, tmp_path):
     out = tmp_path / "maze-run"
-    result = aurora("run", "--sim", "maze", "--task", "maze", "--descriptor", "ae", *TINY, "--out", str(out))
+    result = aurora(
+        "run",
+        "--sim",
+        "maze",
+        "--task",
+        "maze",
+        "--descriptor",
+        "ae",
+        *TINY,
+        "--out",
+        str(out),
+        warnings_as_errors=True,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     assert "not evaluated" not in result.stderr  # the hexapod tasks are left out quietly
     config = rundir.read_config(out)
@@ -67,9 +81,22 @@ def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, t
 def test_the_explorer_draws_a_maze_run_s_paths_without_a_3d_view(maze_installed, tmp_path):
     out, page = tmp_path / "maze-run", tmp_path / "maze.html"
     assert (
-        aurora("run", "--sim", "maze", "--task", "maze", "--descriptor", "ae", *TINY, "--out", str(out)).returncode == 0
+        aurora(
+            "run",
+            "--sim",
+            "maze",
+            "--task",
+            "maze",
+            "--descriptor",
+            "ae",
+            *TINY,
+            "--out",
+            str(out),
+            warnings_as_errors=True,
+        ).returncode
+        == 0
     )
-    result = aurora("explore", str(out), "--out", str(page))
+    result = aurora("explore", str(out), "--out", str(page), warnings_as_errors=True)
     assert result.returncode == 0, result.stderr[-3000:]
     text = page.read_text()
     data = json.loads(text.split('id="explorer-data">', 1)[1].split("</script>", 1)[0])
@@ -101,11 +128,11 @@ def test_the_maze_components_pass_the_conformance_kit(maze_installed):
 
 @pytest.mark.slow
 def test_a_hexapod_task_on_the_maze_is_refused_naming_the_missing_extras(maze_installed):
-    result = aurora("run", "--sim", "maze", "--task", "roll", *TINY)
+    result = aurora("run", "--sim", "maze", "--task", "roll", *TINY, warnings_as_errors=True)
     assert result.returncode == 2
     assert "needs the rollout extras torso_quaternion" in result.stderr
     assert "records: position, heading, wheel_speeds" in result.stderr
-    listing = json.loads(aurora("plugins", "list", "--json").stdout)
+    listing = json.loads(aurora("plugins", "list", "--json", warnings_as_errors=True).stdout)
     assert ("simulator", "maze", "aurora-maze") in {
         (c["kind"], c["name"], c["distribution"]) for c in listing["components"]
     }

@@ -10,13 +10,14 @@ import pytest
 from aurora_core.host.registry import load_registry
 from aurora_core.runs import rundir
 from aurora_core.testing import check_encoder
+from tests.helpers import WARNINGS_AS_ERRORS
 
 from .conftest import ROOT
 
 
 def plugins_list_json():
     result = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "plugins", "list", "--json"],
+        [sys.executable, *WARNINGS_AS_ERRORS, "-m", "aurora_cli.app", "plugins", "list", "--json"],
         capture_output=True,
         text=True,
         timeout=120,
@@ -55,6 +56,7 @@ def run_with_pca(tmp_path):
     result = subprocess.run(
         [
             sys.executable,
+            *WARNINGS_AS_ERRORS,
             "-m",
             "aurora_cli.app",
             "run",
@@ -87,7 +89,7 @@ def test_plugin_whose_import_raises_is_listed_as_broken(install_package):
     assert broken["broken"]["distribution"] == "aurora-broken-plugin"
     assert ("unstructured", "aurora-qd") in {(c["name"], c["distribution"]) for c in listing["components"]}
     table = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "plugins", "list"],
+        [sys.executable, *WARNINGS_AS_ERRORS, "-m", "aurora_cli.app", "plugins", "list"],
         capture_output=True,
         text=True,
         timeout=120,
