@@ -40,6 +40,7 @@ nav:
   - Run directory: run-directory.md
   - Resume: resume.md
   - Robot: robot.md
+  - Your own robot: robots.md
   - Simulators: simulators.md
   - Scale: scale.md
   - Benchmarks: benchmarks.md

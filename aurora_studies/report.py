@@ -42,7 +42,8 @@ class RunResult:
     variant: str
     seed: int
     archive: dict[str, np.ndarray] = field(repr=False, compare=False)
-    task_options: dict[str, Any] = field(default_factory=dict, compare=False)
+    # Per task it was scored in, the options that task was built with (rundir.StoredConfig.task_options).
+    task_options: dict[str, dict[str, Any]] = field(default_factory=dict, compare=False)
     records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
     container_name: str = DEFAULT_CONTAINER  # the registered name of the run's container component
 
@@ -57,11 +58,17 @@ class RunResult:
         return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
 
     def tasks(self) -> list[str]:
-        return [key.split("/", 1)[1] for key in self.archive if key.startswith("task_fitness/")]
+        return scored_tasks(self.archive)
+
+
+def scored_tasks(archive: dict[str, np.ndarray]) -> list[str]:
+    """The tasks an archive holds fitness of."""
+    return [key.split("/", 1)[1] for key in archive if key.startswith("task_fitness/")]
 
 
 def read_run(run_dir: Path) -> RunResult:
     stored = rundir.read_stored_config(run_dir)
+    archive = rundir.read_archive(run_dir)
     descriptor = stored.component("descriptor")
     if descriptor is None:
         raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
@@ -70,8 +77,8 @@ def read_run(run_dir: Path) -> RunResult:
         str(stored.task),
         variant_of(descriptor),
         stored.seed,
-        rundir.read_archive(run_dir),
-        stored.options_of("task"),
+        archive,
+        {name: stored.task_options(name) for name in scored_tasks(archive)},
         tuple(rundir.read_metrics(run_dir)),
         stored.component("container") or DEFAULT_CONTAINER,
     )
@@ -135,10 +142,16 @@ def _sweep_order(path: Path) -> dict[str, int]:
 
 
 def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
-    """Every task of the runs, with the options it is built with: a run's own task with
-    the run's task options, any other with its defaults."""
+    """Every task of the runs, with the options it is built with: those of a run that
+    optimised it, else those of the first run scored in it."""
     names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
-    return {name: next((run.task_options for run in runs if run.task == name), {}) for name in names}
+    return {
+        name: next(
+            (run.task_options.get(name, {}) for run in runs if run.task == name),
+            next((run.task_options[name] for run in runs if name in run.task_options), {}),
+        )
+        for name in names
+    }
 
 
 def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:

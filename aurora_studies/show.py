@@ -182,11 +182,10 @@ def path_grid(stored: rundir.StoredConfig, registry: Registry, task: str | None)
     task options); none for a genotype file with no --task."""
     from aurora_core.runs.results import task_grid
 
-    own = stored.task
-    name = task or own
+    name = task or stored.task
     if name is None:
         return None
-    return task_grid(registry, name, stored.options_of("task") if name == own else {})
+    return task_grid(registry, name, stored.task_options(name))
 
 
 def scored(task: Any, rollout: Any) -> np.ndarray:
@@ -206,7 +205,7 @@ def replay_fitness_lines(
     fitness = rundir.read_archive(source).get(f"task_fitness/{task}")
     if fitness is None:  # an archive written without its task's fitness: nothing to compare
         return []
-    built = build(registry.get("task", task), stored.options_of("task"))
+    built = build(registry.get("task", task), stored.task_options(task))
     again = float(np.asarray(scored(built, shapes.rollout))[0])
     archived = float(fitness[index])
     if again == archived:

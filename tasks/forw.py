@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 
 import jax
 
+from aurora_core.errors import ConfigError
 from aurora_core.records import Rollout
 
 
 @dataclass(frozen=True)
 class ForwardTask:
-    """b_T = duty factor of each foot (6-D, [0, 1]); f = final x displacement (m)."""
+    """b_T = duty factor of each foot (one axis per foot, [0, 1]); f = final x displacement (m).
+
+    ``legs`` is the robot's foot count: 6 on the hexapod, and on a robot from its own
+    file as many as the simulator's ``sim.feet`` (``fitted_to``).
+    """
 
     name: str = "forw"
     needs = ("foot_contact", "torso_position")
@@ -37,6 +43,16 @@ class ForwardTask:
     @property
     def grid_shape(self) -> tuple[int, ...]:
         return (self.bins_per_leg,) * self.legs
+
+    def fitted_to(self, extras: Mapping[str, tuple[int, ...]]) -> ForwardTask:
+        """This task with one duty factor per foot the simulator records."""
+        feet = extras["foot_contact"][-1]
+        if feet == 0:
+            raise ConfigError(
+                "task forw reads the duty factor of the robot's feet, and no body of this robot touches the "
+                "floor at rest: name its feet with -o sim.feet=BODY,BODY"
+            )
+        return replace(self, legs=feet)
 
     def evaluate(self, rollout: Rollout) -> tuple[jax.Array, jax.Array]:
         duty_factor = rollout.extras["foot_contact"].mean(axis=1)

@@ -21,7 +21,7 @@ from aurora_core.errors import AuroraError, ConfigError, ContractError, did_you_
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
 from aurora_core.host.registry import ComponentEntry, Registry
-from aurora_core.protocols import Descriptor, Gridded, TargetSized, Task
+from aurora_core.protocols import Descriptor, Gridded, SimulatorFitted, TargetSized, Task
 
 # The target size of a run whose task sets none (TargetSized) and whose user gives none.
 DEFAULT_TARGET_SIZE = 5000
@@ -62,6 +62,8 @@ class Assembly:
     # The run's search under noise (config samples and noise), checked against its
     # simulator; None when each policy is evaluated once, without noise.
     sampling: Any = None
+    # Per task, the options its fit to the simulator set (aurora_core.protocols.SimulatorFitted).
+    task_fits: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
     def __getattr__(self, name: str) -> Any:
         # aurora 0.1's Assembly held the components itself (run.assembly.tasks in a
@@ -140,7 +142,7 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
     """Every installed task that builds, declares itself soundly and finds the extras it
     needs in the simulator's rollouts; the others, with why (none, for a task that is
     simply for another simulator)."""
-    tasks, owners, skipped = [], {}, []
+    tasks, owners, skipped, fits = [], {}, [], {}
     for name in registry.names("task"):
         providers = registry.entries_of("task", name)
         if name == run_task.name:
@@ -167,6 +169,11 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
                     f"{entry.owner} needs the rollout extras {', '.join(missing)}, which the "
                     f"simulator does not record; it records: {', '.join(simulator.extras) or 'none'}"
                 )
+            if not missing and isinstance(task, SimulatorFitted):
+                with contracts.blamed_on(entry.owner, "to fit itself to the simulator"):
+                    fitted = task.fitted_to(dict(simulator.extras))
+                fits[name] = changed_fields(task, fitted)
+                task = fitted
         except AuroraError as error:
             if entry is run_task:
                 raise
@@ -176,7 +183,20 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
             continue  # a task for another simulator: not an error, not evaluated
         tasks.append(task)
         owners[name] = entry.owner
-    return tasks, owners, skipped
+    return tasks, owners, skipped, {name: fit for name, fit in fits.items() if fit and name in owners}
+
+
+def changed_fields(task: Any, fitted: Any) -> dict[str, Any]:
+    """The options a task's fit to the simulator changed (config.json's ``task_fits``, so that
+    a task rebuilt from a run directory is the one the run scored with); none for a task
+    that is not a dataclass."""
+    if not (dataclasses.is_dataclass(task) and dataclasses.is_dataclass(fitted)):
+        return {}
+    return {
+        f.name: getattr(fitted, f.name)
+        for f in dataclasses.fields(fitted)
+        if f.init and getattr(fitted, f.name) != getattr(task, f.name, None)
+    }
 
 
 def assemble(config: RunConfig, registry: Registry) -> Assembly:
@@ -191,7 +211,7 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
     contracts.check_action_scale(simulator, owners["sim"])
     controller = create("controller", **controller_context(simulator))
     contracts.check_controller_fits(controller, simulator, owners)
-    tasks, task_owners, skipped = _installed_tasks(config, registry, entries["task"], simulator)
+    tasks, task_owners, skipped, task_fits = _installed_tasks(config, registry, entries["task"], simulator)
     task = next(t for t in tasks if t.name == entries["task"].name)
     encoder = create("encoder", latent_dim=config.latent_dim)
     if encoder.latent_dim != config.latent_dim:
@@ -238,7 +258,12 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         provenance["encoder"] = None  # the descriptor uses no encoder
     checked = dataclasses.replace(components, tasks=tuple(t for t in components.tasks if t.name not in failures))
     return Assembly(
-        checked, provenance, owners, tuple(skipped) + tuple(str(error) for error in failures.values()), sampling
+        checked,
+        provenance,
+        owners,
+        tuple(skipped) + tuple(str(error) for error in failures.values()),
+        sampling,
+        {name: fit for name, fit in task_fits.items() if name not in failures},
     )
 
 

@@ -38,7 +38,13 @@ OPTIONAL_PROTOCOLS = {
         protocols.Positioned,
         protocols.PositionObserved,
     ),
-    "task": (protocols.Summarised, protocols.FitnessBounded, protocols.Labelled, protocols.TargetSized),
+    "task": (
+        protocols.Summarised,
+        protocols.FitnessBounded,
+        protocols.Labelled,
+        protocols.TargetSized,
+        protocols.SimulatorFitted,
+    ),
     "descriptor": (protocols.Gridded, protocols.ObservationKeeping),
 }
 

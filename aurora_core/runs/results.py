@@ -21,13 +21,12 @@ def task_grid(registry: Registry, name: str, options: dict[str, Any]) -> Grid:
 def load_run(run_dir: str | Path, registry: Registry | None = None) -> Result:
     """The Result of a run directory that `aurora run` wrote: its archive, its
     records, and the grids of the tasks that scored it (built from the installed
-    tasks, the run's own with the run's task options)."""
+    tasks with the options each scored the run with)."""
     run_dir = Path(run_dir)
     stored = rundir.read_stored_config(run_dir)
     task = str(stored.task)
     population = rundir.read_archive(run_dir)
     registry = registry or load_registry()
-    own_options = stored.options_of("task")
     scored = [key.split("/", 1)[1] for key in population if key.startswith("task_fitness/")]
-    grids = {name: task_grid(registry, name, own_options if name == task else {}) for name in scored}
+    grids = {name: task_grid(registry, name, stored.task_options(name)) for name in scored}
     return Result(population, rundir.read_metrics(run_dir), grids, task, run_dir=run_dir)

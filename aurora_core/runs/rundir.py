@@ -265,6 +265,13 @@ class StoredConfig:
         """The run's options of config key ``key`` (``{}`` for none)."""
         return dict(self.values.get("options", {}).get(key, {}))
 
+    def task_options(self, name: str) -> dict[str, Any]:
+        """The options task ``name`` scored this run with: the run's task options for its
+        own task, then what the task's fit to the simulator set (``task_fits``: none in a
+        run directory written before it, whose tasks were all built with their defaults)."""
+        own = self.options_of("task") if name == self.task else {}
+        return {**own, **dict(self.values.get("task_fits", {}).get(name, {}))}
+
     @property
     def task(self) -> str | None:
         return self.component("task")

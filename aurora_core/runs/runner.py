@@ -93,6 +93,7 @@ class Run:
             **self.config.to_dict(),
             "target_size_resolved": container.target_size if isinstance(container, SizeControlled) else None,
             "components": dict(self.assembly.provenance),
+            "task_fits": {name: dict(fit) for name, fit in self.assembly.task_fits.items()},
             "skipped": list(self.assembly.skipped),
             "jax": jax.__version__,
         }

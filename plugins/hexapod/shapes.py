@@ -1,6 +1,10 @@
-"""The hexapod's solid shapes posed along episodes, for pictures and pages: what both
+"""A robot's solid shapes posed along episodes, for pictures and pages: what the
 simulators' ``Drawable.episode_shapes`` return, from one model's geoms (a brax System
-and a MuJoCo MjModel name them alike)."""
+and a MuJoCo MjModel name them alike).
+
+Spheres, capsules and boxes are drawn as they are. A cylinder, an ellipsoid or a mesh
+is drawn as its bounding box, since pictures and pages draw no other solids: the
+hexapod has none, robots from their own files may (docs/robots.md)."""
 
 from __future__ import annotations
 
@@ -10,7 +14,7 @@ import numpy as np
 from aurora_core.records import EpisodeShapes, Rollout
 from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 
-GEOM_PLANE, GEOM_SPHERE, GEOM_CAPSULE, GEOM_BOX = 0, 2, 3, 6  # mujoco.mjtGeom
+GEOM_PLANE, GEOM_SPHERE, GEOM_CAPSULE, GEOM_ELLIPSOID, GEOM_CYLINDER, GEOM_BOX, GEOM_MESH = 0, 2, 3, 4, 5, 6, 7
 
 
 def posed_shapes(
@@ -26,19 +30,19 @@ def posed_shapes(
     sizes, offsets = np.asarray(system.geom_size, float), np.asarray(system.geom_pos, float)
     local_rotation = np.asarray(quaternion_to_matrix(jnp.asarray(system.geom_quat)))  # [G, 3, 3]
 
-    def posed(kind):
-        chosen = np.flatnonzero((kinds == kind) & (bodies >= 0))
+    def posed(*kind):
+        chosen = np.flatnonzero(np.isin(kinds, kind) & (bodies >= 0))
         links = bodies[chosen]
         rotation = link_rotation[:, :, links] @ local_rotation[chosen]  # [B, T, n, 3, 3]
         centre = positions[:, :, links] + np.einsum("btnij,nj->btni", link_rotation[:, :, links], offsets[chosen])
-        return centre, rotation, sizes[chosen]
+        return centre, rotation, _box_half_sizes(system, chosen, kinds[chosen], sizes[chosen])
 
     centre, rotation, size = posed(GEOM_CAPSULE)
     half_axis = rotation[..., :, 2] * size[:, 1, None]  # a capsule lies along its local z
     capsules = np.stack([centre - half_axis, centre + half_axis], axis=-2)
     capsule_radius = size[:, 0]
     spheres, _, sphere_size = posed(GEOM_SPHERE)
-    centre, rotation, size = posed(GEOM_BOX)
+    centre, rotation, size = posed(GEOM_BOX, GEOM_CYLINDER, GEOM_ELLIPSOID, GEOM_MESH)
     boxes = np.concatenate([centre[..., None, :], np.swapaxes(rotation, -1, -2) * size[:, :, None]], axis=-2)
     return EpisodeShapes(
         frame_dt,
@@ -50,3 +54,17 @@ def posed_shapes(
         np.asarray(rollout.extras["torso_position"], float)[..., :2],
         rollout,
     )
+
+
+def _box_half_sizes(system, chosen: np.ndarray, kinds: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """Each chosen geom's size, and for those drawn as boxes their half-edges in the
+    geom's own frame: a box's own size; a
+    cylinder's (radius, radius, half-height); an ellipsoid's semi-axes; a mesh's
+    bounding box (MuJoCo's geom_aabb: centred on the geom's frame, as compiled)."""
+    half = sizes.copy()
+    cylinder = kinds == GEOM_CYLINDER
+    half[cylinder] = np.stack([sizes[cylinder, 0], sizes[cylinder, 0], sizes[cylinder, 1]], -1)
+    mesh = kinds == GEOM_MESH
+    if mesh.any():
+        half[mesh] = np.asarray(system.geom_aabb, float)[chosen[mesh], 3:]
+    return half

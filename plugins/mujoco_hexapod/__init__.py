@@ -1,4 +1,4 @@
-"""The pexod hexapod on MuJoCo's C library: the fast simulator on a CPU."""
+"""MuJoCo's C library, the fast simulator on a CPU: the pexod hexapod, or any robot's MJCF file."""
 
 from aurora_core import hookimpl
 
@@ -7,6 +7,6 @@ from aurora_core import hookimpl
 def register_simulator(registry):
     registry.add(
         "mujoco",
-        "aurora_plugins.mujoco_hexapod.simulator:MujocoHexapod",
-        summary="Pexod hexapod on MuJoCo's C library, threaded: the fast one on a CPU",
+        "aurora_plugins.mujoco_hexapod.factory:mujoco",
+        summary="Pexod hexapod, or any robot of an MJCF file (sim.model=PATH), on MuJoCo's C library",
     )

@@ -1,0 +1,66 @@
+"""The ``mujoco`` simulator's factory: the pexod hexapod, or the robot of any MJCF file."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from aurora_core.errors import ConfigError
+
+# The options that only one of the two robots has, for the error that names the other's.
+HEXAPOD_ONLY = ("substeps", "start_height", "start_upside_down", "amplitudes")
+FILE_ONLY = ("root", "feet", "control_period")
+
+
+def mujoco(
+    model: str = "pexod",
+    episode_steps: int | None = None,
+    observation_every: int | None = None,
+    threads: int | None = None,
+    substeps: int | None = None,
+    start_height: float | None = None,
+    start_upside_down: bool | None = None,
+    amplitudes: str | None = None,
+    root: str | None = None,
+    feet: tuple[str, ...] | None = None,
+    control_period: float | None = None,
+) -> Any:
+    """Rolls policies out on MuJoCo's C library, ``threads`` at once (default: every core).
+
+    ``model`` is ``pexod``, the paper's hexapod (aurora_plugins.mujoco_hexapod: 150
+    control steps of 4 physics steps of 5 ms; ``substeps``, ``start_height``,
+    ``start_upside_down`` and ``amplitudes`` are its own, docs/robot.md), or the path of
+    any robot's MJCF file (aurora_plugins.mjcf_robot: 150 control periods of
+    ``control_period`` 0.02 s on the file's own timestep; ``root`` and ``feet`` name its
+    bodies, docs/robots.md). An option left out takes the robot's default.
+    """
+    given = {
+        name: value
+        for name, value in {
+            "episode_steps": episode_steps,
+            "observation_every": observation_every,
+            "threads": threads,
+            "substeps": substeps,
+            "start_height": start_height,
+            "start_upside_down": start_upside_down,
+            "amplitudes": amplitudes,
+            "root": root,
+            "feet": feet,
+            "control_period": control_period,
+        }.items()
+        if value is not None
+    }
+    if model == "pexod":
+        _refuse(given, FILE_ONLY, "a robot from its own file (-o sim.model=PATH.xml)")
+        from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
+
+        return MujocoHexapod(**given)
+    _refuse(given, HEXAPOD_ONLY, "the pexod hexapod (sim.model=pexod)")
+    from aurora_plugins.mjcf_robot.simulator import MjcfRobot
+
+    return MjcfRobot(model=model, **given)
+
+
+def _refuse(given: dict[str, Any], names: tuple[str, ...], owner: str) -> None:
+    wrong = [name for name in names if name in given]
+    if wrong:
+        raise ConfigError(f"option sim.{wrong[0]} applies to {owner} only; leave it out for this model")
