@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import jax
+import jax.numpy as jnp
 
 from aurora_core.algorithm.metrics import Grid
 from aurora_core.errors import ConfigError
@@ -58,7 +59,21 @@ class MeanStreamsDescriptor:
         return self.observation_shape[1]
 
     def describe(self, evaluation: Evaluation, encoder_state) -> jax.Array:
-        return evaluation.observation.mean(axis=1)
+        return time_average(evaluation.observation)
+
+
+def time_average(observation: jax.Array) -> jax.Array:
+    """[B, T, D] to [B, D], summed one time step after another.
+
+    Not ``observation.mean(axis=1)``: XLA's CPU reduction, fused into a larger program,
+    adds in an order that depends on the batch's shape, so the same episode's mean
+    rounded differently on one device and on two (docs/scale.md). A scan of elementwise
+    adds, then a product with 1 / T, rounds each episode alike whatever the batch.
+    """
+    total, _ = jax.lax.scan(
+        lambda total, step: (total + step, None), observation[:, 0], jnp.moveaxis(observation[:, 1:], 1, 0)
+    )
+    return total * (1.0 / observation.shape[1])  # as XLA would rewrite a division by T
 
 
 NO_ENCODER = "descriptor 'ae' needs an encoder; choose one with --encoder"

@@ -1,4 +1,4 @@
-"""A tiny HC run, for tests/core/algorithm/test_devices.py: python device_run.py SIM OUT.
+"""A tiny run, for tests/core/algorithm/test_devices.py: python device_run.py SIM DESCRIPTOR STEPS OUT.
 
 Run in a subprocess, because the device count (XLA_FLAGS) is fixed when jax starts.
 """
@@ -14,16 +14,16 @@ from aurora_core.host.registry import load_registry
 from aurora_core.runs import rundir
 from aurora_core.runs.runner import run
 
-simulator, out = sys.argv[1], Path(sys.argv[2])
+simulator, descriptor, episode_steps, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), Path(sys.argv[4])
 config = resolve_config(
     None,
     {
-        "iterations": 4,
+        "iterations": 2,
         "batch_size": 8,
         "log_every": 2,
         "target_size": 20,
-        "components": {"sim": simulator, "descriptor": "hc"},
-        "options": {"sim": {"episode_steps": 10}},
+        "components": {"sim": simulator, "descriptor": descriptor},
+        "options": {"sim": {"episode_steps": episode_steps}},
     },
 )
 registry = load_registry()

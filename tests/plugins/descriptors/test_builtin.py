@@ -6,7 +6,12 @@ import pytest
 from aurora_core.errors import ConfigError
 from aurora_core.records import Evaluation
 from aurora_core.testing import check_descriptor
-from aurora_plugins.descriptors.builtin import HandCodedDescriptor, LatentDescriptor, MeanStreamsDescriptor
+from aurora_plugins.descriptors.builtin import (
+    HandCodedDescriptor,
+    LatentDescriptor,
+    MeanStreamsDescriptor,
+    time_average,
+)
 from aurora_plugins.encoders.conv_ae import ConvAutoEncoder
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
@@ -23,6 +28,16 @@ def test_mes_is_the_mean_of_each_stream():
     expected = np.asarray(data.observation).mean(axis=1)
     np.testing.assert_allclose(np.asarray(descriptor.describe(data, None)), expected, rtol=1e-6)
     assert descriptor.dimension == 18 and descriptor.encoder is None
+
+
+def test_mes_sums_the_samples_in_time_order_so_each_episode_rounds_alike_in_any_batch():
+    observation = np.asarray(evaluation().observation)
+    expected = observation[:, 0].copy()
+    for step in range(1, observation.shape[1]):
+        expected = expected + observation[:, step]  # float32, left to right
+    whole = np.asarray(jax.jit(time_average)(jnp.asarray(observation)))
+    np.testing.assert_array_equal(whole, expected * np.float32(1 / observation.shape[1]))
+    np.testing.assert_array_equal(np.asarray(jax.jit(time_average)(jnp.asarray(observation[:2]))), whole[:2])
 
 
 def test_hc_is_the_task_descriptor():
