@@ -71,8 +71,8 @@ if TYPE_CHECKING:
     from aurora_core.runs.results import load_run
 
 
-# The module paths that 0.2 and 0.3 moved import from their old place through 0.3
-# (aurora_core.moved_modules).
+# The module paths that 0.2 and 0.3 moved still import from their old place, with a
+# warning (aurora_core.moved_modules; the release that removes them: deprecation.OLD_FORMS).
 importlib.import_module("aurora_core.moved_modules").install()
 
 

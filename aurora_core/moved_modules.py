@@ -16,9 +16,8 @@ import sys
 import types
 import warnings
 
-from aurora_core.deprecation import AuroraDeprecationWarning
+from aurora_core.deprecation import OLD_FORMS, AuroraDeprecationWarning
 
-REMOVED_IN = "0.4"
 STUDIES = ("sweep", "report", "figures", "show", "claims", "explore", "pictures", "statistics", "tables")
 # old path -> (the release that moved it, the modules that now hold its names)
 MOVED: dict[str, tuple[str, tuple[str, ...]]] = {
@@ -66,9 +65,10 @@ class MovedModules(importlib.abc.MetaPathFinder, importlib.abc.Loader):
 
     def exec_module(self, module: types.ModuleType) -> None:
         since, targets = MOVED[module.__name__]
+        removed_in = OLD_FORMS[f"module moved in {since}"].removed_in
         warnings.warn(
             f"{_importer()} imports {module.__name__}, moved in aurora {since} and removed from there in "
-            f"{REMOVED_IN}; import {' or '.join(targets)}",
+            f"{removed_in}; import {' or '.join(targets)}",
             AuroraDeprecationWarning,
             stacklevel=2,
         )

@@ -37,10 +37,11 @@ class Result:
     @property
     def population(self) -> Mapping[str, np.ndarray]:
         """``arrays``, by its 0.2 name (a population is ``records.Population``, the
-        container's members as the core reads them); through 0.3, with a warning."""
+        container's members as the core reads them), with a warning
+        (aurora_core.deprecation.OLD_FORMS)."""
         from aurora_core.deprecation import deprecated
 
-        deprecated("Result.population", "Result.arrays (the archive's arrays)", "0.3", "0.4")
+        deprecated("Result.population")
         return self.arrays
 
     @property

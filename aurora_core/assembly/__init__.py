@@ -12,7 +12,8 @@ from typing import Any
 
 def __getattr__(name: str) -> Any:
     # aurora 0.2 defined the assembly's functions here (aurora_core.assembly.assemble);
-    # they are in aurora_core.assembly.building now, and the old path works through 0.3.
+    # they are in aurora_core.assembly.building now, and the old path still works
+    # (aurora_core.deprecation.OLD_FORMS).
     from aurora_core.deprecation import deprecated
 
     # `from aurora_core.assembly import contracts` asks for a submodule before it is
@@ -22,5 +23,5 @@ def __getattr__(name: str) -> Any:
     building = importlib.import_module("aurora_core.assembly.building")
     if name.startswith("_") or not hasattr(building, name) or isinstance(getattr(building, name), ModuleType):
         raise AttributeError(f"module 'aurora_core.assembly' has no attribute {name!r}")
-    deprecated(f"aurora_core.assembly.{name}", f"aurora_core.assembly.building.{name}", "0.3", "0.4")
+    deprecated("assembly's functions", name=name)
     return getattr(building, name)

@@ -16,7 +16,6 @@ from typing import Any
 from aurora_core.algorithm.components import Components
 from aurora_core.assembly import contracts
 from aurora_core.assembly.config import RunConfig, qualified_names
-from aurora_core.deprecation import deprecated
 from aurora_core.errors import AuroraError, ConfigError, ContractError, did_you_mean
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
@@ -46,9 +45,6 @@ def chosen_entries(config: RunConfig, registry: Registry) -> dict[str, Any]:
     return entries
 
 
-COMPONENT_NAMES = (*(f.name for f in dataclasses.fields(Components)), "encoder")
-
-
 @dataclass(frozen=True)
 class Assembly:
     """A run's checked components and where they came from: who provided each
@@ -64,14 +60,6 @@ class Assembly:
     sampling: Any = None
     # Per task, the options its fit to the simulator set (aurora_core.protocols.SimulatorFitted).
     task_fits: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
-
-    def __getattr__(self, name: str) -> Any:
-        # aurora 0.1's Assembly held the components itself (run.assembly.tasks in a
-        # reporter): that form works through 0.2, with a warning.
-        if name in COMPONENT_NAMES:
-            deprecated(f"Assembly.{name}", f"assembly.components.{name} (or run.components.{name})", "0.2", "0.3")
-            return getattr(self.components, name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
 
 def build(entry: ComponentEntry, options: Mapping[str, Any], context: Mapping[str, Any] = {}) -> Any:

@@ -295,8 +295,8 @@ def trace_iteration(components: Any, owners: Mapping[str, str], batch: int, task
 
 def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
     """``trace_iteration``, by its 0.2 name (it traces a whole iteration, not only the
-    evaluation); through 0.3, with a warning."""
+    evaluation), with a warning (aurora_core.deprecation.OLD_FORMS)."""
     from aurora_core.deprecation import deprecated
 
-    deprecated("contracts.trace_evaluation", "contracts.trace_iteration", "0.3", "0.4")
+    deprecated("trace_evaluation")
     return trace_iteration(components, owners, batch, task_owners)

@@ -113,10 +113,10 @@ class Registry:
         return list(self._kind(kind).get(name, []))
 
     def providers(self, kind: str, name: str) -> list[ComponentEntry]:
-        """``entries_of``, by its 0.2 name; through 0.3, with a warning."""
+        """``entries_of``, by its 0.2 name, with a warning (aurora_core.deprecation.OLD_FORMS)."""
         from aurora_core.deprecation import deprecated
 
-        deprecated("Registry.providers", "Registry.entries_of", "0.3", "0.4")
+        deprecated("Registry.providers")
         return self.entries_of(kind, name)
 
     def get(self, kind: str, name: str) -> ComponentEntry:

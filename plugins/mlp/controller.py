@@ -8,7 +8,6 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.deprecation import deprecated
 from aurora_core.errors import ConfigError
 
 
@@ -32,11 +31,6 @@ class MLPController:
     @classmethod
     def sized_for(cls, simulator, **options) -> MLPController:
         """The MLP that fits ``simulator``, as a run builds it."""
-        if isinstance(simulator, type):  # aurora 0.1's form, when action_scale was a class attribute
-            deprecated(
-                "MLPController.sized_for(a simulator class)", "an instance: sized_for(Simulator(...))", "0.2", "0.3"
-            )
-            simulator = simulator()
         return cls(
             input_size=simulator.controller_input_size,
             output_size=simulator.action_size,
@@ -45,6 +39,12 @@ class MLPController:
         )
 
     def __post_init__(self) -> None:
+        scales = self.output_scale if isinstance(self.output_scale, tuple) else (self.output_scale,)
+        if not all(isinstance(scale, int | float) for scale in scales):
+            raise ConfigError(
+                f"output_scale must be a number or a tuple of numbers, got {self.output_scale!r}; "
+                "size the MLP for a simulator instance: MLPController.sized_for(Simulator(...))"
+            )
         if isinstance(self.output_scale, tuple) and len(self.output_scale) != self.output_size:
             raise ConfigError(
                 f"output_scale has {len(self.output_scale)} entries for {self.output_size} outputs; "

@@ -3,6 +3,7 @@
 import pytest
 
 from aurora_core.deprecation import AuroraDeprecationWarning
+from aurora_core.errors import ConfigError
 
 
 def plugin_function(source, name, **namespace):
@@ -12,37 +13,33 @@ def plugin_function(source, name, **namespace):
     return scope["call"]
 
 
-def test_a_reporter_reading_the_components_off_the_assembly_still_works_and_is_named(tiny_ae_run):
-    old_reporter = plugin_function(
-        "def call(run):\n    return [t.name for t in run.assembly.tasks]\n", "aurora_old_reporter.reporter"
-    )
-    with pytest.warns(AuroraDeprecationWarning) as caught:
-        names = old_reporter(tiny_ae_run)
-    assert names == [t.name for t in tiny_ae_run.components.tasks]
-    message = str(caught[0].message)
-    assert message.startswith("aurora_old_reporter.reporter uses Assembly.tasks, deprecated since aurora 0.2")
-    assert "removed in 0.3; use assembly.components.tasks" in message and "\n" not in message
-    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
-        tiny_ae_run.assembly.nothing  # noqa: B018
+def release(version: str) -> tuple[int, ...]:
+    return tuple(int(part) for part in version.split(".")[:2])
 
 
-def test_sizing_the_mlp_from_a_simulator_class_still_works_and_is_named():
+def test_no_old_form_outlives_its_release():
+    # The release in development is the minor after the last one (__version__): a form
+    # it removes must be gone, so this fails on the first commit after a release until
+    # that release's forms are removed, with a CHANGELOG line.
+    import aurora_core
+    from aurora_core.deprecation import OLD_FORMS
+
+    major, minor = release(aurora_core.__version__)
+    due = {name: form.removed_in for name, form in OLD_FORMS.items() if release(form.removed_in) <= (major, minor + 1)}
+    assert not due, f"remove these old forms, due in the release in development: {due}"
+    assert all(release(form.since) < release(form.removed_in) for form in OLD_FORMS.values())
+
+
+def test_the_forms_due_in_0_3_are_gone(tiny_ae_run):
     from aurora_plugins.mlp.controller import MLPController
     from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
-    old_plugin = plugin_function(
-        "def call():\n    return MLPController.sized_for(MujocoHexapod)\n",
-        "aurora_old_robot.controller",
-        MLPController=MLPController,
-        MujocoHexapod=MujocoHexapod,
-    )
-    with pytest.warns(
-        AuroraDeprecationWarning,
-        match=r"^aurora_old_robot.controller uses "
-        r"MLPController.sized_for\(a simulator class\)",
+    with pytest.raises(AttributeError, match="no attribute 'tasks'"):
+        tiny_ae_run.assembly.tasks  # noqa: B018 -- 0.1's form, removed in 0.3: run.components.tasks
+    with pytest.raises(
+        ConfigError, match=r"output_scale must be a number .* MLPController.sized_for\(Simulator\(...\)\)"
     ):
-        controller = old_plugin()
-    assert controller == MLPController.sized_for(MujocoHexapod())
+        MLPController.sized_for(MujocoHexapod)  # 0.1's class form, removed in 0.3
 
 
 @pytest.mark.parametrize(
