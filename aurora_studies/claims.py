@@ -24,7 +24,7 @@ the runs hold.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -546,3 +546,50 @@ def tests_rows(runs: Sequence[RunResult], grids: dict[str, Grid] | None = None) 
         }
         for t in tests
     ]
+
+
+def readings_from_files(coverage: Sequence[Mapping[str, str]], claims: Sequence[Mapping[str, str]]) -> list[CellTest]:
+    """The readings of the pre-registration that a study reported before them can still
+    get from its committed files: claim 2 over the coverage curve, from coverage.csv's
+    coverage at each minimum performance (the thresholds the report itself reads), and
+    claim 4 as equivalence, from claims.csv's per-seed totals. The same numbers as a
+    report of the runs would give (tests/studies/test_report_statistics.py)."""
+    curves: dict[tuple[str, str], dict[int, list[tuple[float, float]]]] = {}
+    for row in coverage:
+        if row["f_min"] != "":
+            per_seed = curves.setdefault((row["variant"], row["task"]), {})
+            per_seed.setdefault(int(row["seed"]), []).append((float(row["f_min"]), float(row["coverage"])))
+    tests: list[CellTest] = []
+    plain_2 = [row for row in claims if row["claim"] == "2"]
+    for reading, (name, start) in CURVE_READINGS.items():
+        found = []
+        for row in plain_2:
+            task = row["quantity"].split("/", 1)[1]
+            values = []
+            for container in (row["first"], row["second"]):
+                per_seed = curves.get((container, task), {})
+                values.append(
+                    tuple(curve_mean(*np.array(sorted(per_seed[seed])).T, start=start) for seed in sorted(per_seed))
+                )
+            a, b = values
+            if a and b:
+                holds = statistics.median_iqr(a)[1] >= statistics.median_iqr(b)[1]
+                found.append((f"{name}/{task}", row["first"], row["second"], a, b, bool(holds)))
+        tests += _tested(reading, found)
+    plain_4 = [
+        CellTest(
+            4,
+            row["quantity"],
+            row["first"],
+            row["second"],
+            tuple(float(v) for v in row["first_values"].split(";")),
+            tuple(float(v) for v in row["second_values"].split(";")),
+            row["holds"] == "True",
+            float(row["p"]),
+            float(row["p_holm"]),
+            float(row["a12"]),
+        )
+        for row in claims
+        if row["claim"] == "4"
+    ]
+    return tests + (_equivalence_tests(plain_4) if plain_4 else [])

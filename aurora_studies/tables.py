@@ -15,6 +15,14 @@ relative to the page. Kinds:
   (``aurora reevaluate``'s JSON, one perturbation for all), each container and search
   (samples K, batch) with its own task's coverage, corrected coverage, reproducible
   cells, mean stay and half-rolls, raw and corrected, median [IQR] over seeds;
+- ``verdicts``: from a folder of studies (each a subfolder with claims.csv,
+  coverage.csv and records.csv), one row per claim reading (the ``readings``
+  included) and one column per study, ordered by budget: how many of the claim's cells
+  hold, and how many of them significantly; a study with no tested cell yet, and a run
+  with records but no study, are listed under it;
+- ``readings``: from a study folder, the cells of the readings its report predates
+  (claim 2 over the curve, claim 4 as equivalence), computed from its coverage.csv and
+  claims.csv (aurora_studies.claims.readings_from_files), in the ``tests`` layout;
 - ``leads``: a sentence, not a table, from ``coverage.csv#GRID:FIRST:SECOND``: which of
   two containers leads on its median coverage at each minimum performance of a grid,
   run by run of the same lead, so that no lead is written by hand.
@@ -34,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from aurora_core.runs import rundir
+from aurora_studies.claims import readings_from_files
 from aurora_studies.report import CLAIMS_CORRECTED, CLAIMS_RAW
 from aurora_studies.sweep import variant_of
 
@@ -234,12 +243,137 @@ def leads_sentence(source: Path) -> str:
     )
 
 
+def _study_budget(study: Path) -> tuple[int, int]:
+    """(evaluations at the last record, seeds) of a study's records.csv."""
+    with open(study / "records.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    seeds = {(row["container"], row["seed"]) for row in rows}
+    per_container = max(sum(1 for c, _ in seeds if c == container) for container, _ in seeds)
+    return max(int(row["evaluations"]) for row in rows), per_container
+
+
+def verdict_cell(rows: list[dict[str, str]]) -> str:
+    """A claim's verdict in one study from its cells' readings: held is a reading that
+    starts with "holds" (for an equivalence cell: significantly below or within the
+    margin), significant one without "not"; an equivalence cell that no one-sided test
+    decides is undecided, and a claim whose other cells all hold is undecided too."""
+    held = [row["reading"].startswith("holds") for row in rows]
+    significant = [" significantly" in row["reading"] and "not significantly" not in row["reading"] for row in rows]
+    cells, holding = len(rows), sum(held)
+    if holding == cells:
+        strong = sum(significant)
+        how = (
+            "every cell significantly"
+            if strong == cells
+            else f"{strong} significantly"
+            if strong
+            else "none significantly"
+        )
+        return f"holds ({holding}/{cells}; {how})"
+    strong = sum(s for h, s in zip(held, significant, strict=True) if not h)
+    undecided = sum(row["reading"] == "undecided" for row in rows)
+    if not strong and undecided == cells - holding:
+        return f"undecided ({holding}/{cells} hold; {undecided} undecided)"
+    also = f", {undecided} undecided" if undecided else ""
+    return f"**fails** ({holding}/{cells}; {strong} failing significantly{also})"
+
+
+def _study_rows(study: Path) -> list[dict[str, str]]:
+    """A study's claim cells: its claims.csv, and the readings its files give that its
+    report predates (claim 2 over the curve, claim 4 as equivalence)."""
+    rows = _claim_rows(study / "claims.csv")
+    with open(study / "coverage.csv") as handle:
+        coverage = list(csv.DictReader(handle))
+    known = {row["claim"] for row in rows}
+    later = [test for test in readings_from_files(coverage, rows) if str(test.claim) not in known]
+    return rows + [
+        {
+            "claim": str(test.claim),
+            "quantity": test.quantity,
+            "first": test.first,
+            "second": test.second,
+            "first_values": ";".join(repr(v) for v in test.first_values),
+            "second_values": ";".join(repr(v) for v in test.second_values),
+            "p": repr(test.p),
+            "p_holm": repr(test.p_holm),
+            "a12": repr(test.a12),
+            "reading": test.reading,
+            "equivalence": ""
+            if test.equivalence_holm is None
+            else f"{test.equivalence_holm.margin:.3g}: {test.equivalence_holm.below:.3g}, "
+            f"{test.equivalence_holm.equivalent:.3g}, {test.equivalence_holm.above_margin:.3g}",
+        }
+        for test in later
+    ]
+
+
+def readings_table(study: Path) -> str:
+    """The cells of the readings a study's report predates, from its files."""
+    with open(study / "claims.csv") as handle:
+        known = {row["claim"] for row in csv.DictReader(handle)}
+    lines = [
+        "| claim | quantity | first | median [IQR] | second | median [IQR] | p | Holm p | A12 "
+        "| margin: Holm p below, equivalent, above it | reading |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in _study_rows(study):
+        if row["claim"] in known:
+            continue
+        first, second = _values(row, "first"), _values(row, "second")
+        lines.append(
+            f"| {row['claim']} | {row['quantity']} | {container_label(row['first'])} | {_quartiles(first)} "
+            f"| {container_label(row['second'])} | {_quartiles(second)} | {float(row['p']):.3g} "
+            f"| {float(row['p_holm']):.3g} | {float(row['a12']):.2f} | {row['equivalence']} | {row['reading']} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def verdicts_table(folder: Path) -> str:
+    studies = sorted(
+        (study for study in folder.iterdir() if (study / "claims.csv").is_file()),
+        key=lambda study: (_study_budget(study), study.name),
+    )
+    tested = {study: _study_rows(study) for study in studies}
+    untested = [study for study in studies if not tested[study]]
+    columns = [study for study in studies if tested[study]]
+    claims = list(dict.fromkeys(row["claim"] for study in columns for row in tested[study]))
+    header = [
+        f"[{study.name}]({folder.name}/{study.name}/summary.md): {number(_study_budget(study)[0])} evaluations, "
+        f"{_study_budget(study)[1]} seeds"
+        for study in columns
+    ]
+    lines = ["| claim | " + " | ".join(header) + " |", "|---" * (len(columns) + 1) + "|"]
+    for claim in claims:
+        cells = [[row for row in tested[study] if row["claim"] == claim] for study in columns]
+        lines.append(f"| {claim} | " + " | ".join(verdict_cell(rows) if rows else "not read" for rows in cells) + " |")
+    notes = []
+    for study in untested:
+        evaluations, seeds = _study_budget(study)
+        with open(study / "records.csv") as handle:
+            runs = len({row["run_dir"] for row in csv.DictReader(handle)})
+        notes.append(
+            f"{study.name}: no claim cell yet ({runs} run(s) reported, {number(evaluations)} evaluations each)"
+        )
+    for metrics in sorted(folder.glob("*/*/metrics.jsonl")):
+        if (metrics.parents[1] / "claims.csv").is_file():
+            continue
+        last = json.loads(metrics.read_text().splitlines()[-1])
+        total = json.loads((metrics.parent / "config.json").read_text())["iterations"]
+        notes.append(
+            f"{metrics.parents[1].name}/{metrics.parent.name}: one run, recorded to iteration "
+            f"{number(last['iteration'])} of {number(total)}, no claim read"
+        )
+    return "\n".join(lines) + "\n" + "".join(f"\n- {note}" for note in notes) + ("\n" if notes else "")
+
+
 KINDS = {
     "coverage": coverage_table,
     "tests": tests_table,
     "survival": survival_table,
     "reevaluations": reevaluations_table,
     "leads": leads_sentence,
+    "verdicts": verdicts_table,
+    "readings": readings_table,
 }
 
 

@@ -43,9 +43,11 @@ def test_a_changed_number_is_caught(tmp_path):
 
 def test_an_unknown_kind_is_named(tmp_path):
     page = tmp_path / "page.md"
-    page.write_text("<!-- table: verdicts x.csv -->\n<!-- /table -->\n")
+    page.write_text("<!-- table: verdict x.csv -->\n<!-- /table -->\n")
     with pytest.raises(
-        ValueError, match="unknown table kind 'verdicts'; kinds: coverage, tests, survival, reevaluations, leads"
+        ValueError,
+        match="unknown table kind 'verdict'; kinds: coverage, tests, survival, reevaluations, leads, verdicts, "
+        "readings",
     ):
         tables.regenerated(page)
 
@@ -167,3 +169,24 @@ def test_the_long_full_study_s_seed_0_replays_the_xeon_s_hc_and_mes_nav_and_forw
     assert len(same) == 15 and len(differ) == 12
     assert {key: epyc[key] for key in same} == {key: xeon[key] for key in same}
     assert all(epyc[key] != xeon[key] for key in differ)
+
+
+def test_a_verdict_counts_the_cells_that_hold_and_how_strongly():
+    def cells(*readings):
+        return [{"reading": reading} for reading in readings]
+
+    assert tables.verdict_cell(cells("holds significantly", "holds significantly")) == (
+        "holds (2/2; every cell significantly)"
+    )
+    assert tables.verdict_cell(cells("holds significantly (below)", "holds not significantly")) == (
+        "holds (2/2; 1 significantly)"
+    )
+    assert tables.verdict_cell(cells("holds not significantly", "fails significantly")) == (
+        "**fails** (1/2; 1 failing significantly)"
+    )
+    assert tables.verdict_cell(cells("holds significantly (equivalent)", "undecided")) == (
+        "undecided (1/2 hold; 1 undecided)"
+    )
+    assert tables.verdict_cell(cells("fails significantly (above the margin)", "undecided")) == (
+        "**fails** (0/2; 1 failing significantly, 1 undecided)"
+    )

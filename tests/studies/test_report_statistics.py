@@ -269,3 +269,29 @@ def test_claim_3_is_read_at_each_declared_threshold_on_its_own_counts(statistics
             assert values == [final_value(three_seed_sweep, row["first"], seed, row["quantity"]) for seed in range(3)]
     primary = [row for row in rows if row["claim"] in ("3 strict", "3 weak", "3 like for like")]
     assert primary and not any("@" in row["quantity"] for row in primary)
+
+
+def test_the_readings_from_the_committed_files_equal_the_reports_own(statistics_report):
+    # docs/reproduction.md reads claim 2's curve and claim 4's equivalence for studies
+    # reported before those readings existed, from their coverage.csv and claims.csv
+    # alone; on a study reported with them, the two must agree number for number.
+    from aurora_studies.claims import CURVE_READINGS, EQUIVALENCE, readings_from_files
+
+    out, rows = statistics_report
+    with open(out / "coverage.csv") as handle:
+        coverage = list(csv.DictReader(handle))
+    readings = (*CURVE_READINGS, EQUIVALENCE)
+    older = [row for row in rows if row["claim"] not in readings]
+    from_files = readings_from_files(coverage, older)
+    reported_rows = [row for row in rows if row["claim"] in readings]
+    assert len(from_files) == len(reported_rows) >= 6
+    for test, row in zip(from_files, reported_rows, strict=True):
+        assert (str(test.claim), test.quantity, test.first, test.second) == (
+            row["claim"],
+            row["quantity"],
+            row["first"],
+            row["second"],
+        )
+        assert ";".join(repr(v) for v in test.first_values) == row["first_values"]
+        assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
+        assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])
