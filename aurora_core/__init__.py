@@ -35,7 +35,7 @@ _LAZY = {
     "Result": "aurora_core.algorithm.result",
     "load_run": "aurora_core.runs.results",
     "coverage": "aurora_core.algorithm.metrics",
-    "Grid": "aurora_core.algorithm.metrics",
+    "Grid": "aurora_core.grids",
     "RunConfig": "aurora_core.assembly.config",
     "resolve_config": "aurora_core.assembly.config",
     "load_registry": "aurora_core.host.registry",
@@ -62,10 +62,11 @@ __all__ = [
 
 if TYPE_CHECKING:
     from aurora_core.algorithm.components import Components
-    from aurora_core.algorithm.metrics import Grid, coverage
+    from aurora_core.algorithm.metrics import coverage
     from aurora_core.algorithm.result import Result
     from aurora_core.api import Step, build_components, check_components, evolve, iterate, reevaluate
     from aurora_core.assembly.config import RunConfig, resolve_config
+    from aurora_core.grids import Grid
     from aurora_core.host.hookspecs import hookimpl
     from aurora_core.host.registry import load_registry
     from aurora_core.runs.results import load_run

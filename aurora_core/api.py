@@ -21,13 +21,13 @@ from typing import Any
 from aurora_core.algorithm.components import Components
 from aurora_core.algorithm.engine import Engine, chunk_length
 from aurora_core.algorithm.evolution import evolving, population_arrays
-from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.reevaluation import search_sampling
 from aurora_core.algorithm.result import Result
 from aurora_core.assembly import contracts
 from aurora_core.assembly.building import assemble, check_qualified_options
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError, did_you_mean, require_positive_integer
+from aurora_core.grids import Grid
 from aurora_core.host.kinds import BY_KEY, BY_NAME
 from aurora_core.host.registry import Registry, load_registry
 

@@ -38,6 +38,9 @@ OLD_FORMS: dict[str, OldForm] = {
     "trace_evaluation": OldForm("contracts.trace_evaluation", "contracts.trace_iteration", "0.3", "0.4"),
     "Result.population": OldForm("Result.population", "Result.arrays (the archive's arrays)", "0.3", "0.4"),
     "Registry.providers": OldForm("Registry.providers", "Registry.entries_of", "0.3", "0.4"),
+    "metrics.Grid": OldForm(
+        "aurora_core.algorithm.metrics.Grid", "aurora_core.plugin_api.Grid (or aurora_core.grids.Grid)", "0.3", "0.4"
+    ),
     # aurora_core.moved_modules: the module paths each release moved
     "module moved in 0.2": OldForm("{old}", "{new}", "0.2", "0.4"),
     "module moved in 0.3": OldForm("{old}", "{new}", "0.3", "0.4"),

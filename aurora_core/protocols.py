@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 if TYPE_CHECKING:
     import jax
 
-    from aurora_core.algorithm.metrics import Grid
+    from aurora_core.grids import Grid
     from aurora_core.records import AddInfo, EpisodeShapes, Evaluation, Population, Rollout
 
     Array = jax.Array

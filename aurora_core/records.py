@@ -10,7 +10,7 @@ import numpy as np
 from flax import struct
 
 if TYPE_CHECKING:
-    from aurora_core.algorithm.metrics import Grid
+    from aurora_core.grids import Grid
 
 # Add statuses, per candidate (AddInfo.status).
 REJECTED, ADDED, REPLACED = 0, 1, 2

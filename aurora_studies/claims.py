@@ -31,7 +31,7 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.grids import Grid
 from aurora_studies import statistics
 from aurora_studies.report import HAND_CODED, RunResult, thresholds
 

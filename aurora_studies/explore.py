@@ -32,9 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core.algorithm import metrics
-from aurora_core.algorithm.metrics import Grid
 from aurora_core.errors import ConfigError
+from aurora_core.grids import Grid, nested_grid_position
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import CONTENT_SECURITY_POLICY, Drawable, PositionObserved
 from aurora_core.runs import rundir
@@ -78,16 +77,14 @@ def kept_policies(run: report.RunResult, grids: dict[str, Grid], limit: int) -> 
 
 def grid_positions(run: report.RunResult, task: str, grid: Grid) -> np.ndarray:
     """Each policy's cell of ``task``'s grid as one index of the grid drawn flat
-    (row * width + column, metrics.nested_grid_position); -1 where its descriptor or
+    (row * width + column, nested_grid_position); -1 where its descriptor or
     fitness is not finite, so that it covers nothing, as in metrics.coverage."""
     bd = np.asarray(run.archive[f"task_bd/{task}"], float)
     fitness = np.asarray(run.archive[f"task_fitness/{task}"], float)
     finite = np.isfinite(fitness) & np.isfinite(bd).reshape(len(bd), -1).all(axis=1)
     if not len(bd):
         return np.zeros(0, int)
-    column, row, width, _ = metrics.nested_grid_position(
-        np.where(finite[:, None], bd, 0.0), grid.low, grid.high, grid.shape
-    )
+    column, row, width, _ = nested_grid_position(np.where(finite[:, None], bd, 0.0), grid.low, grid.high, grid.shape)
     return np.where(finite, row * width + column, -1)
 
 
@@ -277,9 +274,7 @@ def page_data(
     """Everything the page shows, as JSON-ready data."""
     tasks = {}
     for task, grid in grids.items():
-        _, _, width, height = metrics.nested_grid_position(
-            np.zeros((1, len(grid.shape))), grid.low, grid.high, grid.shape
-        )
+        _, _, width, height = nested_grid_position(np.zeros((1, len(grid.shape))), grid.low, grid.high, grid.shape)
         x_label, y_label = figures.axis_labels(grid)
         tasks[task] = {
             "width": width,

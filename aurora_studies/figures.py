@@ -19,7 +19,7 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.grids import Grid
 from aurora_studies.report import HAND_CODED, RunResult
 
 GREY = "0.6"
@@ -76,7 +76,7 @@ def shown_run(runs: list[RunResult], column: str, task: str) -> RunResult | None
 
 def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path) -> None:
     """Figure 1. A 2-D grid shows each policy as a dot; a grid of more axes shows each
-    cell's best policy on the nested grid of Cully et al. (2014) (metrics.nested_grid_position)."""
+    cell's best policy on the nested grid of Cully et al. (2014) (aurora_core.grids.nested_grid_position)."""
     plt = _pyplot()
     tasks = list(grids)
     columns = figure_columns(runs, tasks)

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.grids import Grid
 from aurora_core.records import EpisodeShapes
 
 BOX, CAPSULE, SPHERE = (0.86, 0.52, 0.22), (0.55, 0.33, 0.18), (0.25, 0.25, 0.28)

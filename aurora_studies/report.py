@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.metrics import Grid
 from aurora_core.errors import ConfigError
+from aurora_core.grids import Grid
 from aurora_core.runs import rundir
 from aurora_core.runs.results import task_grid
 from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, container_suffix, variant_of

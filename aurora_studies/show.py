@@ -9,10 +9,10 @@ from typing import Any, NamedTuple
 import jax
 import numpy as np
 
-from aurora_core.algorithm.metrics import Grid
 from aurora_core.assembly.building import build, controller_context
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError
+from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import Drawable, Positioned, Renderable, Simulator
 from aurora_core.records import EpisodeShapes

@@ -7,8 +7,7 @@ from dataclasses import dataclass, replace
 
 import jax
 
-from aurora_core.errors import ConfigError
-from aurora_core.records import Rollout
+from aurora_core.plugin_api import ConfigError, Rollout
 
 
 @dataclass(frozen=True)

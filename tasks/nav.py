@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.records import Rollout
+from aurora_core.plugin_api import Rollout
 from aurora_plugins.hexapod.rotations import wrap_angle
 
 

@@ -10,8 +10,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.algorithm import metrics
-from aurora_core.records import Rollout
+from aurora_core.plugin_api import Rollout, coverage
 from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 
 # Below this horizontal length the forward axis counts as vertical and has no heading.
@@ -91,7 +90,7 @@ class HalfRollTask:
         found = {}
         for threshold, suffix in [(self.half_roll_fitness, ""), *((-m, f"@{m:g}rad") for m in self.reading_margins)]:
             found[f"half_rolls{suffix}"] = int((fitness > threshold).sum())
-            found[f"half_roll_cells{suffix}"] = metrics.coverage(
+            found[f"half_roll_cells{suffix}"] = coverage(
                 descriptors, fitness, self.descriptor_low, self.descriptor_high, self.grid_shape, threshold
             )
         return found

@@ -20,7 +20,15 @@ PACKAGES = (
     "aurora_core.runs",
     "aurora_core.testing",
     "aurora_core.api",
+    "aurora_core.protocols",
+    "aurora_core.records",
+    "aurora_core.errors",
+    "aurora_core.grids",
+    "aurora_core.deprecation",
+    "aurora_core.moved_modules",
+    "aurora_core.plugin_api",
     "aurora_plugins",
+    "aurora_plugins.reporters",
     "aurora_tasks",
     "aurora_studies",
     "aurora_cli",
@@ -56,6 +64,9 @@ def stand_in_tree(tmp_path: Path, planted: tuple[str, str] | None) -> Path:
         folder = tmp_path.joinpath(*package.split("."))
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "__init__.py").write_text("")
+    # The one import a contract lets through must exist, or lint-imports reports it as stale.
+    (tmp_path / "aurora_core" / "runs" / "rundir.py").write_text("")
+    (tmp_path / "aurora_plugins" / "reporters" / "run_directory.py").write_text("import aurora_core.runs.rundir\n")
     if planted is not None:
         module, imported = planted
         tmp_path.joinpath(*module.split(".")).with_suffix(".py").write_text(f"import {imported}\n")
@@ -86,9 +97,23 @@ def test_the_stand_in_tree_keeps_every_contract(tmp_path):
             "aurora_core.runs",
             "Runs above assembly above the plugin host and the algorithm",
         ),
+        (
+            "aurora_plugins.planted",
+            "aurora_core.records",
+            "Plugins and tasks import the core only through its plugin API",
+        ),
+        ("aurora_tasks.planted", "aurora_core.runs", "Plugins and tasks import the core only through its plugin API"),
+        ("aurora_core.grids.planted", "aurora_core.algorithm", "The plugin API's types sit below the algorithm"),
     ],
 )
 def test_a_planted_violation_breaks_its_contract(tmp_path, module, imported, contract):
     result = lint(stand_in_tree(tmp_path, (module, imported)))
     assert result.returncode != 0, result.stdout[-3000:]
     assert " ".join(f"{contract} BROKEN".split()) in " ".join(result.stdout.split()), result.stdout[-3000:]
+
+
+def test_a_plugin_may_reach_the_core_through_the_plugin_api(tmp_path):
+    tree = stand_in_tree(tmp_path, ("aurora_core.plugin_api.names", "aurora_core.records"))
+    (tree / "aurora_plugins" / "uses_the_api.py").write_text("import aurora_core.plugin_api.names\n")
+    result = lint(tree)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]

@@ -1,60 +1,13 @@
-"""QD metrics on the host: coverage given minimum performance, and archive pictures."""
+"""QD metrics on the host: coverage given minimum performance, the QD-score, and the
+best fitness of each cell of a task's grid."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from aurora_core.protocols import Labelled, Task
-
-
-@dataclass(frozen=True)
-class Grid:
-    """A task's descriptor grid: its bounds and cells per axis."""
-
-    low: tuple[float, ...]
-    high: tuple[float, ...]
-    shape: tuple[int, ...]
-    # Each axis's name with its unit, as figures label it; not part of the grid itself.
-    labels: tuple[str, ...] = field(default=(), compare=False)
-
-    @property
-    def cells(self) -> int:
-        """How many cells the grid has."""
-        return int(np.prod(self.shape))
-
-    @classmethod
-    def of(cls, task: Task) -> Grid:
-        """The grid a Task declares, with the axis labels it declares (the optional
-        ``descriptor_labels``, one per axis)."""
-        labels = tuple(map(str, task.descriptor_labels)) if isinstance(task, Labelled) else ()
-        return cls(
-            tuple(map(float, task.descriptor_low)),
-            tuple(map(float, task.descriptor_high)),
-            tuple(map(int, task.grid_shape)),
-            labels if len(labels) == len(task.grid_shape) else (),
-        )
-
-
-def grid_cells(
-    descriptors: Any, low: Sequence[float], high: Sequence[float], grid_shape: Sequence[int], xp: Any = np
-) -> Any:
-    """[N, k] descriptors to [N, k] integer cell indices: the one cell rule of the
-    metrics (numpy, float64) and of the grid container (``xp`` jax.numpy, float32, in jit).
-
-    Axis i of the grid splits [low_i, high_i] into grid_shape[i] equal cells, each
-    closed below and open above, except the last, which also holds high_i. A point
-    outside the bounds is clipped into the nearest edge cell: a task's bounds are where
-    its grid is drawn, not a filter, so a policy that walked past them still covers
-    the border cell it is nearest to.
-    """
-    real, integer = (np.float64, np.int64) if xp is np else (xp.float32, xp.int32)
-    lower, upper, shape = xp.asarray(low, real), xp.asarray(high, real), xp.asarray(grid_shape, integer)
-    scaled = (xp.asarray(descriptors, real) - lower) / (upper - lower) * shape
-    return xp.clip(xp.floor(scaled), 0, shape - 1).astype(integer)
+from aurora_core.grids import grid_cells, nested_grid_position
 
 
 def coverage(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape, min_fitness: float = -np.inf) -> int:
@@ -121,25 +74,6 @@ def coverage_curve(descriptors, fitness, low, high, grid_shape, thresholds) -> l
     return [coverage(descriptors, fitness, low, high, grid_shape, t) for t in thresholds]
 
 
-def nested_grid_position(descriptors: np.ndarray, low, high, grid_shape) -> tuple[np.ndarray, np.ndarray, int, int]:
-    """Each descriptor's (column, row) in the grid flattened to two dimensions, and the
-    flat grid's width and height. Axes of even index nest across, odd ones down, as in
-    Cully et al. (2014): the 6-D duty-factor grid of 5 bins becomes 125 x 125 cells,
-    the first axis's bin the coarsest step. A 2-D grid is itself."""
-    shape = tuple(grid_shape)
-    cells = grid_cells(descriptors, low, high, shape).reshape(-1, len(shape))
-    across, down = list(range(0, len(shape), 2)), list(range(1, len(shape), 2))
-    width = int(np.prod([shape[a] for a in across]))
-    height = int(np.prod([shape[a] for a in down])) if down else 1
-    column = np.asarray(np.ravel_multi_index(tuple(cells[:, across].T), [shape[a] for a in across]))
-    row = (
-        np.asarray(np.ravel_multi_index(tuple(cells[:, down].T), [shape[a] for a in down]))
-        if down
-        else np.zeros(len(cells), int)
-    )
-    return column, row, width, height
-
-
 def best_fitness_grid(descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape) -> np.ndarray:
     """[height, width] best fitness per cell of the flattened grid (-inf where empty),
     row 0 at the lowest value of the second axis."""
@@ -149,30 +83,12 @@ def best_fitness_grid(descriptors: np.ndarray, fitness: np.ndarray, low, high, g
     return best
 
 
-def grid_image(
-    descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape, pixels_per_cell: int = 4
-) -> np.ndarray:
-    """An HWC uint8 picture of the archive in a task's grid, each cell coloured by best fitness.
+def __getattr__(name: str) -> Any:
+    # Grid was defined here until 0.3; it is a plugin-API type of the bottom layer now.
+    if name == "Grid":
+        from aurora_core import grids
+        from aurora_core.deprecation import deprecated
 
-    Grids of more than two axes are nested (``nested_grid_position``).
-    """
-    best = best_fitness_grid(descriptors, fitness, low, high, grid_shape)
-    image = np.full((*best.shape, 3), 255, np.uint8)
-    filled = np.isfinite(best)
-    if filled.any():
-        values = best[filled]
-        span = values.max() - values.min()
-        image[filled] = _viridis((values - values.min()) / span if span > 0 else np.ones_like(values))
-    image = np.flipud(image)  # the second descriptor axis grows upwards
-    return image.repeat(pixels_per_cell, 0).repeat(pixels_per_cell, 1)
-
-
-_VIRIDIS_STOPS = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float)
-
-
-def _viridis(t: np.ndarray) -> np.ndarray:
-    position = np.clip(t, 0, 1) * (len(_VIRIDIS_STOPS) - 1)
-    lower = np.minimum(position.astype(int), len(_VIRIDIS_STOPS) - 2)
-    fraction = (position - lower)[:, None]
-    colours = _VIRIDIS_STOPS[lower] * (1 - fraction) + _VIRIDIS_STOPS[lower + 1] * fraction
-    return colours.astype(np.uint8)
+        deprecated("metrics.Grid")
+        return grids.Grid
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

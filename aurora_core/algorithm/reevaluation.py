@@ -21,6 +21,7 @@ import numpy as np
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.engine import ACTION_NOISE, GENOTYPE_NOISE, Engine, Sampling
 from aurora_core.errors import ConfigError, require_positive_integer
+from aurora_core.grids import Grid
 from aurora_core.protocols import Perturbable
 
 
@@ -145,7 +146,7 @@ def exact_agreement(recorded: np.ndarray, replayed: np.ndarray) -> dict[str, flo
 
 
 def grid_summary(
-    grid: metrics.Grid,
+    grid: Grid,
     descriptors: np.ndarray,
     fitness: np.ndarray,
     sampled_descriptors: np.ndarray,

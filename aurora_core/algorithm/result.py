@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.grids import Grid
 
 
 @dataclass(frozen=True)

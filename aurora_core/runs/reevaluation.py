@@ -23,6 +23,7 @@ from aurora_core.algorithm.reevaluation import (
 from aurora_core.assembly.building import Assembly, assemble
 from aurora_core.assembly.config import config_from_dict
 from aurora_core.errors import ConfigError, require_positive_integer
+from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import Summarised
 from aurora_core.runs import checkpoint, rundir
@@ -108,7 +109,7 @@ def reevaluation(
             continue
         thresholds = metrics.minimum_performances(fitness)
         summary["tasks"][task.name], members = grid_summary(
-            metrics.Grid.of(task),
+            Grid.of(task),
             descriptors,
             fitness,
             sampled.task_descriptor[task.name],

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from aurora_core.algorithm.metrics import Grid
 from aurora_core.algorithm.result import Result
+from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry, load_registry
 from aurora_core.runs import rundir
 

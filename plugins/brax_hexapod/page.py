@@ -16,7 +16,7 @@ import re
 import zlib
 from importlib import resources
 
-from aurora_core.protocols import CONTENT_SECURITY_POLICY
+from aurora_core.plugin_api import CONTENT_SECURITY_POLICY
 
 BRAX_MODULES = ("animator", "selector", "system")
 

@@ -15,9 +15,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.errors import ConfigError
-from aurora_core.protocols import Controller, PyTree
-from aurora_core.records import EpisodeShapes, Rollout
+from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
     JOINT_COUNT,
@@ -77,8 +75,15 @@ class BraxHexapod(HexapodEpisode):
     """
 
     pipeline: str = "mjx"
+    # The robot: only the pexod hexapod on Brax so far (docs/robots.md, "Not yet").
+    model: str = "pexod"
 
     def __post_init__(self) -> None:
+        if self.model != "pexod":
+            raise ConfigError(
+                f"--sim brax runs the pexod hexapod only, not sim.model={self.model!r}; run a robot from its "
+                "MJCF file on MuJoCo's C library: --sim mujoco -o sim.model=PATH.xml"
+            )
         if self.pipeline not in PIPELINES:
             raise ConfigError(f"unknown Brax pipeline {self.pipeline!r}; valid pipelines: {', '.join(PIPELINES)}")
         super().__post_init__()

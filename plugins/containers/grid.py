@@ -1,9 +1,9 @@
 """MAP-Elites' grid: one elite per cell of a regular grid over the descriptor space.
 
-A candidate's cell follows the coverage metric's rule (aurora_core.algorithm.metrics.
-grid_cells): cells closed below and open above, the last also holding the upper
-bound, and a descriptor outside the bounds clipped into the nearest edge cell. So a
-grid over a task's own bounds and cells holds exactly one member per covered cell.
+A candidate's cell follows the coverage metric's rule (aurora_core.grids.grid_cells):
+cells closed below and open above, the last also holding the upper bound, and a
+descriptor outside the bounds clipped into the nearest edge cell. So a grid over a
+task's own bounds and cells holds exactly one member per covered cell.
 
 The grid is sized from the run: with a hand-coded BD (HC-x) it is task x's grid, which
 the descriptor declares. Options override any part of it. AURORA's latent codes are
@@ -21,9 +21,18 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from aurora_core.algorithm.metrics import Grid, grid_cells
-from aurora_core.errors import ConfigError
-from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, DescriptorSpace, Evaluation, Population
+from aurora_core.plugin_api import (
+    ADDED,
+    REJECTED,
+    REPLACED,
+    AddInfo,
+    ConfigError,
+    DescriptorSpace,
+    Evaluation,
+    Grid,
+    Population,
+    grid_cells,
+)
 
 # Every cell is a slot of every stored array, observations included for AURORA: at the
 # hexapod's 18 streams of 50 samples, 100,000 cells hold 360 MB of observations.

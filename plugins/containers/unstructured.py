@@ -14,9 +14,7 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from aurora_core.algorithm.standardisation import masked_mean
-from aurora_core.errors import ConfigError
-from aurora_core.records import ADDED, REJECTED, REPLACED, AddInfo, Evaluation, Population
+from aurora_core.plugin_api import ADDED, REJECTED, REPLACED, AddInfo, ConfigError, Evaluation, Population, masked_mean
 
 
 class ArchiveState(struct.PyTreeNode):

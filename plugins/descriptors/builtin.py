@@ -13,10 +13,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.algorithm.metrics import Grid
-from aurora_core.errors import ConfigError
-from aurora_core.protocols import Encoder, Task
-from aurora_core.records import Evaluation
+from aurora_core.plugin_api import ConfigError, Encoder, Evaluation, Grid, Task
 
 
 @dataclass(frozen=True)

@@ -20,8 +20,7 @@ import jax.numpy as jnp
 import optax
 from flax import struct
 
-from aurora_core.algorithm.standardisation import masked_moments
-from aurora_core.errors import ConfigError, require_positive_integers
+from aurora_core.plugin_api import ConfigError, masked_moments, require_positive_integers
 
 
 def _correlate(x: jax.Array, kernel: jax.Array, stride: int, padding: tuple[int, int], dilation: int = 1) -> jax.Array:

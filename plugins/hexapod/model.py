@@ -14,8 +14,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 
-from aurora_core.errors import ConfigError, require_positive_integers
-from aurora_core.records import Rollout
+from aurora_core.plugin_api import ConfigError, Rollout, require_positive_integers
 from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
 
 MODEL_PATH = Path(__file__).with_name("pexod.xml")

@@ -11,7 +11,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.records import EpisodeShapes, Rollout
+from aurora_core.plugin_api import EpisodeShapes, Rollout
 from aurora_plugins.hexapod.rotations import quaternion_to_matrix
 
 GEOM_PLANE, GEOM_SPHERE, GEOM_CAPSULE, GEOM_ELLIPSOID, GEOM_CYLINDER, GEOM_BOX, GEOM_MESH = 0, 2, 3, 4, 5, 6, 7

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aurora_core.errors import ConfigError, did_you_mean
+from aurora_core.plugin_api import ConfigError, did_you_mean
 
 # A robot's own joints: what the controller reads and the encoder sees.
 JOINT_FREE, JOINT_BALL, JOINT_SLIDE, JOINT_HINGE = 0, 1, 2, 3  # mujoco.mjtJoint

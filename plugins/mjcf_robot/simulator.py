@@ -31,9 +31,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.errors import ConfigError, require_positive_integers
-from aurora_core.protocols import Controller, PyTree
-from aurora_core.records import EpisodeShapes, Rollout
+from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout, require_positive_integers
 from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
 from aurora_plugins.hexapod.shapes import posed_shapes
 from aurora_plugins.mjcf_robot.model import RobotModel, contact_addresses, load_robot

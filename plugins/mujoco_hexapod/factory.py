@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from aurora_core.errors import ConfigError
+from aurora_core.plugin_api import ConfigError
 
 # The options that only one of the two robots has, for the error that names the other's.
 HEXAPOD_ONLY = ("substeps", "start_height", "start_upside_down", "amplitudes")
@@ -13,8 +13,8 @@ FILE_ONLY = ("root", "feet", "control_period")
 
 def mujoco(
     model: str = "pexod",
-    episode_steps: int | None = None,
-    observation_every: int | None = None,
+    episode_steps: int = 150,
+    observation_every: int = 5,
     threads: int | None = None,
     substeps: int | None = None,
     start_height: float | None = None,
@@ -31,23 +31,26 @@ def mujoco(
     ``start_upside_down`` and ``amplitudes`` are its own, docs/robot.md), or the path of
     any robot's MJCF file (aurora_plugins.mjcf_robot: 150 control periods of
     ``control_period`` 0.02 s on the file's own timestep; ``root`` and ``feet`` name its
-    bodies, docs/robots.md). An option left out takes the robot's default.
+    bodies, docs/robots.md). Both robots share the episode's length and sampling; an
+    option shown as None takes the robot's own default.
     """
     given = {
-        name: value
-        for name, value in {
-            "episode_steps": episode_steps,
-            "observation_every": observation_every,
-            "threads": threads,
-            "substeps": substeps,
-            "start_height": start_height,
-            "start_upside_down": start_upside_down,
-            "amplitudes": amplitudes,
-            "root": root,
-            "feet": feet,
-            "control_period": control_period,
-        }.items()
-        if value is not None
+        "episode_steps": episode_steps,
+        "observation_every": observation_every,
+        **{
+            name: value
+            for name, value in {
+                "threads": threads,
+                "substeps": substeps,
+                "start_height": start_height,
+                "start_upside_down": start_upside_down,
+                "amplitudes": amplitudes,
+                "root": root,
+                "feet": feet,
+                "control_period": control_period,
+            }.items()
+            if value is not None
+        },
     }
     if model == "pexod":
         _refuse(given, FILE_ONLY, "a robot from its own file (-o sim.model=PATH.xml)")

@@ -33,9 +33,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.errors import require_positive_integers
-from aurora_core.protocols import Controller, PyTree
-from aurora_core.records import EpisodeShapes, Rollout
+from aurora_core.plugin_api import Controller, EpisodeShapes, PyTree, Rollout, require_positive_integers
 from aurora_plugins.hexapod.model import (
     JOINT_COUNT,
     LEGS,

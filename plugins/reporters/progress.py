@@ -5,8 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from aurora_core.errors import bare_name
-from aurora_core.protocols import RunView, SizeControlled
+from aurora_core.plugin_api import RunView, SizeControlled, bare_name
 
 # The paper's names of the built-in descriptors; any other is shown by its registered name.
 VARIANT_TITLES = {"ae": "AURORA", "mes": "MeS"}

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from aurora_core.protocols import RunView
+from aurora_core.plugin_api import RunView
 from aurora_core.runs import rundir
 
 

@@ -10,9 +10,13 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core.algorithm import metrics
-from aurora_core.protocols import RunView
-from aurora_core.runs import rundir
+from aurora_core.plugin_api import (
+    TENSORBOARD,
+    RunView,
+    best_fitness_grid,
+    coverage_curve,
+    minimum_performances,
+)
 
 
 @dataclass
@@ -30,7 +34,7 @@ class TensorBoardReporter:
 
         # A resumed run purges the steps past its checkpoint that the stopped run wrote.
         purge_step = None if run.resumed_from is None else run.resumed_from + 1
-        self._writer = SummaryWriter(str(run.run_dir / rundir.TENSORBOARD), purge_step=purge_step)
+        self._writer = SummaryWriter(str(run.run_dir / TENSORBOARD), purge_step=purge_step)
         self._catch_writer_thread_failures()
 
     def _catch_writer_thread_failures(self) -> None:
@@ -95,12 +99,12 @@ class TensorBoardReporter:
             if event_writer is not None:
                 event_writer._closed = True
             self._writer = None
-            raise OSError(error.errno, error.strerror or str(error), str(run.run_dir / rundir.TENSORBOARD)) from error
+            raise OSError(error.errno, error.strerror or str(error), str(run.run_dir / TENSORBOARD)) from error
 
     def _pictures(self, run: RunView) -> None:
         arrays = run.arrays()
         for task in run.components.tasks:
-            picture = metrics.grid_image(
+            picture = grid_image(
                 arrays[f"task_bd/{task.name}"],
                 arrays[f"task_fitness/{task.name}"],
                 task.descriptor_low,
@@ -117,10 +121,10 @@ class TensorBoardReporter:
         task = run.components.task
         arrays = run.arrays()
         fitness, descriptors = arrays[f"task_fitness/{task.name}"], arrays[f"task_bd/{task.name}"]
-        thresholds = metrics.minimum_performances(fitness)
+        thresholds = minimum_performances(fitness)
         if thresholds.size == 0:
             return
-        curve = metrics.coverage_curve(
+        curve = coverage_curve(
             descriptors, fitness, task.descriptor_low, task.descriptor_high, task.grid_shape, thresholds
         )
         self._writer.add_image(
@@ -143,3 +147,32 @@ def curve_picture(thresholds: np.ndarray, coverage: list[int], task: str) -> np.
     figure.tight_layout()
     canvas.draw()
     return np.asarray(canvas.buffer_rgba())[..., :3].copy()
+
+
+def grid_image(
+    descriptors: np.ndarray, fitness: np.ndarray, low, high, grid_shape, pixels_per_cell: int = 4
+) -> np.ndarray:
+    """An HWC uint8 picture of the archive in a task's grid, each cell coloured by best fitness.
+
+    Grids of more than two axes are nested (``nested_grid_position``).
+    """
+    best = best_fitness_grid(descriptors, fitness, low, high, grid_shape)
+    image = np.full((*best.shape, 3), 255, np.uint8)
+    filled = np.isfinite(best)
+    if filled.any():
+        values = best[filled]
+        span = values.max() - values.min()
+        image[filled] = _viridis((values - values.min()) / span if span > 0 else np.ones_like(values))
+    image = np.flipud(image)  # the second descriptor axis grows upwards
+    return image.repeat(pixels_per_cell, 0).repeat(pixels_per_cell, 1)
+
+
+_VIRIDIS_STOPS = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float)
+
+
+def _viridis(t: np.ndarray) -> np.ndarray:
+    position = np.clip(t, 0, 1) * (len(_VIRIDIS_STOPS) - 1)
+    lower = np.minimum(position.astype(int), len(_VIRIDIS_STOPS) - 2)
+    fraction = (position - lower)[:, None]
+    colours = _VIRIDIS_STOPS[lower] * (1 - fraction) + _VIRIDIS_STOPS[lower + 1] * fraction
+    return colours.astype(np.uint8)

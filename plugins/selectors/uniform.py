@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.records import Population
+from aurora_core.plugin_api import Population
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.errors import ConfigError
+from aurora_core.plugin_api import ConfigError
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,14 @@ def lines_matching(pattern):
 
 
 def test_the_core_walks_its_subpackages():
-    assert {path.parent.name for path in core_sources()} == {"aurora_core", "algorithm", "host", "assembly", "runs"}
+    assert {path.parent.name for path in core_sources()} == {
+        "aurora_core",
+        "algorithm",
+        "host",
+        "assembly",
+        "runs",
+        "plugin_api",
+    }
 
 
 def test_the_core_holds_no_study_code():

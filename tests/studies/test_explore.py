@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.grids import Grid, grid_cells
 from aurora_studies import explore
 from aurora_studies.report import RunResult
 
@@ -43,9 +43,10 @@ def test_a_large_container_keeps_the_best_of_each_cell_of_every_grid():
     kept = explore.kept_policies(run, GRIDS, limit=100)
     expected = set()
     for task, grid in GRIDS.items():  # a second implementation: a loop over the cells
-        cells = metrics.grid_cells(run.archive[f"task_bd/{task}"], grid.low, grid.high, grid.shape)
+        bd = run.archive[f"task_bd/{task}"]
+        finite = np.asarray(np.isfinite(bd).all(axis=1))
+        cells = grid_cells(np.where(finite[:, None], bd, 0.0), grid.low, grid.high, grid.shape)
         fitness = run.archive[f"task_fitness/{task}"]
-        finite = np.asarray(np.isfinite(run.archive[f"task_bd/{task}"]).all(axis=1))
         for cell in {tuple(c) for c, ok in zip(cells, finite, strict=True) if ok}:
             members = [i for i in range(len(fitness)) if finite[i] and tuple(cells[i]) == cell]
             expected.add(max(members, key=lambda i: (fitness[i], -i)))

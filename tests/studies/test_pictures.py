@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from aurora_core.algorithm.metrics import Grid
+from aurora_core.grids import Grid
 from aurora_core.records import EpisodeShapes
 from aurora_studies import pictures
 

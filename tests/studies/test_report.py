@@ -264,7 +264,7 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
 
 
 def test_figure_1_labels_each_task_s_axes_with_their_units():
-    from aurora_core.algorithm.metrics import Grid
+    from aurora_core.grids import Grid
     from aurora_studies.figures import axis_labels
 
     assert axis_labels(Grid.of(NavigationTask())) == ("final x (m)", "final y (m)")

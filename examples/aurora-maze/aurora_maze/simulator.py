@@ -9,8 +9,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.errors import ConfigError
-from aurora_core.records import Rollout
+from aurora_core.plugin_api import ConfigError, Rollout
 from aurora_maze.geometry import START, WALLS, nearest_points, ray_distances
 
 LASER_ANGLES = (-jnp.pi / 4, 0.0, jnp.pi / 4)  # rad, relative to the heading

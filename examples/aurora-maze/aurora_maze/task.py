@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import jax
 
-from aurora_core.records import Rollout
+from aurora_core.plugin_api import Rollout
 from aurora_maze.geometry import SIZE
 
 

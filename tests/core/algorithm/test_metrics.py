@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from aurora_core.algorithm.metrics import coverage, coverage_curve, grid_cells, grid_image
+from aurora_core.algorithm.metrics import coverage, coverage_curve
+from aurora_core.grids import grid_cells
 
 
 def test_coverage_counts_cells_above_the_minimum_performance():
@@ -10,13 +11,6 @@ def test_coverage_counts_cells_above_the_minimum_performance():
     assert coverage(points, fitness, (0, 0), (1, 1), (10, 10)) == 3
     assert coverage(points, fitness, (0, 0), (1, 1), (10, 10), min_fitness=0.0) == 2
     assert coverage_curve(points, fitness, (0, 0), (1, 1), (10, 10), [-2, 0.9, 5]) == [3, 1, 0]
-
-
-def test_grid_image_nests_six_dimensions_into_a_square():
-    points = np.random.default_rng(0).uniform(size=(50, 6))
-    image = grid_image(points, np.arange(50.0), (0,) * 6, (1,) * 6, (5,) * 6, pixels_per_cell=1)
-    assert image.shape == (125, 125, 3) and image.dtype == np.uint8
-    assert (image != 255).any(axis=2).sum() == len({tuple(r) for r in np.floor(points * 5).astype(int)})
 
 
 def test_a_synthetic_archive_covers_the_cells_it_was_built_to_fill():

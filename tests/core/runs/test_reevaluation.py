@@ -10,9 +10,9 @@ import pytest
 from typer.testing import CliRunner
 
 from aurora_cli.app import app
-from aurora_core.algorithm import metrics
 from aurora_core.algorithm.reevaluation import exact_agreement, grid_summary
 from aurora_core.errors import ConfigError
+from aurora_core.grids import Grid
 from aurora_core.runs.reevaluation import reevaluate_run
 from tests.helpers import tiny_run
 
@@ -124,7 +124,7 @@ def test_exact_agreement_counts_rows_that_are_equal_bit_for_bit():
 
 
 def test_the_stay_and_the_corrected_coverage_are_those_of_a_loop_over_members():
-    grid = metrics.Grid((0.0, 0.0), (1.0, 1.0), (4, 4))
+    grid = Grid((0.0, 0.0), (1.0, 1.0), (4, 4))
     rng = np.random.default_rng(0)
     descriptors = rng.uniform(size=(30, 2))
     fitness = rng.normal(size=30)

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from aurora_core.algorithm import metrics
-from aurora_core.algorithm.metrics import Grid
 from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError
+from aurora_core.grids import Grid
 from aurora_core.records import ADDED, REJECTED, REPLACED, DescriptorSpace
 from aurora_core.runs import rundir
 from aurora_core.testing import check_container
