@@ -33,7 +33,7 @@ from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
 from aurora_core.grids import Grid
 from aurora_studies import statistics
-from aurora_studies.report import HAND_CODED, RunResult, thresholds
+from aurora_studies.model import HAND_CODED, RunResult, thresholds
 
 AURORA, MEAN_STREAMS = "aurora", "mes"
 CLAIMS = {

@@ -37,7 +37,7 @@ from aurora_core.grids import Grid, nested_grid_position
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import CONTENT_SECURITY_POLICY, Drawable, PositionObserved
 from aurora_core.runs import rundir
-from aurora_studies import figures, report, show
+from aurora_studies import figures, model, show
 
 DEFAULT_LIMIT = 1500  # episodes kept per container: a quick run (about 1,000 policies) keeps all
 FRAME_INTERVAL = 0.04  # s between kept frames, at least: 25 frames per second
@@ -53,7 +53,7 @@ class Kept:
     rule: str  # said on the page
 
 
-def kept_policies(run: report.RunResult, grids: dict[str, Grid], limit: int) -> Kept:
+def kept_policies(run: model.RunResult, grids: dict[str, Grid], limit: int) -> Kept:
     """Every policy of a container of at most ``limit``; otherwise the best of each
     filled cell of every task's grid, the fittest (in the run's task) first, up to ``limit``."""
     fitness = np.asarray(run.archive[f"task_fitness/{run.task}"], float)
@@ -75,7 +75,7 @@ def kept_policies(run: report.RunResult, grids: dict[str, Grid], limit: int) -> 
     return Kept(chosen, rule)
 
 
-def grid_positions(run: report.RunResult, task: str, grid: Grid) -> np.ndarray:
+def grid_positions(run: model.RunResult, task: str, grid: Grid) -> np.ndarray:
     """Each policy's cell of ``task``'s grid as one index of the grid drawn flat
     (row * width + column, nested_grid_position); -1 where its descriptor or
     fitness is not finite, so that it covers nothing, as in metrics.coverage."""
@@ -88,7 +88,7 @@ def grid_positions(run: report.RunResult, task: str, grid: Grid) -> np.ndarray:
     return np.where(finite, row * width + column, -1)
 
 
-def member_spread(run: report.RunResult, tasks: list[str]) -> dict[str, Any]:
+def member_spread(run: model.RunResult, tasks: list[str]) -> dict[str, Any]:
     """Each of the run's noisy re-evaluations (``aurora reevaluate --noise``), by label:
     its sample count and, per task, each member's stay and fitness quartiles (None for
     the members past a ``--limit``), so the page can colour cells by reproducibility
@@ -186,7 +186,7 @@ class Episodes:
         return payloads, replayed, layout, np.concatenate(ends) if ends else np.zeros((0, 2))
 
 
-def recorded_paths(run: report.RunResult, run_simulator: Any, indices: np.ndarray) -> np.ndarray | None:
+def recorded_paths(run: model.RunResult, run_simulator: Any, indices: np.ndarray) -> np.ndarray | None:
     """The policies' paths over the ground [K, T, 2] as the run's own simulation recorded
     them: the archive's observations, at the columns the run's simulator names in
     ``position_observation_columns``. None where it names none or the archive holds no
@@ -237,7 +237,7 @@ class Replays:
 
 
 def container_entry(
-    run: report.RunResult, grids: dict[str, Grid], kept: Kept, sim_name: str, sim: str | None, replays: Replays
+    run: model.RunResult, grids: dict[str, Grid], kept: Kept, sim_name: str, sim: str | None, replays: Replays
 ) -> dict[str, Any]:
     """One container's part of the page data: what it is, each member's cell, fitness
     and descriptor in every grid, its kept episodes, the paths the run recorded, and
@@ -269,7 +269,7 @@ def container_entry(
 
 
 def page_data(
-    runs: list[report.RunResult], grids: dict[str, Grid], registry: Registry, sim: str | None, limit: int, source: Path
+    runs: list[model.RunResult], grids: dict[str, Grid], registry: Registry, sim: str | None, limit: int, source: Path
 ) -> dict[str, Any]:
     """Everything the page shows, as JSON-ready data."""
     tasks = {}
@@ -285,7 +285,7 @@ def page_data(
             "high": list(grid.high),
             "nested": len(grid.shape) > 2,
         }
-    built_tasks = report.built_tasks(runs, registry)
+    built_tasks = model.built_tasks(runs, registry)
     # One renderer per simulator and controller (equal components, equal settings): runs
     # of one sweep share it, runs with other options (amplitudes, say) get their own.
     renderers: dict[tuple[Any, Any], Episodes] = {}
@@ -359,8 +359,8 @@ def write_explorer(
     it holds (the page data) is returned."""
     if limit < 1:
         raise ConfigError(f"--limit must be at least 1, not {limit}")
-    runs, _ = report.survey(source)
-    grids = report.task_grids(runs, registry)
+    runs, _ = model.survey(source)
+    grids = model.task_grids(runs, registry)
     data = page_data(runs, grids, registry, sim, limit, source)
     page = explorer_page(data, f"aurora explore {source}")
     rundir.replace_atomically(out, lambda handle: handle.write(page.encode()))

@@ -20,7 +20,8 @@ import numpy as np
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
 from aurora_core.grids import Grid
-from aurora_studies.report import HAND_CODED, RunResult
+from aurora_studies import claims
+from aurora_studies.model import HAND_CODED, RunResult
 
 GREY = "0.6"
 
@@ -240,8 +241,6 @@ def coverage_figure(rows: list[dict], grids: dict[str, Grid], path: Path) -> dic
 def budget_figure(runs: list[RunResult], path: Path) -> None:
     """Figure 3: one panel per comparison of aurora_studies.claims, the claim's container
     first; an x where another container's median line crosses it."""
-    from aurora_studies import claims
-
     plt = _pyplot()
     panels = claims.comparisons(runs)
     columns = max(1, min(3, len(panels)))

@@ -1,5 +1,6 @@
-"""The study's numbers from its run directories: which run is which container, and
-its coverage given minimum performance in every task's grid (docs/experiments.md).
+"""``aurora report``: a study's files from its run directories (aurora_studies.model):
+coverage.csv, every container's coverage given minimum performance in every task's
+grid (docs/experiments.md), records.csv, claims.csv, the figures and summary.md.
 
 A run is found by its config.json and archive.npz. Its container is named
 ``<variant>-<task>`` after the descriptor it used and the task it optimised:
@@ -14,165 +15,18 @@ from __future__ import annotations
 
 import csv
 import io
-import json
-from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from aurora_core.algorithm import metrics
-from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
 from aurora_core.runs import rundir
-from aurora_core.runs.results import task_grid
-from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, container_suffix, variant_of
+from aurora_studies import claims, figures, tables
+from aurora_studies.model import CLAIMS_CORRECTED, CLAIMS_RAW, LeftOut, RunResult, survey, task_grids, thresholds
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
-HAND_CODED = "hc"
-
-
-@dataclass(frozen=True)
-class RunResult:
-    """One finished run: the container it returned and what produced it."""
-
-    run_dir: Path
-    task: str
-    variant: str
-    seed: int
-    archive: dict[str, np.ndarray] = field(repr=False, compare=False)
-    # Per task it was scored in, the options that task was built with (rundir.StoredConfig.task_options).
-    task_options: dict[str, dict[str, Any]] = field(default_factory=dict, compare=False)
-    records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
-    container_name: str = DEFAULT_CONTAINER  # the registered name of the run's container component
-
-    @property
-    def variant_label(self) -> str:
-        """The variant and, unless it is the default, the container: ``aurora``, ``hc@grid``."""
-        return f"{self.variant}{container_suffix(self.container_name)}"
-
-    @property
-    def container(self) -> str:
-        """What the report and the figures call the run's container: ``hc-<task>``, ``hc-<task>@grid``."""
-        return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
-
-    def tasks(self) -> list[str]:
-        return scored_tasks(self.archive)
-
-
-def scored_tasks(archive: dict[str, np.ndarray]) -> list[str]:
-    """The tasks an archive holds fitness of."""
-    return [key.split("/", 1)[1] for key in archive if key.startswith("task_fitness/")]
-
-
-def read_run(run_dir: Path) -> RunResult:
-    stored = rundir.read_stored_config(run_dir)
-    archive = rundir.read_archive(run_dir)
-    descriptor = stored.component("descriptor")
-    if descriptor is None:
-        raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
-    return RunResult(
-        Path(run_dir),
-        str(stored.task),
-        variant_of(descriptor),
-        stored.seed,
-        archive,
-        {name: stored.task_options(name) for name in scored_tasks(archive)},
-        tuple(rundir.read_metrics(run_dir)),
-        stored.component("container") or DEFAULT_CONTAINER,
-    )
-
-
-@dataclass(frozen=True)
-class LeftOut:
-    """A run directory the report did not read: still running, or stopped before its end."""
-
-    run_dir: Path
-    progress: rundir.RunProgress
-
-    def __str__(self) -> str:
-        return f"{self.run_dir}: {self.progress}"
-
-
-def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
-    """The runs at ``path`` (a run directory, or every one below it, in a stable order),
-    read, and the ones left unread. Below a directory, only finished runs are read: a
-    running one's files are still changing, and a stopped one has another budget than
-    its sweep. A run directory given alone is read unless it is running."""
-    path = Path(path)
-    if not path.is_dir():
-        raise ConfigError(f"{str(path)!r} is not a directory; give a run directory or a sweep directory")
-    if (path / rundir.CONFIG).exists():
-        progress = rundir.progress(path)
-        if progress.running:
-            raise ConfigError(f"{str(path)!r} is {progress}; report it once it ends, or stop it first")
-        return [read_run(path)], []
-    found = sorted(
-        p.parent
-        for p in path.rglob(rundir.ARCHIVE)
-        if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts
-    )
-    left_out = [LeftOut(run_dir, progress) for run_dir in found if not (progress := rundir.progress(run_dir)).finished]
-    unread = {entry.run_dir for entry in left_out}
-    runs = [read_run(run_dir) for run_dir in found if run_dir not in unread]
-    if not runs:
-        detail = f"; not finished: {'; '.join(map(str, left_out))}" if left_out else ""
-        raise ConfigError(
-            f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and {rundir.ARCHIVE}){detail}"
-        )
-    order = _sweep_order(path)
-    runs = sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
-    return runs, left_out
-
-
-def find_runs(path: Path) -> list[RunResult]:
-    """The runs ``survey`` reads at ``path``."""
-    return survey(path)[0]
-
-
-def _sweep_order(path: Path) -> dict[str, int]:
-    """The tasks' order of the sweep at ``path`` (its --tasks), so that figures and
-    tables follow it; empty for a directory that is not a sweep."""
-    try:
-        tasks = json.loads((path / SPEC).read_text())["tasks"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}
-    return {task: index for index, task in enumerate(tasks)}
-
-
-def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
-    """Every task of the runs, with the options it is built with: those of a run that
-    optimised it, else those of the first run scored in it."""
-    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
-    return {
-        name: next(
-            (run.task_options.get(name, {}) for run in runs if run.task == name),
-            next((run.task_options[name] for run in runs if name in run.task_options), {}),
-        )
-        for name in names
-    }
-
-
-def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
-    """Each task's grid, from the installed task built as the runs built it."""
-    return {name: task_grid(registry, name, options) for name, options in _task_options(runs).items()}
-
-
-def built_tasks(runs: list[RunResult], registry) -> dict[str, Any]:
-    """Each task of the runs, built as the runs built it (task_grids' tasks)."""
-    from aurora_core.assembly.building import build
-
-    return {name: build(registry.get("task", name), options) for name, options in _task_options(runs).items()}
-
-
-def thresholds(runs: Sequence[RunResult], task: str) -> np.ndarray:
-    """The minimum performances of ``task``'s curves: from just below the lowest fitness
-    of the task's own containers (where the curve reads the total coverage) to their
-    highest (where it reaches 0)."""
-    return metrics.minimum_performances(
-        np.concatenate([run.archive[f"task_fitness/{task}"] for run in runs if run.task == task] or [np.zeros(0)])
-    )
 
 
 def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[str, Any]]:
@@ -410,13 +264,9 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
     return corrected
 
 
-CLAIMS_RAW, CLAIMS_CORRECTED = "claims-raw-", "claims-corrected-"
-
-
 def survival_markdown(corrected_claims: Path, label: str, runs: int) -> str:
     """summary.md's section: which claim cells keep their verdict on the corrected
     coverage, against the raw reading of the same runs."""
-    from aurora_studies import tables
 
     return "\n".join(
         [
@@ -434,7 +284,6 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
     cells, tested), the three figures and summary.md for the finished runs at
     ``source``, in ``out``; and the runs left out (running or stopped)."""
-    from aurora_studies import claims, figures
 
     runs, left_out = survey(source)
     grids = task_grids(runs, registry)

@@ -43,7 +43,7 @@ import numpy as np
 
 from aurora_core.runs import rundir
 from aurora_studies.claims import readings_from_files
-from aurora_studies.report import CLAIMS_CORRECTED, CLAIMS_RAW
+from aurora_studies.model import CLAIMS_CORRECTED, CLAIMS_RAW
 from aurora_studies.sweep import variant_of
 
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from aurora_studies import claims  # noqa: E402
-from aurora_studies.report import find_runs  # noqa: E402
+from aurora_studies.model import find_runs  # noqa: E402
 
 BUDGETS = {"long": 2 * 128 + 500 * 128, "paper": 2 * 128 + 15_000 * 128}
 

@@ -31,6 +31,21 @@ PACKAGES = (
     "aurora_plugins.reporters",
     "aurora_tasks",
     "aurora_studies",
+    *(
+        f"aurora_studies.{name}"
+        for name in (
+            "report",
+            "explore",
+            "tables",
+            "figures",
+            "show",
+            "claims",
+            "model",
+            "statistics",
+            "sweep",
+            "pictures",
+        )
+    ),
     "aurora_cli",
 )
 
@@ -104,6 +119,11 @@ def test_the_stand_in_tree_keeps_every_contract(tmp_path):
         ),
         ("aurora_tasks.planted", "aurora_core.runs", "Plugins and tasks import the core only through its plugin API"),
         ("aurora_core.grids.planted", "aurora_core.algorithm", "The plugin API's types sit below the algorithm"),
+        (
+            "aurora_studies.model.planted",
+            "aurora_studies.report",
+            "The studies in layers: the commands above the readings above the data model",
+        ),
     ],
 )
 def test_a_planted_violation_breaks_its_contract(tmp_path, module, imported, contract):

@@ -4,7 +4,9 @@ A second run of the same configuration then loads its compiled programs from dis
 instead of compiling them again (docs/benchmarks.md has the measured saving).
 ``AURORA_COMPILATION_CACHE`` names another directory, or turns the cache off with
 ``off``. Programs that call back into the host (the mujoco simulator's physics) are
-not cached by JAX; everything else is.
+not cached by JAX; everything else is, however quickly it compiled: JAX's default
+keeps only programs that took a second or more, and a mujoco run's 60-odd small
+programs (about 0.08 s each) were compiled again by every run.
 """
 
 from __future__ import annotations
@@ -34,3 +36,5 @@ def enable(directory: Path | None) -> None:
 
     directory.mkdir(parents=True, exist_ok=True)
     jax.config.update("jax_compilation_cache_dir", str(directory))
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+    jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)

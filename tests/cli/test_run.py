@@ -131,8 +131,8 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(
     assert sorted(curve_steps) == [r["iteration"] for r in rundir.read_metrics(out)]  # one at every record
     if descriptor == "ae":
         assert "encoder_loss" in tags
-    if sim == "brax":  # jax caches only programs that took a second or more to compile
-        assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
+    # Every program but those calling back into the host, however quickly it compiled.
+    assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
     if descriptor == "hc":  # a run without an encoder: config.json records encoder null
         assert rundir.read_config(out)["components"]["encoder"] is None
         page = tmp_path / "best.html"

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aurora_studies import claims
-from aurora_studies.report import RunResult
+from aurora_studies.model import RunResult
 
 BUDGETS = (100, 200, 300)
 

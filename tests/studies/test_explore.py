@@ -7,7 +7,7 @@ import numpy as np
 from aurora_core.algorithm import metrics
 from aurora_core.grids import Grid, grid_cells
 from aurora_studies import explore
-from aurora_studies.report import RunResult
+from aurora_studies.model import RunResult
 
 GRIDS = {"a": Grid((0.0, 0.0), (1.0, 1.0), (4, 4)), "b": Grid((0.0,) * 3, (1.0,) * 3, (2, 2, 2))}
 

@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from aurora_cli.app import app
 from aurora_core.algorithm import metrics
 from aurora_core.runs import rundir
-from aurora_studies import report
+from aurora_studies import model
 from tests.helpers import chromium, found, require_browser, slow_fixture
 
 runner = CliRunner()
@@ -40,7 +40,7 @@ def test_the_page_holds_every_policy_of_a_small_run_in_every_grid(explorer_page,
     size = len(archive["genotype"])
     assert container["size"] == size and container["kept"] == f"all {size:,} policies"
     assert container["episode"] == list(range(size)) and len(container["episodes"]) == size
-    grids = report.task_grids(report.find_runs(run_dir), registry)
+    grids = model.task_grids(model.find_runs(run_dir), registry)
     for task, grid in grids.items():
         cells = np.asarray(container["cells"][task])
         assert len(set(cells[cells >= 0].tolist())) == metrics.coverage(
@@ -95,7 +95,7 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
 
     out, run_dir = explorer_page
     archive = rundir.read_archive(run_dir)
-    grids = report.task_grids(report.find_runs(run_dir), registry)
+    grids = model.task_grids(model.find_runs(run_dir), registry)
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(
             executable_path=chromium(),

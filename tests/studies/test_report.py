@@ -173,11 +173,11 @@ def test_a_sweep_over_two_containers_names_each_run_and_label_after_its_containe
 @pytest.mark.slow
 def test_figure_2_draws_each_variant_and_container_as_its_own_line(two_containers, tmp_path):
     from aurora_core.host.registry import load_registry
-    from aurora_studies import figures, report
+    from aurora_studies import figures, model, report
 
     out, _ = two_containers
-    runs = report.find_runs(out)
-    grids = report.task_grids(runs, load_registry())
+    runs = model.find_runs(out)
+    grids = model.task_grids(runs, load_registry())
     legends = figures.coverage_figure(report.coverage_rows(runs, grids), grids, tmp_path / "figure2.png")
     assert sorted(label.rpartition(" (")[0] for label in legends["nav"]) == [
         "AURORA",

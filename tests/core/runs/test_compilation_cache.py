@@ -12,3 +12,16 @@ def test_the_environment_names_another_directory_or_turns_it_off():
     assert cache_directory({"AURORA_COMPILATION_CACHE": "/tmp/x"}) == Path("/tmp/x")
     for off in ("off", "0", "", "OFF", "none"):
         assert cache_directory({"AURORA_COMPILATION_CACHE": off}) is None
+
+
+def test_the_cache_keeps_programs_however_quickly_they_compiled(tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import jax; from pathlib import Path; from aurora_core.runs.compilation_cache import enable; "
+        f"enable(Path({str(tmp_path / 'cache')!r})); jax.jit(lambda x: x * 2 + 1)(1.0).block_until_ready()"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert any((tmp_path / "cache").iterdir()), "a program of a few milliseconds is cached too"
