@@ -6,6 +6,7 @@ import jax
 import pytest
 
 from aurora_core.host.registry import load_registry
+from aurora_core.runs import compilation_cache as aurora_compilation_cache
 from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import HexapodEpisode
@@ -22,10 +23,12 @@ def pytest_collection_modifyitems(items):
 
 @pytest.fixture(scope="session", autouse=True)
 def compilation_cache(tmp_path_factory):
-    """The suite's ``aurora run`` subprocesses cache compiled programs here, not in the
-    user's cache directory."""
+    """The suite's ``aurora run`` subprocesses, and the tests in this process, cache
+    compiled programs here, not in the user's cache directory."""
     directory = tmp_path_factory.mktemp("jax-compilation-cache")
     os.environ["AURORA_COMPILATION_CACHE"] = str(directory)
+    # The tests' own programs too: many tests compile the same rollout again.
+    aurora_compilation_cache.enable(directory)
     return directory
 
 

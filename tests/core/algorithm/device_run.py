@@ -11,7 +11,7 @@ import jax
 from aurora_core.assembly.building import assemble, build_reporters
 from aurora_core.assembly.config import resolve_config
 from aurora_core.host.registry import load_registry
-from aurora_core.runs import rundir
+from aurora_core.runs import compilation_cache, rundir
 from aurora_core.runs.runner import run
 
 simulator, descriptor, episode_steps, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), Path(sys.argv[4])
@@ -26,6 +26,7 @@ config = resolve_config(
         "options": {"sim": {"episode_steps": episode_steps}},
     },
 )
+compilation_cache.enable(compilation_cache.cache_directory())
 registry = load_registry()
 run(config, assemble(config, registry), rundir.prepare_run_directory(out), build_reporters(config, registry))
 print(f"devices {jax.local_device_count()}")
