@@ -1,14 +1,7 @@
 """``aurora report``: a study's files from its run directories (aurora_studies.model):
 coverage.csv, every container's coverage given minimum performance in every task's
 grid (docs/experiments.md), records.csv, claims.csv, the figures and summary.md.
-
-A run is found by its config.json and archive.npz. Its container is named
-``<variant>-<task>`` after the descriptor it used and the task it optimised:
-``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper), and, for any
-container component but the default unstructured one, ``@<container>``
-(``hc-<task>@grid``: MAP-Elites over the task's hand-coded BD). Every policy is
-scored by every installed task, so each container is projected into each task's grid
-from the archive alone, without simulating again.
+How a run is found and named after its container: aurora_studies.model.
 """
 
 from __future__ import annotations

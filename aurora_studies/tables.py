@@ -108,14 +108,27 @@ def tests_table(path: Path) -> str:
         "| claim | quantity | first | median [IQR] | second | median [IQR] | p | Holm p | A12 | reading |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for row in rows:
-        first, second = _values(row, "first"), _values(row, "second")
-        lines.append(
-            f"| {row['claim']} | {row['quantity']} | {container_label(row['first'])} | {_quartiles(first)} "
-            f"| {container_label(row['second'])} | {_quartiles(second)} | {float(row['p']):.3g} "
-            f"| {float(row['p_holm']):.3g} | {float(row['a12']):.2f} | {row['reading']} |"
-        )
+    lines += [_test_line(row) for row in rows]
     return "\n".join(lines) + "\n"
+
+
+def _test_line(row: dict[str, str], *extra: str) -> str:
+    """One claim cell as a row of the ``tests`` layout, ``extra`` columns before its reading."""
+    first, second = _values(row, "first"), _values(row, "second")
+    cells = [
+        row["claim"],
+        row["quantity"],
+        container_label(row["first"]),
+        _quartiles(first),
+        container_label(row["second"]),
+        _quartiles(second),
+        f"{float(row['p']):.3g}",
+        f"{float(row['p_holm']):.3g}",
+        f"{float(row['a12']):.2f}",
+        *extra,
+        row["reading"],
+    ]
+    return "| " + " | ".join(cells) + " |"
 
 
 def survival(raw: dict[str, str], corrected: dict[str, str]) -> str:
@@ -316,15 +329,7 @@ def readings_table(study: Path) -> str:
         "| margin: Holm p below, equivalent, above it | reading |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for row in _study_rows(study):
-        if row["claim"] in known:
-            continue
-        first, second = _values(row, "first"), _values(row, "second")
-        lines.append(
-            f"| {row['claim']} | {row['quantity']} | {container_label(row['first'])} | {_quartiles(first)} "
-            f"| {container_label(row['second'])} | {_quartiles(second)} | {float(row['p']):.3g} "
-            f"| {float(row['p_holm']):.3g} | {float(row['a12']):.2f} | {row['equivalence']} | {row['reading']} |"
-        )
+    lines += [_test_line(row, row["equivalence"]) for row in _study_rows(study) if row["claim"] not in known]
     return "\n".join(lines) + "\n"
 
 
