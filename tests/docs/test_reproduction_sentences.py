@@ -156,3 +156,31 @@ def test_hc_navs_lead_over_aurora_nav_grows_with_the_budget_as_written():
     text = page("reproduction.md")
     quick, ten, long = lead("quick-original"), lead("quick-original-10"), lead("long-original")
     assert f"from {quick:.1f}x at the quick budget ({ten:.1f}x at 10 seeds) to {long:.1f}x at the long one" in text
+
+
+def test_the_departure_to_the_xeon_says_what_its_records_say():
+    def rows(study, container):
+        with open(STUDIES / study / "records.csv") as handle:
+            return {
+                (r["iteration"], r["grid"]): r
+                for r in csv.DictReader(handle)
+                if r["container"] == container and r["seed"] == "0"
+            }
+
+    epyc, xeon = rows("long-original-10", "aurora-nav"), rows("long-original-10-xeon", "aurora-nav")
+    columns = ("archive_size", "coverage", "qd_score", "best_fitness", "mean_fitness")
+    keys = sorted(epyc, key=lambda key: (int(key[0]), key[1]))
+    equal = sum(epyc[key][c] == xeon[key][c] for key in keys for c in columns)
+    first = min(int(key[0]) for key in keys if any(epyc[key][c] != xeon[key][c] for c in columns))
+    text = page("preregistrations.md")
+    assert f"of its {len(keys) * len(columns)} values ({len(keys)} records) {equal} equal the EPYC's" in text
+    assert f"they part from iteration {first} on" in text
+
+    def totals_of(study, variant):
+        return [totals(study)[(task, variant, "0")] for task in ("nav", "forw", "roll")]
+
+    x, e = totals_of("long-original-10-xeon", "aurora-nav"), totals_of("long-original-10", "aurora-nav")
+    assert f"nav {x[0]}, forw {x[1]:,} and roll {x[2]}, against the EPYC's {e[0]}, {e[1]:,} and {e[2]}" in text
+    mes = totals_of("long-original-10-xeon", "mes-nav")
+    assert mes == totals_of("long-original", "mes-nav")
+    assert f"nav {mes[0]}, forw {mes[1]:,} and roll {mes[2]}" in text
