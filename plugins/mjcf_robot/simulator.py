@@ -163,7 +163,26 @@ class MjcfRobot:
     def rollout(self, controller: Controller, params: PyTree) -> Rollout:
         return self._episodes(controller, params)[0]
 
-    def _episodes(self, controller: Controller, params: PyTree) -> tuple[Rollout, jax.Array]:
+    @property
+    def initial_state_noise(self) -> dict[str, tuple[int, ...]]:
+        """Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
+        the start pose's joint positions (the controller's inputs; the root's are not
+        among them), in the joints' own units (rad for a hinge)."""
+        return {"initial_joint_angles": (len(self.robot.joint_qpos),)}
+
+    def perturbed_rollout(self, controller: Controller, params: PyTree, noise) -> Rollout:
+        """``rollout`` from start poses whose joint positions carry ``noise["initial_joint_angles"]``."""
+        return self._episodes(controller, params, noise["initial_joint_angles"])[0]
+
+    def _noisy_start(self, joint_noise: np.ndarray) -> np.ndarray:
+        """The start state's bits [B, 2n] with ``joint_noise`` [B, joints] on its joint positions."""
+        state = np.tile(self.initial_state(), (joint_noise.shape[0], 1))
+        state[:, 1 + np.asarray(self.robot.joint_qpos)] += np.asarray(joint_noise, np.float64)
+        return state.view(np.uint32)
+
+    def _episodes(
+        self, controller: Controller, params: PyTree, joint_noise: jax.Array | None = None
+    ) -> tuple[Rollout, jax.Array]:
         """The Rollout of a batch of episodes, and every episode's full qpos [B, T, nq]
         at each control step (the root's joints included), which pictures pose from."""
         batch = jax.tree.leaves(params)[0].shape[0]
@@ -173,6 +192,9 @@ class MjcfRobot:
         qpos = jnp.asarray(initial[:, qpos_start], jnp.float32)
         qvel = jnp.asarray(initial[:, qvel_start], jnp.float32)
         start = jnp.asarray(initial.view(np.uint32))
+        if joint_noise is not None:
+            start = jax.pure_callback(self._noisy_start, jax.ShapeDtypeStruct(start.shape, jnp.uint32), joint_noise)
+            qpos = qpos + joint_noise
         shapes = (
             jax.ShapeDtypeStruct((batch, 2 * initial.shape[1]), jnp.uint32),  # the next state
             jax.ShapeDtypeStruct((batch, len(robot.joint_qpos)), jnp.float32),

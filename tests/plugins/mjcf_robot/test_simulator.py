@@ -93,6 +93,25 @@ def test_the_observation_is_the_joints_then_the_root_pose(ant_rollout):
     )
 
 
+def test_noise_on_the_start_pose_moves_only_the_episodes_it_is_given_to(ant_rollout):
+    from aurora_core.protocols import Perturbable
+
+    simulator, rollout = ant_rollout
+    assert isinstance(simulator, Perturbable)
+    joints = len(simulator.robot.joint_qpos)
+    assert simulator.initial_state_noise == {"initial_joint_angles": (joints,)}
+    controller = MLPController.sized_for(simulator)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, controller.genotype_size))
+    noise = np.zeros((4, joints), np.float32)
+    noise[1, 0] = 1e-2  # episode 1's first joint starts 0.01 rad off
+    perturbed = jax.jit(simulator.perturbed_rollout, static_argnums=0)(
+        controller, controller.decode(genotypes), {"initial_joint_angles": noise}
+    )
+    same, moved = np.asarray(rollout.observation), np.asarray(perturbed.observation)
+    np.testing.assert_array_equal(moved[[0, 2, 3]], same[[0, 2, 3]])  # zero noise: the very same episode
+    assert not np.array_equal(moved[1], same[1])
+
+
 def test_a_planar_robot_never_leaves_its_plane(walker_xml):
     rollout = rolled_out(mujoco_simulator(model=walker_xml, episode_steps=STEPS, threads=1))
     assert bool(rollout.valid.all())
