@@ -181,6 +181,7 @@ def test_the_departure_to_the_xeon_says_what_its_records_say():
 
     x, e = totals_of("long-original-10-xeon", "aurora-nav"), totals_of("long-original-10", "aurora-nav")
     assert f"nav {x[0]}, forw {x[1]:,} and roll {x[2]}, against the EPYC's {e[0]}, {e[1]:,} and {e[2]}" in text
-    mes = totals_of("long-original-10-xeon", "mes-nav")
-    assert mes == totals_of("long-original", "mes-nav")
-    assert f"nav {mes[0]}, forw {mes[1]:,} and roll {mes[2]}" in text
+    mes, hc = totals_of("long-original-10-xeon", "mes-nav"), totals_of("long-original-10-xeon", "hc-nav")
+    assert mes == totals_of("long-original", "mes-nav") and hc == totals_of("long-original", "hc-nav")
+    assert f"MeS-nav nav {mes[0]}, forw {mes[1]:,} and roll {mes[2]}" in text
+    assert f"HC-nav nav {hc[0]:,}, forw {hc[1]:,} and roll {hc[2]}" in text
