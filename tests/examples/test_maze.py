@@ -44,9 +44,10 @@ def python_output(script):
     return result.stdout
 
 
-@pytest.mark.slow
-def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, tmp_path):
-    out = tmp_path / "maze-run"
+@pytest.fixture(scope="module")
+def maze_run(maze_installed, tmp_path_factory):
+    """One tiny AURORA run on the maze, under -W error, that the tests below read."""
+    out = tmp_path_factory.mktemp("maze") / "maze-run"
     result = aurora(
         "run",
         "--sim",
@@ -60,6 +61,12 @@ def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, t
         str(out),
         warnings_as_errors=True,
     )
+    return out, result
+
+
+@pytest.mark.slow
+def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_run):
+    out, result = maze_run
     assert result.returncode == 0, result.stderr[-3000:]
     assert "not evaluated" not in result.stderr  # the hexapod tasks are left out quietly
     config = rundir.read_config(out)
@@ -78,24 +85,9 @@ def test_aurora_runs_on_the_maze_and_evaluates_no_hexapod_task(maze_installed, t
 
 
 @pytest.mark.slow
-def test_the_explorer_draws_a_maze_run_s_paths_without_a_3d_view(maze_installed, tmp_path):
-    out, page = tmp_path / "maze-run", tmp_path / "maze.html"
-    assert (
-        aurora(
-            "run",
-            "--sim",
-            "maze",
-            "--task",
-            "maze",
-            "--descriptor",
-            "ae",
-            *TINY,
-            "--out",
-            str(out),
-            warnings_as_errors=True,
-        ).returncode
-        == 0
-    )
+def test_the_explorer_draws_a_maze_run_s_paths_without_a_3d_view(maze_run, tmp_path):
+    (out, run), page = maze_run, tmp_path / "maze.html"
+    assert run.returncode == 0, run.stderr[-3000:]
     result = aurora("explore", str(out), "--out", str(page), warnings_as_errors=True)
     assert result.returncode == 0, result.stderr[-3000:]
     text = page.read_text()
