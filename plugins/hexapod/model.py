@@ -155,18 +155,27 @@ class HexapodEpisode:
     def episode_record(self, q, qd, position, quaternion, contacts, valid) -> Rollout:
         """The Rollout of one episode ([T, ...] arrays per control step, contacts
         [T * substeps, 6]) or of a batch (the same with a leading axis B)."""
-        euler = quaternion_to_euler_zyx(quaternion)
-        sampled = slice(self.observation_every - 1, None, self.observation_every)
-        observation = jnp.concatenate(
-            [q[..., sampled, :][..., list(CONTROLLED_JOINTS)], position[..., sampled, :], euler[..., sampled, :]],
-            axis=-1,
+        return full_state_record(
+            q, qd, position, quaternion, contacts, valid, self.observation_every, CONTROLLED_JOINTS
         )
-        extras = {
-            "joint_angles": q,
-            "joint_velocities": qd,
-            "torso_position": position,
-            "torso_quaternion": quaternion,
-            "torso_euler": euler,
-            "foot_contact": contacts,
-        }
-        return Rollout(observation=jnp.nan_to_num(observation), valid=valid, extras=extras)
+
+
+def full_state_record(q, qd, position, quaternion, contacts, valid, observation_every: int, observed_joints=None):
+    """An episode's Rollout from its record at each control step ([..., T, ...] arrays):
+    the observation samples every ``observation_every``-th step of the joints
+    (``observed_joints`` of them, or all), the torso position and its Euler angles, and
+    the extras keep every stream whole (docs/robot.md). The hexapod and any robot from
+    its file (aurora_plugins.mjcf_robot) record their episodes alike."""
+    euler = quaternion_to_euler_zyx(quaternion)
+    sampled = slice(observation_every - 1, None, observation_every)
+    joints = q[..., sampled, :] if observed_joints is None else q[..., sampled, :][..., list(observed_joints)]
+    observation = jnp.concatenate([joints, position[..., sampled, :], euler[..., sampled, :]], axis=-1)
+    extras = {
+        "joint_angles": q,
+        "joint_velocities": qd,
+        "torso_position": position,
+        "torso_quaternion": quaternion,
+        "torso_euler": euler,
+        "foot_contact": contacts,
+    }
+    return Rollout(observation=jnp.nan_to_num(observation), valid=valid, extras=extras)

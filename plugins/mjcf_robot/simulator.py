@@ -32,7 +32,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout, require_positive_integers
-from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
+from aurora_plugins.hexapod.model import full_state_record
 from aurora_plugins.hexapod.shapes import posed_shapes
 from aurora_plugins.mjcf_robot.model import RobotModel, contact_addresses, load_robot
 
@@ -228,18 +228,8 @@ class MjcfRobot:
         valid &= jnp.all(step_speed < EXPLOSION_SPEED, axis=1)
         valid &= jnp.linalg.norm(position[:, -1] - position[:, 0], axis=-1) < ARENA_RADIUS
         contacts = contacts.reshape(batch, self.episode_steps * self.substeps, len(robot.feet))
-        euler = quaternion_to_euler_zyx(quaternion)
-        sampled = slice(self.observation_every - 1, None, self.observation_every)
-        observation = jnp.concatenate([q[:, sampled], position[:, sampled], euler[:, sampled]], axis=-1)
-        extras = {
-            "joint_angles": q,
-            "joint_velocities": qd,
-            "torso_position": position,
-            "torso_quaternion": quaternion,
-            "torso_euler": euler,
-            "foot_contact": contacts,
-        }
-        return Rollout(observation=jnp.nan_to_num(observation), valid=valid, extras=extras), full_qpos
+        record = full_state_record(q, qd, position, quaternion, contacts, valid, self.observation_every)
+        return record, full_qpos
 
     def _physics_step(self, state_bits: np.ndarray, action: np.ndarray):
         """One control period of every episode, on the host, in one ``mujoco.rollout``
