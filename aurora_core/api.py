@@ -288,8 +288,7 @@ def continued_state(engine: Engine, init: Result) -> Any:
         raise ConfigError("init= holds no state to continue: give a Result of evolve, or load_run of a run directory")
     from aurora_core.runs import checkpoint
 
-    saved = checkpoint.load(init.run_dir)
-    return checkpoint.restore_state(engine.state_template(), saved["state"], checkpoint.checkpoint_path(init.run_dir))
+    return checkpoint.load(init.run_dir).restore(engine.state_template())
 
 
 def reevaluate(

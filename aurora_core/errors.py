@@ -82,6 +82,14 @@ class DuplicateComponentError(AuroraError):
         )
 
 
+def setting(name: str) -> str:
+    """How a message names a setting the user gave (``batch_size``, ``out``): in
+    backticks. The Python API leaves it so, the keyword it is; the CLI prints its flag
+    (``--batch-size``), so that each front end names what its user typed and no flag is
+    spelled outside it."""
+    return f"`{name}`"
+
+
 def require_positive_integer(name: str, value: Any) -> None:
     """A ConfigError, ``NAME must be a positive integer, got VALUE``, unless ``value``
     is an int >= 1 (a bool is not one)."""

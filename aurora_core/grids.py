@@ -6,11 +6,29 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
-from aurora_core.protocols import Labelled, Task
+
+class DeclaresGrid(Protocol):
+    """What ``Grid.of`` reads of a Task (aurora_core.protocols.Task): its bounds and
+    cells per axis. Named here so that this bottom module imports no protocol."""
+
+    @property
+    def descriptor_low(self) -> Sequence[float]:
+        """The lower bound of each descriptor axis."""
+        ...
+
+    @property
+    def descriptor_high(self) -> Sequence[float]:
+        """The upper bound of each descriptor axis."""
+        ...
+
+    @property
+    def grid_shape(self) -> Sequence[int]:
+        """Cells per descriptor axis."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -29,10 +47,10 @@ class Grid:
         return int(np.prod(self.shape))
 
     @classmethod
-    def of(cls, task: Task) -> Grid:
+    def of(cls, task: DeclaresGrid) -> Grid:
         """The grid a Task declares, with the axis labels it declares (the optional
-        ``descriptor_labels``, one per axis)."""
-        labels = tuple(map(str, task.descriptor_labels)) if isinstance(task, Labelled) else ()
+        ``descriptor_labels`` of ``protocols.Labelled``, one per axis)."""
+        labels = tuple(map(str, getattr(task, "descriptor_labels", ())))
         return cls(
             tuple(map(float, task.descriptor_low)),
             tuple(map(float, task.descriptor_high)),

@@ -31,6 +31,7 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.evolution import SUMMARY_PREFIX
+from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.grids import Grid
 from aurora_studies import statistics
 from aurora_studies.model import HAND_CODED, RunResult, thresholds
@@ -334,7 +335,7 @@ def _curve_values(runs: Sequence[RunResult], grids: dict[str, Grid], container: 
     grid = grids[task]
     values = []
     for run in sorted((r for r in runs if r.container == container), key=lambda r: r.seed):
-        bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
+        bd, fitness = run.archive[task_bd_key(task)], run.archive[task_fitness_key(task)]
         values.append(
             curve_mean(points, metrics.coverage_curve(bd, fitness, grid.low, grid.high, grid.shape, points), start)
         )

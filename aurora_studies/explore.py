@@ -32,7 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core.errors import ConfigError
+from aurora_core.archive import task_bd_key, task_fitness_key
+from aurora_core.errors import ConfigError, setting
 from aurora_core.grids import Grid, nested_grid_position
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import CONTENT_SECURITY_POLICY, Drawable, PositionObserved
@@ -56,14 +57,14 @@ class Kept:
 def kept_policies(run: model.RunResult, grids: dict[str, Grid], limit: int) -> Kept:
     """Every policy of a container of at most ``limit``; otherwise the best of each
     filled cell of every task's grid, the fittest (in the run's task) first, up to ``limit``."""
-    fitness = np.asarray(run.archive[f"task_fitness/{run.task}"], float)
+    fitness = np.asarray(run.archive[task_fitness_key(run.task)], float)
     size = len(fitness)
     if size <= limit:
         return Kept(np.arange(size), f"all {size:,} policies")
     best: set[int] = set()
     for task, grid in grids.items():
         cells = grid_positions(run, task, grid)
-        task_fitness = np.where(cells >= 0, np.asarray(run.archive[f"task_fitness/{task}"], float), -np.inf)
+        task_fitness = np.where(cells >= 0, np.asarray(run.archive[task_fitness_key(task)], float), -np.inf)
         order = np.lexsort((-task_fitness, cells))  # by cell, the fittest first
         firsts = order[np.r_[True, cells[order][1:] != cells[order][:-1]]]
         best.update(int(i) for i in firsts if cells[i] >= 0)
@@ -79,8 +80,8 @@ def grid_positions(run: model.RunResult, task: str, grid: Grid) -> np.ndarray:
     """Each policy's cell of ``task``'s grid as one index of the grid drawn flat
     (row * width + column, nested_grid_position); -1 where its descriptor or
     fitness is not finite, so that it covers nothing, as in metrics.coverage."""
-    bd = np.asarray(run.archive[f"task_bd/{task}"], float)
-    fitness = np.asarray(run.archive[f"task_fitness/{task}"], float)
+    bd = np.asarray(run.archive[task_bd_key(task)], float)
+    fitness = np.asarray(run.archive[task_fitness_key(task)], float)
     finite = np.isfinite(fitness) & np.isfinite(bd).reshape(len(bd), -1).all(axis=1)
     if not len(bd):
         return np.zeros(0, int)
@@ -256,7 +257,7 @@ def container_entry(
         "sim": sim_name,
         "command": f"aurora show {run.run_dir} --index INDEX --out episode.html" + (f" --sim {sim}" if sim else ""),
         "cells": {task: grid_positions(run, task, grid).tolist() for task, grid in grids.items()},
-        "fitness": {task: _single(run.archive[f"task_fitness/{task}"]) for task in grids},
+        "fitness": {task: _single(run.archive[task_fitness_key(task)]) for task in grids},
         "descriptor": [_rounded(row) for row in np.asarray(run.archive["descriptor"], float)],
         "episode": episode.tolist(),
         "episodes": replays.payloads,
@@ -310,7 +311,7 @@ def page_data(
             if layout is not None and run_layout["kind"] != layout["kind"]:
                 raise ConfigError(
                     "the runs' simulators draw episodes in different ways (shapes and paths); "
-                    "give --sim to render them all with one simulator"
+                    f"give {setting('sim')} to render them all with one simulator"
                 )
             layout = run_layout
         containers.append(
@@ -358,7 +359,7 @@ def write_explorer(
     """Build the page of the finished runs at ``source`` and write it to ``out``; what
     it holds (the page data) is returned."""
     if limit < 1:
-        raise ConfigError(f"--limit must be at least 1, not {limit}")
+        raise ConfigError(f"{setting('limit')} must be at least 1, not {limit}")
     runs, _ = model.survey(source)
     grids = model.task_grids(runs, registry)
     data = page_data(runs, grids, registry, sim, limit, source)

@@ -16,7 +16,7 @@ from the archive alone, without simulating again.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
+from aurora_core.archive import Archive, task_fitness_key
 from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
 from aurora_core.runs import rundir
@@ -43,7 +44,7 @@ class RunResult:
     task: str
     variant: str
     seed: int
-    archive: dict[str, np.ndarray] = field(repr=False, compare=False)
+    archive: Mapping[str, np.ndarray] = field(repr=False, compare=False)
     # Per task it was scored in, the options that task was built with (rundir.StoredConfig.task_options).
     task_options: dict[str, dict[str, Any]] = field(default_factory=dict, compare=False)
     records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
@@ -63,9 +64,9 @@ class RunResult:
         return scored_tasks(self.archive)
 
 
-def scored_tasks(archive: dict[str, np.ndarray]) -> list[str]:
+def scored_tasks(archive: Mapping[str, np.ndarray]) -> list[str]:
     """The tasks an archive holds fitness of."""
-    return [key.split("/", 1)[1] for key in archive if key.startswith("task_fitness/")]
+    return Archive(archive).tasks
 
 
 def read_run(run_dir: Path) -> RunResult:
@@ -173,5 +174,5 @@ def thresholds(runs: Sequence[RunResult], task: str) -> np.ndarray:
     of the task's own containers (where the curve reads the total coverage) to their
     highest (where it reaches 0)."""
     return metrics.minimum_performances(
-        np.concatenate([run.archive[f"task_fitness/{task}"] for run in runs if run.task == task] or [np.zeros(0)])
+        np.concatenate([run.archive[task_fitness_key(task)] for run in runs if run.task == task] or [np.zeros(0)])
     )

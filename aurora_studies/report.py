@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
+from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.grids import Grid
 from aurora_core.runs import rundir
 from aurora_studies import claims, figures, tables
@@ -30,7 +31,7 @@ def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[st
     rows = []
     for run in runs:
         for task, grid in grids.items():
-            bd, fitness = run.archive[f"task_bd/{task}"], run.archive[f"task_fitness/{task}"]
+            bd, fitness = run.archive[task_bd_key(task)], run.archive[task_fitness_key(task)]
             base = {"task": task, "variant": run.container, "seed": run.seed, "run_dir": str(run.run_dir)}
             rows.append(
                 {**base, "f_min": None, "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)}
@@ -251,8 +252,8 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
                 record[f"coverage/{grid}"] = part["corrected_total"]
                 for name, value in part.get("corrected_summaries", {}).items():
                     record[f"summary/{grid}/{name}"] = value
-                archive[f"task_bd/{grid}"] = members[f"descriptor_median/{grid}"]
-                archive[f"task_fitness/{grid}"] = members[f"fitness_median/{grid}"]
+                archive[task_bd_key(grid)] = members[f"descriptor_median/{grid}"]
+                archive[task_fitness_key(grid)] = members[f"fitness_median/{grid}"]
         corrected.append(replace(run, records=(record,), archive=archive))
     return corrected
 

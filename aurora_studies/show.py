@@ -9,9 +9,10 @@ from typing import Any, NamedTuple
 import jax
 import numpy as np
 
+from aurora_core.archive import Archive, task_fitness_key
 from aurora_core.assembly.building import build, controller_context
 from aurora_core.assembly.config import resolve_config
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, setting
 from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import Drawable, Positioned, Renderable, Simulator
@@ -40,16 +41,17 @@ def choose_genotypes(
     for index in chosen:
         if not -len(genotypes) <= index < len(genotypes):
             raise ConfigError(
-                f"--index {index} is out of range: the archive holds {len(genotypes)} policies (0-{len(genotypes) - 1})"
+                f"{setting('index')} {index} is out of range: the archive holds {len(genotypes)} "
+                f"policies (0-{len(genotypes) - 1})"
             )
     if best:
         if archive is None:
-            raise ConfigError("--best needs a run directory, whose archive has the task fitness")
+            raise ConfigError(f"{setting('best')} needs a run directory, whose archive has the task fitness")
         task = task or config.task
-        key = f"task_fitness/{task}"
+        key = task_fitness_key(str(task))
         if key not in archive:
-            known = sorted(k.split("/", 1)[1] for k in archive if k.startswith("task_fitness/"))
-            raise ConfigError(f"unknown task {task!r} for --best; tasks in this archive: {', '.join(known)}")
+            known = sorted(Archive(archive).tasks)
+            raise ConfigError(f"unknown task {task!r} for {setting('best')}; tasks in this archive: {', '.join(known)}")
         chosen.append(int(np.argmax(archive[key])))
     chosen = [index % len(genotypes) for index in chosen or [0]]
     return genotypes[chosen], chosen, config
@@ -106,7 +108,7 @@ def render_policy(genotype: np.ndarray, stored: rundir.StoredConfig, registry: R
     if not isinstance(simulator, Renderable):
         raise ConfigError(
             f"simulator {sim_name!r} cannot render episodes (it is not Renderable: no render_html); "
-            "give --sim with a simulator of the same model that can"
+            f"give {setting('sim')} with a simulator of the same model that can"
         )
     return simulator.render_html(controller, decoded(components, genotype))
 
@@ -131,7 +133,7 @@ def _require_drawable(components: EpisodeComponents) -> None:
     if not isinstance(components.simulator, Drawable):
         raise ConfigError(
             f"simulator {components.sim_name!r} cannot draw its body (it is not Drawable: no episode_shapes); "
-            "give --sim with a simulator of the same model that can"
+            f"give {setting('sim')} with a simulator of the same model that can"
         )
 
 
@@ -140,7 +142,7 @@ def _position_extra(components: EpisodeComponents) -> str:
     if extra is None or extra not in components.simulator.extras:
         raise ConfigError(
             f"simulator {components.sim_name!r} records no position to draw a path from (it is not Drawable "
-            "and names no position_extra); give --sim with a simulator of the same model that is"
+            f"and names no position_extra); give {setting('sim')} with a simulator of the same model that is"
         )
     return extra
 
@@ -202,7 +204,7 @@ def replay_fitness_lines(
     task = stored.task
     if task is None or shapes.rollout is None or not source.is_dir():
         return []
-    fitness = rundir.read_archive(source).get(f"task_fitness/{task}")
+    fitness = rundir.read_archive(source).get(task_fitness_key(task))
     if fitness is None:  # an archive written without its task's fitness: nothing to compare
         return []
     built = build(registry.get("task", task), stored.task_options(task))

@@ -34,7 +34,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from aurora_core.assembly.config import ComponentNames
-from aurora_core.errors import ConfigError, bare_name
+from aurora_core.errors import ConfigError, bare_name, setting
 from aurora_core.runs import rundir
 from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
@@ -45,8 +45,6 @@ STOP_POLL_S = 0.5
 VARIANT_DESCRIPTORS = {"aurora": "ae", "mes": "mes", "hc": "hc"}
 # The container a run is not named after: AURORA's, and every sweep's before containers were an axis.
 DEFAULT_CONTAINER = ComponentNames().container
-# The options a sweep sets for each run itself.
-OWNED_OPTIONS = ("--task", "--descriptor", "--container", "--seed", "--out", "--resume")
 AXES = ("tasks", "variants", "containers", "seeds")
 
 
@@ -80,20 +78,6 @@ class SweepRun:
     def descriptor(self) -> str:
         return VARIANT_DESCRIPTORS.get(self.variant, self.variant)
 
-    def arguments(self, run_options: Sequence[str]) -> list[str]:
-        """The ``aurora run`` arguments of a fresh start, without ``--out``."""
-        return [
-            "--task",
-            self.task,
-            "--descriptor",
-            self.descriptor,
-            "--container",
-            self.container,
-            "--seed",
-            str(self.seed),
-            *run_options,
-        ]
-
 
 @dataclass(frozen=True)
 class SweepSpec:
@@ -109,18 +93,12 @@ class SweepSpec:
         for field_name in AXES:
             values = getattr(self, field_name)
             if not values:
-                raise ConfigError(f"a sweep needs at least one of --{field_name}")
+                raise ConfigError(f"a sweep needs at least one of {setting(field_name)}")
             if len(set(values)) != len(values):
-                raise ConfigError(f"--{field_name} lists a value twice: {', '.join(map(str, values))}")
+                raise ConfigError(f"{setting(field_name)} lists a value twice: {', '.join(map(str, values))}")
         names = [container_suffix(c) for c in self.containers]
         if len(set(names)) != len(names):
-            raise ConfigError(f"--containers names one container twice: {', '.join(self.containers)}")
-        for option in self.run_options:
-            if option.split("=", 1)[0] in OWNED_OPTIONS:
-                raise ConfigError(
-                    f"{option} cannot be given to a sweep: it sets {', '.join(OWNED_OPTIONS[:5])} "
-                    "of each run itself (use --tasks, --variants, --containers, --seeds and --out)"
-                )
+            raise ConfigError(f"{setting('containers')} names one container twice: {', '.join(self.containers)}")
 
     @property
     def runs(self) -> list[SweepRun]:
@@ -161,12 +139,12 @@ def open_sweep(out: Path, spec: SweepSpec) -> None:
         )
         raise ConfigError(
             f"{str(out)!r} holds another sweep ({differences}); rerun it with its own options to "
-            "continue it (it may grow by tasks, variants, containers or seeds), or choose a new --out"
+            f"continue it (it may grow by tasks, variants, containers or seeds), or choose a new {setting('out')}"
         )
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ConfigError(
             f"{str(out)!r} already exists and is not a sweep directory (it has no {SPEC}); "
-            "choose a new --out so that nothing in it is overwritten"
+            f"choose a new {setting('out')} so that nothing in it is overwritten"
         )
     for folder in (RUNS, LOGS):
         (out / folder).mkdir(parents=True, exist_ok=True)
@@ -200,15 +178,17 @@ def completed_iterations(run_dir: Path) -> int | None:
 
     if not checkpoint.checkpoint_path(run_dir).exists():
         return None
-    return int(checkpoint.load(run_dir)["state"]["iteration"])
+    return checkpoint.load(run_dir).iteration
 
 
 @dataclass(frozen=True)
 class Launch:
-    """One ``aurora run`` to start: its arguments and where its output goes."""
+    """One run to start: fresh, or continued from its checkpoint to ``iterations``
+    (``resume``), and where its output goes. The front end turns it into its own run
+    command (``command_of`` of the executors)."""
 
     run: SweepRun
-    arguments: tuple[str, ...]
+    resume: bool
     log: Path
     run_dir: Path
     iterations: int
@@ -229,13 +209,9 @@ def plan(out: Path, spec: SweepSpec, iterations_of: Callable[[SweepRun], int]) -
         if done is not None and done >= iterations:
             finished.append(run)
             continue
-        if done is not None:
-            arguments = ["--resume", str(run_dir), "--iterations", str(iterations)]
-        else:
-            if run_dir.exists():
-                _abandon(out, run_dir)
-            arguments = [*run.arguments(spec.run_options), "--out", str(run_dir)]
-        launches.append(Launch(run, tuple(arguments), log_path(out, run), run_dir, iterations, Path(out) / STOP))
+        if done is None and run_dir.exists():
+            _abandon(out, run_dir)
+        launches.append(Launch(run, done is not None, log_path(out, run), run_dir, iterations, Path(out) / STOP))
     return launches, finished
 
 
@@ -324,16 +300,16 @@ def run_process(command: Sequence[str], log: Path, stop_marker: Path) -> int | N
 class LocalExecutor:
     """Runs on this machine, ``jobs`` at a time."""
 
-    def __init__(self, run_command: Sequence[str], jobs: int = 1):
+    def __init__(self, command_of: Callable[[Launch], Sequence[str]], jobs: int = 1):
         if jobs < 1:
-            raise ConfigError(f"--jobs must be at least 1, got {jobs}")
-        self.run_command, self.jobs = tuple(run_command), jobs
+            raise ConfigError(f"{setting('jobs')} must be at least 1, got {jobs}")
+        self.command_of, self.jobs = command_of, jobs
 
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, Outcome]]:
         """Each launch with its exit code as it ends (None: stopped before it finished)."""
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
             futures = {
-                pool.submit(run_process, (*self.run_command, *launch.arguments), launch.log, launch.stop_marker): launch
+                pool.submit(run_process, self.command_of(launch), launch.log, launch.stop_marker): launch
                 for launch in launches
             }
             for future in as_completed(futures):
@@ -348,7 +324,7 @@ class RayExecutor:
     instance when None). The sweep directory must be on storage that every node sees
     at the same path: the runs write there, and read their stop requests from there."""
 
-    def __init__(self, run_command: Sequence[str], address: str | None, cpus_per_run: float = 1.0):
+    def __init__(self, command_of: Callable[[Launch], Sequence[str]], address: str | None, cpus_per_run: float = 1.0):
         try:
             import ray
             from ray.exceptions import RayError
@@ -368,7 +344,7 @@ class RayExecutor:
         except (ConnectionError, RuntimeError, ValueError) as error:
             where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
             raise ConfigError(f"cannot connect to {where}: {str(error).splitlines()[0]}") from None
-        self.run_command = tuple(run_command)
+        self.command_of = command_of
         # No retries by Ray: a run lost with its worker is the sweep's to continue, from
         # its checkpoint, when the same command runs again.
         self._remote = ray.remote(num_cpus=cpus_per_run, max_retries=0)(run_on_ray_node)
@@ -376,7 +352,7 @@ class RayExecutor:
     def execute(self, launches: Sequence[Launch]) -> Iterator[tuple[Launch, Outcome]]:
         ray = self._ray
         pending = {
-            self._remote.remote([*self.run_command, *launch.arguments], launch.log, launch.stop_marker): launch
+            self._remote.remote(list(self.command_of(launch)), launch.log, launch.stop_marker): launch
             for launch in launches
         }
         while pending:
@@ -429,13 +405,13 @@ def _check_reachable(address: str) -> None:
         return
     if not host or not port.isdigit():
         raise ConfigError(
-            f"--address {address!r} must look like HOST:PORT (the head node's GCS port, "
+            f"{setting('address')} {address!r} must look like HOST:PORT (the head node's GCS port, "
             "6379 by default), auto, or ray://HOST:PORT"
         )
     try:
         socket.create_connection((host, int(port)), timeout=5).close()
     except OSError as error:
         raise ConfigError(
-            f"no Ray cluster answers at --address {address!r}: {error.strerror or error}; "
+            f"no Ray cluster answers at {setting('address')} {address!r}: {error.strerror or error}; "
             "start one with `ray start --head` or check the address"
         ) from None

@@ -102,7 +102,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as directory:
         for _ in range(3):
             begun = time.perf_counter()
-            checkpoint.save(Path(directory), content["state"], content["pending"], content["config"])
+            checkpoint.save(Path(directory), content.state, content.pending, content.config)
             saves.append(round(time.perf_counter() - begun, 3))
     results = {
         **header(),

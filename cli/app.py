@@ -11,6 +11,7 @@ from __future__ import annotations
 import inspect
 import json
 import os
+import re
 import sys
 from pathlib import Path
 from typing import Annotated, NoReturn
@@ -61,9 +62,19 @@ def quiet_xla() -> None:
         os.environ["TF_CPP_MIN_LOG_LEVEL"] = "3"
 
 
+# A setting named in an error (aurora_core.errors.setting): `batch_size` is --batch-size here.
+NAMED_SETTING = re.compile(r"`([a-z][a-z_]*)`")
+
+
+def as_flags(message: str) -> str:
+    """``message`` with each setting it names spelled as the flag that gives it."""
+    return NAMED_SETTING.sub(lambda m: "-o" if m[1] == "options" else "--" + m[1].replace("_", "-"), message)
+
+
 def fail(message: str) -> NoReturn:
-    """Print a user error to stderr and exit with code 2, without a traceback."""
-    typer.secho(f"error: {message}", fg=typer.colors.RED, err=True)
+    """Print a user error to stderr and exit with code 2, without a traceback; each
+    setting it names is spelled as its flag."""
+    typer.secho(f"error: {as_flags(message)}", fg=typer.colors.RED, err=True)
     raise typer.Exit(code=2)
 
 
@@ -349,10 +360,12 @@ def sweep(
             raise AuroraError(f"unknown executor {executor!r}; valid executors: local, ray")
         if executor == "local" and address is not None:
             raise AuroraError("--address is for --executor ray")
+        from aurora_cli.sweeping import check_run_options, sweep_from_terminal
+
+        check_run_options(run_options)
         spec = SweepSpec(
             _comma_list(tasks), _comma_list(variants), tuple(range(seeds)), run_options, _comma_list(containers)
         )
-        from aurora_cli.sweeping import sweep_from_terminal
 
         sweep_from_terminal(
             spec, out, _load_registry(), executor, jobs=jobs, address=address, cpus_per_run=cpus_per_run

@@ -12,6 +12,7 @@ from aurora_core.assembly.config import RunConfig
 from aurora_core.errors import ComponentFailure
 from aurora_core.host.registry import Registry
 from aurora_core.runs import compilation_cache, rundir
+from aurora_core.runs.checkpoint import Checkpoint
 from aurora_core.runs.runner import run
 from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
@@ -47,7 +48,7 @@ class StopOnSignal:
         return self.requested
 
 
-def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | None = None) -> None:
+def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: Checkpoint | None = None) -> None:
     """Validate and assemble first (no compilation yet), then run, from the start or
     from ``checkpoint``; the progress bar and the summary are the ``progress``
     reporter's. A component failing mid-run is one line (exit 1), with its traceback
@@ -72,7 +73,7 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: dict | 
         run_dir = rundir.prepare_run_directory(out)
     else:
         run_dir = out
-        done = int(checkpoint["state"]["iteration"])
+        done = checkpoint.iteration
         if done >= config.iterations:
             console.print(f"{run_dir} is complete at {done} iterations; extend it with --iterations N")
             return

@@ -7,14 +7,50 @@ import queue
 import signal
 import sys
 import threading
+from collections.abc import Sequence
 from pathlib import Path
 
-from aurora_core.errors import AuroraError
+from aurora_core.errors import AuroraError, ConfigError
 from aurora_core.host.registry import Registry
 from aurora_studies import sweep
 
 # Each run of a sweep is this command in its own process, with the run's arguments.
 RUN_COMMAND = (sys.executable, "-m", "aurora_cli.app", "run")
+# The options a sweep sets for each run itself.
+OWNED_OPTIONS = ("--task", "--descriptor", "--container", "--seed", "--out", "--resume")
+
+
+def check_run_options(run_options: Sequence[str]) -> None:
+    """A ConfigError for a run option that the sweep sets for each run itself."""
+    for option in run_options:
+        if option.split("=", 1)[0] in OWNED_OPTIONS:
+            raise ConfigError(
+                f"{option} cannot be given to a sweep: it sets {', '.join(OWNED_OPTIONS[:5])} "
+                "of each run itself (use --tasks, --variants, --containers, --seeds and --out)"
+            )
+
+
+def fresh_arguments(run: sweep.SweepRun, run_options: Sequence[str]) -> list[str]:
+    """The ``aurora run`` arguments that start ``run`` afresh, without ``--out``."""
+    return [
+        "--task",
+        run.task,
+        "--descriptor",
+        run.descriptor,
+        "--container",
+        run.container,
+        "--seed",
+        str(run.seed),
+        *run_options,
+    ]
+
+
+def run_command(launch: sweep.Launch, run_options: Sequence[str]) -> list[str]:
+    """The one command line of a sweep's launch: ``aurora run`` resuming its run
+    directory to its iterations, or starting it afresh there."""
+    if launch.resume:
+        return [*RUN_COMMAND, "--resume", str(launch.run_dir), "--iterations", str(launch.iterations)]
+    return [*RUN_COMMAND, *fresh_arguments(launch.run, run_options), "--out", str(launch.run_dir)]
 
 
 def sweep_from_terminal(
@@ -34,7 +70,7 @@ def sweep_from_terminal(
 
     rundir.check_writable_destination(out)
     iterations = resolved_iterations(spec, out, registry)
-    executor = _executor(executor_name, jobs, address, cpus_per_run)
+    executor = _executor(executor_name, jobs, address, cpus_per_run, spec.run_options)
     sweep.open_sweep(out, spec)
     console = Console(stderr=True, soft_wrap=True)
     try:
@@ -63,7 +99,7 @@ def resolved_iterations(spec: sweep.SweepSpec, out: Path, registry: Registry) ->
     for run in spec.runs:
         try:
             config, _ = resolve_run_arguments(
-                registry, [*run.arguments(spec.run_options), "--out", str(sweep.run_directory(out, run))]
+                registry, [*fresh_arguments(run, spec.run_options), "--out", str(sweep.run_directory(out, run))]
             )
         except AuroraError as error:
             hint = (
@@ -231,7 +267,10 @@ def _last_error(log: Path) -> str:
     return (errors or lines or ["its log is empty"])[-1]
 
 
-def _executor(name: str, jobs: int, address: str | None, cpus_per_run: float):
+def _executor(name: str, jobs: int, address: str | None, cpus_per_run: float, run_options: Sequence[str]):
+    def command_of(launch: sweep.Launch) -> list[str]:
+        return run_command(launch, run_options)
+
     if name == "ray":
-        return sweep.RayExecutor(RUN_COMMAND, address, cpus_per_run)
-    return sweep.LocalExecutor(RUN_COMMAND, jobs)
+        return sweep.RayExecutor(command_of, address, cpus_per_run)
+    return sweep.LocalExecutor(command_of, jobs)

@@ -24,8 +24,11 @@ def pytest_collection_modifyitems(items):
 @pytest.fixture(scope="session", autouse=True)
 def compilation_cache(tmp_path_factory):
     """The suite's ``aurora run`` subprocesses, and the tests in this process, cache
-    compiled programs here, not in the user's cache directory."""
-    directory = tmp_path_factory.mktemp("jax-compilation-cache")
+    compiled programs here, not in the user's cache directory: one directory for the
+    session's every xdist worker, so that a program one worker compiled is the other's."""
+    base = tmp_path_factory.getbasetemp()
+    directory = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "jax-compilation-cache"
+    directory.mkdir(exist_ok=True)
     os.environ["AURORA_COMPILATION_CACHE"] = str(directory)
     # The tests' own programs too: many tests compile the same rollout again.
     aurora_compilation_cache.enable(directory)

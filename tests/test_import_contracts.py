@@ -24,6 +24,7 @@ PACKAGES = (
     "aurora_core.records",
     "aurora_core.errors",
     "aurora_core.grids",
+    "aurora_core.archive",
     "aurora_core.deprecation",
     "aurora_core.moved_modules",
     "aurora_core.plugin_api",

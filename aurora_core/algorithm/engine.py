@@ -295,6 +295,16 @@ class Engine:
             key, genotype_key = jax.random.split(key)
             genotypes = jax.random.uniform(genotype_key, (self.batch_size, a.controller.genotype_size))
             batches.append((genotypes, *self.evaluate_own(genotypes, encoder_state, genotype_key)))
+        state, counts = self.start(encoder_state, key, tuple(batches))
+        return state, {name: int(count) for name, count in counts.items()}
+
+    def start(
+        self, encoder_state, key: jax.Array, batches: tuple[tuple[jax.Array, Evaluation, jax.Array], ...]
+    ) -> tuple[RunState, dict[str, jax.Array]]:
+        """The first state from the evaluated initial ``batches`` (genotypes, Evaluation,
+        fitness), each ``batch_size`` rows: a new container, calibrated when it is
+        size-controlled, holding them; and how many were added, replaced and invalid."""
+        a = self.components
         # Room for a full chunk of accepted offspring beyond the default capacity, so
         # that ensure_room (and the recompilation a larger archive costs) stays rare.
         room = 2 * self.chunk_length * self.batch_size
@@ -306,20 +316,20 @@ class Engine:
         all_descriptors = self.standardise(all_features, all_features, all_valid)
         if isinstance(a.container, SizeControlled):
             archive = a.container.calibrate(archive, all_descriptors, all_valid)
-        metrics = {"added": 0, "replaced": 0, "invalid": int((~all_valid).sum())}
+        counts = {"added": jnp.int32(0), "replaced": jnp.int32(0), "invalid": (~all_valid).sum()}
         for index, (genotypes, evaluation, fitness) in enumerate(batches):
             descriptors = all_descriptors[index * self.batch_size : (index + 1) * self.batch_size]
             archive, info = self._add_jit(archive, genotypes, descriptors, fitness, evaluation)
-            metrics["added"] += int(info.added)
-            metrics["replaced"] += int(info.replaced)
+            counts["added"] = counts["added"] + info.added
+            counts["replaced"] = counts["replaced"] + info.replaced
         state = RunState(
             archive=archive,
             encoder=encoder_state,
             key=key,
             iteration=jnp.int32(0),
-            evaluations=jnp.int32(2 * self.batch_size * self.evaluations_per_policy),
+            evaluations=jnp.int32(len(batches) * self.batch_size * self.evaluations_per_policy),
         )
-        return state, metrics
+        return state, counts
 
     def state_template(self) -> RunState:
         """A RunState of this run's structure, to restore a checkpoint into; its values

@@ -21,6 +21,7 @@ import numpy as np
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.engine import Engine, RunState
 from aurora_core.algorithm.schedule import encoder_update_iterations
+from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.protocols import FitnessBounded, SizeControlled, Summarised
 from aurora_core.records import Population
 
@@ -52,9 +53,9 @@ def population_arrays(population: Population) -> dict[str, np.ndarray]:
         "observation": np.asarray(population.evaluation.observation)[occupied],
     }
     for name, values in population.evaluation.task_descriptor.items():
-        arrays[f"task_bd/{name}"] = np.asarray(values)[occupied]
+        arrays[task_bd_key(name)] = np.asarray(values)[occupied]
     for name, values in population.evaluation.task_fitness.items():
-        arrays[f"task_fitness/{name}"] = np.asarray(values)[occupied]
+        arrays[task_fitness_key(name)] = np.asarray(values)[occupied]
     return arrays
 
 
@@ -80,7 +81,7 @@ def make_record(
     record["max_fitness"] = float(arrays["fitness"].max()) if len(arrays["fitness"]) else None
     record.update(counts)
     for task in components.tasks:
-        descriptors, fitness = arrays[f"task_bd/{task.name}"], arrays[f"task_fitness/{task.name}"]
+        descriptors, fitness = arrays[task_bd_key(task.name)], arrays[task_fitness_key(task.name)]
         record.update(grid_metrics(task, descriptors, fitness))
         if isinstance(task, Summarised):
             for name, value in task.summaries(descriptors, fitness).items():

@@ -20,7 +20,7 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.engine import ACTION_NOISE, GENOTYPE_NOISE, Engine, Sampling
-from aurora_core.errors import ConfigError, require_positive_integer
+from aurora_core.errors import ConfigError, require_positive_integer, setting
 from aurora_core.grids import Grid
 from aurora_core.protocols import Perturbable
 
@@ -62,7 +62,7 @@ def checked_perturbation(scales: Mapping[str, float], samples: int, simulator) -
             raise ConfigError(f"unknown perturbation {name!r}; this run's simulator can perturb: {', '.join(valid)}")
         if not (isinstance(scale, int | float) and np.isfinite(scale) and scale >= 0):
             raise ConfigError(f"perturbation {name}={scale!r} must be a finite number >= 0")
-    require_positive_integer("--samples", samples)
+    require_positive_integer(setting("samples"), samples)
     return Perturbation(dict(scales), samples)
 
 

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
+from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.grids import Grid
 
 
@@ -93,8 +94,8 @@ class Result:
         task = task or self.task
         grid = self._grid(task)
         return metrics.coverage(
-            self.arrays[f"task_bd/{task}"],
-            self.arrays[f"task_fitness/{task}"],
+            self.arrays[task_bd_key(task)],
+            self.arrays[task_fitness_key(task)],
             grid.low,
             grid.high,
             grid.shape,

@@ -16,7 +16,7 @@ from typing import Any
 from aurora_core.algorithm.components import Components
 from aurora_core.assembly import contracts
 from aurora_core.assembly.config import RunConfig, qualified_names
-from aurora_core.errors import AuroraError, ConfigError, ContractError, did_you_mean
+from aurora_core.errors import AuroraError, ConfigError, ContractError, did_you_mean, setting
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 from aurora_core.host.options import accepted_context, checked_options
 from aurora_core.host.registry import ComponentEntry, Registry
@@ -143,7 +143,7 @@ def _installed_tasks(config: RunConfig, registry: Registry, run_task: ComponentE
         elif len(providers) > 1:
             skipped.append(
                 f"task {name!r} is registered by {' and by '.join(str(e.provider) for e in providers)}, "
-                f"so neither is evaluated; a run picks one with --task PLUGIN:{name}"
+                f"so neither is evaluated; a run picks one with {setting('task')} PLUGIN:{name}"
             )
             continue
         else:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from aurora_core.errors import ConfigError, bare_name, did_you_mean, require_positive_integers
+from aurora_core.errors import ConfigError, bare_name, did_you_mean, require_positive_integers, setting
 from aurora_core.host.kinds import BY_KEY, BY_NAME, KINDS
 
 RUN_SETTINGS = {setting: kind.key for kind in KINDS for setting in kind.run_settings}
@@ -180,16 +180,16 @@ def _options_sections(where: str, sections: Any) -> dict[str, dict[str, Any]]:
 def _lift_run_settings(where: str, layer: dict[str, Any], options: dict[str, dict[str, Any]]) -> None:
     """Move ``[options.encoder] latent_dim`` and ``[options.container] target_size`` to
     their top-level setting: one value per layer, whichever way it was written."""
-    for setting, section in RUN_SETTINGS.items():
-        if setting not in options.get(section, {}):
+    for name, section in RUN_SETTINGS.items():
+        if name not in options.get(section, {}):
             continue
-        value = options[section].pop(setting)
-        if setting in layer and layer[setting] != value:
+        value = options[section].pop(name)
+        if name in layer and layer[name] != value:
             raise ConfigError(
-                f"{where} sets {setting} = {layer[setting]!r} and options.{section}.{setting} = "
-                f"{value!r}; they are the same setting, so give one of them"
+                f"{where} sets {name} = {layer[name]!r} and options.{section}.{name} = "
+                f"{value!r}; they are the same name, so give one of them"
             )
-        layer[setting] = value
+        layer[name] = value
 
 
 def resolve_config(
@@ -272,7 +272,7 @@ def _check_budget(config: RunConfig) -> None:
         raise ConfigError(
             f"iterations {config.iterations} x batch_size {config.batch_size} x samples {config.samples} "
             f"makes {evaluations:,} evaluations, more than the counter holds ({LARGEST_EVALUATION_COUNT:,}); "
-            "lower --iterations, --batch-size or --samples"
+            f"lower {setting('iterations')}, {setting('batch_size')} or {setting('samples')}"
         )
     if not isinstance(config.noise, Mapping) or not all(
         isinstance(name, str)

@@ -9,6 +9,8 @@ plugin, so the author of that plugin knows what to fix.
 from __future__ import annotations
 
 import contextlib
+import copy
+import dataclasses
 import inspect
 from collections.abc import Mapping
 from typing import Any
@@ -195,102 +197,184 @@ def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: i
 
 
 def trace_iteration(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
-    """Trace one iteration of ``components`` with ``jax.eval_shape`` and check every
-    shape; ``owners`` names each component (by config key) in the errors.
+    """Trace a run's first state and one iteration of ``components`` with
+    ``jax.eval_shape``, through the engine's own steps (``Engine.evaluate``, ``start``,
+    ``ask`` and ``tell``), and check every shape; ``owners`` names each component (by
+    config key) in the errors.
 
-    Returns the error of each task other than the run's whose traced output does not
-    fit, by task name; the caller skips those. Any other misfit raises.
+    Each plugin call inside those steps runs under its blame (``checked_components``),
+    so the trace cannot drift from the step it checks. Returns the error of each task
+    other than the run's whose traced output does not fit, by task name; the caller
+    skips those. Any other misfit raises.
     """
     import jax
     import jax.numpy as jnp
 
+    from aurora_core.algorithm.engine import Engine
+
+    failures: dict[str, ContractError] = {}
+    checked = checked_components(components, owners, batch, task_owners, failures)
+    engine = Engine(checked, batch_size=batch, chunk_length=1)
+    key = jax.ShapeDtypeStruct((2,), jnp.uint32)
+    genotypes = jax.ShapeDtypeStruct((batch, checked.controller.genotype_size), jnp.float32)
+    encoder_state = None
+    if checked.encoder is not None:
+        encoder = checked.encoder
+        encoder_state = jax.eval_shape(lambda k: encoder.init(k, checked.simulator.observation_shape), key)
+    evaluation, fitness = jax.eval_shape(engine.evaluate, genotypes, encoder_state)
+    if components.task.name in failures:
+        raise failures[components.task.name]
+    initial = (genotypes, evaluation, fitness)
+    state, _ = jax.eval_shape(engine.start, encoder_state, key, (initial, initial))
+    state, offspring = jax.eval_shape(engine.ask, state)
+    state, _ = jax.eval_shape(engine.tell, state, offspring, evaluation, fitness)
+    if isinstance(checked.container, protocols.SizeControlled):
+        jax.eval_shape(checked.container.threshold, state.archive)
+    return failures
+
+
+def checked_components(
+    components: Any,
+    owners: Mapping[str, str],
+    batch: int,
+    task_owners: Mapping[str, str],
+    failures: dict[str, ContractError],
+) -> Any:
+    """``components`` with each plugin call the engine makes wrapped: it runs under its
+    plugin's blame and its output's shapes are checked. A task other than the run's
+    whose output does not fit is recorded in ``failures`` and gives zeros of its
+    declared shapes instead, so that tracing goes on without it."""
     from aurora_core.records import Evaluation
 
     a = components
-    genotype_size = a.controller.genotype_size
-    key = jax.ShapeDtypeStruct((2,), jnp.uint32)
-    genotypes = jax.ShapeDtypeStruct((batch, genotype_size), jnp.float32)
-    with blamed_on(owners["controller"], "to decode genotypes [B, genotype_size]"):
-        params = jax.eval_shape(a.controller.decode, genotypes)
-    with blamed_on(owners["sim"], "to roll out a batch"):
-        rollout = jax.eval_shape(lambda p: a.simulator.rollout(a.controller, p), params)
-    expect_shape(
-        rollout.observation,
-        (batch, *a.simulator.observation_shape),
-        owners["sim"],
-        "observations",
-        ": [B, *observation_shape]",
-    )
-    expect_shape(rollout.valid, (batch,), owners["sim"], "a valid flag")
-    check_extras(rollout, a.simulator.extras, batch, owners["sim"])
+    genotype_size, dimension = a.controller.genotype_size, a.descriptor.dimension
 
-    fitness, task_descriptors, failures = {}, {}, {}
-    for task in a.tasks:
-        try:
-            with blamed_on(task_owners[task.name], "to evaluate a rollout"):
-                task_fitness, task_descriptor = jax.eval_shape(task.evaluate, rollout)
-            check_task_output(task, task_fitness, task_descriptor, batch, task_owners[task.name])
-        except ContractError as error:
-            failures[task.name] = error
-            continue
-        fitness[task.name], task_descriptors[task.name] = task_fitness, task_descriptor
-    if a.task.name in failures:
-        raise failures[a.task.name]
+    # The engine evaluates at least EVALUATED_ROWS rows at once (a smaller batch is
+    # padded), so a rollout's and a description's rows are those it was given.
+    def rollout_fits(rollout: Any, _controller: Any, params: Any) -> None:
+        rows = rows_of(params)
+        observation_shape = (rows, *a.simulator.observation_shape)
+        expect_shape(rollout.observation, observation_shape, owners["sim"], "observations", ": [B, *observation_shape]")
+        expect_shape(rollout.valid, (rows,), owners["sim"], "a valid flag")
+        check_extras(rollout, a.simulator.extras, rows, owners["sim"])
 
-    encoder_state = None
+    def features_fit(features: Any, evaluation: Evaluation, encoder_state: Any) -> None:
+        rows = rows_of(evaluation.valid)
+        if a.encoder is not None:
+            with blamed_on(owners["encoder"], "to encode observations"):
+                codes = a.encoder.encode(encoder_state, evaluation.observation)
+            width = a.encoder.latent_dim
+            why = f": [B, latent_dim] with latent_dim = {width}"
+            expect_shape(codes, (rows, width), owners["encoder"], "latent codes", why)
+        why = f": [B, dimension] with dimension = {dimension}"
+        expect_shape(features, (rows, dimension), owners["descriptor"], "features", why)
+
+    def task_checked(task: Any) -> Any:
+        owner = task_owners[task.name]
+
+        def evaluate(rollout: Any) -> Any:
+            try:
+                with blamed_on(owner, "to evaluate a rollout"):
+                    fitness, descriptor = task.evaluate(rollout)
+                check_task_output(task, fitness, descriptor, rows_of(rollout.valid), owner)
+            except ContractError as error:
+                if task.name == a.task.name:
+                    raise
+                failures[task.name] = error
+                rows = rows_of(rollout.valid)
+                return jnp_zeros((rows,)), jnp_zeros((rows, len(task.descriptor_low)))
+            return fitness, descriptor
+
+        return with_methods(task, {"evaluate": evaluate})
+
+    def genotypes_fit(owner: str, what: str) -> Any:
+        return lambda genotypes, *_: expect_shape(genotypes, (batch, genotype_size), owner, what)
+
+    container, selector, variation = owners["container"], owners["selector"], owners["variation"]
+    tasks = tuple(task_checked(task) for task in a.tasks)
+    descriptor = checked(a.descriptor, owners["descriptor"], {"describe": ("to describe an evaluation", features_fit)})
     if a.encoder is not None:
-        with blamed_on(owners["encoder"], "to initialise"):
-            encoder_state = jax.eval_shape(lambda k: a.encoder.init(k, a.simulator.observation_shape), key)
-        with blamed_on(owners["encoder"], "to encode observations"):
-            codes = jax.eval_shape(a.encoder.encode, encoder_state, rollout.observation)
-        expect_shape(
-            codes,
-            (batch, a.encoder.latent_dim),
-            owners["encoder"],
-            "latent codes",
-            f": [B, latent_dim] with latent_dim = {a.encoder.latent_dim}",
-        )
-
-    evaluation = Evaluation(rollout.observation, fitness, task_descriptors, rollout.valid)
-    with blamed_on(owners["descriptor"], "to describe an evaluation"):
-        features = jax.eval_shape(a.descriptor.describe, evaluation, encoder_state)
-    expect_shape(
-        features,
-        (batch, a.descriptor.dimension),
-        owners["descriptor"],
-        "features",
-        f": [B, dimension] with dimension = {a.descriptor.dimension}",
+        encoder = checked(a.encoder, owners["encoder"], {"init": ("to initialise", None)})
+        descriptor = with_methods(descriptor, {"encoder": encoder}, attribute=True)
+    return dataclasses.replace(
+        a,
+        simulator=checked(a.simulator, owners["sim"], {"rollout": ("to roll out a batch", rollout_fits)}),
+        controller=checked(
+            a.controller, owners["controller"], {"decode": ("to decode genotypes [B, genotype_size]", None)}
+        ),
+        task=next(t for t in tasks if t.name == a.task.name),
+        tasks=tasks,
+        descriptor=descriptor,
+        container=checked(
+            a.container,
+            container,
+            {
+                "init": ("to initialise", None),
+                "calibrate": ("to calibrate its size control", None),
+                "add": ("to add a batch", lambda result, *_: check_add_info(result[1], batch, container)),
+                "control_size": ("to control its size", None),
+                "rebuild": ("to rebuild", None),
+                "threshold": ("to give its threshold", None),
+                "population": (
+                    "to give its population",
+                    lambda population, *_: check_population(population, genotype_size, dimension, container),
+                ),
+            },
+        ),
+        selector=checked(a.selector, selector, {"select": ("to select parents", genotypes_fit(selector, "parents"))}),
+        variation=checked(a.variation, variation, {"vary": ("to vary parents", genotypes_fit(variation, "offspring"))}),
     )
 
-    stored = evaluation.replace(features=features)
-    size_controlled = isinstance(a.container, protocols.SizeControlled)
-    with blamed_on(owners["container"], "to initialise"):
-        state = jax.eval_shape(lambda e: a.container.init(genotype_size, a.descriptor.dimension, e, 2 * batch), stored)
-    with blamed_on(owners["container"], "to add a batch and rebuild"):
 
-        def one_iteration(s, g, d, f, e, valid):
-            if size_controlled:
-                s = a.container.calibrate(s, d, valid)
-            s, info = a.container.add(s, g, d, f, e)
-            if size_controlled:
-                s = a.container.control_size(s)
-                a.container.threshold(s)
-            members = a.container.population(s)
-            s = a.container.rebuild(s, members.descriptors, members.evaluation)
-            return info, a.container.population(s)
+def rows_of(batch: Any) -> int:
+    """The rows of a batch: the leading axis of its first array."""
+    import jax
 
-        info, population = jax.eval_shape(
-            one_iteration, state, genotypes, features, fitness[a.task.name], stored, rollout.valid
-        )
-    check_add_info(info, batch, owners["container"])
-    check_population(population, genotype_size, a.descriptor.dimension, owners["container"])
-    with blamed_on(owners["selector"], "to select parents"):
-        parents = jax.eval_shape(lambda k, p: a.selector.select(k, p, batch), key, population)
-    expect_shape(parents, (batch, genotype_size), owners["selector"], "parents")
-    with blamed_on(owners["variation"], "to vary parents"):
-        offspring = jax.eval_shape(a.variation.vary, key, parents)
-    expect_shape(offspring, (batch, genotype_size), owners["variation"], "offspring")
-    return failures
+    return int(jax.tree.leaves(batch)[0].shape[0])
+
+
+def jnp_zeros(shape: tuple[int, ...]) -> Any:
+    import jax.numpy as jnp
+
+    return jnp.zeros(shape, jnp.float32)
+
+
+def checked(component: Any, owner: str, methods: Mapping[str, tuple[str, Any]]) -> Any:
+    """``component`` with each of ``methods`` (name: what it is doing, and a check of
+    its output given its arguments, or None) run under ``owner``'s blame. Methods the
+    component does not have are left out: the protocols' checks have named them."""
+
+    def wrapped(name: str, doing: str, check: Any) -> Any:
+        original = getattr(component, name)
+
+        def method(*args: Any, **kwargs: Any) -> Any:
+            with blamed_on(owner, doing):
+                result = original(*args, **kwargs)
+            if check is not None:
+                check(result, *args)
+            return result
+
+        return method
+
+    present = {name: spec for name, spec in methods.items() if callable(getattr(component, name, None))}
+    return with_methods(component, {name: wrapped(name, *spec) for name, spec in present.items()})
+
+
+def with_methods(component: Any, replacements: Mapping[str, Any], attribute: bool = False) -> Any:
+    """A shallow copy of ``component`` whose class is a subclass of its own with
+    ``replacements`` as its methods (or, with ``attribute``, its attributes): it still
+    passes every isinstance check, and is never equal to the original, so no compiled
+    program of the original is reused for it."""
+    cls = type(component)
+    members = (
+        {name: property(lambda _self, value=value: value) for name, value in replacements.items()}
+        if attribute
+        else {name: staticmethod(function) for name, function in replacements.items()}
+    )
+    subclass = type(f"Checked{cls.__name__}", (cls,), {"__slots__": (), "__module__": cls.__module__, **members})
+    clone = copy.copy(component)
+    object.__setattr__(clone, "__class__", subclass)
+    return clone
 
 
 def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):

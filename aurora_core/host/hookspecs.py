@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import pluggy
 
 if TYPE_CHECKING:
-    from aurora_core.host.registry import ComponentRegistrar
+    from aurora_core.host.entries import ComponentRegistrar
 
 PROJECT = "aurora"
 hookspec = pluggy.HookspecMarker(PROJECT)

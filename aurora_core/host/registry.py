@@ -7,7 +7,6 @@ pluggy; the rest of the code asks a ``Registry`` for components by name.
 
 from __future__ import annotations
 
-import importlib
 import traceback
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
@@ -19,46 +18,10 @@ import pluggy
 
 from aurora_core.errors import DuplicateComponentError, UnknownComponentError, did_you_mean
 from aurora_core.host import hookspecs
+from aurora_core.host.entries import ComponentEntry, ComponentRegistrar, Provider
 from aurora_core.host.kinds import KINDS
 
 ENTRY_POINT_GROUP = "aurora"
-Factory = Callable[..., Any]
-
-
-@dataclass(frozen=True)
-class Provider:
-    """Who registered a component: the plugin and the distribution that ships it."""
-
-    plugin: str
-    distribution: str | None = None
-    version: str | None = None
-
-    def __str__(self) -> str:
-        if self.distribution is None:
-            return f"plugin {self.plugin!r}"
-        return f"plugin {self.plugin!r} ({self.distribution} {self.version})"
-
-
-@dataclass(frozen=True)
-class ComponentEntry:
-    """One named component of one kind, and the factory that builds it."""
-
-    kind: str
-    name: str
-    factory: Factory | str
-    summary: str
-    provider: Provider
-
-    @property
-    def owner(self) -> str:
-        """How errors name it: ``task 'walk' from plugin 'tasks' (aurora-qd 0.1.0)``."""
-        return f"{self.kind} {self.name!r} from {self.provider}"
-
-    def resolve_factory(self) -> Factory:
-        if callable(self.factory):
-            return self.factory
-        module_name, _, attribute = self.factory.partition(":")
-        return getattr(importlib.import_module(module_name), attribute)
 
 
 @dataclass(frozen=True)
@@ -73,18 +36,6 @@ class BrokenPlugin:
 
     def __str__(self) -> str:
         return f"{self.provider}{' (partly broken)' if self.partly else ''}: {self.error}"
-
-
-class ComponentRegistrar:
-    """What a ``register_<kind>`` hook receives: ``add`` components of that kind."""
-
-    def __init__(self, kind: str, provider: Provider):
-        self.kind, self._provider = kind, provider
-        self.added: list[ComponentEntry] = []
-
-    def add(self, name: str, factory: Factory | str, *, summary: str) -> None:
-        """Register ``factory`` under ``name``; ``summary`` is one line for listings."""
-        self.added.append(ComponentEntry(self.kind, name, factory, summary, self._provider))
 
 
 @dataclass

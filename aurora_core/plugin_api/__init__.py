@@ -13,8 +13,10 @@ would notice raises ``aurora_core.PLUGIN_API_VERSION`` (CHANGELOG.md).
   ``CONTENT_SECURITY_POLICY``;
 - the records that components exchange (``Rollout``, ``Evaluation``, ``Population``,
   ``AddInfo`` and its status codes, ``DescriptorSpace``, ``EpisodeShapes``);
-- the errors a component raises (``ConfigError``; ``require_positive_integers`` and
-  ``did_you_mean`` to write them);
+- the errors a component raises (``ConfigError``; ``require_positive_integers``,
+  ``did_you_mean`` and ``setting``, which names a user's setting so that each front end
+  spells it as its user typed it, to write them);
+- a run's archive arrays by quantity (``Archive``, ``task_fitness_key``, ``task_bd_key``);
 - a task's grid and the one cell rule (``Grid``, ``grid_cells``,
   ``nested_grid_position``), and the QD metrics on it (``coverage``, ...);
 - the masked statistics over a container's members (``masked_mean``,
@@ -71,6 +73,10 @@ _DEFINED_IN = {
     "did_you_mean": "aurora_core.errors",
     "require_positive_integers": "aurora_core.errors",
     "bare_name": "aurora_core.errors",
+    "setting": "aurora_core.errors",
+    "Archive": "aurora_core.archive",
+    "task_bd_key": "aurora_core.archive",
+    "task_fitness_key": "aurora_core.archive",
     "Grid": "aurora_core.grids",
     "grid_cells": "aurora_core.grids",
     "nested_grid_position": "aurora_core.grids",
@@ -127,6 +133,10 @@ __all__ = [
     "did_you_mean",
     "require_positive_integers",
     "bare_name",
+    "setting",
+    "Archive",
+    "task_bd_key",
+    "task_fitness_key",
     "Grid",
     "grid_cells",
     "nested_grid_position",
@@ -149,6 +159,7 @@ if TYPE_CHECKING:
         qd_score,
     )
     from aurora_core.algorithm.standardisation import masked_mean, masked_moments
+    from aurora_core.archive import Archive, task_bd_key, task_fitness_key
     from aurora_core.errors import (
         AuroraError,
         ConfigError,
@@ -156,6 +167,7 @@ if TYPE_CHECKING:
         bare_name,
         did_you_mean,
         require_positive_integers,
+        setting,
     )
     from aurora_core.grids import Grid, grid_cells, nested_grid_position
     from aurora_core.host.hookspecs import hookimpl

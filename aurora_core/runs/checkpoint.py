@@ -27,7 +27,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from aurora_core.errors import ConfigError
+from aurora_core.errors import ConfigError, setting
 from aurora_core.runs import rundir
 
 FORMAT = 1
@@ -54,9 +54,30 @@ def save(run_dir: Path, state: Any, pending: dict[str, int], config: dict[str, A
     rundir.replace_atomically(checkpoint_path(run_dir), lambda handle: handle.write(digest + payload))
 
 
-def load(run_dir: Path) -> dict[str, Any]:
-    """The checkpoint's parts, state as a state dict; ConfigError naming the file if it is
-    missing, truncated or corrupt."""
+@dataclasses.dataclass(frozen=True)
+class Checkpoint:
+    """A run's checkpoint as read: its state as a state dict (``restore`` puts it into
+    a run's structure), the counts pending since the last record, the resolved
+    configuration as stored, and the file it was read from."""
+
+    state: dict[str, Any]
+    pending: dict[str, int]
+    config: dict[str, Any]
+    path: Path
+
+    @property
+    def iteration(self) -> int:
+        """The iterations the checkpointed run had completed."""
+        return int(self.state["iteration"])
+
+    def restore(self, template: Any) -> Any:
+        """The state restored into ``template``'s structure (``restore_state``)."""
+        return restore_state(template, self.state, self.path)
+
+
+def load(run_dir: Path) -> Checkpoint:
+    """The run directory's checkpoint; ConfigError naming the file if it is missing,
+    truncated or corrupt."""
     from flax import serialization
 
     path = checkpoint_path(run_dir)
@@ -65,7 +86,7 @@ def load(run_dir: Path) -> dict[str, Any]:
     except FileNotFoundError:
         raise ConfigError(
             f"{str(Path(run_dir))!r} has no {rundir.CHECKPOINT}, so it cannot be resumed (a run writes one "
-            "every --checkpoint-every iterations, at the end and when stopped)"
+            f"every {setting('checkpoint_every')} iterations, at the end and when stopped)"
         ) from None
     digest, payload = data[:_DIGEST], data[_DIGEST:]
     if len(data) <= _DIGEST or hashlib.sha256(payload).digest() != digest:
@@ -78,7 +99,8 @@ def load(run_dir: Path) -> dict[str, Any]:
         raise ConfigError(f"checkpoint {str(path)!r} cannot be read: {error}") from None
     if not isinstance(content, dict) or content.get("format") != FORMAT:
         raise ConfigError(f"checkpoint {str(path)!r} has an unknown format; expected format {FORMAT}")
-    return content
+    pending = {name: int(count) for name, count in dict(content.get("pending") or {}).items()}
+    return Checkpoint(content["state"], pending, content["config"], path)
 
 
 def restore_state(template: Any, state_dict: dict[str, Any], path: Path) -> Any:
@@ -120,7 +142,7 @@ def restore_state(template: Any, state_dict: dict[str, Any], path: Path) -> Any:
     return jax.tree.map(fitted, template, restored)
 
 
-def resumed_config(run_dir: Path, flag_values: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+def resumed_config(run_dir: Path, flag_values: dict[str, Any]) -> tuple[Any, Checkpoint]:
     """The configuration to resume ``run_dir`` with, and its checkpoint.
 
     The settings are the run's own. A flag may repeat one of them, and ``iterations``
@@ -129,36 +151,39 @@ def resumed_config(run_dir: Path, flag_values: dict[str, Any]) -> tuple[Any, dic
     from aurora_core.assembly.config import config_from_dict
 
     content = load(run_dir)
-    path = checkpoint_path(run_dir)
-    saved = config_from_dict(content["config"], f"checkpoint {str(path)!r}")
+    saved = config_from_dict(content.config, f"checkpoint {str(content.path)!r}")
     iterations = flag_values.get("iterations")
     if iterations is not None and iterations < saved.iterations:
         raise ConfigError(
-            f"--iterations {iterations} is below the run's {saved.iterations}; a resumed run "
+            f"{setting('iterations')} {iterations} is below the run's {saved.iterations}; a resumed run "
             "may only extend its iterations"
         )
     for key, value in flag_values.items():
         if value is None or key in ("iterations", "components", "options", "out"):
             continue
         if getattr(saved, key) != value:
-            raise ConfigError(_contradiction(f"--{key.replace('_', '-')} {value!r}", key, getattr(saved, key)))
+            raise ConfigError(_contradiction(f"{setting(key)} {value!r}", key, getattr(saved, key)))
     for key, name in (flag_values.get("components") or {}).items():
         if getattr(saved.components, key) != name:
-            raise ConfigError(_contradiction(f"--{key} {name!r}", f"{key}", getattr(saved.components, key)))
+            raise ConfigError(_contradiction(f"{setting(key)} {name!r}", f"{key}", getattr(saved.components, key)))
     for section, options in (flag_values.get("options") or {}).items():
         for option, value in options.items():
             kept = saved.options.get(section, {}).get(option, "its default")
             if kept != value:
-                raise ConfigError(_contradiction(f"-o {section}.{option}={value!r}", f"{section}.{option}", kept))
+                raise ConfigError(
+                    _contradiction(f"{setting('options')} {section}.{option}={value!r}", f"{section}.{option}", kept)
+                )
     out = flag_values.get("out")
     if out is not None and Path(out).resolve() != Path(run_dir).resolve():
-        raise ConfigError(f"--out {out!r} is not the resumed run's directory {str(run_dir)!r}; give one of them")
+        raise ConfigError(
+            f"{setting('out')} {out!r} is not the resumed run's directory {str(run_dir)!r}; give one of them"
+        )
     config = dataclasses.replace(saved, iterations=iterations or saved.iterations, out=str(run_dir))
     return config, content
 
 
-def _contradiction(given: str, setting: str, saved: Any) -> str:
+def _contradiction(given: str, name: str, saved: Any) -> str:
     return (
-        f"{given} contradicts the resumed run's {setting} {saved!r}; a resumed run keeps its "
-        "settings (only --iterations may grow)"
+        f"{given} contradicts the resumed run's {name} {saved!r}; a resumed run keeps its "
+        f"settings (only {setting('iterations')} may grow)"
     )

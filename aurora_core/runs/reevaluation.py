@@ -5,6 +5,7 @@ what they gave written beside the run, in ``reevaluations/``."""
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,9 +21,10 @@ from aurora_core.algorithm.reevaluation import (
     grid_summary,
     reevaluated,
 )
+from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.assembly.building import Assembly, assemble
 from aurora_core.assembly.config import config_from_dict
-from aurora_core.errors import ConfigError, require_positive_integer
+from aurora_core.errors import ConfigError, require_positive_integer, setting
 from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry
 from aurora_core.protocols import Summarised
@@ -40,7 +42,7 @@ class RunSetup:
     assembly: Assembly
     engine: Engine
     state: RunState
-    archive: dict[str, np.ndarray]
+    archive: Mapping[str, np.ndarray]
 
 
 def run_setup(run_dir: Path, registry: Registry) -> RunSetup:
@@ -50,17 +52,17 @@ def run_setup(run_dir: Path, registry: Registry) -> RunSetup:
     if not (run_dir / rundir.ARCHIVE).exists():
         raise ConfigError(f"{str(run_dir)!r} is not a run directory: it has no {rundir.ARCHIVE}")
     saved = checkpoint.load(run_dir)
-    config = config_from_dict(saved["config"], f"checkpoint {str(checkpoint.checkpoint_path(run_dir))!r}")
+    config = config_from_dict(saved.config, f"checkpoint {str(saved.path)!r}")
     assembly = assemble(config, registry)
     engine = engine_for(config, assembly)
-    state = checkpoint.restore_state(engine.state_template(), saved["state"], checkpoint.checkpoint_path(run_dir))
+    state = saved.restore(engine.state_template())
     return RunSetup(assembly, engine, state, rundir.read_archive(run_dir))
 
 
 def reevaluation(
     engine: Engine,
     state: RunState,
-    archive: dict[str, np.ndarray],
+    archive: Mapping[str, np.ndarray],
     scales: dict[str, float] | None = None,
     samples: int = 1,
     batch_size: int | None = None,
@@ -73,18 +75,21 @@ def reevaluation(
     fitness quartiles per task."""
     perturbation = checked_perturbation(scales or {}, samples, engine.components.simulator)
     if perturbation.exact and samples != 1:
-        raise ConfigError("--samples needs a perturbation (--noise NAME=SCALE): an exact replay repeats itself")
+        raise ConfigError(
+            f"{setting('samples')} needs a perturbation ({setting('noise')} NAME=SCALE): an exact replay repeats itself"
+        )
     if perturbation.exact and engine.sampling is not None:
         searched = ", ".join(f"{name}={scale:g}" for name, scale in engine.sampling.scales)
         raise ConfigError(
             f"this run searched under noise ({engine.sampling.samples} samples, {searched}): its members hold "
-            "medians of noisy samples, which no exact replay gives back; re-evaluate it with --noise and --samples"
+            "medians of noisy samples, which no exact replay gives back; re-evaluate it with "
+            + f"{setting('noise')} and {setting('samples')}"
         )
     batch = engine.batch_size if batch_size is None else batch_size
-    require_positive_integer("--batch-size", batch)
+    require_positive_integer(setting("batch_size"), batch)
     count = len(archive["genotype"])
     if limit is not None:
-        require_positive_integer("--limit", limit)
+        require_positive_integer(setting("limit"), limit)
         count = min(count, limit)
     if count == 0:
         raise ConfigError("the container holds no members to re-evaluate")
@@ -99,8 +104,8 @@ def reevaluation(
     }
     per_member: dict[str, np.ndarray] = {}
     for task in engine.components.tasks:
-        fitness = archive[f"task_fitness/{task.name}"][:count]
-        descriptors = archive[f"task_bd/{task.name}"][:count]
+        fitness = archive[task_fitness_key(task.name)][:count]
+        descriptors = archive[task_bd_key(task.name)][:count]
         if perturbation.exact:
             summary["tasks"][task.name] = {
                 "fitness": exact_agreement(fitness, sampled.fitness[task.name][0]),

@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from aurora_core.algorithm.result import Result
+from aurora_core.archive import TASK_FITNESS
 from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry, load_registry
 from aurora_core.runs import rundir
@@ -27,6 +28,6 @@ def load_run(run_dir: str | Path, registry: Registry | None = None) -> Result:
     task = str(stored.task)
     population = rundir.read_archive(run_dir)
     registry = registry or load_registry()
-    scored = [key.split("/", 1)[1] for key in population if key.startswith("task_fitness/")]
+    scored = [key[len(TASK_FITNESS) :] for key in population if key.startswith(TASK_FITNESS)]
     grids = {name: task_grid(registry, name, stored.task_options(name)) for name in scored}
     return Result(population, rundir.read_metrics(run_dir), grids, task, run_dir=run_dir)

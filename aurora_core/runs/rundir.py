@@ -24,7 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from aurora_core.errors import ConfigError, bare_name
+from aurora_core.archive import Archive
+from aurora_core.errors import ConfigError, bare_name, setting
 
 CONFIG, ARCHIVE, METRICS, TENSORBOARD = "config.json", "archive.npz", "metrics.jsonl", "tb"
 CHECKPOINT, LOCK = "checkpoint.msgpack", ".lock"
@@ -44,15 +45,15 @@ def refuse_taken_run_directory(path: Path) -> None:
         if (path / CHECKPOINT).exists():
             raise ConfigError(
                 f"run directory {str(path)!r} already holds a run; continue it with "
-                f"`aurora run --resume {path}`, or choose a new --out"
+                f"`aurora run --resume {path}`, or choose a new {setting('out')}"
             )
         raise ConfigError(
             f"run directory {str(path)!r} already exists and is not empty; "
-            "choose a new --out so that no earlier run is overwritten"
+            f"choose a new {setting('out')} so that no earlier run is overwritten"
         )
 
 
-def check_writable_destination(path: Path, what: str = "--out", create_parents: bool = False) -> None:
+def check_writable_destination(path: Path, what: str = setting("out"), create_parents: bool = False) -> None:
     """ConfigError naming ``path`` unless it can be written, checked before anything is
     created or compiled: an existing directory that this process may write in, or a
     new one whose parent is such a directory. With ``create_parents`` (the default
@@ -205,11 +206,12 @@ def write_archive(run_dir: Path, arrays: Mapping[str, np.ndarray]) -> None:
     replace_atomically(run_dir / ARCHIVE, lambda h: np.savez(h, **arrays))  # pyright: ignore[reportArgumentType]
 
 
-def read_archive(run_dir: Path) -> dict[str, np.ndarray]:
+def read_archive(run_dir: Path) -> Archive:
+    """The run's archive.npz, read whole (aurora_core.archive names its arrays)."""
     path = Path(run_dir) / ARCHIVE
     try:
         with np.load(path) as data:
-            return {name: data[name] for name in data.files}
+            return Archive({name: data[name] for name in data.files})
     except FileNotFoundError:
         raise ConfigError(f"{str(path)!r} does not exist") from None
     except Exception as error:

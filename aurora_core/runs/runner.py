@@ -110,7 +110,7 @@ def run(
     run_dir: Path,
     reporters: Sequence[Reporter],
     watchdog: Watchdog | None = None,
-    resume: dict[str, Any] | None = None,
+    resume: checkpoint.Checkpoint | None = None,
     stop_requested: Callable[[], bool] = lambda: False,
     reporter_owners: Sequence[str] | None = None,
 ) -> Run:
@@ -182,7 +182,7 @@ class Driver:
         if current.iteration - self.checkpointed_at >= current.config.checkpoint_every:
             self.save_checkpoint()
 
-    def start(self, resume: dict[str, Any] | None) -> None:
+    def start(self, resume: checkpoint.Checkpoint | None) -> None:
         current = self.run
         if resume is None:
             current.state, initial = self.wait(
@@ -196,12 +196,12 @@ class Driver:
             self.report({})
             return
         template = current.engine.state_template()
-        current.state = checkpoint.restore_state(template, resume["state"], checkpoint.checkpoint_path(current.run_dir))
-        current.pending = {name: int(resume["pending"].get(name, 0)) for name in COUNTS}
+        current.state = resume.restore(template)
+        current.pending = {name: resume.pending.get(name, 0) for name in COUNTS}
         current.resumed_from = self.checkpointed_at = current.iteration
         self.each_reporter("start", "start", current)
 
-    def drive(self, resume: dict[str, Any] | None, stop_requested: Callable[[], bool]) -> None:
+    def drive(self, resume: checkpoint.Checkpoint | None, stop_requested: Callable[[], bool]) -> None:
         current, config = self.run, self.run.config
         interrupted = True
         try:

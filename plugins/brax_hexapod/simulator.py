@@ -15,7 +15,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout
+from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout, setting
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
     JOINT_COUNT,
@@ -81,8 +81,9 @@ class BraxHexapod(HexapodEpisode):
     def __post_init__(self) -> None:
         if self.model != "pexod":
             raise ConfigError(
-                f"--sim brax runs the pexod hexapod only, not sim.model={self.model!r}; run a robot from its "
-                "MJCF file on MuJoCo's C library: --sim mujoco -o sim.model=PATH.xml"
+                f"{setting('sim')} brax runs the pexod hexapod only, not sim.model={self.model!r}; run a robot "
+                f"from its MJCF file on MuJoCo's C library: {setting('sim')} mujoco "
+                f"{setting('options')} sim.model=PATH.xml"
             )
         if self.pipeline not in PIPELINES:
             raise ConfigError(f"unknown Brax pipeline {self.pipeline!r}; valid pipelines: {', '.join(PIPELINES)}")

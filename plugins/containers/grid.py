@@ -32,6 +32,7 @@ from aurora_core.plugin_api import (
     Grid,
     Population,
     grid_cells,
+    setting,
 )
 
 # Every cell is a slot of every stored array, observations included for AURORA: at the
@@ -78,7 +79,7 @@ def resolved_grid(
             "the grid container cannot place standardised BDs (AURORA's latent codes, which move "
             "with the container) without bounds in standard deviations: set "
             "-o container.low=-2 -o container.high=2 and -o container.cells=N with N^latent_dim "
-            f"at most {MAX_CELLS:,} cells (at --latent-dim 2, N <= {math.isqrt(MAX_CELLS)})"
+            f"at most {MAX_CELLS:,} cells (at {setting('latent_dim')} 2, N <= {math.isqrt(MAX_CELLS)})"
         )
     missing = [
         name for name, value in (("low", low), ("high", high), ("cells", cells)) if value is None and declared is None

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import jax
 import jax.numpy as jnp
 
-from aurora_core.plugin_api import ConfigError, Encoder, Evaluation, Grid, Task
+from aurora_core.plugin_api import ConfigError, Encoder, Evaluation, Grid, Task, setting
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ def time_average(observation: jax.Array) -> jax.Array:
     return total * (1.0 / observation.shape[1])  # as XLA would rewrite a division by T
 
 
-NO_ENCODER = "descriptor 'ae' needs an encoder; choose one with --encoder"
+NO_ENCODER = f"descriptor 'ae' needs an encoder; choose one with {setting('encoder')}"
 
 
 @dataclass(frozen=True)

@@ -103,6 +103,11 @@ class AutoEncoderNetwork(nn.Module):
         return self.decode(self.encode(x))
 
 
+# One compiled program instead of the forward pass op by op (about 60 small programs,
+# each compiled or loaded from the cache by every run); the weights are the same bits.
+_initial_params = jax.jit(lambda network, key, example: network.init(key, example), static_argnums=0)
+
+
 class AutoEncoderState(struct.PyTreeNode):
     params: Any  # flax's variables
     mean: jax.Array  # [T, S] feature means over the last training set
@@ -131,7 +136,7 @@ class ConvAutoEncoder:
                 f"conv-ae decodes at most 32 samples per stream, got {observation_shape[0]}; "
                 "sample the observation less often (observation_every)"
             )
-        params = self._network(observation_shape).init(key, jnp.zeros((1, *observation_shape)))
+        params = _initial_params(self._network(observation_shape), key, jnp.zeros((1, *observation_shape)))
         return AutoEncoderState(params, jnp.zeros(observation_shape), jnp.ones(observation_shape))
 
     def encode(self, state: AutoEncoderState, observations: jax.Array) -> jax.Array:

@@ -16,6 +16,8 @@ from aurora_core.plugin_api import (
     best_fitness_grid,
     coverage_curve,
     minimum_performances,
+    task_bd_key,
+    task_fitness_key,
 )
 
 
@@ -105,8 +107,8 @@ class TensorBoardReporter:
         arrays = run.arrays()
         for task in run.components.tasks:
             picture = grid_image(
-                arrays[f"task_bd/{task.name}"],
-                arrays[f"task_fitness/{task.name}"],
+                arrays[task_bd_key(task.name)],
+                arrays[task_fitness_key(task.name)],
                 task.descriptor_low,
                 task.descriptor_high,
                 task.grid_shape,
@@ -120,7 +122,7 @@ class TensorBoardReporter:
         coverage) to the highest."""
         task = run.components.task
         arrays = run.arrays()
-        fitness, descriptors = arrays[f"task_fitness/{task.name}"], arrays[f"task_bd/{task.name}"]
+        fitness, descriptors = arrays[task_fitness_key(task.name)], arrays[task_bd_key(task.name)]
         thresholds = minimum_performances(fitness)
         if thresholds.size == 0:
             return

@@ -91,7 +91,7 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
     assert "continue with `aurora run --resume" in errors[0]
 
     # The previous checkpoint is whole; no half-written file is left to be trusted.
-    stopped_at = int(checkpoint.load(run_dir)["state"]["iteration"])
+    stopped_at = checkpoint.load(run_dir).iteration
     assert 5 <= stopped_at < 100
     assert [p.name for p in run_dir.rglob("*.partial")] == []
     for line in (run_dir / "metrics.jsonl").read_text().splitlines():

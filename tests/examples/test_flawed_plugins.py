@@ -8,6 +8,7 @@ import sys
 
 import pytest
 
+from aurora_core.algorithm.engine import EVALUATED_ROWS as ROWS
 from aurora_core.runs import rundir
 from tests.helpers import aurora
 
@@ -52,7 +53,7 @@ def names_culprit(line, name, plugin):
 @pytest.mark.parametrize(
     "args, name, plugin, says",
     [
-        (["--task", "wide", "--descriptor", "mes"], "wide", "wide-task", "shape (8, 3), expected (8, 2)"),
+        (["--task", "wide", "--descriptor", "mes"], "wide", "wide-task", f"shape ({ROWS}, 3), expected ({ROWS}, 2)"),
         (["--task", "hollow", "--descriptor", "mes"], "hollow", "hollow-task", "lacks name, needs, descriptor_low"),
         (["--task", "misnamed", "--descriptor", "mes"], "misnamed", "misnamed-task", "Task.name is 'other'"),
         (["--task", "nav", "--encoder", "narrow"], "narrow", "narrow-encoder", "latent_dim = 10"),

@@ -1,5 +1,6 @@
 """The explorer page's choices, checked against a second, direct computation."""
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -76,16 +77,19 @@ def test_replays_agree_bit_for_bit_or_within_the_tolerance():
     assert explore.replay_agreement(containers, tolerance=0.01) == (1, 2, 3)
 
 
+def with_observations(run, observations):
+    return dataclasses.replace(run, archive={**run.archive, "observation": observations})
+
+
 class Recorder:
     position_observation_columns = (1, 2)
 
 
 def test_recorded_paths_are_the_observation_s_position_columns_and_none_without_them():
-    run = container(size=6)
-    run.archive["observation"] = np.arange(6 * 4 * 3, dtype=float).reshape(6, 4, 3)
+    run = with_observations(container(size=6), np.arange(6 * 4 * 3, dtype=float).reshape(6, 4, 3))
     kept = np.array([4, 1])
     paths = explore.recorded_paths(run, Recorder(), kept)
     np.testing.assert_array_equal(paths, run.archive["observation"][[4, 1]][:, :, 1:3])
     assert explore.recorded_paths(run, object(), kept) is None  # the simulator names no columns
-    run.archive["observation"] = np.zeros((6, 0, 3))  # HC and MeS keep no observations
+    run = with_observations(run, np.zeros((6, 0, 3)))  # HC and MeS keep no observations
     assert explore.recorded_paths(run, Recorder(), kept) is None

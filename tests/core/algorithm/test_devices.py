@@ -3,6 +3,7 @@
 import os
 import subprocess
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +14,9 @@ from aurora_core.runs import rundir
 SCRIPT = Path(__file__).with_name("device_run.py")
 
 
-def run_on_one_and_two_devices(simulator: str, descriptor: str, episode_steps: int, folder: Path) -> tuple[dict, dict]:
+def run_on_one_and_two_devices(
+    simulator: str, descriptor: str, episode_steps: int, folder: Path
+) -> tuple[Mapping, Mapping]:
     """The archives of the same run on 1 and on 2 devices. The two runs go at the same time:
     each is one compiling process for most of its life, and the machine has 2 cores."""
     processes = {}

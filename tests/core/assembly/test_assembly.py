@@ -10,6 +10,7 @@ from typing import ClassVar
 import pytest
 
 from aurora_core import hookimpl
+from aurora_core.algorithm.engine import EVALUATED_ROWS as ROWS
 from aurora_core.assembly.building import assemble
 from aurora_core.assembly.config import resolve_config
 from aurora_core.errors import ConfigError, ContractError, DuplicateComponentError
@@ -62,7 +63,8 @@ def flawed_registry():
 @pytest.mark.parametrize(
     "task, says",
     [
-        ("wide", "returns a task descriptor of shape (8, 3), expected (8, 2): its bounds and grid are 2-D"),
+        # The engine evaluates at least EVALUATED_ROWS rows at once: a batch of 8 is padded.
+        ("wide", f"returns a task descriptor of shape ({ROWS}, 3), expected ({ROWS}, 2): its bounds and grid are 2-D"),
         ("crashing", "failed to evaluate a rollout: AttributeError"),
         ("hollow", "lacks name, needs, descriptor_low, descriptor_high, grid_shape, evaluate"),
         ("misnamed", "registered as 'misnamed' but its Task.name is 'other'"),
@@ -87,7 +89,7 @@ def test_an_encoder_narrower_than_its_latent_dim_is_named(flawed_registry):
     with pytest.raises(
         ContractError,
         match=r"encoder 'narrow' from plugin .* returns latent codes of "
-        r"shape \(8, 3\), expected \(8, 10\).*latent_dim = 10",
+        rf"shape \({ROWS}, 3\), expected \({ROWS}, 10\).*latent_dim = 10",
     ):
         assembled(flawed_registry, components={"task": "nav", "encoder": "narrow"})
 

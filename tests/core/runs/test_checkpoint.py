@@ -16,14 +16,13 @@ def saved(tmp_path_factory, tiny_ae_run):
 
 def test_a_run_ends_with_a_checkpoint_of_its_exact_state(saved):
     content = checkpoint.load(saved.run_dir)
-    restored = checkpoint.restore_state(
-        saved.engine.state_template(), content["state"], checkpoint.checkpoint_path(saved.run_dir)
-    )
+    restored = content.restore(saved.engine.state_template())
     assert jax.tree.structure(restored) == jax.tree.structure(saved.state)
     for a, b in zip(jax.tree.leaves(restored), jax.tree.leaves(saved.state), strict=False):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
         assert np.asarray(a).dtype == np.asarray(b).dtype
-    assert content["config"]["seed"] == 0 and content["pending"] == {"added": 0, "replaced": 0, "invalid": 0}
+    assert content.config["seed"] == 0 and content.pending == {"added": 0, "replaced": 0, "invalid": 0}
+    assert content.iteration == saved.config.iterations and content.path == checkpoint.checkpoint_path(saved.run_dir)
 
 
 def damaged_copy(saved, tmp_path, damage):
@@ -63,7 +62,7 @@ def test_a_checkpoint_of_other_components_does_not_fit(saved, registry):
     other = resolve_config(None, TINY, {"components": {"descriptor": "hc"}})
     engine = Engine(assemble(other, registry).components, other.batch_size, 5)
     with pytest.raises(ConfigError, match="does not fit this run's components"):
-        checkpoint.restore_state(engine.state_template(), content["state"], saved.run_dir / "checkpoint.msgpack")
+        content.restore(engine.state_template())
 
 
 def test_observations_an_older_checkpoint_stored_are_dropped_where_this_run_keeps_none(tmp_path):

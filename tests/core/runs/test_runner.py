@@ -286,7 +286,7 @@ def test_a_requested_stop_ends_the_run_at_a_chunk_with_a_checkpoint(registry, tm
             stop_requested=stop_after_the_first_chunk,
         )
     assert len(asked) == 1
-    assert int(checkpoint.load(tmp_path)["state"]["iteration"]) == 5  # chunks of gcd(5, 10) = 5
+    assert checkpoint.load(tmp_path).iteration == 5  # chunks of gcd(5, 10) = 5
 
 
 def half_rolls_by_hand(yaw_roll, fitness, threshold, cells_per_axis=50):
