@@ -1,9 +1,13 @@
 """Fixtures shared across the suite. Each distinct jitted function compiles once per session."""
 
 import os
+import shutil
+from collections.abc import Callable
+from pathlib import Path
 
 import jax
 import pytest
+from filelock import FileLock
 
 from aurora_core.host.registry import load_registry
 from aurora_core.runs import compilation_cache as aurora_compilation_cache
@@ -21,13 +25,33 @@ def pytest_collection_modifyitems(items):
             item.add_marker(pytest.mark.slow)
 
 
+def session_root(tmp_path_factory) -> Path:
+    """The folder every xdist worker of this test session sees (each worker's own
+    basetemp is a folder inside it); the basetemp itself without workers."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+def made_once(tmp_path_factory, name: str, make: Callable[[Path], None]) -> Path:
+    """The folder ``name``, made by ``make`` once per test session, by whichever worker
+    asks first; the others wait for it and read the same folder. Tests must not write
+    into it (copy it first)."""
+    root = session_root(tmp_path_factory)
+    folder, made = root / name, root / f"{name}.made"
+    with FileLock(str(root / f"{name}.lock")):
+        if not made.exists():
+            shutil.rmtree(folder, ignore_errors=True)
+            make(folder)
+            made.touch()
+    return folder
+
+
 @pytest.fixture(scope="session", autouse=True)
 def compilation_cache(tmp_path_factory):
     """The suite's ``aurora run`` subprocesses, and the tests in this process, cache
     compiled programs here, not in the user's cache directory: one directory for the
     session's every xdist worker, so that a program one worker compiled is the other's."""
-    base = tmp_path_factory.getbasetemp()
-    directory = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "jax-compilation-cache"
+    directory = session_root(tmp_path_factory) / "jax-compilation-cache"
     directory.mkdir(exist_ok=True)
     os.environ["AURORA_COMPILATION_CACHE"] = str(directory)
     # The tests' own programs too: many tests compile the same rollout again.
@@ -77,11 +101,13 @@ def tiny_ae_run(registry, tmp_path_factory):
 @slow_fixture(scope="session")
 def tiny_sweep(tmp_path_factory):
     """4 runs (roll and nav; AURORA and HC; one seed), two at a time, through the console
-    script: the sweep, report and Ray tests read it."""
-    out = tmp_path_factory.mktemp("sweep") / "tiny"
-    result = aurora("sweep", "--out", str(out), *TINY_SWEEP, "--jobs", "2", *TINY_RUN)
-    assert result.returncode == 0, result.stderr[-3000:]
-    return out
+    script: the sweep, report and Ray tests read it (made once for all workers)."""
+
+    def make(out: Path) -> None:
+        result = aurora("sweep", "--out", str(out), *TINY_SWEEP, "--jobs", "2", *TINY_RUN)
+        assert result.returncode == 0, result.stderr[-3000:]
+
+    return made_once(tmp_path_factory, "tiny-sweep", make)
 
 
 @pytest.fixture(scope="session")

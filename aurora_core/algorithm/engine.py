@@ -295,8 +295,16 @@ class Engine:
             key, genotype_key = jax.random.split(key)
             genotypes = jax.random.uniform(genotype_key, (self.batch_size, a.controller.genotype_size))
             batches.append((genotypes, *self.evaluate_own(genotypes, encoder_state, genotype_key)))
-        state, counts = self.start(encoder_state, key, tuple(batches))
+        state, counts = self.start_jit(encoder_state, key, tuple(batches))
         return state, {name: int(count) for name, count in counts.items()}
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def start_jit(
+        self, encoder_state, key: jax.Array, batches: tuple[tuple[jax.Array, Evaluation, jax.Array], ...]
+    ) -> tuple[RunState, dict[str, jax.Array]]:
+        """``start``, compiled: one program instead of one per operation of the
+        standardisation, the calibration and the first adds."""
+        return self.start(encoder_state, key, batches)
 
     def start(
         self, encoder_state, key: jax.Array, batches: tuple[tuple[jax.Array, Evaluation, jax.Array], ...]
@@ -418,10 +426,22 @@ def on_rows(function: Callable, batch: Any, rows: int) -> Any:
     size = jax.tree.leaves(batch)[0].shape[0]
     if size >= rows:
         return function(batch)
-    padded = jax.tree.map(
+    return _first_rows(function(_padded(batch, rows)), size)
+
+
+# Compiled, so that padding a batch and cutting back its result (an Evaluation of many
+# leaves) is one program each, not one small eager program per leaf and operation.
+@functools.partial(jax.jit, static_argnums=1)
+def _padded(batch: Any, rows: int) -> Any:
+    size = jax.tree.leaves(batch)[0].shape[0]
+    return jax.tree.map(
         lambda leaf: jnp.concatenate([leaf, jnp.broadcast_to(leaf[:1], (rows - size, *leaf.shape[1:]))]), batch
     )
-    return jax.tree.map(lambda leaf: leaf[:size], function(padded))
+
+
+@functools.partial(jax.jit, static_argnums=1)
+def _first_rows(result: Any, size: int) -> Any:
+    return jax.tree.map(lambda leaf: leaf[:size], result)
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""The pexod hexapod in Brax."""
+"""Brax: the pexod hexapod, or any robot's MJCF file that mjx supports."""
 
 from aurora_core import hookimpl
 
@@ -7,6 +7,6 @@ from aurora_core import hookimpl
 def register_simulator(registry):
     registry.add(
         "brax",
-        "aurora_plugins.brax_hexapod.simulator:BraxHexapod",
-        summary="Pexod hexapod in Brax: 3 s at 50 Hz, full-state rollout record",
+        "aurora_plugins.brax_hexapod.factory:brax",
+        summary="Pexod hexapod, or any robot of an MJCF file (sim.model=PATH) that mjx supports, in Brax",
     )

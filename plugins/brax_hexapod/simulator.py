@@ -15,7 +15,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout, setting
+from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTree, Rollout
 from aurora_plugins.hexapod.model import (
     FOOT_OFFSET,
     JOINT_COUNT,
@@ -48,6 +48,16 @@ def quiet_brax():
         logger.debug("brax: %s", line)
 
 
+@contextlib.contextmanager
+def brax_deprecations_ignored():
+    """brax 0.14's mjx pipeline reads ``data.contact`` and ``data.ncon``, which mjx
+    deprecates, so every trace of it warned from brax's code, not aurora's or the user's
+    (and failed under ``-W error``). Decorates what traces the pipeline."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"Accessing `\w+` directly from `Data`", category=DeprecationWarning)
+        yield
+
+
 @functools.cache
 def load_system(pipeline: str):
     """The Brax System of pexod.xml, tuned per pipeline (cached: parsing is slow)."""
@@ -75,16 +85,8 @@ class BraxHexapod(HexapodEpisode):
     """
 
     pipeline: str = "mjx"
-    # The robot: only the pexod hexapod on Brax so far (docs/robots.md, "Not yet").
-    model: str = "pexod"
 
     def __post_init__(self) -> None:
-        if self.model != "pexod":
-            raise ConfigError(
-                f"{setting('sim')} brax runs the pexod hexapod only, not sim.model={self.model!r}; run a robot "
-                f"from its MJCF file on MuJoCo's C library: {setting('sim')} mujoco "
-                f"{setting('options')} sim.model=PATH.xml"
-            )
         if self.pipeline not in PIPELINES:
             raise ConfigError(f"unknown Brax pipeline {self.pipeline!r}; valid pipelines: {', '.join(PIPELINES)}")
         super().__post_init__()
@@ -150,6 +152,7 @@ class BraxHexapod(HexapodEpisode):
             q = q.at[7:].add(joint_noise)
         return self._pipeline_module().init(system, q, jnp.zeros(system.qd_size()))
 
+    @brax_deprecations_ignored()
     def _simulate(
         self, controller: Controller, params: PyTree, record_links: bool, joint_noise: jax.Array | None = None
     ):

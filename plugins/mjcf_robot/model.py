@@ -43,7 +43,8 @@ class RobotModel:
     """
 
     path: Path
-    model: object  # mujoco.MjModel
+    model: object  # mujoco.MjModel, with aurora's contact sensors
+    plain_model: object  # mujoco.MjModel, as the file has it (mjx has no contact sensors)
     root: str
     feet: tuple[str, ...]
     joint_names: tuple[str, ...]
@@ -194,6 +195,7 @@ def load_robot(path: str, root: str | None, feet: tuple[str, ...] | None) -> Rob
     return RobotModel(
         path=file,
         model=_compiled(spec, found),
+        plain_model=plain,
         root=root,
         feet=found,
         joint_names=tuple(plain.joint(j).name or f"joint_{j}" for j in joints),

@@ -59,8 +59,8 @@ def thread_pool(path: str, root: str | None, feet: tuple[str, ...] | None, threa
 
 
 @dataclass(frozen=True)
-class MjcfRobot:
-    """Rolls policies out on the robot of an MJCF file (``model``), ``threads`` at once.
+class RobotEpisode:
+    """The episode of the robot of an MJCF file (``model``), whichever engine steps it.
 
     ``root`` defaults to the first body with a free joint, else the first child of the
     worldbody with a joint; ``feet`` to the robot's bodies that touch the floor after a
@@ -75,15 +75,12 @@ class MjcfRobot:
     episode_steps: int = 150
     control_period: float = 0.02
     observation_every: int = 5
-    threads: int | None = None
 
     # Where the body is over the ground: its columns in the observation, after the joints.
     position_extra = "torso_position"
 
     def __post_init__(self) -> None:
         require_positive_integers(self, ("episode_steps", "observation_every"))
-        if self.threads is not None:
-            require_positive_integers(self, ("threads",))
         if self.episode_steps % self.observation_every:
             raise ConfigError(
                 f"episode_steps ({self.episode_steps}) must be a multiple of "
@@ -106,10 +103,6 @@ class MjcfRobot:
     @property
     def control_dt(self) -> float:
         return float(self.robot.model.opt.timestep) * self.substeps
-
-    @property
-    def thread_count(self) -> int:
-        return self.threads if self.threads is not None else (os.cpu_count() or 1)
 
     @property
     def joint_count(self) -> int:
@@ -148,6 +141,50 @@ class MjcfRobot:
             "foot_contact": (steps * self.substeps, len(self.robot.feet)),  # bool, every physics step
         }
 
+    @property
+    def initial_state_noise(self) -> dict[str, tuple[int, ...]]:
+        """Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
+        the start pose's joint positions (the controller's inputs; the root's are not
+        among them), in the joints' own units (rad for a hinge)."""
+        return {"initial_joint_angles": (len(self.robot.joint_qpos),)}
+
+    def episode_record(
+        self,
+        q: jax.Array,
+        qd: jax.Array,
+        position: jax.Array,
+        quaternion: jax.Array,
+        contacts: jax.Array,
+        valid: jax.Array,
+    ) -> Rollout:
+        """The Rollout of a batch of episodes from their records at every control step
+        ([B, T, ...]; contacts [B, T * substeps, feet]), invalid where ``valid`` is False
+        or the root was flung (moved faster than EXPLOSION_SPEED, or ended farther than
+        ARENA_RADIUS from its start)."""
+        step_speed = jnp.linalg.norm(jnp.diff(position, axis=1), axis=-1) / self.control_dt
+        valid &= jnp.all(jnp.isfinite(q), axis=(1, 2)) & jnp.all(jnp.isfinite(position), axis=(1, 2))
+        valid &= jnp.all(jnp.isfinite(quaternion), axis=(1, 2))
+        valid &= jnp.all(step_speed < EXPLOSION_SPEED, axis=1)
+        valid &= jnp.linalg.norm(position[:, -1] - position[:, 0], axis=-1) < ARENA_RADIUS
+        return full_state_record(q, qd, position, quaternion, contacts, valid, self.observation_every)
+
+
+@dataclass(frozen=True)
+class MjcfRobot(RobotEpisode):
+    """Rolls policies out on the robot of an MJCF file on MuJoCo's C library, ``threads``
+    at once (default: every core)."""
+
+    threads: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.threads is not None:
+            require_positive_integers(self, ("threads",))
+        super().__post_init__()
+
+    @property
+    def thread_count(self) -> int:
+        return self.threads if self.threads is not None else (os.cpu_count() or 1)
+
     def initial_state(self) -> np.ndarray:
         """The mjSTATE_FULLPHYSICS vector of the model's initial pose (qpos0, at rest)."""
         import mujoco
@@ -162,13 +199,6 @@ class MjcfRobot:
 
     def rollout(self, controller: Controller, params: PyTree) -> Rollout:
         return self._episodes(controller, params)[0]
-
-    @property
-    def initial_state_noise(self) -> dict[str, tuple[int, ...]]:
-        """Re-evaluation under perturbation (aurora_core.protocols.Perturbable): noise on
-        the start pose's joint positions (the controller's inputs; the root's are not
-        among them), in the joints' own units (rad for a hinge)."""
-        return {"initial_joint_angles": (len(self.robot.joint_qpos),)}
 
     def perturbed_rollout(self, controller: Controller, params: PyTree, noise) -> Rollout:
         """``rollout`` from start poses whose joint positions carry ``noise["initial_joint_angles"]``."""
@@ -220,15 +250,10 @@ class MjcfRobot:
             jnp.moveaxis(r, 0, 1) for r in records
         )
         # MuJoCo resets an episode whose state diverges (and warns): its clock restarts.
-        duration = self.episode_steps * control_dt
-        not_reset = jnp.abs(clock[:, -1] - duration) < 0.5 * control_dt / self.substeps
-        step_speed = jnp.linalg.norm(jnp.diff(position, axis=1), axis=-1) / control_dt
-        valid = jnp.all(jnp.isfinite(q), axis=(1, 2)) & jnp.all(jnp.isfinite(position), axis=(1, 2))
-        valid &= jnp.all(jnp.isfinite(quaternion), axis=(1, 2)) & finite_action.all(axis=1) & not_reset
-        valid &= jnp.all(step_speed < EXPLOSION_SPEED, axis=1)
-        valid &= jnp.linalg.norm(position[:, -1] - position[:, 0], axis=-1) < ARENA_RADIUS
+        duration = self.episode_steps * self.control_dt
+        not_reset = jnp.abs(clock[:, -1] - duration) < 0.5 * self.control_dt / self.substeps
         contacts = contacts.reshape(batch, self.episode_steps * self.substeps, len(robot.feet))
-        record = full_state_record(q, qd, position, quaternion, contacts, valid, self.observation_every)
+        record = self.episode_record(q, qd, position, quaternion, contacts, finite_action.all(axis=1) & not_reset)
         return record, full_qpos
 
     def _physics_step(self, state_bits: np.ndarray, action: np.ndarray):

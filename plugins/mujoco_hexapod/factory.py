@@ -4,11 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from aurora_core.plugin_api import ConfigError
-
-# The options that only one of the two robots has, for the error that names the other's.
-HEXAPOD_ONLY = ("substeps", "start_height", "start_upside_down", "amplitudes")
-FILE_ONLY = ("root", "feet", "control_period")
+from aurora_plugins.mjcf_robot.options import given, refuse_other_robots
 
 
 def mujoco(
@@ -34,36 +30,23 @@ def mujoco(
     bodies, docs/robots.md). Both robots share the episode's length and sampling; an
     option shown as None takes the robot's own default.
     """
-    given = {
-        "episode_steps": episode_steps,
-        "observation_every": observation_every,
-        **{
-            name: value
-            for name, value in {
-                "threads": threads,
-                "substeps": substeps,
-                "start_height": start_height,
-                "start_upside_down": start_upside_down,
-                "amplitudes": amplitudes,
-                "root": root,
-                "feet": feet,
-                "control_period": control_period,
-            }.items()
-            if value is not None
-        },
-    }
+    options = given(
+        episode_steps=episode_steps,
+        observation_every=observation_every,
+        threads=threads,
+        substeps=substeps,
+        start_height=start_height,
+        start_upside_down=start_upside_down,
+        amplitudes=amplitudes,
+        root=root,
+        feet=feet,
+        control_period=control_period,
+    )
+    refuse_other_robots(options, model)
     if model == "pexod":
-        _refuse(given, FILE_ONLY, "a robot from its own file (-o sim.model=PATH.xml)")
         from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 
-        return MujocoHexapod(**given)
-    _refuse(given, HEXAPOD_ONLY, "the pexod hexapod (sim.model=pexod)")
+        return MujocoHexapod(**options)
     from aurora_plugins.mjcf_robot.simulator import MjcfRobot
 
-    return MjcfRobot(model=model, **given)
-
-
-def _refuse(given: dict[str, Any], names: tuple[str, ...], owner: str) -> None:
-    wrong = [name for name in names if name in given]
-    if wrong:
-        raise ConfigError(f"option sim.{wrong[0]} applies to {owner} only; leave it out for this model")
+    return MjcfRobot(model=model, **options)

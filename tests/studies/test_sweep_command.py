@@ -43,12 +43,14 @@ def test_a_sweep_runs_every_combination_to_its_end(tiny_sweep):
 
 
 @pytest.mark.slow
-def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep):
-    before = {name: (tiny_sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
-    result = aurora("sweep", "--out", str(tiny_sweep), *TINY_SWEEP, *TINY_RUN)
+def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep, tmp_path):
+    sweep = tmp_path / "tiny"  # a copy: the other tests read the fixture's own at the same time
+    shutil.copytree(tiny_sweep, sweep)
+    before = {name: (sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
+    result = aurora("sweep", "--out", str(sweep), *TINY_SWEEP, *TINY_RUN)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "4 runs, 4 finished already, 0 to run" in " ".join(result.stderr.split())
-    assert before == {name: (tiny_sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
+    assert before == {name: (sweep / "runs" / name / "archive.npz").stat().st_mtime_ns for name in RUN_NAMES}
 
 
 @pytest.mark.slow

@@ -1,0 +1,53 @@
+"""The ``brax`` simulator's factory: the pexod hexapod, or the robot of any MJCF file
+that mjx supports."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from aurora_plugins.mjcf_robot.options import given, refuse_other_robots
+
+
+def brax(
+    model: str = "pexod",
+    episode_steps: int = 150,
+    observation_every: int = 5,
+    pipeline: str | None = None,
+    substeps: int | None = None,
+    start_height: float | None = None,
+    start_upside_down: bool | None = None,
+    amplitudes: str | None = None,
+    root: str | None = None,
+    feet: tuple[str, ...] | None = None,
+    control_period: float | None = None,
+) -> Any:
+    """Rolls policies out in Brax, batched in JAX (on an accelerator where there is one).
+
+    ``model`` is ``pexod``, the paper's hexapod (aurora_plugins.brax_hexapod: 150 control
+    steps of 4 physics steps of 5 ms; ``pipeline``, ``substeps``, ``start_height``,
+    ``start_upside_down`` and ``amplitudes`` are its own, docs/robot.md), or the path of
+    any robot's MJCF file that mjx supports (aurora_plugins.mjcf_robot.mjx, on the mjx
+    pipeline: 150 control periods of ``control_period`` 0.02 s on the file's own
+    timestep; ``root`` and ``feet`` name its bodies, docs/robots.md). An option shown as
+    None takes the robot's own default.
+    """
+    options = given(
+        episode_steps=episode_steps,
+        observation_every=observation_every,
+        pipeline=pipeline,
+        substeps=substeps,
+        start_height=start_height,
+        start_upside_down=start_upside_down,
+        amplitudes=amplitudes,
+        root=root,
+        feet=feet,
+        control_period=control_period,
+    )
+    refuse_other_robots(options, model)
+    if model == "pexod":
+        from aurora_plugins.brax_hexapod.simulator import BraxHexapod
+
+        return BraxHexapod(**options)
+    from aurora_plugins.mjcf_robot.mjx import MjxRobot
+
+    return MjxRobot(model=model, **options)
