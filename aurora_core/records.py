@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import jax
@@ -99,6 +99,10 @@ class DescriptorSpace:
     grid: Grid | None = None
 
 
+# An EpisodeShapes field left out: no shape of that kind.
+LEFT_OUT = np.zeros(0)
+
+
 @dataclass(frozen=True)
 class EpisodeShapes:
     """Where a body's solid shapes are at every frame of a batch of episodes (metres,
@@ -106,7 +110,11 @@ class EpisodeShapes:
     ``Drawable`` gives filmstrips and explorer pages to draw, with no renderer of its own.
 
     A capsule is its two end points and a radius, a sphere its centre and radius, a box
-    its centre and its three half-edge vectors (each from the centre to a face)."""
+    its centre and its three half-edge vectors (each from the centre to a face), a
+    cylinder the centres of its two end faces and a radius, an ellipsoid its centre and
+    its three semi-axis vectors. A mesh is drawn as its bounding box: ``mesh_boxes``
+    says which boxes stand for one, so that pictures can say so. A simulator with no
+    cylinder, ellipsoid or mesh leaves those fields out."""
 
     frame_dt: float  # seconds between frames
     capsules: np.ndarray  # [B, T, C, 2, 3] end points
@@ -119,57 +127,74 @@ class EpisodeShapes:
     # what a picture shows: a simulation run again can differ from the one evaluated
     # during the run (docs/explore.md). None when the simulator does not give it.
     rollout: Any = None
+    # Left out (a size-0 array): none of that kind.
+    cylinders: np.ndarray = LEFT_OUT  # [B, T, Y, 2, 3] the centres of the two end faces
+    cylinder_radius: np.ndarray = LEFT_OUT  # [Y]
+    ellipsoids: np.ndarray = LEFT_OUT  # [B, T, E, 4, 3] centre, then the three semi-axis vectors
+    mesh_boxes: np.ndarray = LEFT_OUT  # [K] bool: the boxes that stand for a mesh
 
     def __post_init__(self) -> None:
         batch, frames = self.path.shape[:2]
+        # A field left out gets its empty shape (frozen: set through object.__setattr__).
+        for name, empty in (
+            ("cylinders", np.zeros((batch, frames, 0, 2, 3))),
+            ("ellipsoids", np.zeros((batch, frames, 0, 4, 3))),
+            ("mesh_boxes", np.zeros(self.boxes.shape[2], bool)),
+        ):
+            if getattr(self, name) is LEFT_OUT:
+                object.__setattr__(self, name, empty)
         for name, array, tail in (
             ("capsules", self.capsules, (len(self.capsule_radius), 2, 3)),
             ("spheres", self.spheres, (len(self.sphere_radius), 3)),
             ("boxes", self.boxes, (self.boxes.shape[2], 4, 3)),
+            ("cylinders", self.cylinders, (len(self.cylinder_radius), 2, 3)),
+            ("ellipsoids", self.ellipsoids, (self.ellipsoids.shape[2], 4, 3)),
         ):
             if array.shape != (batch, frames, *tail):
                 raise ValueError(f"EpisodeShapes.{name} has shape {array.shape}; expected {(batch, frames, *tail)}")
+        if self.mesh_boxes.shape != (self.boxes.shape[2],):
+            raise ValueError(
+                f"EpisodeShapes.mesh_boxes has shape {self.mesh_boxes.shape}; "
+                f"expected {(self.boxes.shape[2],)}, one flag per box"
+            )
 
     @property
     def frames(self) -> int:
         return int(self.path.shape[1])
 
+    def _framed(self, pick) -> EpisodeShapes:
+        """These shapes with ``pick`` applied to every per-episode, per-frame array."""
+        return replace(
+            self,
+            capsules=pick(self.capsules),
+            spheres=pick(self.spheres),
+            boxes=pick(self.boxes),
+            path=pick(self.path),
+            cylinders=pick(self.cylinders),
+            ellipsoids=pick(self.ellipsoids),
+        )
+
     def take(self, index) -> EpisodeShapes:
         """The episodes at ``index`` (an integer array or slice), and every frame of them."""
         rollout = None if self.rollout is None else jax.tree.map(lambda leaf: leaf[index], self.rollout)
-        return EpisodeShapes(
-            self.frame_dt,
-            self.capsules[index],
-            self.capsule_radius,
-            self.spheres[index],
-            self.sphere_radius,
-            self.boxes[index],
-            self.path[index],
-            rollout,
-        )
+        return replace(self._framed(lambda array: array[index]), rollout=rollout)
 
     def every(self, step: int) -> EpisodeShapes:
         """Every ``step``-th frame, from the first."""
         kept = np.arange(0, self.frames, step)
-        return EpisodeShapes(
-            self.frame_dt * step,
-            self.capsules[:, kept],
-            self.capsule_radius,
-            self.spheres[:, kept],
-            self.sphere_radius,
-            self.boxes[:, kept],
-            self.path[:, kept],
-            self.rollout,
-        )
+        return replace(self._framed(lambda array: array[:, kept]), frame_dt=self.frame_dt * step)
 
     def frame_values(self) -> np.ndarray:
-        """[B, T, F] every frame's shapes flattened: capsules, then spheres, then boxes."""
+        """[B, T, F] every frame's shapes flattened: capsules, spheres, boxes, cylinders,
+        then ellipsoids."""
         batch, frames = self.path.shape[:2]
         return np.concatenate(
             [
                 self.capsules.reshape(batch, frames, -1),
                 self.spheres.reshape(batch, frames, -1),
                 self.boxes.reshape(batch, frames, -1),
+                self.cylinders.reshape(batch, frames, -1),
+                self.ellipsoids.reshape(batch, frames, -1),
             ],
             axis=-1,
         )

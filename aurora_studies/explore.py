@@ -172,8 +172,12 @@ class Episodes:
                     capsules=len(kept.capsule_radius),
                     spheres=len(kept.sphere_radius),
                     boxes=int(kept.boxes.shape[2]),
+                    cylinders=len(kept.cylinder_radius),
+                    ellipsoids=int(kept.ellipsoids.shape[2]),
+                    meshes=int(kept.mesh_boxes.sum()),
                     capsule_radius=_rounded(kept.capsule_radius),
                     sphere_radius=_rounded(kept.sphere_radius),
+                    cylinder_radius=_rounded(kept.cylinder_radius),
                 )
             else:
                 step = max(1, -(-episodes.paths.shape[1] // PATH_POINTS))

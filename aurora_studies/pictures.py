@@ -6,7 +6,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -14,6 +13,8 @@ from aurora_core.grids import Grid
 from aurora_core.records import EpisodeShapes
 
 BOX, CAPSULE, SPHERE = (0.86, 0.52, 0.22), (0.55, 0.33, 0.18), (0.25, 0.25, 0.28)
+CYLINDER, ELLIPSOID = (0.42, 0.52, 0.62), (0.50, 0.62, 0.40)
+OUTLINE = np.linspace(0, 2 * np.pi, 32, endpoint=False)  # angles of a drawn circle's points
 TOP = (0.98, 0.88, 0.45)  # a box's top face (its local +z), so upright and upside down differ
 LIGHT = np.array([0.4, -0.3, 0.87]) / np.linalg.norm([0.4, -0.3, 0.87])
 
@@ -42,17 +43,143 @@ def _pyplot():
     return plt
 
 
+def _corners(solids: np.ndarray) -> np.ndarray:
+    """[..., 6, 3]: a box's or ellipsoid's centre plus and minus each half-axis ([..., 4, 3])."""
+    return solids[..., :1, :] + np.concatenate([solids[..., 1:, :], -solids[..., 1:, :]], axis=-2)
+
+
 def _scene_points(shapes: EpisodeShapes, episode: int) -> np.ndarray:
-    boxes = shapes.boxes[episode]
-    corners = boxes[:, :, :1] + np.concatenate([boxes[:, :, 1:], -boxes[:, :, 1:]], axis=2)
+    frames = shapes.frames
     return np.concatenate(
         [
-            shapes.capsules[episode].reshape(shapes.frames, -1, 3),
+            shapes.capsules[episode].reshape(frames, -1, 3),
             shapes.spheres[episode],
-            corners.reshape(shapes.frames, -1, 3),
+            _corners(shapes.boxes[episode]).reshape(frames, -1, 3),
+            shapes.cylinders[episode].reshape(frames, -1, 3),
+            _corners(shapes.ellipsoids[episode]).reshape(frames, -1, 3),
         ],
         axis=1,
     )
+
+
+def _circle(centre: np.ndarray, axis: np.ndarray, radius: float) -> np.ndarray:
+    """[32, 3] points of the circle of ``radius`` about ``centre`` in the plane normal to ``axis``."""
+    normal = axis / np.linalg.norm(axis)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    first = np.cross(normal, helper)
+    first /= np.linalg.norm(first)
+    second = np.cross(normal, first)
+    return centre + radius * (np.cos(OUTLINE)[:, None] * first + np.sin(OUTLINE)[:, None] * second)
+
+
+def _ellipse(centre: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """[32, 2] outline of the 2-D image ``centre`` + ``axes`` u of the unit sphere (``axes`` [2, 3])."""
+    spread, turn = np.linalg.eigh(axes @ axes.T)
+    unit_circle = np.stack([np.cos(OUTLINE), np.sin(OUTLINE)])
+    return (centre[:, None] + (turn * np.sqrt(np.maximum(spread, 0.0))) @ unit_circle).T
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """The convex hull of 2-D points [N, 2], counter-clockwise (Andrew's monotone chain)."""
+    ordered = sorted(map(tuple, points))
+
+    def half(sequence):
+        kept: list[tuple[float, float]] = []
+        for point in sequence:
+            while len(kept) >= 2 and (
+                (kept[-1][0] - kept[-2][0]) * (point[1] - kept[-2][1])
+                - (kept[-1][1] - kept[-2][1]) * (point[0] - kept[-2][0])
+                <= 0
+            ):
+                kept.pop()
+            kept.append(point)
+        return kept[:-1]
+
+    return np.array(half(ordered) + half(reversed(ordered)))
+
+
+# A solid to paint, far ones first: its depth, and its calls of the axes' methods (name,
+# positional arguments, keyword arguments), each made with the solid's z-order.
+Painting = tuple[float, list[tuple[str, tuple, dict]]]
+FLAT = np.array([1.0, 1.0, 0.0])  # onto the ground: a shadow straight below
+SHADOW = "0.7"
+
+
+def _edge(colour: tuple[float, float, float]) -> tuple[float, ...]:
+    return tuple(0.6 * c for c in colour)
+
+
+def _capsules_and_spheres(ax, shapes: EpisodeShapes, at: tuple[int, int], camera: Camera, scale: float):
+    paintings: list[Painting] = []
+    for ends, radius in zip(shapes.capsules[at], shapes.capsule_radius, strict=True):
+        shadow, _ = camera.project(ends * FLAT)
+        ax.plot(*shadow.T, color=SHADOW, linewidth=2 * radius * scale, solid_capstyle="round", zorder=1)
+        screen, depth = camera.project(ends)
+        style = {"color": CAPSULE, "linewidth": 2 * radius * scale, "solid_capstyle": "round"}
+        paintings.append((float(depth.mean()), [("plot", tuple(screen.T), style)]))
+    for centre, radius in zip(shapes.spheres[at], shapes.sphere_radius, strict=True):
+        screen, depth = camera.project(centre)
+        style = {"s": (2 * radius * scale) ** 2, "color": SPHERE, "linewidths": 0}
+        paintings.append((float(depth), [("scatter", tuple(screen), style)]))
+    return paintings
+
+
+def _boxes(ax, shapes: EpisodeShapes, at: tuple[int, int], camera: Camera) -> list[Painting]:
+    """Each box's faces towards the camera, its top face lighter, and its shadow."""
+    corners = np.array([(1, 1), (1, -1), (-1, -1), (-1, 1)])
+    paintings: list[Painting] = []
+    for box in shapes.boxes[at]:
+        centre, halves = box[0], box[1:]
+        for axis in range(3):
+            others = np.stack([halves[a] for a in range(3) if a != axis])
+            for sign in (1.0, -1.0):
+                normal = sign * halves[axis] / np.linalg.norm(halves[axis])
+                if normal @ camera.towards >= 0:
+                    continue  # faces away from the camera
+                screen, depth = camera.project(centre + sign * halves[axis] + corners @ others)
+                colour = TOP if (axis, sign) == (2, 1.0) else BOX
+                shaded = tuple((0.55 + 0.45 * max(0.0, float(normal @ LIGHT))) * c for c in colour)
+                style = {"color": shaded, "linewidth": 0.3, "edgecolor": _edge(BOX)}
+                paintings.append((float(depth.mean()), [("fill", tuple(screen.T), style)]))
+        shadow, _ = camera.project(centre * FLAT + (corners @ halves[:2]) * FLAT)
+        ax.fill(*shadow.T, color=SHADOW, zorder=1, linewidth=0)
+    return paintings
+
+
+def _cylinders(ax, shapes: EpisodeShapes, at: tuple[int, int], camera: Camera) -> list[Painting]:
+    """Each cylinder's outline (the hull of its two end circles), the end face towards
+    the camera over it, and its shadow."""
+    paintings: list[Painting] = []
+    for ends, radius in zip(shapes.cylinders[at], shapes.cylinder_radius, strict=True):
+        rims = np.concatenate([_circle(end, ends[1] - ends[0], float(radius)) for end in ends])
+        ax.fill(*convex_hull(camera.project(rims * FLAT)[0]).T, color=SHADOW, zorder=1, linewidth=0)
+        screen, depth = camera.project(rims)
+        axis = (ends[1] - ends[0]) / np.linalg.norm(ends[1] - ends[0])
+        near_end = 1 if axis @ camera.towards < 0 else 0
+        cap = screen[near_end * len(OUTLINE) : (near_end + 1) * len(OUTLINE)]
+        # The side is lit most where the light meets it square: across the axis.
+        side = tuple((0.55 + 0.45 * float(np.sqrt(max(0.0, 1 - (axis @ LIGHT) ** 2)))) * c for c in CYLINDER)
+        calls = [
+            ("fill", tuple(convex_hull(screen).T), {"color": side, "linewidth": 0}),
+            ("fill", tuple(cap.T), {"color": CYLINDER, "linewidth": 0.3, "edgecolor": _edge(CYLINDER)}),
+        ]
+        paintings.append((float(depth.mean()), calls))
+    return paintings
+
+
+def _ellipsoids(ax, shapes: EpisodeShapes, at: tuple[int, int], camera: Camera) -> list[Painting]:
+    """Each ellipsoid's outline (the image of its surface on the screen) and its shadow."""
+    projection = np.stack([camera.right, camera.up])
+    paintings: list[Painting] = []
+    for ellipsoid in shapes.ellipsoids[at]:
+        centre, semi_axes = ellipsoid[0], ellipsoid[1:].T  # one semi-axis per column
+        shadow = _ellipse(centre[:2], semi_axes[:2])
+        ax.fill(*camera.project(np.column_stack([shadow, np.zeros(len(shadow))]))[0].T, color=SHADOW, zorder=1, lw=0)
+        screen, depth = camera.project(centre)
+        outline = _ellipse(screen, projection @ semi_axes)
+        style = {"color": ELLIPSOID, "linewidth": 0.3, "edgecolor": _edge(ELLIPSOID)}
+        paintings.append((float(depth), [("fill", tuple(outline.T), style)]))
+    return paintings
 
 
 def _draw_frame(
@@ -73,68 +200,16 @@ def _draw_frame(
     for y in np.arange(np.floor(y0 / step) * step, y1 + step, step):
         line, _ = camera.project(np.array([[x0, y, 0.0], [x1, y, 0.0]]))
         ax.plot(*line.T, color="0.82", linewidth=0.5, zorder=0)
-
-    drawn: list[tuple[float, str, Any]] = []
-    capsules, spheres, boxes = (
-        shapes.capsules[episode, frame],
-        shapes.spheres[episode, frame],
-        shapes.boxes[episode, frame],
-    )
-    flat = np.array([1.0, 1.0, 0.0])
-    for ends, radius in zip(capsules, shapes.capsule_radius, strict=True):
-        shadow, _ = camera.project(ends * flat)
-        ax.plot(*shadow.T, color="0.7", linewidth=2 * radius * points_per_metre, solid_capstyle="round", zorder=1)
-        screen, depth = camera.project(ends)
-        drawn.append((float(depth.mean()), "capsule", (screen, radius)))
-    for centre, radius in zip(spheres, shapes.sphere_radius, strict=True):
-        screen, depth = camera.project(centre)
-        drawn.append((float(depth), "sphere", (screen, radius)))
-    for box in boxes:
-        centre, halves = box[0], box[1:]
-        for axis in range(3):
-            for sign in (1.0, -1.0):
-                normal = sign * halves[axis] / np.linalg.norm(halves[axis])
-                if normal @ camera.towards >= 0:
-                    continue  # faces away from the camera
-                others = [halves[a] for a in range(3) if a != axis]
-                face = (
-                    centre
-                    + sign * halves[axis]
-                    + np.array([s * others[0] + t * others[1] for s, t in ((1, 1), (1, -1), (-1, -1), (-1, 1))])
-                )
-                screen, depth = camera.project(face)
-                colour = TOP if (axis, sign) == (2, 1.0) else BOX
-                drawn.append(
-                    (float(depth.mean()), "face", (screen, 0.55 + 0.45 * max(0.0, float(normal @ LIGHT)), colour))
-                )
-        shadow_face = (
-            centre * flat
-            + np.array([s * halves[0] + t * halves[1] for s, t in ((1, 1), (1, -1), (-1, -1), (-1, 1))]) * flat
-        )
-        screen, _ = camera.project(shadow_face)
-        ax.fill(*screen.T, color="0.7", zorder=1, linewidth=0)
-    for order, (_, kind, item) in enumerate(sorted(drawn, key=lambda entry: -entry[0])):
-        if kind == "capsule":
-            screen, radius = item
-            ax.plot(
-                *screen.T,
-                color=CAPSULE,
-                linewidth=2 * radius * points_per_metre,
-                solid_capstyle="round",
-                zorder=2 + order,
-            )
-        elif kind == "sphere":
-            screen, radius = item
-            ax.scatter(*screen, s=(2 * radius * points_per_metre) ** 2, color=SPHERE, zorder=2 + order, linewidths=0)
-        else:
-            screen, shade, colour = item
-            ax.fill(
-                *screen.T,
-                color=tuple(shade * c for c in colour),
-                zorder=2 + order,
-                linewidth=0.3,
-                edgecolor=tuple(0.6 * c for c in BOX),
-            )
+    at = (episode, frame)
+    paintings = [
+        *_capsules_and_spheres(ax, shapes, at, camera, points_per_metre),
+        *_boxes(ax, shapes, at, camera),
+        *_cylinders(ax, shapes, at, camera),
+        *_ellipsoids(ax, shapes, at, camera),
+    ]
+    for order, (_, calls) in enumerate(sorted(paintings, key=lambda painting: -painting[0])):
+        for method, arguments, style in calls:
+            getattr(ax, method)(*arguments, zorder=2 + order, **style)
 
 
 def filmstrip(
@@ -173,7 +248,9 @@ def filmstrip(
         ax.set_ylim(low[1], high[1])
         ax.set_aspect("equal")
         ax.set_title(f"t = {(frame + 1) * shapes.frame_dt:.2f} s", fontsize=9)
-    figure.suptitle(f"{title}{': ' if title else ''}a box's light face is its top", fontsize=10)
+    meshes = int(shapes.mesh_boxes.sum())
+    drawn_as = f"; {meshes} of the boxes are meshes, drawn as their bounding boxes" if meshes else ""
+    figure.suptitle(f"{title}{': ' if title else ''}a box's light face is its top{drawn_as}", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

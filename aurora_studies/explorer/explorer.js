@@ -163,7 +163,8 @@
       player.frames = null; player.path = null; player.recorded = null; return;
     }
     const values = await decode(container.episodes[episode]);
-    const width = layout.kind === "shapes" ? 2 + 6 * layout.capsules + 3 * layout.spheres + 12 * layout.boxes : 2;
+    const width = layout.kind === "shapes" ? 2 + 6 * layout.capsules + 3 * layout.spheres + 12 * layout.boxes
+      + 6 * layout.cylinders + 12 * layout.ellipsoids : 2;
     player.frames = layout.kind === "shapes" ? { values: values, width: width } : null;
     player.path = Array.from({ length: layout.frames }, (_, t) => [values[t * width], values[t * width + 1]]);
     if (container.recorded.length) {
@@ -177,13 +178,47 @@
     drawPath();
   }
 
-  // ---- the 3-D view: a small perspective renderer of capsules, spheres and boxes -----
+  // ---- the 3-D view: a small perspective renderer of capsules, spheres, boxes, cylinders
+  // and ellipsoids (a mesh comes as its bounding box) -----
   const viewer = $("viewer"), view = viewer.getContext("2d");
   const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
   const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
   const unit = (a) => { const n = Math.hypot(a[0], a[1], a[2]) || 1; return [a[0] / n, a[1] / n, a[2] / n]; };
   const LIGHT = unit([0.4, -0.3, 0.87]);
+
+  function hull(points) {  // the convex hull of 2-D points, in order (Andrew's monotone chain)
+    const sorted = points.map((q) => [q[0], q[1]]).sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+    const turn = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    const half = (list) => {
+      const kept = [];
+      for (const q of list) {
+        while (kept.length >= 2 && turn(kept[kept.length - 2], kept[kept.length - 1], q) <= 0) kept.pop();
+        kept.push(q);
+      }
+      kept.pop();
+      return kept;
+    };
+    return half(sorted).concat(half(sorted.slice().reverse()));
+  }
+
+  function rim(centre, axis, radius) {  // 16 points of the circle about centre, normal to axis
+    const n = unit(axis), first = unit(cross(n, Math.abs(n[0]) < 0.9 ? [1, 0, 0] : [0, 1, 0])), second = cross(n, first);
+    return Array.from({ length: 16 }, (_, i) => {
+      const a = i * Math.PI / 8;
+      return centre.map((c, k) => c + radius * (Math.cos(a) * first[k] + Math.sin(a) * second[k]));
+    });
+  }
+
+  function surface(centre, semiAxes) {  // points over an ellipsoid's surface, its outline their hull
+    const points = [];
+    for (let i = 0; i <= 8; i++) for (let j = 0; j < 16; j++) {
+      const polar = i * Math.PI / 8, around = j * Math.PI / 8;
+      const u = [Math.sin(polar) * Math.cos(around), Math.sin(polar) * Math.sin(around), Math.cos(polar)];
+      points.push(centre.map((c, k) => c + u[0] * semiAxes[0][k] + u[1] * semiAxes[1][k] + u[2] * semiAxes[2][k]));
+    }
+    return points;
+  }
 
   function frameAt(time) {  // the shapes' values at a time, between the two nearest frames
     const { values, width } = player.frames, frames = layout.frames;
@@ -217,6 +252,9 @@
     const capsule = (c, e) => [v[2 + c * 6 + e * 3], v[3 + c * 6 + e * 3], v[4 + c * 6 + e * 3]];
     const sphere = (s) => { const o = 2 + C * 6 + s * 3; return [v[o], v[o + 1], v[o + 2]]; };
     const box = (b, k) => { const o = 2 + C * 6 + S * 3 + b * 12 + k * 3; return [v[o], v[o + 1], v[o + 2]]; };
+    const Y = layout.cylinders || 0, E = layout.ellipsoids || 0, after = 2 + C * 6 + S * 3 + B * 12;
+    const cylinder = (y, e) => { const o = after + y * 6 + e * 3; return [v[o], v[o + 1], v[o + 2]]; };
+    const ellipsoid = (n, k) => { const o = after + Y * 6 + n * 12 + k * 3; return [v[o], v[o + 1], v[o + 2]]; };
     let target = [0, 0, 0];
     for (let c = 0; c < C; c++) for (let e = 0; e < 2; e++) target = target.map((t, k) => t + capsule(c, e)[k] / (2 * C));
     if (C === 0 && B > 0) target = box(0, 0);
@@ -252,12 +290,29 @@
         flat(centre.map((c, k) => c + s * halves[0][k] + t * halves[1][k])));
       items.push({ kind: "shadow", corners: shadow });
     }
+    // Cylinders and ellipsoids: their outlines are the hulls of points on their surfaces.
+    for (let y = 0; y < Y; y++) {
+      const a = cylinder(y, 0), b = cylinder(y, 1), axis = sub(b, a), r = layout.cylinder_radius[y];
+      const rims = rim(a, axis, r).concat(rim(b, axis, r));
+      // The end face towards the camera is drawn over the side.
+      const near = dot(axis, sub(b, cam.eye)) < 0 ? rims.slice(16) : rims.slice(0, 16);
+      const across = Math.sqrt(Math.max(0, 1 - dot(unit(axis), LIGHT) ** 2));
+      items.push({ kind: "solid", centre: a.map((c, k) => (c + b[k]) / 2), points: rims, cap: near,
+        colour: [107, 133, 158], shade: 0.55 + 0.45 * across });
+      items.push({ kind: "shadow", corners: rims.map(flat), hull: true });
+    }
+    for (let n = 0; n < E; n++) {
+      const points = surface(ellipsoid(n, 0), [ellipsoid(n, 1), ellipsoid(n, 2), ellipsoid(n, 3)]);
+      items.push({ kind: "solid", centre: ellipsoid(n, 0), points: points, colour: [128, 158, 102], shade: 0.85 });
+      items.push({ kind: "shadow", corners: points.map(flat), hull: true });
+    }
     // Shadows first (on the ground), then every shape, the farthest first.
     view.fillStyle = "rgba(90,90,90,0.35)"; view.strokeStyle = "rgba(90,90,90,0.35)"; view.lineCap = "round";
     for (const item of items) {
       if (item.kind === "shadow") {
-        const points = item.corners.map((p) => cam.project(p));
-        if (points.some((p) => p[2] < 0.05)) continue;
+        const projected = item.corners.map((p) => cam.project(p));
+        if (projected.some((p) => p[2] < 0.05)) continue;
+        const points = item.hull ? hull(projected) : projected;
         view.beginPath(); points.forEach((p, i) => i ? view.lineTo(p[0], p[1]) : view.moveTo(p[0], p[1])); view.fill();
       } else if (item.kind === "capsule") {
         const p = cam.project(flat(item.a)), q = cam.project(flat(item.b));
@@ -268,6 +323,7 @@
     }
     const depthOf = (item) => item.kind === "capsule" ? (cam.project(item.a)[2] + cam.project(item.b)[2]) / 2
       : item.kind === "sphere" ? cam.project(item.a)[2]
+      : item.kind === "solid" ? cam.project(item.centre)[2]
       : item.corners.reduce((s, p) => s + cam.project(p)[2], 0) / 4;
     const solid = items.filter((i) => i.kind !== "shadow").map((i) => [depthOf(i), i]).sort((x, y) => y[0] - x[0]);
     for (const [depth, item] of solid) {
@@ -280,6 +336,14 @@
         const p = cam.project(item.a);
         view.fillStyle = "rgb(64,64,72)";
         view.beginPath(); view.arc(p[0], p[1], item.r * cam.scale(depth), 0, 2 * Math.PI); view.fill();
+      } else if (item.kind === "solid") {
+        const fill = (points, shade) => {
+          view.fillStyle = `rgb(${item.colour.map((c) => Math.round(c * shade)).join(",")})`;
+          view.beginPath(); points.forEach((p, i) => i ? view.lineTo(p[0], p[1]) : view.moveTo(p[0], p[1]));
+          view.closePath(); view.fill();
+        };
+        fill(hull(item.points.map((p) => cam.project(p))), item.shade);
+        if (item.cap) fill(item.cap.map((p) => cam.project(p)), 1);
       } else {
         const points = item.corners.map((p) => cam.project(p)), s = item.shade;
         view.fillStyle = `rgb(${item.colour.map((c) => Math.round(c * s)).join(",")})`;
@@ -289,6 +353,7 @@
     }
     view.fillStyle = "#333"; view.font = "12px sans-serif";
     view.fillText(`t = ${time.toFixed(2)} s`, 8, 16);
+    if (layout.meshes) view.fillText(`${layout.meshes} of the boxes are meshes, drawn as their bounding boxes`, 8, 32);
   }
 
   function drawPath(time) {

@@ -2,9 +2,9 @@
 simulators' ``Drawable.episode_shapes`` return, from one model's geoms (a brax System
 and a MuJoCo MjModel name them alike).
 
-Spheres, capsules and boxes are drawn as they are. A cylinder, an ellipsoid or a mesh
-is drawn as its bounding box, since pictures and pages draw no other solids: the
-hexapod has none, robots from their own files may (docs/robots.md)."""
+Spheres, capsules, boxes, cylinders and ellipsoids are drawn as they are; a mesh as its
+bounding box, flagged as one (``EpisodeShapes.mesh_boxes``). The hexapod has only
+capsules, spheres and boxes; robots from their own files may have any (docs/robots.md)."""
 
 from __future__ import annotations
 
@@ -35,35 +35,44 @@ def posed_shapes(
         links = bodies[chosen]
         rotation = link_rotation[:, :, links] @ local_rotation[chosen]  # [B, T, n, 3, 3]
         centre = positions[:, :, links] + np.einsum("btnij,nj->btni", link_rotation[:, :, links], offsets[chosen])
-        return centre, rotation, _box_half_sizes(system, chosen, kinds[chosen], sizes[chosen])
+        return centre, rotation, _half_sizes(system, chosen, kinds[chosen], sizes[chosen])
 
-    centre, rotation, size = posed(GEOM_CAPSULE)
-    half_axis = rotation[..., :, 2] * size[:, 1, None]  # a capsule lies along its local z
-    capsules = np.stack([centre - half_axis, centre + half_axis], axis=-2)
-    capsule_radius = size[:, 0]
+    def along_z(kind):
+        """A capsule's or cylinder's end points [B, T, n, 2, 3] (it lies along its local z) and radii."""
+        centre, rotation, size = posed(kind)
+        half_axis = rotation[..., :, 2] * size[:, 1, None]
+        return np.stack([centre - half_axis, centre + half_axis], axis=-2), size[:, 0]
+
+    def semi_axes(*kind):
+        """A box's or ellipsoid's centre and its three half-axis vectors [B, T, n, 4, 3]."""
+        centre, rotation, size = posed(*kind)
+        return np.concatenate([centre[..., None, :], np.swapaxes(rotation, -1, -2) * size[:, :, None]], axis=-2)
+
+    capsules, capsule_radius = along_z(GEOM_CAPSULE)
+    cylinders, cylinder_radius = along_z(GEOM_CYLINDER)
     spheres, _, sphere_size = posed(GEOM_SPHERE)
-    centre, rotation, size = posed(GEOM_BOX, GEOM_CYLINDER, GEOM_ELLIPSOID, GEOM_MESH)
-    boxes = np.concatenate([centre[..., None, :], np.swapaxes(rotation, -1, -2) * size[:, :, None]], axis=-2)
+    drawn_as_boxes = kinds[np.isin(kinds, (GEOM_BOX, GEOM_MESH)) & (bodies >= 0)]
     return EpisodeShapes(
         frame_dt,
         capsules,
         capsule_radius,
         spheres,
         sphere_size[:, 0],
-        boxes,
+        semi_axes(GEOM_BOX, GEOM_MESH),
         np.asarray(rollout.extras["torso_position"], float)[..., :2],
         rollout,
+        cylinders=cylinders,
+        cylinder_radius=cylinder_radius,
+        ellipsoids=semi_axes(GEOM_ELLIPSOID),
+        mesh_boxes=drawn_as_boxes == GEOM_MESH,
     )
 
 
-def _box_half_sizes(system, chosen: np.ndarray, kinds: np.ndarray, sizes: np.ndarray) -> np.ndarray:
-    """Each chosen geom's size, and for those drawn as boxes their half-edges in the
-    geom's own frame: a box's own size; a
-    cylinder's (radius, radius, half-height); an ellipsoid's semi-axes; a mesh's
-    bounding box (MuJoCo's geom_aabb: centred on the geom's frame, as compiled)."""
+def _half_sizes(system, chosen: np.ndarray, kinds: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """Each chosen geom's size (a box's half-edges, an ellipsoid's semi-axes, a capsule's
+    or cylinder's radius and half-length), and for a mesh the half-edges of its bounding
+    box (MuJoCo's geom_aabb: centred on the geom's frame, as compiled)."""
     half = sizes.copy()
-    cylinder = kinds == GEOM_CYLINDER
-    half[cylinder] = np.stack([sizes[cylinder, 0], sizes[cylinder, 0], sizes[cylinder, 1]], -1)
     mesh = kinds == GEOM_MESH
     if mesh.any():
         half[mesh] = np.asarray(system.geom_aabb, float)[chosen[mesh], 3:]

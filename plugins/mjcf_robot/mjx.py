@@ -74,8 +74,8 @@ class MjxRobot(RobotEpisode):
 
     def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes:
         """Every shape of the robot at every control step of a batch of episodes, posed
-        from the episodes' own link transforms (cylinders, ellipsoids and meshes as
-        their bounding boxes, aurora_plugins.hexapod.shapes)."""
+        from the episodes' own link transforms: every geom as it is, a mesh as its
+        bounding box (aurora_plugins.hexapod.shapes)."""
         rollout, (positions, rotations) = jax.jit(self._episodes, static_argnums=0)(controller, params, None)
         return posed_shapes(
             self.system, np.asarray(positions, float), np.asarray(rotations, float), self.control_dt, rollout

@@ -320,9 +320,8 @@ class MjcfRobot(RobotEpisode):
 
     def episode_shapes(self, controller: Controller, params: PyTree) -> EpisodeShapes:
         """Every shape of the robot at every control step of a batch of episodes, posed from
-        this simulation's own record through MuJoCo's forward kinematics. Spheres,
-        capsules and boxes are drawn as they are; cylinders, ellipsoids and meshes as
-        their bounding boxes (aurora_plugins.hexapod.shapes)."""
+        this simulation's own record through MuJoCo's forward kinematics: every geom as
+        it is, a mesh as its bounding box (aurora_plugins.hexapod.shapes)."""
         import mujoco
 
         robot = self.robot

@@ -6,6 +6,7 @@ import json
 import re
 import shutil
 import zlib
+from pathlib import Path
 
 import numpy as np
 from typer.testing import CliRunner
@@ -255,3 +256,47 @@ def test_a_run_re_evaluated_under_noise_colours_cells_by_stay_and_shows_the_spre
         assert f"under {label} (2 samples)" in panel
         browser.close()
     assert not errors, errors
+
+
+SOLIDS_ROBOT = Path(__file__).parents[1] / "data" / "solids_robot.xml"
+
+
+def test_a_robot_s_cylinders_ellipsoids_and_mesh_are_drawn_as_themselves_in_the_browser(tmp_path):
+    require_browser(playwright=True)
+    from matplotlib.image import imread
+    from playwright.sync_api import sync_playwright
+
+    run_dir, out = tmp_path / "solids", tmp_path / "solids.html"
+    common = ["--sim", "mujoco", "-o", f"sim.model={SOLIDS_ROBOT}", "-o", "sim.episode_steps=10"]
+    ran = runner.invoke(
+        app,
+        ["run", *common, "--descriptor", "hc", "--task", "nav", "--iterations", "2", "--batch-size", "8"]
+        + ["--out", str(run_dir)],
+    )
+    assert ran.exit_code == 0, ran.output
+    explored = runner.invoke(app, ["explore", str(run_dir), "--out", str(out)])
+    assert explored.exit_code == 0, explored.output
+    layout = page_data(out)["layout"]
+    assert (layout["cylinders"], layout["ellipsoids"], layout["boxes"], layout["meshes"]) == (2, 1, 1, 1)
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium(), args=["--no-sandbox", "--no-first-run"])
+        page = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100}).new_page()
+        errors = []
+        page.on("pageerror", lambda error: errors.append(str(error)))
+        page.goto(out.as_uri())
+        page.wait_for_function("window.explorer && window.explorer.ready", timeout=30_000)
+        x, y = page.evaluate(
+            "explorer.cellCentre('left', ...(() => { const t = explorer.state.task, "
+            "c = explorer.data.containers[0].cells[t].find((v) => v >= 0), "
+            "w = explorer.data.tasks[t].width; return [c % w, Math.floor(c / w)]; })())"
+        )
+        page.mouse.click(x, y)
+        page.wait_for_function("window.explorer.framesDrawn > 3", timeout=30_000)
+        shot = tmp_path / "viewer.png"
+        page.locator("#viewer").screenshot(path=str(shot))
+        browser.close()
+    assert not errors, errors
+    pixels = imread(shot)[..., :3] * 255
+    # Each kind in its own colour: a cylinder's near end face unshaded, the ellipsoid at 0.85.
+    for name, colour in (("cylinder", (107, 133, 158)), ("ellipsoid", (0.85 * 128, 0.85 * 158, 0.85 * 102))):
+        assert (np.abs(pixels - np.array(colour)).max(axis=2) < 4).sum() > 10, f"no {name} drawn"

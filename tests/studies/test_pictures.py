@@ -86,3 +86,81 @@ def test_ground_paths_draw_each_path_over_the_grid(tmp_path):
     pixels, coloured = coloured_pixels(both)
     assert coloured.sum() > 200
     assert np.abs(pixels - coloured_pixels(one)[0]).mean() > 0.001
+
+
+def solids_only(frames=4):
+    """One cylinder lying along x and one ellipsoid, at rest, and nothing else."""
+    cylinders = np.tile(np.array([[[-0.1, 0.0, 0.1], [0.1, 0.0, 0.1]]]), (1, frames, 1, 1, 1))
+    ellipsoids = np.tile(np.array([[[0.3, 0.0, 0.1], [0.08, 0, 0], [0, 0.05, 0], [0, 0, 0.03]]]), (1, frames, 1, 1, 1))
+    nothing = np.zeros((1, frames, 0, 3))
+    return EpisodeShapes(
+        0.1,
+        np.zeros((1, frames, 0, 2, 3)),
+        np.zeros(0),
+        nothing,
+        np.zeros(0),
+        np.zeros((1, frames, 0, 4, 3)),
+        np.zeros((1, frames, 2)),
+        cylinders=cylinders,
+        cylinder_radius=np.array([0.04]),
+        ellipsoids=ellipsoids,
+    )
+
+
+def test_shapes_left_out_are_none_of_their_kind_and_every_field_is_checked():
+    shapes = walking_shapes()
+    assert shapes.cylinders.shape == (2, 12, 0, 2, 3) and shapes.ellipsoids.shape == (2, 12, 0, 4, 3)
+    assert shapes.mesh_boxes.tolist() == [False]
+    with pytest.raises(ValueError, match="cylinders"):
+        EpisodeShapes(
+            *(0.1, shapes.capsules, shapes.capsule_radius, shapes.spheres, shapes.sphere_radius, shapes.boxes),
+            shapes.path,
+            cylinders=np.zeros((2, 12, 1, 2, 3)),
+        )
+    with pytest.raises(ValueError, match="mesh_boxes"):
+        EpisodeShapes(
+            *(0.1, shapes.capsules, shapes.capsule_radius, shapes.spheres, shapes.sphere_radius, shapes.boxes),
+            shapes.path,
+            mesh_boxes=np.zeros(3, bool),
+        )
+
+
+def test_take_and_every_keep_cylinders_and_ellipsoids():
+    shapes = solids_only(frames=4)
+    kept = shapes.every(2).take(np.array([0]))
+    assert kept.cylinders.shape == (1, 2, 1, 2, 3) and kept.ellipsoids.shape == (1, 2, 1, 4, 3)
+    np.testing.assert_array_equal(kept.cylinders[0, 1], shapes.cylinders[0, 2])
+    assert kept.frame_values().shape == (1, 2, 6 + 12)
+
+
+def test_an_ellipsoid_s_outline_is_the_image_of_its_surface():
+    camera = pictures.Camera()
+    semi_axes = np.array([[0.08, 0, 0], [0.02, 0.05, 0], [0, 0.01, 0.03]]).T  # one per column
+    projection = np.stack([camera.right, camera.up])
+    outline = pictures._ellipse(np.zeros(2), projection @ semi_axes)
+    # Every point of the surface projects inside the outline, and the outline touches it:
+    # the support of the projected surface in each direction equals the outline's.
+    directions = np.random.default_rng(0).normal(size=(4000, 3))
+    surface = (directions / np.linalg.norm(directions, axis=1, keepdims=True)) @ semi_axes.T
+    screen = surface @ projection.T
+    for angle in np.linspace(0, np.pi, 7):
+        towards = np.array([np.cos(angle), np.sin(angle)])
+        assert (outline @ towards).max() == pytest.approx((screen @ towards).max(), rel=2e-2)
+
+
+def test_the_convex_hull_holds_every_point_and_only_extreme_ones():
+    points = np.random.default_rng(1).uniform(-1, 1, (200, 2))
+    hull = pictures.convex_hull(points)
+    edges = np.roll(hull, -1, axis=0) - hull
+    # Counter-clockwise: every point lies left of (or on) every edge.
+    to_points = points[None] - hull[:, None]
+    assert (edges[:, None, 0] * to_points[..., 1] - edges[:, None, 1] * to_points[..., 0] >= -1e-12).all()
+    assert set(map(tuple, hull)) <= set(map(tuple, points)) and len(hull) >= 3
+
+
+def test_a_filmstrip_draws_cylinders_and_ellipsoids_in_their_own_colours(tmp_path):
+    film = tmp_path / "solids.png"
+    pictures.filmstrip(solids_only(), film, frames=2)
+    pixels = imread(film)[..., :3]
+    for colour in (pictures.CYLINDER, pictures.ELLIPSOID):
+        assert (np.abs(pixels - np.array(colour)).max(axis=2) < 0.02).sum() > 20, colour

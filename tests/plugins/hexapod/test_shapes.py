@@ -43,3 +43,48 @@ def test_the_shapes_are_the_robot_s_geometry_where_its_links_are(simulator):
     np.testing.assert_allclose(lengths, np.broadcast_to(lengths[0, 0], lengths.shape), atol=1e-4)
     # The rollout of the very simulation drawn comes with it, for tasks to score; the path is its torso's.
     np.testing.assert_allclose(np.asarray(shapes.rollout.extras["torso_position"])[..., ::30, :2], shapes.path)
+
+
+SOLIDS = """
+<mujoco>
+  <asset>
+    <mesh name="wedge" vertex="0 0 0  0.2 0 0  0 0.1 0  0 0 0.05"/>
+  </asset>
+  <worldbody>
+    <geom type="plane" size="1 1 0.1"/>
+    <body name="torso" pos="0 0 0.3" euler="0 0 30">
+      <freejoint/>
+      <geom type="cylinder" size="0.04 0.1" pos="0.1 0 0" euler="0 90 0"/>
+      <geom type="ellipsoid" size="0.08 0.05 0.03" pos="-0.2 0 0"/>
+      <geom type="mesh" mesh="wedge" pos="0 0.2 0"/>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def test_cylinders_and_ellipsoids_are_posed_as_themselves_and_a_mesh_as_its_flagged_box():
+    import types
+
+    import mujoco
+
+    from aurora_plugins.hexapod.shapes import posed_shapes
+
+    model = mujoco.MjModel.from_xml_string(SOLIDS)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    positions, rotations = data.xpos[None, None, 1:], data.xquat[None, None, 1:]
+    rollout = types.SimpleNamespace(extras={"torso_position": positions[:, :, :1, :].reshape(1, 1, 3)})
+    shapes = posed_shapes(model, positions, rotations, 0.02, rollout)
+    cylinder, ellipsoid, mesh = (int(np.flatnonzero(model.geom_type == kind)[0]) for kind in (5, 4, 7))
+    # MuJoCo's own world frames of each geom (geom_xpos, geom_xmat) after forward kinematics.
+    frame = data.geom_xmat.reshape(-1, 3, 3)
+    ends = shapes.cylinders[0, 0, 0]
+    np.testing.assert_allclose(ends.mean(axis=0), data.geom_xpos[cylinder], atol=1e-9)
+    np.testing.assert_allclose(ends[1] - ends[0], 2 * 0.1 * frame[cylinder][:, 2], atol=1e-9)
+    assert shapes.cylinder_radius.tolist() == [0.04]
+    semi_axes = shapes.ellipsoids[0, 0, 0]
+    np.testing.assert_allclose(semi_axes[0], data.geom_xpos[ellipsoid], atol=1e-9)
+    np.testing.assert_allclose(semi_axes[1:], (frame[ellipsoid] * [0.08, 0.05, 0.03]).T, atol=1e-9)
+    assert shapes.boxes.shape[2] == 1 and shapes.mesh_boxes.tolist() == [True]
+    np.testing.assert_allclose(np.linalg.norm(shapes.boxes[0, 0, 0, 1:], axis=-1), model.geom_aabb[mesh, 3:])
