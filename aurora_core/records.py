@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import jax
@@ -128,10 +128,12 @@ class EpisodeShapes:
     # during the run (docs/explore.md). None when the simulator does not give it.
     rollout: Any = None
     # Left out (a size-0 array): none of that kind.
-    cylinders: np.ndarray = LEFT_OUT  # [B, T, Y, 2, 3] the centres of the two end faces
-    cylinder_radius: np.ndarray = LEFT_OUT  # [Y]
-    ellipsoids: np.ndarray = LEFT_OUT  # [B, T, E, 4, 3] centre, then the three semi-axis vectors
-    mesh_boxes: np.ndarray = LEFT_OUT  # [K] bool: the boxes that stand for a mesh
+    cylinders: np.ndarray = field(default_factory=lambda: LEFT_OUT)  # [B, T, Y, 2, 3] the centres of the two end faces
+    cylinder_radius: np.ndarray = field(default_factory=lambda: LEFT_OUT)  # [Y]
+    ellipsoids: np.ndarray = field(
+        default_factory=lambda: LEFT_OUT
+    )  # [B, T, E, 4, 3] centre, then the three semi-axis vectors
+    mesh_boxes: np.ndarray = field(default_factory=lambda: LEFT_OUT)  # [K] bool: the boxes that stand for a mesh
 
     def __post_init__(self) -> None:
         batch, frames = self.path.shape[:2]

@@ -249,7 +249,7 @@ def filmstrip(
         ax.set_aspect("equal")
         ax.set_title(f"t = {(frame + 1) * shapes.frame_dt:.2f} s", fontsize=9)
     meshes = int(shapes.mesh_boxes.sum())
-    drawn_as = f"; {meshes} of the boxes are meshes, drawn as their bounding boxes" if meshes else ""
+    drawn_as = f"; a mesh is drawn as its bounding box ({meshes} here)" if meshes else ""
     figure.suptitle(f"{title}{': ' if title else ''}a box's light face is its top{drawn_as}", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=110)

@@ -353,7 +353,7 @@
     }
     view.fillStyle = "#333"; view.font = "12px sans-serif";
     view.fillText(`t = ${time.toFixed(2)} s`, 8, 16);
-    if (layout.meshes) view.fillText(`${layout.meshes} of the boxes are meshes, drawn as their bounding boxes`, 8, 32);
+    if (layout.meshes) view.fillText(`a mesh is drawn as its bounding box (${layout.meshes} here)`, 8, 32);
   }
 
   function drawPath(time) {

@@ -1,6 +1,11 @@
 """Both hexapods' posed shapes (plugins/hexapod/shapes.py): what filmstrips and
 explorer pages draw, each from its own simulation."""
 
+# mujoco's compiled bindings ship without complete type stubs.
+# pyright: reportAttributeAccessIssue=false
+
+from typing import Any
+
 import jax
 import numpy as np
 import pytest
@@ -74,17 +79,19 @@ def test_cylinders_and_ellipsoids_are_posed_as_themselves_and_a_mesh_as_its_flag
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     positions, rotations = data.xpos[None, None, 1:], data.xquat[None, None, 1:]
-    rollout = types.SimpleNamespace(extras={"torso_position": positions[:, :, :1, :].reshape(1, 1, 3)})
+    # posed_shapes reads only the path from the rollout.
+    rollout: Any = types.SimpleNamespace(extras={"torso_position": positions[:, :, :1, :].reshape(1, 1, 3)})
     shapes = posed_shapes(model, positions, rotations, 0.02, rollout)
     cylinder, ellipsoid, mesh = (int(np.flatnonzero(model.geom_type == kind)[0]) for kind in (5, 4, 7))
-    # MuJoCo's own world frames of each geom (geom_xpos, geom_xmat) after forward kinematics.
+    # MuJoCo's own world frames of each geom (geom_xpos, geom_xmat) after forward kinematics,
+    # to the float32 rounding of the links' rotation matrices.
     frame = data.geom_xmat.reshape(-1, 3, 3)
     ends = shapes.cylinders[0, 0, 0]
-    np.testing.assert_allclose(ends.mean(axis=0), data.geom_xpos[cylinder], atol=1e-9)
-    np.testing.assert_allclose(ends[1] - ends[0], 2 * 0.1 * frame[cylinder][:, 2], atol=1e-9)
+    np.testing.assert_allclose(ends.mean(axis=0), data.geom_xpos[cylinder], atol=1e-6)
+    np.testing.assert_allclose(ends[1] - ends[0], 2 * 0.1 * frame[cylinder][:, 2], atol=1e-6)
     assert shapes.cylinder_radius.tolist() == [0.04]
     semi_axes = shapes.ellipsoids[0, 0, 0]
-    np.testing.assert_allclose(semi_axes[0], data.geom_xpos[ellipsoid], atol=1e-9)
-    np.testing.assert_allclose(semi_axes[1:], (frame[ellipsoid] * [0.08, 0.05, 0.03]).T, atol=1e-9)
+    np.testing.assert_allclose(semi_axes[0], data.geom_xpos[ellipsoid], atol=1e-6)
+    np.testing.assert_allclose(semi_axes[1:], (frame[ellipsoid] * [0.08, 0.05, 0.03]).T, atol=1e-6)
     assert shapes.boxes.shape[2] == 1 and shapes.mesh_boxes.tolist() == [True]
     np.testing.assert_allclose(np.linalg.norm(shapes.boxes[0, 0, 0, 1:], axis=-1), model.geom_aabb[mesh, 3:])
