@@ -30,3 +30,10 @@ def quadruped_xml() -> str:
 def walker_xml() -> str:
     """dm_control's walker: planar, its root carried by two slides and a hinge."""
     return model_file("dm_control", "suite/walker.xml")
+
+
+@pytest.fixture(scope="session")
+def humanoid_xml() -> str:
+    """dm_control's humanoid, named by no issue or doc before its test: a free torso, 21
+    hinge joints, 21 motors, two feet."""
+    return model_file("dm_control", "suite/humanoid.xml")

@@ -179,3 +179,25 @@ def test_a_bad_model_on_the_command_line_exits_2_in_one_line(tmp_path):
     assert result.exit_code == 2, result.output
     assert len(result.output.strip().splitlines()) == 1 and str(missing) in result.output
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", ["nav", "roll"])
+def test_a_model_nobody_named_runs_by_its_path_alone(humanoid_xml, task, tmp_path):
+    out = tmp_path / task
+    ran = runner.invoke(
+        app,
+        [
+            *("run", "--sim", "mujoco", "-o", f"sim.model={humanoid_xml}", "-o", f"sim.episode_steps={STEPS}"),
+            *("--task", task, "--iterations", "2", "--batch-size", "8", "-o", "encoder.max_epochs=2"),
+            *("--out", str(out)),
+        ],
+    )
+    assert ran.exit_code == 0, ran.output
+    result = load_run(out)
+    assert {"task_bd/nav", "task_bd/roll", "task_bd/forw"} <= set(result.arrays)
+    assert (
+        result.arrays["genotype"].shape[1]
+        == MLPController.sized_for(mujoco_simulator(model=humanoid_xml)).genotype_size
+    )
+    assert json.loads((out / "config.json").read_text())["task_fits"] == {"forw": {"legs": 2}}
