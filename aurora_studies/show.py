@@ -108,7 +108,8 @@ def render_policy(genotype: np.ndarray, stored: rundir.StoredConfig, registry: R
     if not isinstance(simulator, Renderable):
         raise ConfigError(
             f"simulator {sim_name!r} cannot render episodes (it is not Renderable: no render_html); "
-            f"give {setting('sim')} with a simulator of the same model that can"
+            f"draw the episode with {setting('png')} PATH, or give {setting('sim')} with a simulator of the same "
+            "model that can"
         )
     return simulator.render_html(controller, decoded(components, genotype))
 

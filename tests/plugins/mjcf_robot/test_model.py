@@ -117,8 +117,8 @@ def test_the_hexapod_refuses_an_option_of_a_robot_file():
         mujoco_simulator(feet=("a",))
 
 
-def test_bounding_boxes_stand_for_cylinders_ellipsoids_and_meshes(tmp_path):
-    from aurora_plugins.hexapod.shapes import _box_half_sizes
+def test_a_cylinder_and_an_ellipsoid_keep_their_sizes_and_a_mesh_takes_its_bounding_box(tmp_path):
+    from aurora_plugins.hexapod.shapes import _half_sizes
 
     path = tmp_path / "shapes.xml"
     path.write_text(
@@ -128,7 +128,7 @@ def test_bounding_boxes_stand_for_cylinders_ellipsoids_and_meshes(tmp_path):
     )
     model = mujoco.MjModel.from_xml_path(str(path))
     chosen = np.arange(3)
-    half = _box_half_sizes(model, chosen, np.asarray(model.geom_type), np.asarray(model.geom_size))
-    np.testing.assert_allclose(half[0], (0.1, 0.1, 0.3))
+    half = _half_sizes(model, chosen, np.asarray(model.geom_type), np.asarray(model.geom_size))
+    np.testing.assert_allclose(half[0][:2], (0.1, 0.3))  # radius, half-length
     np.testing.assert_allclose(half[1], (0.1, 0.2, 0.3))
     np.testing.assert_allclose(half[2], model.geom_aabb[2, 3:])
