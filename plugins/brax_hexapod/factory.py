@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from aurora_plugins.mjcf_robot.options import given, refuse_other_robots
+from aurora_plugins.mjcf_robot.options import robot
 
 
 def brax(
@@ -31,23 +31,8 @@ def brax(
     timestep; ``root`` and ``feet`` name its bodies, docs/robots.md). An option shown as
     None takes the robot's own default.
     """
-    options = given(
-        episode_steps=episode_steps,
-        observation_every=observation_every,
-        pipeline=pipeline,
-        substeps=substeps,
-        start_height=start_height,
-        start_upside_down=start_upside_down,
-        amplitudes=amplitudes,
-        root=root,
-        feet=feet,
-        control_period=control_period,
+    return robot(
+        locals(),
+        hexapod="aurora_plugins.brax_hexapod.simulator:BraxHexapod",
+        from_file="aurora_plugins.mjcf_robot.mjx:MjxRobot",
     )
-    refuse_other_robots(options, model)
-    if model == "pexod":
-        from aurora_plugins.brax_hexapod.simulator import BraxHexapod
-
-        return BraxHexapod(**options)
-    from aurora_plugins.mjcf_robot.mjx import MjxRobot
-
-    return MjxRobot(model=model, **options)

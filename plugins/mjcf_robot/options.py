@@ -4,6 +4,7 @@ refuse the other robot's options in one line."""
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 from aurora_core.plugin_api import ConfigError
@@ -12,9 +13,17 @@ HEXAPOD_ONLY = ("substeps", "start_height", "start_upside_down", "amplitudes", "
 FILE_ONLY = ("root", "feet", "control_period")
 
 
-def given(**options: Any) -> dict[str, Any]:
-    """The options a user set: those that are not None (None takes the robot's own default)."""
-    return {name: value for name, value in options.items() if value is not None}
+def robot(arguments: dict[str, Any], hexapod: str, from_file: str) -> Any:
+    """The simulator a factory's ``arguments`` (its ``locals()``) ask for: ``hexapod``
+    (a ``module:Class`` path) when ``model`` is ``pexod``, else ``from_file`` for the
+    robot of that file. An argument left None takes the robot's own default; one the
+    other robot takes is refused."""
+    model = arguments["model"]
+    options = {name: value for name, value in arguments.items() if name != "model" and value is not None}
+    refuse_other_robots(options, model)
+    module, name = (hexapod if model == "pexod" else from_file).split(":")
+    simulator = getattr(importlib.import_module(module), name)
+    return simulator(**options) if model == "pexod" else simulator(model=model, **options)
 
 
 def refuse_other_robots(options: dict[str, Any], model: str) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from aurora_plugins.mjcf_robot.options import given, refuse_other_robots
+from aurora_plugins.mjcf_robot.options import robot
 
 
 def mujoco(
@@ -30,23 +30,8 @@ def mujoco(
     bodies, docs/robots.md). Both robots share the episode's length and sampling; an
     option shown as None takes the robot's own default.
     """
-    options = given(
-        episode_steps=episode_steps,
-        observation_every=observation_every,
-        threads=threads,
-        substeps=substeps,
-        start_height=start_height,
-        start_upside_down=start_upside_down,
-        amplitudes=amplitudes,
-        root=root,
-        feet=feet,
-        control_period=control_period,
+    return robot(
+        locals(),
+        hexapod="aurora_plugins.mujoco_hexapod.simulator:MujocoHexapod",
+        from_file="aurora_plugins.mjcf_robot.simulator:MjcfRobot",
     )
-    refuse_other_robots(options, model)
-    if model == "pexod":
-        from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
-
-        return MujocoHexapod(**options)
-    from aurora_plugins.mjcf_robot.simulator import MjcfRobot
-
-    return MjcfRobot(model=model, **options)

@@ -20,6 +20,18 @@ from tests.helpers import chromium, found, require_browser, slow_fixture
 runner = CliRunner()
 
 
+def opened_page(playwright, out):
+    """Chromium, offline, on the explorer page ``out`` once it is ready; and the list
+    that collects the page's errors."""
+    browser = playwright.chromium.launch(executable_path=chromium(), args=["--no-sandbox", "--no-first-run"])
+    page = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100}).new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    page.goto(out.as_uri())
+    page.wait_for_function("window.explorer && window.explorer.ready", timeout=30_000)
+    return browser, page, errors
+
+
 def page_data(path):
     text = path.read_text()
     return json.loads(found(r'<script type="application/json" id="explorer-data">(.*?)</script>', text, re.S))
@@ -225,12 +237,7 @@ def test_a_run_re_evaluated_under_noise_colours_cells_by_stay_and_shows_the_spre
     other = max(best.values())
     assert other >= 6
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=chromium(), args=["--no-sandbox", "--no-first-run"])
-        page = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100}).new_page()
-        errors = []
-        page.on("pageerror", lambda error: errors.append(str(error)))
-        page.goto(out.as_uri())
-        page.wait_for_function("window.explorer && window.explorer.ready", timeout=30_000)
+        browser, page, errors = opened_page(playwright, out)
         page.select_option("#task", task)
         page.select_option("#colour", label)
         width = page.evaluate(f"explorer.data.tasks.{task}.width")
@@ -279,12 +286,7 @@ def test_a_robot_s_cylinders_ellipsoids_and_mesh_are_drawn_as_themselves_in_the_
     layout = page_data(out)["layout"]
     assert (layout["cylinders"], layout["ellipsoids"], layout["boxes"], layout["meshes"]) == (2, 1, 1, 1)
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=chromium(), args=["--no-sandbox", "--no-first-run"])
-        page = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100}).new_page()
-        errors = []
-        page.on("pageerror", lambda error: errors.append(str(error)))
-        page.goto(out.as_uri())
-        page.wait_for_function("window.explorer && window.explorer.ready", timeout=30_000)
+        browser, page, errors = opened_page(playwright, out)
         x, y = page.evaluate(
             "explorer.cellCentre('left', ...(() => { const t = explorer.state.task, "
             "c = explorer.data.containers[0].cells[t].find((v) => v >= 0), "
