@@ -128,12 +128,13 @@ class EpisodeShapes:
     # during the run (docs/explore.md). None when the simulator does not give it.
     rollout: Any = None
     # Left out (a size-0 array): none of that kind.
-    cylinders: np.ndarray = field(default_factory=lambda: LEFT_OUT)  # [B, T, Y, 2, 3] the centres of the two end faces
-    cylinder_radius: np.ndarray = field(default_factory=lambda: LEFT_OUT)  # [Y]
-    ellipsoids: np.ndarray = field(
-        default_factory=lambda: LEFT_OUT
-    )  # [B, T, E, 4, 3] centre, then the three semi-axis vectors
-    mesh_boxes: np.ndarray = field(default_factory=lambda: LEFT_OUT)  # [K] bool: the boxes that stand for a mesh
+    # [B, T, Y, 2, 3] the centres of each cylinder's two end faces, and [Y] its radius
+    cylinders: np.ndarray = field(default_factory=lambda: LEFT_OUT)
+    cylinder_radius: np.ndarray = field(default_factory=lambda: LEFT_OUT)
+    # [B, T, E, 4, 3] each ellipsoid's centre, then its three semi-axis vectors
+    ellipsoids: np.ndarray = field(default_factory=lambda: LEFT_OUT)
+    # [K] bool: the boxes that stand for a mesh
+    mesh_boxes: np.ndarray = field(default_factory=lambda: LEFT_OUT)
 
     def __post_init__(self) -> None:
         batch, frames = self.path.shape[:2]

@@ -40,10 +40,9 @@ def mjx_system(path: str, root: str | None, feet: tuple[str, ...] | None):
     robot = load_robot(path, root, feet)
     with quiet_brax():
         from brax.io import mjcf
-        from mujoco import mjx
 
         try:
-            mjx.put_model(robot.plain_model)
+            # load_model puts the model on mjx itself: what mjx cannot step raises there.
             with jax.ensure_compile_time_eval():
                 return mjcf.load_model(robot.plain_model)
         except (NotImplementedError, RuntimeError, ValueError) as error:

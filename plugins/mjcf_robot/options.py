@@ -1,6 +1,7 @@
-"""The options only one of the two robots of a simulator takes: the pexod hexapod's own,
-and those of a robot from its file. Both simulators' factories (``mujoco``, ``brax``)
-refuse the other robot's options in one line."""
+"""How both simulators' factories (``mujoco``, ``brax``) pick their robot: the pexod
+hexapod, or the robot of a file. Each robot has options the other lacks (the hexapod's
+own, a file's root, feet and control period); the other robot's are refused in one
+line."""
 
 from __future__ import annotations
 
