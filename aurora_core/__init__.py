@@ -16,11 +16,13 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.2.0"
+# The next release, 0.3.0, in development: its plugin API has 0.3's additions and
+# removals (CHANGELOG.md, Unreleased), so a run written by this tree says so.
+__version__ = "0.3.0.dev0"
 # The plugin API: the hooks, the protocols and the records. A change a plugin would
 # notice raises the minor version while it is 0.x; a plugin can require it with
-# `aurora-qd>=0.2,<0.3` or check PLUGIN_API_VERSION (docs/plugins.md, CHANGELOG.md).
-PLUGIN_API_VERSION = (0, 2)
+# `aurora-qd>=0.2,<0.3` (0.2's) or check PLUGIN_API_VERSION (docs/plugins.md, CHANGELOG.md).
+PLUGIN_API_VERSION = (0, 3)
 
 # name -> the module that defines it, imported when the name is first used.
 _LAZY = {

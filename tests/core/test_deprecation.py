@@ -18,14 +18,15 @@ def release(version: str) -> tuple[int, ...]:
 
 
 def test_no_old_form_outlives_its_release():
-    # The release in development is the minor after the last one (__version__): a form
-    # it removes must be gone, so this fails on the first commit after a release until
-    # that release's forms are removed, with a CHANGELOG line.
+    # The release in development is __version__ (0.3.0.dev0 is 0.3's), or the minor
+    # after a release: a form it removes must be gone, so this fails on the first commit
+    # towards a release until that release's forms are removed, with a CHANGELOG line.
     import aurora_core
     from aurora_core.deprecation import OLD_FORMS
 
     major, minor = release(aurora_core.__version__)
-    due = {name: form.removed_in for name, form in OLD_FORMS.items() if release(form.removed_in) <= (major, minor + 1)}
+    developed = (major, minor) if ".dev" in aurora_core.__version__ else (major, minor + 1)
+    due = {name: form.removed_in for name, form in OLD_FORMS.items() if release(form.removed_in) <= developed}
     assert not due, f"remove these old forms, due in the release in development: {due}"
     assert all(release(form.since) < release(form.removed_in) for form in OLD_FORMS.values())
 
