@@ -61,7 +61,7 @@ class EvaluationFree(Engine):
     offspring's genes move (so that the add sees new points): a chunk of it costs
     everything an iteration does but the evaluation, fused as in a run."""
 
-    def evaluate(self, genotypes, encoder_state):
+    def _evaluate_shard(self, genotypes, encoder_state):
         # The engine may pad a small batch to EVALUATED_ROWS: the stored rows repeat to fit.
         rows = genotypes.shape[0]
         repeated = jax.tree.map(lambda leaf: jnp.resize(leaf, (rows, *leaf.shape[1:])), _STORED_BATCH["batch"])
@@ -100,7 +100,7 @@ def filled(engine: Engine, filler: Engine, size: int) -> RunState:
     while int(archive.size) < size:
         key, genotype_key = jax.random.split(key)
         genotypes = jax.random.uniform(genotype_key, (engine.batch_size, engine.components.controller.genotype_size))
-        evaluation, fitness = filler.evaluate_jit(genotypes, state.encoder)
+        evaluation, fitness = filler.evaluate(genotypes, state.encoder)
         archive = add(archive, genotypes, evaluation, fitness)
     return state.replace(archive=archive.replace(threshold=threshold))
 
@@ -114,7 +114,7 @@ def stage_times(engine: Engine, state: RunState, repeats: int) -> dict:
         )
     )
     _, select_vary_s, offspring = timed(select_vary, key, population, repeats=repeats)
-    _, evaluation_s, (evaluation, fitness) = timed(engine.evaluate_jit, offspring, state.encoder, repeats=repeats)
+    _, evaluation_s, (evaluation, fitness) = timed(engine.evaluate, offspring, state.encoder, repeats=repeats)
     add = jax.jit(
         lambda archive, offspring, evaluation, fitness: a.container.add(
             archive,

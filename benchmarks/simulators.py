@@ -77,7 +77,7 @@ def speed(name: str, batch: int, repeats: int, registry) -> dict:
     encoder = assembly.components.encoder
     assert encoder is not None  # the AE descriptor has one
     encoder_state = encoder.init(jax.random.PRNGKey(0), simulator.observation_shape)
-    _, evaluation_s, _ = timed(engine.evaluate_jit, genotypes, encoder_state, repeats=repeats)
+    _, evaluation_s, _ = timed(engine.evaluate, genotypes, encoder_state, repeats=repeats)
     stepping_s = raw_stepping(name, batch, repeats)
     return {
         "simulator": name,

@@ -5,7 +5,7 @@ rolls out, scores with every task and describes, and ``tell`` adds, controls the
 (when the container is size-controlled) and every ``container_update_every``
 iterations re-describes and re-adds the whole container. ``evaluate`` is one program,
 the same for the run's offspring, its initial population and every replay of a
-member (``Engine.evaluate_jit``): a policy's fitness, task descriptors and features
+member: a policy's fitness, task descriptors and features
 do not depend on where it was evaluated (docs/reevaluation.md). Encoder training (on
 the host) re-encodes and rebuilds. All run state is one pytree, ``RunState``,
 PRNG key included. aurora_core.algorithm.evolution.chunks decides when each runs.
@@ -42,6 +42,8 @@ GENOTYPE_NOISE, ACTION_NOISE = "genotype", "actions"
 # What a sampling run folds into its key to draw its evaluation noise: the key's own
 # stream (selection, variation, training) stays what it is at one sample.
 NOISE_STREAM = 0x5A
+# Evaluation noise: each perturbation's name and its standard deviation.
+Noise = tuple[tuple[str, float], ...]
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,7 @@ class Sampling:
     task descriptors and features (``medians_of_samples``)."""
 
     samples: int
-    scales: tuple[tuple[str, float], ...]
+    scales: Noise
 
 
 class RunState(struct.PyTreeNode):
@@ -103,9 +105,36 @@ class Engine:
         return self.components.container.population(state.archive)
 
     # -- the maths (jit-safe) -------------------------------------------------
-    def evaluate(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
-        """Roll out genotypes [B, G]; score them with every task; compute their features.
-        Spread over the local devices, one shard of the batch each."""
+    def evaluate(
+        self, genotypes: jax.Array, encoder_state, noise: Noise = (), key: jax.Array | None = None
+    ) -> tuple[Evaluation, jax.Array]:
+        """Evaluate genotypes [B, G]: roll each out, score it with every task and
+        describe it; the Evaluation ([B] rows) and the run task's fitness [B].
+
+        Without ``noise``: the one compiled program that evaluates every policy of a run
+        (its initial population and offspring) and every replay of one, so that a
+        policy's evaluation does not depend on where it was made (a batch of fewer than
+        EVALUATED_ROWS is padded to it, and cut back). With ``noise``, pairs of a
+        perturbation's name and its standard deviation
+        (aurora_core.algorithm.reevaluation names them) drawn from ``key``,
+        independently per row."""
+        if not noise:
+            return on_rows(lambda rows: self._exact_jit(rows, encoder_state), genotypes, EVALUATED_ROWS)
+        if key is None:
+            raise ValueError("an evaluation under noise needs the key that draws it")
+        return self._noisy_jit(genotypes, encoder_state, key, tuple(noise))
+
+    def evaluate_own(self, genotypes: jax.Array, encoder_state, key: jax.Array) -> tuple[Evaluation, jax.Array]:
+        """How the run evaluates the policies it makes: ``evaluate``, or with
+        ``sampling`` the medians of noisy samples drawn from ``key``."""
+        if self.sampling is None:
+            return self.evaluate(genotypes, encoder_state)
+        return self._sampled_jit(genotypes, encoder_state, jax.random.fold_in(key, NOISE_STREAM))
+
+    @functools.partial(jax.jit, static_argnums=0)
+    def _exact_jit(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
+        """The evaluation without noise, spread over the local devices, one shard of
+        the batch each."""
         return on_rows(
             lambda rows: over_local_devices(self._evaluate_shard, rows.shape[0])(rows, encoder_state),
             genotypes,
@@ -114,9 +143,9 @@ class Engine:
 
     def _evaluate_shard(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
         a = self.components
-        return self.scored(a.simulator.rollout(a.controller, a.controller.decode(genotypes)), encoder_state)
+        return self._scored(a.simulator.rollout(a.controller, a.controller.decode(genotypes)), encoder_state)
 
-    def scored(self, rollout: Rollout, encoder_state) -> tuple[Evaluation, jax.Array]:
+    def _scored(self, rollout: Rollout, encoder_state) -> tuple[Evaluation, jax.Array]:
         """A batch's rollout scored by every task and described: its Evaluation, and
         the run task's fitness."""
         a = self.components
@@ -132,25 +161,30 @@ class Engine:
         return evaluation, fitness[a.task.name]
 
     @functools.partial(jax.jit, static_argnums=(0, 4))
-    def evaluate_perturbed_jit(
-        self, genotypes: jax.Array, encoder_state, key: jax.Array, scales: tuple[tuple[str, float], ...]
-    ) -> tuple[Evaluation, jax.Array]:
-        """``evaluate`` under noise: ``scales`` pairs each perturbation's name with its
-        standard deviation (aurora_core.algorithm.reevaluation names them); ``key`` draws
-        the noise, independently per row."""
-        return on_rows(lambda rows: self._perturbed(rows, encoder_state, key, scales), genotypes, EVALUATED_ROWS)
+    def _noisy_jit(self, genotypes: jax.Array, encoder_state, key: jax.Array, noise: Noise):
+        return on_rows(lambda rows: self._perturbed(rows, encoder_state, key, noise), genotypes, EVALUATED_ROWS)
 
-    def _perturbed(self, genotypes, encoder_state, key, scales) -> tuple[Evaluation, jax.Array]:
+    @functools.partial(jax.jit, static_argnums=0)
+    def _sampled_jit(self, genotypes: jax.Array, encoder_state, key: jax.Array) -> tuple[Evaluation, jax.Array]:
+        """A sampling run's evaluation: each genotype [B, G] run K times under the
+        run's noise (``key`` draws it), reduced to one Evaluation per genotype."""
+        sampling = cast(Sampling, self.sampling)
+        rows = jnp.tile(genotypes, (sampling.samples, 1))  # [K * B, G], sample-major
+        evaluation, _ = on_rows(lambda r: self._perturbed(r, encoder_state, key, sampling.scales), rows, EVALUATED_ROWS)
+        evaluation = medians_of_samples(evaluation, sampling.samples)
+        return evaluation, evaluation.task_fitness[self.components.task.name]
+
+    def _perturbed(self, genotypes, encoder_state, key, noise: Noise) -> tuple[Evaluation, jax.Array]:
         a = self.components
-        noise = dict(scales)
+        scales = dict(noise)
         genotype_key, action_key, state_key = jax.random.split(key, 3)
-        if noise.get(GENOTYPE_NOISE):
-            genotypes = genotypes + noise[GENOTYPE_NOISE] * jax.random.normal(genotype_key, genotypes.shape)
+        if scales.get(GENOTYPE_NOISE):
+            genotypes = genotypes + scales[GENOTYPE_NOISE] * jax.random.normal(genotype_key, genotypes.shape)
         params, controller = a.controller.decode(genotypes), cast(Controller, a.controller)
-        if noise.get(ACTION_NOISE):
-            controller = cast(Controller, NoisyActions(a.controller, float(noise[ACTION_NOISE])))
+        if scales.get(ACTION_NOISE):
+            controller = cast(Controller, NoisyActions(a.controller, float(scales[ACTION_NOISE])))
             params = (params, jax.random.split(action_key, genotypes.shape[0]))
-        initial = {name: scale for name, scale in noise.items() if name not in (GENOTYPE_NOISE, ACTION_NOISE)}
+        initial = {name: scale for name, scale in scales.items() if name not in (GENOTYPE_NOISE, ACTION_NOISE)}
         if initial and isinstance(a.simulator, Perturbable):
             shapes = a.simulator.initial_state_noise
             drawn = {
@@ -161,7 +195,7 @@ class Engine:
             rollout = a.simulator.perturbed_rollout(controller, params, drawn)
         else:
             rollout = a.simulator.rollout(controller, params)
-        return self.scored(rollout, encoder_state)
+        return self._scored(rollout, encoder_state)
 
     def standardise(self, features: jax.Array, reference: jax.Array, mask: jax.Array) -> jax.Array:
         """The BDs of ``features``: standardised with the statistics of ``reference[mask]``
@@ -219,35 +253,6 @@ class Engine:
 
     ask_jit = jax.jit(ask, static_argnums=0)
     tell_jit = jax.jit(tell, static_argnums=0)
-
-    @functools.partial(jax.jit, static_argnums=0)
-    def evaluate_jit(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
-        """``evaluate``, compiled: the one program that evaluates every policy of a run
-        (its initial population and offspring) and every replay of one."""
-        return self.evaluate(genotypes, encoder_state)
-
-    @functools.partial(jax.jit, static_argnums=0)
-    def evaluate_sampled_jit(self, genotypes: jax.Array, encoder_state, key: jax.Array) -> tuple[Evaluation, jax.Array]:
-        """A sampling run's evaluation: each genotype [B, G] run K times under the
-        run's noise (``key`` draws it), reduced to one Evaluation per genotype."""
-        sampling = cast(Sampling, self.sampling)
-        rows = jnp.tile(genotypes, (sampling.samples, 1))  # [K * B, G], sample-major
-        evaluation, _ = on_rows(lambda r: self._perturbed(r, encoder_state, key, sampling.scales), rows, EVALUATED_ROWS)
-        evaluation = medians_of_samples(evaluation, sampling.samples)
-        return evaluation, evaluation.task_fitness[self.components.task.name]
-
-    def evaluate_own(self, genotypes: jax.Array, encoder_state, key: jax.Array) -> tuple[Evaluation, jax.Array]:
-        """How the run evaluates the policies it makes: ``evaluate_batch``, or with
-        ``sampling`` the medians of noisy samples drawn from ``key``."""
-        if self.sampling is None:
-            return self.evaluate_batch(genotypes, encoder_state)
-        return self.evaluate_sampled_jit(genotypes, encoder_state, jax.random.fold_in(key, NOISE_STREAM))
-
-    def evaluate_batch(self, genotypes: jax.Array, encoder_state) -> tuple[Evaluation, jax.Array]:
-        """``evaluate_jit`` of a batch given at least EVALUATED_ROWS rows (a smaller one
-        is padded here, before the call, and cut back), so that the run and its replays
-        of any batch up to 64 call one compiled program."""
-        return on_rows(lambda rows: self.evaluate_jit(rows, encoder_state), genotypes, EVALUATED_ROWS)
 
     def iteration_step(self, state: RunState) -> tuple[RunState, dict[str, jax.Array]]:
         """One iteration: ask, evaluate, tell, each its own compiled program."""

@@ -1,7 +1,7 @@
 """Re-evaluating a container's members: exactly, and under perturbation.
 
 Exactly, every member runs again through the run's own evaluation program
-(``Engine.evaluate_jit``) and must give back its fitness, task descriptors and
+(``Engine.evaluate`` without noise) and must give back its fitness, task descriptors and
 features bit for bit. Under perturbation, each member runs K times with noise, and
 the container is read as Flageat & Cully's *Uncertain Quality-Diversity* (IEEE TEVC
 2023) reads an uncertain repertoire: its *corrected* form places each member at its
@@ -105,12 +105,10 @@ def reevaluated(
             rows = genotypes[start : start + batch_size]
             padded = np.concatenate([rows, np.repeat(rows[:1], batch_size - len(rows), axis=0)])
             if perturbation.exact:
-                evaluation, _ = engine.evaluate_batch(jnp.asarray(padded), encoder_state)
+                evaluation, _ = engine.evaluate(jnp.asarray(padded), encoder_state)
             else:
                 key = jax.random.fold_in(jax.random.fold_in(jax.random.PRNGKey(seed), sample), start)
-                evaluation, _ = engine.evaluate_perturbed_jit(
-                    jnp.asarray(padded), encoder_state, key, perturbation.static()
-                )
+                evaluation, _ = engine.evaluate(jnp.asarray(padded), encoder_state, perturbation.static(), key)
             for name in evaluation.task_fitness:
                 fitness.setdefault(name, []).append(np.asarray(evaluation.task_fitness[name])[: len(rows)])
                 descriptors.setdefault(name, []).append(np.asarray(evaluation.task_descriptor[name])[: len(rows)])

@@ -45,13 +45,13 @@ class Replications:
 
         Selection, variation and adding run vmapped over the seeds; each seed's
         offspring are evaluated by the engine's one evaluation program
-        (``Engine.evaluate_batch``), so that every member replays exactly, as in a run
+        (``Engine.evaluate``), so that every member replays exactly, as in a run
         of its own."""
         steps = []
         for _ in range(length):
             states, offspring = self._ask(states)
             evaluated = [
-                self.engine.evaluate_batch(genotypes, encoder)
+                self.engine.evaluate(genotypes, encoder)
                 for genotypes, encoder in zip(offspring, self._encoders(states), strict=True)
             ]
             evaluation, fitness = jax.tree.map(lambda *leaves: jnp.stack(leaves), *evaluated)

@@ -9,7 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from aurora_cli.app import app
-from aurora_core.algorithm.engine import medians_of_samples
+from aurora_core.algorithm.engine import NOISE_STREAM, medians_of_samples
 from aurora_core.errors import ConfigError
 from aurora_core.records import Evaluation
 from aurora_core.runs.reevaluation import reevaluate_run
@@ -67,9 +67,9 @@ def test_a_sampling_run_counts_k_evaluations_per_policy_and_stores_the_medians(s
     # The sampled program's medians are those of the perturbed evaluations it makes.
     genotypes = jnp.asarray(sampling_run.arrays()["genotype"][:8])
     key = jax.random.PRNGKey(11)
-    evaluation, fitness = engine.evaluate_sampled_jit(genotypes, state.encoder, key)
-    samples, _ = engine.evaluate_perturbed_jit(
-        jnp.tile(genotypes, (SAMPLES, 1)), state.encoder, key, engine.sampling.scales
+    evaluation, fitness = engine.evaluate_own(genotypes, state.encoder, key)
+    samples, _ = engine.evaluate(
+        jnp.tile(genotypes, (SAMPLES, 1)), state.encoder, engine.sampling.scales, jax.random.fold_in(key, NOISE_STREAM)
     )
     for task, values in samples.task_fitness.items():
         expected = np.median(np.asarray(values).reshape(SAMPLES, 8), axis=0)
