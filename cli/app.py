@@ -301,9 +301,13 @@ def resolve_run(
     if resume is not None:
         if config is not None:
             raise AuroraError("give either --resume or --config: a resumed run keeps its own settings")
-        from aurora_core.runs.checkpoint import resumed_config
+        from aurora_core.assembly.config import resolve_resumed
+        from aurora_core.runs import checkpoint as checkpoints
 
-        resolved, checkpoint = resumed_config(resume, {**flags, "preset": preset})
+        checkpoint = checkpoints.load(resume)
+        resolved = resolve_resumed(
+            checkpoint.config, f"checkpoint {str(checkpoint.path)!r}", {**flags, "preset": preset}, resume
+        )
     else:
         file_values = read_config_file(config) if config is not None else None
         for layer in (file_values or {}, flags):

@@ -1,4 +1,5 @@
-"""The typed run configuration, its presets, and the layering preset < file < flags.
+"""The typed run configuration, its presets, and its one resolution: the layering
+preset < file < flags for a new run, and a resumed run's own settings under its flags.
 
 Everything here is validated before anything is compiled, and imports no jax.
 """
@@ -248,6 +249,50 @@ def resolve_config(
     )
     validate(config)
     return config
+
+
+def resolve_resumed(saved: Mapping[str, Any], where: str, flag_values: Mapping[str, Any], run_dir: Path) -> RunConfig:
+    """The configuration to resume the run in ``run_dir`` with: ``saved``, its own
+    (read from ``where``, its checkpoint), under ``flag_values``.
+
+    The settings are the run's own. A flag may repeat one of them, and ``iterations``
+    may grow; any other flag that differs is an error naming both values.
+    """
+    config = config_from_dict(saved, where)
+    iterations = flag_values.get("iterations")
+    if iterations is not None and iterations < config.iterations:
+        raise ConfigError(
+            f"{setting('iterations')} {iterations} is below the run's {config.iterations}; a resumed run "
+            "may only extend its iterations"
+        )
+    for key, value in flag_values.items():
+        if value is None or key in ("iterations", "components", "options", "out"):
+            continue
+        if getattr(config, key) != value:
+            raise ConfigError(_contradiction(f"{setting(key)} {value!r}", key, getattr(config, key)))
+    for key, name in (flag_values.get("components") or {}).items():
+        if getattr(config.components, key) != name:
+            raise ConfigError(_contradiction(f"{setting(key)} {name!r}", f"{key}", getattr(config.components, key)))
+    for section, options in (flag_values.get("options") or {}).items():
+        for option, value in options.items():
+            kept = config.options.get(section, {}).get(option, "its default")
+            if kept != value:
+                raise ConfigError(
+                    _contradiction(f"{setting('options')} {section}.{option}={value!r}", f"{section}.{option}", kept)
+                )
+    out = flag_values.get("out")
+    if out is not None and Path(out).resolve() != Path(run_dir).resolve():
+        raise ConfigError(
+            f"{setting('out')} {out!r} is not the resumed run's directory {str(run_dir)!r}; give one of them"
+        )
+    return dataclasses.replace(config, iterations=iterations or config.iterations, out=str(run_dir))
+
+
+def _contradiction(given: str, name: str, saved: Any) -> str:
+    return (
+        f"{given} contradicts the resumed run's {name} {saved!r}; a resumed run keeps its "
+        f"settings (only {setting('iterations')} may grow)"
+    )
 
 
 def validate(config: RunConfig) -> None:
