@@ -189,7 +189,7 @@ def reevaluations_table(folder: Path) -> str:
     for stored, summary in _reevaluated_runs(folder):
         task = str(stored.task)
         container = f"{variant_of(str(stored.component('descriptor')))}-{task}"
-        search = (container, int(stored.values.get("samples", 1)), int(stored.values["batch_size"]))
+        search = (container, stored.samples, stored.batch_size)
         groups.setdefault(search, []).append((summary["tasks"][task], summary["tasks"].get("roll", {})))
     lines = [
         "| container | samples K | batch | seeds | coverage | corrected | reproducible cells | mean stay "

@@ -50,6 +50,10 @@ def test_an_old_run_loads_with_its_archive_records_and_grids(version, name):
     assert sorted(result.tasks) == ["forw", "nav", "roll"]
     for task in result.tasks:
         assert result.coverage(task) == last[f"coverage/{task}"], task
+    # 0.2.0 wrote no `samples` (every policy was evaluated once): it reads as 1.
+    stored = rundir.read_stored_config(run_dir)
+    assert (stored.seed, stored.iterations, stored.batch_size, stored.samples) == (0, WRITTEN_TO, 8, 1)
+    assert stored.task == "nav" and stored.component("descriptor") == name.split("-")[1].replace("aurora", "ae")
 
 
 @pytest.mark.slow

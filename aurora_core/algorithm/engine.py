@@ -108,7 +108,7 @@ class Engine:
     def evaluate(
         self, genotypes: jax.Array, encoder_state, noise: Noise = (), key: jax.Array | None = None
     ) -> tuple[Evaluation, jax.Array]:
-        """Evaluate genotypes [B, G]: roll each out, score it with every task and
+        """Evaluate genotypes [B, G]: simulate each, score it with every task and
         describe it; the Evaluation ([B] rows) and the run task's fitness [B].
 
         Without ``noise``: the one compiled program that evaluates every policy of a run

@@ -87,6 +87,8 @@ class Registry:
             ]
             raise UnknownComponentError(kind, name, installed, [str(b) for b in self.broken])
         if len(entries) > 1:
+            # By plugin name: the order entry points are found in is the file system's.
+            entries = sorted(entries, key=lambda entry: entry.provider.plugin)
             raise DuplicateComponentError(
                 kind, bare, [str(e.provider) for e in entries], [e.provider.plugin for e in entries]
             )

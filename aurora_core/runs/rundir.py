@@ -151,9 +151,10 @@ class RunProgress:
 def progress(run_dir: Path) -> RunProgress:
     """The run's progress from its config.json, metrics.jsonl and lock."""
     records = read_metrics(run_dir)
+    stored = StoredConfig(read_config(run_dir), Path(run_dir) / CONFIG)
     try:
-        iterations = int(read_config(run_dir)["iterations"])
-    except (KeyError, TypeError, ValueError):
+        iterations = stored.iterations
+    except ConfigError:  # a config.json without iterations: as far as it has recorded
         iterations = records[-1]["iteration"] if records else 0
     return RunProgress(iterations, int(records[-1]["iteration"]) if records else 0, held_by_another_process(run_dir))
 
@@ -280,10 +281,28 @@ class StoredConfig:
 
     @property
     def seed(self) -> int:
+        return self._integer("seed")
+
+    @property
+    def iterations(self) -> int:
+        return self._integer("iterations")
+
+    @property
+    def batch_size(self) -> int:
+        return self._integer("batch_size")
+
+    @property
+    def samples(self) -> int:
+        """Evaluations per policy: 1, or K with ``--samples K`` (absent before 0.3)."""
+        return self._integer("samples", default=1)
+
+    def _integer(self, name: str, default: int | None = None) -> int:
+        if name not in self.values and default is not None:
+            return default
         try:
-            return int(self.values["seed"])
+            return int(self.values[name])
         except (KeyError, TypeError, ValueError) as error:
-            raise ConfigError(f"{str(self.path)!r} is not a run's configuration: no seed ({error})") from None
+            raise ConfigError(f"{str(self.path)!r} is not a run's configuration: no {name} ({error})") from None
 
 
 def read_stored_config(run_dir: Path) -> StoredConfig:

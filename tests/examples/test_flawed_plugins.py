@@ -72,7 +72,7 @@ def test_a_run_using_a_flawed_component_names_it(flawed_plugins, args, name, plu
 def test_a_contested_name_fails_only_the_run_that_uses_it(flawed_plugins):
     line = error_line(aurora("run", *TINY, "--task", "roll"))
     assert "plugin 'tasks' (aurora-qd" in line and "plugin 'second-roll' (aurora-flawed-plugins" in line
-    assert "tasks:roll or second-roll:roll" in line
+    assert "second-roll:roll or tasks:roll" in line  # by plugin name, whatever the install order
     listing = aurora("plugins", "list", "--json")
     assert listing.returncode == 0, listing.stderr
     rolls = [c for c in json.loads(listing.stdout)["components"] if (c["kind"], c["name"]) == ("task", "roll")]
