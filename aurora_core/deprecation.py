@@ -41,6 +41,12 @@ OLD_FORMS: dict[str, OldForm] = {
     "metrics.Grid": OldForm(
         "aurora_core.algorithm.metrics.Grid", "aurora_core.plugin_api.Grid (or aurora_core.grids.Grid)", "0.3", "0.4"
     ),
+    "ArchiveState": OldForm(
+        "aurora_plugins.containers.unstructured.ArchiveState",
+        "aurora_plugins.containers.unstructured.UnstructuredState",
+        "0.3",
+        "0.4",
+    ),
     # aurora_core.moved_modules: the module paths each release moved
     "module moved in 0.2": OldForm("{old}", "{new}", "0.2", "0.4"),
     "module moved in 0.3": OldForm("{old}", "{new}", "0.3", "0.4"),

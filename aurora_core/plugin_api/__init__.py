@@ -21,7 +21,11 @@ would notice raises ``aurora_core.PLUGIN_API_VERSION`` (CHANGELOG.md).
   ``nested_grid_position``), and the QD metrics on it (``coverage``, ...);
 - the masked statistics over a container's members (``masked_mean``,
   ``masked_moments``);
-- ``TENSORBOARD``, the run directory's folder for TensorBoard's event files.
+- ``TENSORBOARD``, the run directory's folder for TensorBoard's event files;
+- aurora's deprecation path: ``AuroraDeprecationWarning``, the warning an old form of
+  aurora's gives (a plugin's CI may turn it into an error), and ``deprecated``, which
+  the built-in plugins' old names call (its table, aurora_core.deprecation.OLD_FORMS,
+  is aurora's own).
 """
 
 from __future__ import annotations
@@ -88,6 +92,8 @@ _DEFINED_IN = {
     "masked_mean": "aurora_core.algorithm.standardisation",
     "masked_moments": "aurora_core.algorithm.standardisation",
     "TENSORBOARD": "aurora_core.runs.rundir",
+    "AuroraDeprecationWarning": "aurora_core.deprecation",
+    "deprecated": "aurora_core.deprecation",
 }
 # Literal, so that type checkers see each name as exported (a test holds it to _DEFINED_IN).
 __all__ = [
@@ -148,6 +154,8 @@ __all__ = [
     "masked_mean",
     "masked_moments",
     "TENSORBOARD",
+    "AuroraDeprecationWarning",
+    "deprecated",
 ]
 
 if TYPE_CHECKING:
@@ -160,6 +168,7 @@ if TYPE_CHECKING:
     )
     from aurora_core.algorithm.standardisation import masked_mean, masked_moments
     from aurora_core.archive import Archive, task_bd_key, task_fitness_key
+    from aurora_core.deprecation import AuroraDeprecationWarning, deprecated
     from aurora_core.errors import (
         AuroraError,
         ConfigError,

@@ -14,10 +14,22 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from aurora_core.plugin_api import ADDED, REJECTED, REPLACED, AddInfo, ConfigError, Evaluation, Population, masked_mean
+from aurora_core.plugin_api import (
+    ADDED,
+    REJECTED,
+    REPLACED,
+    AddInfo,
+    ConfigError,
+    Evaluation,
+    Population,
+    deprecated,
+    masked_mean,
+)
 
 
-class ArchiveState(struct.PyTreeNode):
+class UnstructuredState(struct.PyTreeNode):
+    """The unstructured container's state: its members in slots [0, size), and l."""
+
     genotypes: jax.Array  # [C, G]
     descriptors: jax.Array  # [C, d]
     fitness: jax.Array  # [C]
@@ -124,9 +136,9 @@ class UnstructuredContainer:
     def gain(self) -> float:
         return self.size_gain / self.target_size
 
-    def init(self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int) -> ArchiveState:
+    def init(self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int) -> UnstructuredState:
         """An empty archive of ``capacity`` slots; ``evaluation`` gives leaf shapes and dtypes."""
-        return ArchiveState(
+        return UnstructuredState(
             genotypes=jnp.zeros((capacity, genotype_size)),
             descriptors=jnp.zeros((capacity, descriptor_size)),
             fitness=jnp.full((capacity,), -jnp.inf),
@@ -135,7 +147,7 @@ class UnstructuredContainer:
             threshold=jnp.float32(1.0),
         )
 
-    def grow(self, state: ArchiveState, capacity: int) -> ArchiveState:
+    def grow(self, state: UnstructuredState, capacity: int) -> UnstructuredState:
         """The same archive with room for ``capacity`` individuals (host side)."""
         extra = capacity - state.capacity
 
@@ -149,31 +161,31 @@ class UnstructuredContainer:
             evaluation=jax.tree.map(pad, state.evaluation),
         )
 
-    def calibrate(self, state: ArchiveState, descriptors: jax.Array, valid: jax.Array) -> ArchiveState:
+    def calibrate(self, state: UnstructuredState, descriptors: jax.Array, valid: jax.Array) -> UnstructuredState:
         """l = 0.5 (V / N_target)^(1/d), V the volume of the descriptors' principal extents."""
         spread = principal_spread(descriptors, valid)
         return state.replace(threshold=0.5 * spread / self.target_size ** (1 / descriptors.shape[1]))
 
     def add(
         self,
-        state: ArchiveState,
+        state: UnstructuredState,
         genotypes: jax.Array,
         descriptors: jax.Array,
         fitness: jax.Array,
         evaluation: Evaluation,
-    ) -> tuple[ArchiveState, AddInfo]:
+    ) -> tuple[UnstructuredState, AddInfo]:
         """Add a batch, one candidate after another; invalid ones never enter."""
         candidates = (genotypes, descriptors, fitness, evaluation)
         state, status = jax.lax.scan(self._add_one, state, candidates)
         return state, AddInfo(status)
 
-    def population(self, state: ArchiveState) -> Population:
+    def population(self, state: UnstructuredState) -> Population:
         return Population(state.genotypes, state.descriptors, state.fitness, state.evaluation, state.occupied)
 
-    def threshold(self, state: ArchiveState) -> jax.Array:
+    def threshold(self, state: UnstructuredState) -> jax.Array:
         return state.threshold
 
-    def _novelty(self, state: ArchiveState, distances: jax.Array, skip_nearest: bool) -> jax.Array:
+    def _novelty(self, state: UnstructuredState, distances: jax.Array, skip_nearest: bool) -> jax.Array:
         """Mean distance to the k nearest stored individuals (skipping the point itself)."""
         k = min(self.k, state.capacity - 1)
         nearest = -jax.lax.top_k(-distances, k + 1)[0]
@@ -181,7 +193,7 @@ class UnstructuredContainer:
         finite = jnp.isfinite(nearest)
         return jnp.where(finite, nearest, 0.0).sum() / jnp.maximum(finite.sum(), 1)
 
-    def _add_one(self, state: ArchiveState, candidate):
+    def _add_one(self, state: UnstructuredState, candidate):
         genotype, descriptor, fitness, evaluation = candidate
         threshold = state.threshold
         occupied = state.occupied
@@ -224,7 +236,7 @@ class UnstructuredContainer:
         status = jnp.where(insert & has_room, ADDED, jnp.where(replace, REPLACED, REJECTED))
         return state, status.astype(jnp.int32)
 
-    def rebuild(self, state: ArchiveState, descriptors: jax.Array, evaluation: Evaluation) -> ArchiveState:
+    def rebuild(self, state: UnstructuredState, descriptors: jax.Array, evaluation: Evaluation) -> UnstructuredState:
         """Empty the archive and re-add every stored individual under new descriptors
         (and ``evaluation``, its refreshed record), with l (1 - eps).
 
@@ -244,8 +256,16 @@ class UnstructuredContainer:
         rebuilt = jax.lax.fori_loop(0, state.size, re_add, empty)
         return rebuilt.replace(threshold=state.threshold)
 
-    def control_size(self, state: ArchiveState) -> ArchiveState:
+    def control_size(self, state: UnstructuredState) -> UnstructuredState:
         """l <- l (1 - K (N_target - |C|)): a container below target lowers its threshold."""
         factor = 1 - self.gain * (self.target_size - state.size.astype(jnp.float32))
         # The floor only guards a user-set size_gain against a negative threshold.
         return state.replace(threshold=state.threshold * jnp.maximum(factor, 0.5))
+
+
+def __getattr__(name: str):
+    # 0.2's name of the state, which named the container's kind, not this container.
+    if name == "ArchiveState":
+        deprecated("ArchiveState")
+        return UnstructuredState
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -135,3 +135,18 @@ def test_renamed_names_still_work_for_one_release_with_a_warning(tiny_ae_run, re
             "task": "t",
         }
         assert contracts.trace_evaluation(components, owners, 4, {t.name: t.name for t in components.tasks}) == {}
+
+
+def test_the_unstructured_state_imports_by_its_0_2_name_with_one_line_naming_the_importer():
+    from aurora_plugins.containers.unstructured import UnstructuredState
+
+    importer = plugin_function(
+        "def call():\n    from aurora_plugins.containers.unstructured import ArchiveState\n    return ArchiveState\n",
+        "aurora_old_plugin.container",
+    )
+    with pytest.warns(AuroraDeprecationWarning) as caught:
+        assert importer() is UnstructuredState
+    assert [str(w.message) for w in caught] == [
+        "aurora_old_plugin.container uses aurora_plugins.containers.unstructured.ArchiveState, deprecated since "
+        "aurora 0.3 and removed in 0.4; use aurora_plugins.containers.unstructured.UnstructuredState"
+    ]
