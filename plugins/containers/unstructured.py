@@ -136,7 +136,9 @@ class UnstructuredContainer:
     def gain(self) -> float:
         return self.size_gain / self.target_size
 
-    def init(self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int) -> UnstructuredState:
+    def init(
+        self, genotype_size: int, descriptor_size: int, evaluation: Evaluation, capacity: int
+    ) -> UnstructuredState:
         """An empty archive of ``capacity`` slots; ``evaluation`` gives leaf shapes and dtypes."""
         return UnstructuredState(
             genotypes=jnp.zeros((capacity, genotype_size)),
