@@ -335,7 +335,7 @@ def _curve_values(runs: Sequence[RunResult], grids: dict[str, Grid], container: 
     grid = grids[task]
     values = []
     for run in sorted((r for r in runs if r.container == container), key=lambda r: r.seed):
-        bd, fitness = run.archive[task_bd_key(task)], run.archive[task_fitness_key(task)]
+        bd, fitness = run.arrays[task_bd_key(task)], run.arrays[task_fitness_key(task)]
         values.append(
             curve_mean(points, metrics.coverage_curve(bd, fitness, grid.low, grid.high, grid.shape, points), start)
         )

@@ -57,14 +57,14 @@ class Kept:
 def kept_policies(run: model.RunResult, grids: dict[str, Grid], limit: int) -> Kept:
     """Every policy of a container of at most ``limit``; otherwise the best of each
     filled cell of every task's grid, the fittest (in the run's task) first, up to ``limit``."""
-    fitness = np.asarray(run.archive[task_fitness_key(run.task)], float)
+    fitness = np.asarray(run.arrays[task_fitness_key(run.task)], float)
     size = len(fitness)
     if size <= limit:
         return Kept(np.arange(size), f"all {size:,} policies")
     best: set[int] = set()
     for task, grid in grids.items():
         cells = grid_positions(run, task, grid)
-        task_fitness = np.where(cells >= 0, np.asarray(run.archive[task_fitness_key(task)], float), -np.inf)
+        task_fitness = np.where(cells >= 0, np.asarray(run.arrays[task_fitness_key(task)], float), -np.inf)
         order = np.lexsort((-task_fitness, cells))  # by cell, the fittest first
         firsts = order[np.r_[True, cells[order][1:] != cells[order][:-1]]]
         best.update(int(i) for i in firsts if cells[i] >= 0)
@@ -80,8 +80,8 @@ def grid_positions(run: model.RunResult, task: str, grid: Grid) -> np.ndarray:
     """Each policy's cell of ``task``'s grid as one index of the grid drawn flat
     (row * width + column, nested_grid_position); -1 where its descriptor or
     fitness is not finite, so that it covers nothing, as in metrics.coverage."""
-    bd = np.asarray(run.archive[task_bd_key(task)], float)
-    fitness = np.asarray(run.archive[task_fitness_key(task)], float)
+    bd = np.asarray(run.arrays[task_bd_key(task)], float)
+    fitness = np.asarray(run.arrays[task_fitness_key(task)], float)
     finite = np.isfinite(fitness) & np.isfinite(bd).reshape(len(bd), -1).all(axis=1)
     if not len(bd):
         return np.zeros(0, int)
@@ -96,7 +96,7 @@ def member_spread(run: model.RunResult, tasks: list[str]) -> dict[str, Any]:
     and show a member's spread."""
     from aurora_core.runs.reevaluation import FOLDER, file_stem, read_summaries
 
-    size, spread = len(run.archive["fitness"]), {}
+    size, spread = len(run.arrays["fitness"]), {}
     for summary in read_summaries(run.run_dir):
         label = file_stem(summary)
         path = Path(run.run_dir) / FOLDER / f"{label}.npz"
@@ -197,7 +197,7 @@ def recorded_paths(run: model.RunResult, run_simulator: Any, indices: np.ndarray
     ``position_observation_columns``. None where it names none or the archive holds no
     observations (HC and MeS runs keep none)."""
     columns = run_simulator.position_observation_columns if isinstance(run_simulator, PositionObserved) else None
-    observation = run.archive.get("observation")
+    observation = run.arrays.get("observation")
     if columns is None or observation is None or observation.ndim != 3 or observation.shape[1] == 0:
         return None
     return np.asarray(observation, float)[indices][:, :, list(columns)]
@@ -247,7 +247,7 @@ def container_entry(
     """One container's part of the page data: what it is, each member's cell, fitness
     and descriptor in every grid, its kept episodes, the paths the run recorded, and
     each member's spread under noisy re-evaluations."""
-    episode = np.full(len(run.archive["genotype"]), -1)
+    episode = np.full(len(run.arrays["genotype"]), -1)
     episode[kept.indices] = np.arange(len(kept.indices))
     recorded = replays.recorded
     return {
@@ -261,8 +261,8 @@ def container_entry(
         "sim": sim_name,
         "command": f"aurora show {run.run_dir} --index INDEX --out episode.html" + (f" --sim {sim}" if sim else ""),
         "cells": {task: grid_positions(run, task, grid).tolist() for task, grid in grids.items()},
-        "fitness": {task: _single(run.archive[task_fitness_key(task)]) for task in grids},
-        "descriptor": [_rounded(row) for row in np.asarray(run.archive["descriptor"], float)],
+        "fitness": {task: _single(run.arrays[task_fitness_key(task)]) for task in grids},
+        "descriptor": [_rounded(row) for row in np.asarray(run.arrays["descriptor"], float)],
         "episode": episode.tolist(),
         "episodes": replays.payloads,
         "replayed": replays.fitness,
@@ -304,7 +304,7 @@ def page_data(
             renderers[key] = Episodes(components, built_tasks)
         renderer = renderers[key]
         kept = kept_policies(run, grids, limit)
-        genotypes = np.asarray(run.archive["genotype"], np.float32)[kept.indices]
+        genotypes = np.asarray(run.arrays["genotype"], np.float32)[kept.indices]
         payloads, replayed, run_layout, ends = (
             renderer.render(genotypes) if len(genotypes) else ([], {task: [] for task in grids}, None, np.zeros((0, 2)))
         )
@@ -364,8 +364,8 @@ def write_explorer(
     it holds (the page data) is returned."""
     if limit < 1:
         raise ConfigError(f"{setting('limit')} must be at least 1, not {limit}")
-    runs, _ = model.survey(source)
-    grids = model.task_grids(runs, registry)
+    runs, _ = model.survey(source, registry)
+    grids = model.task_grids(runs)
     data = page_data(runs, grids, registry, sim, limit, source)
     page = explorer_page(data, f"aurora explore {source}")
     rundir.replace_atomically(out, lambda handle: handle.write(page.encode()))

@@ -89,9 +89,9 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
         grid = grids[task]
         shown = {column: shown_run(runs, column, task) for column in columns}
         own = [
-            r.archive[task_fitness_key(task)]
+            r.arrays[task_fitness_key(task)]
             for r in shown.values()
-            if r is not None and not _greyed(r, task) and len(r.archive[task_fitness_key(task)])
+            if r is not None and not _greyed(r, task) and len(r.arrays[task_fitness_key(task)])
         ]
         values = np.concatenate(own) if own else np.zeros(1)
         colour_range = dict(vmin=float(values.min()), vmax=float(values.max()), cmap="viridis")
@@ -109,7 +109,7 @@ def containers_figure(runs: list[RunResult], grids: dict[str, Grid], path: Path)
             if run is None:
                 ax.set_facecolor("0.95")
                 continue
-            bd, fitness = run.archive[task_bd_key(task)], run.archive[task_fitness_key(task)]
+            bd, fitness = run.arrays[task_bd_key(task)], run.arrays[task_fitness_key(task)]
             greyed = _greyed(run, task)
             if len(grid.shape) == 2:
                 clipped = np.clip(bd, grid.low, grid.high)

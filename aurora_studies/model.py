@@ -1,5 +1,6 @@
 """The studies' data model: a study is the runs found under a folder, each a RunResult
-(its container, seed, records and archive), and the names the readers share.
+(the core's Result of the run directory, with its variant, seed and container), and
+the names the readers share.
 
 report, claims, figures, tables and explore import this module; none of them imports
 another's orchestration, so no import hides a cycle.
@@ -16,7 +17,7 @@ from the archive alone, without simulating again.
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,11 +25,13 @@ from typing import Any
 import numpy as np
 
 from aurora_core.algorithm import metrics
+from aurora_core.algorithm.result import Result
 from aurora_core.archive import Archive, task_fitness_key
 from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
+from aurora_core.host.registry import Registry
 from aurora_core.runs import rundir
-from aurora_core.runs.results import task_grid
+from aurora_core.runs.results import load_run
 from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, container_suffix, variant_of
 
 HAND_CODED = "hc"
@@ -36,19 +39,18 @@ HAND_CODED = "hc"
 CLAIMS_RAW, CLAIMS_CORRECTED = "claims-raw-", "claims-corrected-"
 
 
-@dataclass(frozen=True)
-class RunResult:
-    """One finished run: the container it returned and what produced it."""
+@dataclass(frozen=True, eq=False)
+class RunResult(Result):
+    """One finished run as the studies read it: the core's Result of its directory (its
+    archive ``arrays``, ``records``, ``task``, ``run_dir`` and the grids of the tasks
+    that scored it), and what produced it."""
 
-    run_dir: Path
-    task: str
-    variant: str
-    seed: int
-    archive: Mapping[str, np.ndarray] = field(repr=False, compare=False)
+    run_dir: Path = field(kw_only=True)  # always read from one
+    variant: str = field(kw_only=True)
+    seed: int = field(kw_only=True)
     # Per task it was scored in, the options that task was built with (rundir.StoredConfig.task_options).
-    task_options: dict[str, dict[str, Any]] = field(default_factory=dict, compare=False)
-    records: tuple[dict[str, Any], ...] = field(default=(), repr=False, compare=False)  # metrics.jsonl
-    container_name: str = DEFAULT_CONTAINER  # the registered name of the run's container component
+    task_options: dict[str, dict[str, Any]] = field(default_factory=dict, kw_only=True)
+    container_name: str = field(default=DEFAULT_CONTAINER, kw_only=True)  # its container's registered name
 
     @property
     def variant_label(self) -> str:
@@ -60,30 +62,28 @@ class RunResult:
         """What the report and the figures call the run's container: ``hc-<task>``, ``hc-<task>@grid``."""
         return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
 
-    def tasks(self) -> list[str]:
-        return scored_tasks(self.archive)
+    @property
+    def scored_tasks(self) -> list[str]:
+        """The tasks its archive holds fitness of."""
+        return Archive(self.arrays).tasks
 
 
-def scored_tasks(archive: Mapping[str, np.ndarray]) -> list[str]:
-    """The tasks an archive holds fitness of."""
-    return Archive(archive).tasks
-
-
-def read_run(run_dir: Path) -> RunResult:
+def read_run(run_dir: Path, registry: Registry) -> RunResult:
     stored = rundir.read_stored_config(run_dir)
-    archive = rundir.read_archive(run_dir)
     descriptor = stored.component("descriptor")
     if descriptor is None:
         raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
+    result = load_run(run_dir, registry)
     return RunResult(
-        Path(run_dir),
-        str(stored.task),
-        variant_of(descriptor),
-        stored.seed,
-        archive,
-        {name: stored.task_options(name) for name in scored_tasks(archive)},
-        tuple(rundir.read_metrics(run_dir)),
-        stored.component("container") or DEFAULT_CONTAINER,
+        result.arrays,
+        result.records,
+        result.grids,
+        result.task,
+        run_dir=Path(run_dir),
+        variant=variant_of(descriptor),
+        seed=stored.seed,
+        task_options={name: stored.task_options(name) for name in Archive(result.arrays).tasks},
+        container_name=stored.component("container") or DEFAULT_CONTAINER,
     )
 
 
@@ -98,7 +98,7 @@ class LeftOut:
         return f"{self.run_dir}: {self.progress}"
 
 
-def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
+def survey(path: Path, registry: Registry) -> tuple[list[RunResult], list[LeftOut]]:
     """The runs at ``path`` (a run directory, or every one below it, in a stable order),
     read, and the ones left unread. Below a directory, only finished runs are read: a
     running one's files are still changing, and a stopped one has another budget than
@@ -110,7 +110,7 @@ def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
         progress = rundir.progress(path)
         if progress.running:
             raise ConfigError(f"{str(path)!r} is {progress}; report it once it ends, or stop it first")
-        return [read_run(path)], []
+        return [read_run(path, registry)], []
     found = sorted(
         p.parent
         for p in path.rglob(rundir.ARCHIVE)
@@ -118,7 +118,7 @@ def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
     )
     left_out = [LeftOut(run_dir, progress) for run_dir in found if not (progress := rundir.progress(run_dir)).finished]
     unread = {entry.run_dir for entry in left_out}
-    runs = [read_run(run_dir) for run_dir in found if run_dir not in unread]
+    runs = [read_run(run_dir, registry) for run_dir in found if run_dir not in unread]
     if not runs:
         detail = f"; not finished: {'; '.join(map(str, left_out))}" if left_out else ""
         raise ConfigError(
@@ -129,9 +129,9 @@ def survey(path: Path) -> tuple[list[RunResult], list[LeftOut]]:
     return runs, left_out
 
 
-def find_runs(path: Path) -> list[RunResult]:
+def find_runs(path: Path, registry: Registry) -> list[RunResult]:
     """The runs ``survey`` reads at ``path``."""
-    return survey(path)[0]
+    return survey(path, registry)[0]
 
 
 def _sweep_order(path: Path) -> dict[str, int]:
@@ -147,7 +147,7 @@ def _sweep_order(path: Path) -> dict[str, int]:
 def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
     """Every task of the runs, with the options it is built with: those of a run that
     optimised it, else those of the first run scored in it."""
-    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks())]))
+    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.scored_tasks)]))
     return {
         name: next(
             (run.task_options.get(name, {}) for run in runs if run.task == name),
@@ -157,9 +157,17 @@ def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
     }
 
 
-def task_grids(runs: list[RunResult], registry) -> dict[str, Grid]:
-    """Each task's grid, from the installed task built as the runs built it."""
-    return {name: task_grid(registry, name, options) for name, options in _task_options(runs).items()}
+def task_grids(runs: list[RunResult]) -> dict[str, Grid]:
+    """Each task's one grid for all the runs: the grid of a run that optimised it, else
+    of the first run scored in it (``_task_options``' choice)."""
+    names = _task_options(runs)
+    return {
+        name: next(
+            (run.grids[name] for run in runs if run.task == name and name in run.grids),
+            next(run.grids[name] for run in runs if name in run.grids),
+        )
+        for name in names
+    }
 
 
 def built_tasks(runs: list[RunResult], registry) -> dict[str, Any]:
@@ -174,5 +182,5 @@ def thresholds(runs: Sequence[RunResult], task: str) -> np.ndarray:
     of the task's own containers (where the curve reads the total coverage) to their
     highest (where it reaches 0)."""
     return metrics.minimum_performances(
-        np.concatenate([run.archive[task_fitness_key(task)] for run in runs if run.task == task] or [np.zeros(0)])
+        np.concatenate([run.arrays[task_fitness_key(task)] for run in runs if run.task == task] or [np.zeros(0)])
     )

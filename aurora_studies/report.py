@@ -31,7 +31,7 @@ def coverage_rows(runs: list[RunResult], grids: dict[str, Grid]) -> list[dict[st
     rows = []
     for run in runs:
         for task, grid in grids.items():
-            bd, fitness = run.archive[task_bd_key(task)], run.archive[task_fitness_key(task)]
+            bd, fitness = run.arrays[task_bd_key(task)], run.arrays[task_fitness_key(task)]
             base = {"task": task, "variant": run.container, "seed": run.seed, "run_dir": str(run.run_dir)}
             rows.append(
                 {**base, "f_min": None, "coverage": metrics.coverage(bd, fitness, grid.low, grid.high, grid.shape)}
@@ -193,7 +193,7 @@ def noisy_reevaluations(runs: list[RunResult]) -> Reevaluations:
         run.run_dir: {
             file_stem(summary): summary
             for summary in read_summaries(run.run_dir)
-            if summary.get("perturbation") and summary.get("members") == len(run.archive["fitness"])
+            if summary.get("perturbation") and summary.get("members") == len(run.arrays["fitness"])
         }
         for run in runs
     }
@@ -246,7 +246,7 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
         if summary is None or not run.records:
             continue
         record = dict(run.records[-1])
-        archive = dict(run.archive)
+        archive = dict(run.arrays)
         with np.load(run.run_dir / FOLDER / f"{label}.npz") as members:
             for grid, part in summary["tasks"].items():
                 record[f"coverage/{grid}"] = part["corrected_total"]
@@ -254,7 +254,7 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
                     record[f"summary/{grid}/{name}"] = value
                 archive[task_bd_key(grid)] = members[f"descriptor_median/{grid}"]
                 archive[task_fitness_key(grid)] = members[f"fitness_median/{grid}"]
-        corrected.append(replace(run, records=(record,), archive=archive))
+        corrected.append(replace(run, records=[record], arrays=archive))
     return corrected
 
 
@@ -279,8 +279,8 @@ def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[Le
     cells, tested), the three figures and summary.md for the finished runs at
     ``source``, in ``out``; and the runs left out (running or stopped)."""
 
-    runs, left_out = survey(source)
-    grids = task_grids(runs, registry)
+    runs, left_out = survey(source, registry)
+    grids = task_grids(runs)
     rows = coverage_rows(runs, grids)
     out.mkdir(parents=True, exist_ok=True)
     written = [

@@ -25,7 +25,7 @@ def study(values, seeds=3, extra_budget_for=None):
                 for quantity, series in quantities.items():
                     record[quantity] = series[min(index, len(series) - 1)] + (seed - 1)
                 records.append(record)
-            runs.append(RunResult(Path(container), task, variant, seed, {}, {}, tuple(records)))
+            runs.append(RunResult({}, records, {}, task, run_dir=Path(container), variant=variant, seed=seed))
     return runs
 
 

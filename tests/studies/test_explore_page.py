@@ -53,7 +53,7 @@ def test_the_page_holds_every_policy_of_a_small_run_in_every_grid(explorer_page,
     size = len(archive["genotype"])
     assert container["size"] == size and container["kept"] == f"all {size:,} policies"
     assert container["episode"] == list(range(size)) and len(container["episodes"]) == size
-    grids = model.task_grids(model.find_runs(run_dir), registry)
+    grids = model.task_grids(model.find_runs(run_dir, registry))
     for task, grid in grids.items():
         cells = np.asarray(container["cells"][task])
         assert len(set(cells[cells >= 0].tolist())) == metrics.coverage(
@@ -108,7 +108,7 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
 
     out, run_dir = explorer_page
     archive = rundir.read_archive(run_dir)
-    grids = model.task_grids(model.find_runs(run_dir), registry)
+    grids = model.task_grids(model.find_runs(run_dir, registry))
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(
             executable_path=chromium(),

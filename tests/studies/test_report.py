@@ -176,8 +176,8 @@ def test_figure_2_draws_each_variant_and_container_as_its_own_line(two_container
     from aurora_studies import figures, model, report
 
     out, _ = two_containers
-    runs = model.find_runs(out)
-    grids = model.task_grids(runs, load_registry())
+    runs = model.find_runs(out, load_registry())
+    grids = model.task_grids(runs)
     legends = figures.coverage_figure(report.coverage_rows(runs, grids), grids, tmp_path / "figure2.png")
     assert sorted(label.rpartition(" (")[0] for label in legends["nav"]) == [
         "AURORA",
