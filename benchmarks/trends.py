@@ -22,6 +22,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from aurora_core.host.registry import load_registry  # noqa: E402
 from aurora_studies import claims  # noqa: E402
 from aurora_studies.model import find_runs  # noqa: E402
 
@@ -40,7 +41,7 @@ def main() -> None:
     parser.add_argument("study", type=Path)
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
-    runs = find_runs(args.study)
+    runs = find_runs(args.study, load_registry())
     rows = []
     for panel in claims.comparisons(runs):
         for container in panel.containers:
