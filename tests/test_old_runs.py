@@ -2,8 +2,14 @@
 
 tests/data/runs/<version>/ is a 2-run sweep (nav, AURORA and HC, seed 0, 4 iterations of
 the suite's tiny settings) written by that version of aurora and committed as it
-wrote it: 0.2.0 (the release) and 0.3.0.dev0 (this tree before 0.3's release). The tiny
-settings are the tiny sweep's, so resuming reuses the programs the suite compiled."""
+wrote it: 0.2.0 (the release) and 0.3.0.dev0 (this tree before 0.3's release). A new
+release adds its own sweep here, written with the same command:
+
+    aurora sweep --out tests/data/runs/<version> --tasks nav --variants aurora,hc --seeds 1
+      --sim mujoco --iterations 4 --batch-size 8 --target-size 20 --checkpoint-every 2
+      -o sim.episode_steps=10 -o encoder.max_epochs=2
+
+(then delete its .lock files)."""
 
 import csv
 import json
@@ -18,7 +24,7 @@ from aurora_core.runs import rundir
 from tests.helpers import aurora
 
 RUNS = Path(__file__).parent / "data" / "runs"
-VERSIONS = ("0.2.0", "0.3.0.dev0")
+VERSIONS = ("0.2.0", "0.3.0.dev0")  # every folder of RUNS, oldest first
 RUN_NAMES = ("nav-aurora-0", "nav-hc-0")
 WRITTEN_TO = 4
 
