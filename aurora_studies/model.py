@@ -26,12 +26,12 @@ import numpy as np
 
 from aurora_core.algorithm import metrics
 from aurora_core.algorithm.result import Result
-from aurora_core.archive import Archive, task_fitness_key
+from aurora_core.archive import task_fitness_key
 from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry
 from aurora_core.runs import rundir
-from aurora_core.runs.results import load_run
+from aurora_core.runs.results import result_of
 from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, container_suffix, variant_of
 
 HAND_CODED = "hc"
@@ -62,18 +62,13 @@ class RunResult(Result):
         """What the report and the figures call the run's container: ``hc-<task>``, ``hc-<task>@grid``."""
         return f"{self.variant}-{self.task}{container_suffix(self.container_name)}"
 
-    @property
-    def scored_tasks(self) -> list[str]:
-        """The tasks its archive holds fitness of."""
-        return Archive(self.arrays).tasks
-
 
 def read_run(run_dir: Path, registry: Registry) -> RunResult:
     stored = rundir.read_stored_config(run_dir)
     descriptor = stored.component("descriptor")
     if descriptor is None:
         raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
-    result = load_run(run_dir, registry)
+    result = result_of(Path(run_dir), stored, registry)
     return RunResult(
         result.arrays,
         result.records,
@@ -82,7 +77,7 @@ def read_run(run_dir: Path, registry: Registry) -> RunResult:
         run_dir=Path(run_dir),
         variant=variant_of(descriptor),
         seed=stored.seed,
-        task_options={name: stored.task_options(name) for name in Archive(result.arrays).tasks},
+        task_options={name: stored.task_options(name) for name in result.tasks},
         container_name=stored.component("container") or DEFAULT_CONTAINER,
     )
 
@@ -147,7 +142,7 @@ def _sweep_order(path: Path) -> dict[str, int]:
 def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:
     """Every task of the runs, with the options it is built with: those of a run that
     optimised it, else those of the first run scored in it."""
-    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.scored_tasks)]))
+    names = list(dict.fromkeys([*(run.task for run in runs), *(t for run in runs for t in run.tasks)]))
     return {
         name: next(
             (run.task_options.get(name, {}) for run in runs if run.task == name),

@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Any
 
 from aurora_core.algorithm.result import Result
-from aurora_core.archive import TASK_FITNESS
 from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry, load_registry
 from aurora_core.runs import rundir
@@ -24,10 +23,11 @@ def load_run(run_dir: str | Path, registry: Registry | None = None) -> Result:
     records, and the grids of the tasks that scored it (built from the installed
     tasks with the options each scored the run with)."""
     run_dir = Path(run_dir)
-    stored = rundir.read_stored_config(run_dir)
-    task = str(stored.task)
-    population = rundir.read_archive(run_dir)
-    registry = registry or load_registry()
-    scored = [key[len(TASK_FITNESS) :] for key in population if key.startswith(TASK_FITNESS)]
-    grids = {name: task_grid(registry, name, stored.task_options(name)) for name in scored}
-    return Result(population, rundir.read_metrics(run_dir), grids, task, run_dir=run_dir)
+    return result_of(run_dir, rundir.read_stored_config(run_dir), registry or load_registry())
+
+
+def result_of(run_dir: Path, stored: rundir.StoredConfig, registry: Registry) -> Result:
+    """``load_run`` for a run whose config.json is already read (``stored``)."""
+    archive = rundir.read_archive(run_dir)
+    grids = {name: task_grid(registry, name, stored.task_options(name)) for name in archive.tasks}
+    return Result(archive, rundir.read_metrics(run_dir), grids, str(stored.task), run_dir=Path(run_dir))
