@@ -19,6 +19,7 @@ from typing import Annotated, NoReturn
 import typer
 
 from aurora_core.errors import AuroraError
+from aurora_core.runs import compilation_cache  # no jax until a command enables it
 
 app = typer.Typer(
     help="AURORA: unsupervised quality-diversity on a simulated hexapod.",
@@ -465,6 +466,8 @@ def show(
     quiet_xla()
     from aurora_studies import show as showing
 
+    compilation_cache.enable_configured()  # a second picture of a run compiles nothing again
+
     indices = list(index or [])
     try:
         if not source.exists():
@@ -524,6 +527,8 @@ def explore(
     quiet_xla()
     from aurora_studies.explore import write_explorer
 
+    compilation_cache.enable_configured()  # a second page of a run compiles nothing again
+
     try:
         _check_new_file(out, "--out")
         data = write_explorer(source, out, _load_registry(), sim, limit)
@@ -575,6 +580,8 @@ def reevaluate(
     RUN_DIR/reevaluations/."""
     quiet_xla()
     from aurora_core.runs.reevaluation import reevaluate_run
+
+    compilation_cache.enable_configured()  # the run's own evaluation program, compiled by the run
 
     try:
         summary = reevaluate_run(

@@ -68,7 +68,7 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: Checkpo
     console = Console(stderr=True)
     for reason in assembly.skipped:
         console.print(f"[yellow]warning:[/yellow] not evaluated: {reason}", soft_wrap=True, highlight=False)
-    compilation_cache.enable(compilation_cache.cache_directory())
+    compilation_cache.enable_configured()
     if checkpoint is None:
         run_dir = rundir.prepare_run_directory(out)
     else:

@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -66,6 +67,33 @@ TINY_RUN = [
 ]
 TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
 THREE_SEED_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,mes,hc", "--seeds", "3"]
+
+
+DEVICE_RUN = Path(__file__).parent / "core" / "algorithm" / "device_run.py"
+
+
+def runs_on_one_and_two_devices(simulator: str, descriptor: str, episode_steps: int, folder: Path) -> dict[int, Path]:
+    """The same tiny run (tests/core/algorithm/device_run.py) on 1 and on 2 forced CPU
+    devices, in ``folder``: each run's directory by its device count. The two go at the
+    same time: each is one compiling process for most of its life, and the machine has
+    2 cores."""
+    processes, run_dirs = {}, {}
+    for devices in (1, 2):
+        environment = {**os.environ, "XLA_FLAGS": f"--xla_force_host_platform_device_count={devices}"}
+        run_dirs[devices] = folder / f"devices-{devices}"
+        arguments = [simulator, descriptor, str(episode_steps), str(run_dirs[devices])]
+        processes[devices] = subprocess.Popen(
+            [sys.executable, str(DEVICE_RUN), *arguments],
+            env=environment,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+    for devices, process in processes.items():
+        stdout, stderr = process.communicate(timeout=600)
+        assert process.returncode == 0, stderr[-3000:]
+        assert f"devices {devices}" in stdout
+    return run_dirs
 
 
 # A plugin's CI often runs with warnings as errors: the examples' tests run aurora so.

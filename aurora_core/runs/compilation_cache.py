@@ -1,7 +1,9 @@
-"""JAX's persistent compilation cache, on by default for ``aurora run``.
+"""JAX's persistent compilation cache, on by default for every command that compiles
+(``aurora run``, ``reevaluate``, ``show`` and ``explore``).
 
 A second run of the same configuration then loads its compiled programs from disk
-instead of compiling them again (docs/benchmarks.md has the measured saving).
+instead of compiling them again (docs/benchmarks.md has the measured saving), and a
+re-evaluation loads the run's own evaluation program.
 ``AURORA_COMPILATION_CACHE`` names another directory, or turns the cache off with
 ``off``. Programs that call back into the host (the mujoco simulator's physics) are
 not cached by JAX; everything else is, however quickly it compiled: JAX's default
@@ -38,3 +40,11 @@ def enable(directory: Path | None) -> None:
     jax.config.update("jax_compilation_cache_dir", str(directory))
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
     jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
+
+
+def enable_configured(environ: Mapping[str, str] = os.environ) -> Path | None:
+    """``enable`` the directory ``environ`` names (``cache_directory``); returns it, or
+    None when the cache is off."""
+    directory = cache_directory(environ)
+    enable(directory)
+    return directory

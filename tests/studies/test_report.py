@@ -102,6 +102,8 @@ def test_one_run_is_reported_in_every_task(tiny_sweep, tmp_path):
 
 
 # The grid takes no target size, so the tiny runs' is qualified by the container it is for.
+# 4 iterations, not 12: what the tests read is each run's name, container and report
+# rows, not the encoder's update at iteration 10 (tiny_sweep's runs have that).
 _AT = TINY_RUN.index("--target-size")
 TWO_CONTAINERS_RUN = [
     *TINY_RUN[:_AT],
@@ -109,6 +111,7 @@ TWO_CONTAINERS_RUN = [
     f"container.unstructured.target_size={TINY_RUN[_AT + 1]}",
     *TINY_RUN[_AT + 2 :],
 ]
+TWO_CONTAINERS_RUN[TWO_CONTAINERS_RUN.index("--iterations") + 1] = "4"
 GRID_OVER_LATENT_CODES = ["-o", "container.grid.low=-2", "-o", "container.grid.high=2", "-o", "container.grid.cells=2"]
 
 

@@ -26,7 +26,7 @@ config = resolve_config(
         "options": {"sim": {"episode_steps": episode_steps}},
     },
 )
-compilation_cache.enable(compilation_cache.cache_directory())
+compilation_cache.enable_configured()
 registry = load_registry()
 run(config, assemble(config, registry), rundir.prepare_run_directory(out), build_reporters(config, registry))
 print(f"devices {jax.local_device_count()}")

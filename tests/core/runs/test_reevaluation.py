@@ -13,8 +13,8 @@ from aurora_cli.app import app
 from aurora_core.algorithm.reevaluation import exact_agreement, grid_summary
 from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
-from aurora_core.runs.reevaluation import reevaluate_run
-from tests.helpers import tiny_run
+from aurora_core.runs import rundir
+from aurora_core.runs.reevaluation import reevaluate_run, reevaluation, run_setup
 
 runner = CliRunner()
 
@@ -37,14 +37,30 @@ def test_every_member_of_a_mujoco_run_replays_exactly_at_three_batch_sizes(tiny_
         assert json.loads((run_dir / "reevaluations" / f"exact-b{batch}.json").read_text()) == summary
 
 
-@pytest.mark.slow
-def test_every_member_of_a_brax_run_replays_exactly_at_three_batch_sizes(registry, tmp_path):
+def test_every_member_of_a_brax_run_replays_exactly_at_three_batch_sizes(brax_runs_on_one_and_two_devices, registry):
     """The members evaluated inside the run's chunks included: they are what a fused
-    chunk used to evaluate another way."""
-    run = tiny_run(registry, tmp_path / "brax", iterations=10, components={"sim": "brax", "descriptor": "mes"})
-    assert run.records[-1]["evaluations"] > 2 * 8  # offspring, not only the initial population
+    chunk used to evaluate another way. One setup serves the three batches (assembling
+    a brax run traces its physics for seconds)."""
+    run_dir = brax_runs_on_one_and_two_devices[1]
+    assert rundir.read_metrics(run_dir)[-1]["evaluations"] > 2 * 8  # offspring, not only the initial population
+    setup = run_setup(run_dir, registry)
     for batch in (8, 5, 100):
-        assert_exact(reevaluate_run(run.run_dir, registry, batch_size=batch))
+        summary, _ = reevaluation(setup.engine, setup.state, setup.archive, batch_size=batch)
+        assert summary["members"] == len(setup.archive["fitness"]) > 8
+        assert_exact(summary)
+
+
+def test_aurora_reevaluate_loads_the_runs_programs_from_the_compilation_cache(tiny_ae_run, tmp_path, monkeypatch):
+    from aurora_core.runs import compilation_cache
+
+    enabled = []
+    monkeypatch.setattr(compilation_cache, "enable", enabled.append)
+    monkeypatch.setenv(compilation_cache.ENVIRONMENT_VARIABLE, str(tmp_path / "cache"))
+    run_dir = tmp_path / "run"
+    shutil.copytree(tiny_ae_run.run_dir, run_dir)
+    result = runner.invoke(app, ["reevaluate", str(run_dir), "--limit", "2"])
+    assert result.exit_code == 0, result.output
+    assert enabled == [tmp_path / "cache"]
 
 
 def test_a_member_that_does_not_replay_exits_1_and_is_counted(tiny_ae_run, tmp_path):
