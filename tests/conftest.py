@@ -22,7 +22,6 @@ from tests.helpers import (
     TINY_RUN,
     TINY_SWEEP,
     aurora,
-    runs_on_one_and_two_devices,
     slow_fixture,
     tiny_run,
 )
@@ -105,21 +104,6 @@ def registry():
 @slow_fixture(scope="session")
 def tiny_ae_run(registry, tmp_path_factory):
     return tiny_run(registry, tmp_path_factory.mktemp("runs") / "ae")
-
-
-@slow_fixture(scope="session")
-def brax_runs_on_one_and_two_devices(tmp_path_factory) -> dict[int, Path]:
-    """A tiny MeS run on brax (10 steps, 2 iterations of 8) on 1 and on 2 forced CPU
-    devices, by device count: the devices test compares the two, and the re-evaluation
-    test replays the first (brax compiles for about a minute, so the suite runs it once).
-    Made once for all workers; tests copy a run before they write into it."""
-
-    def make(folder: Path) -> None:
-        folder.mkdir()
-        runs_on_one_and_two_devices("brax", "mes", 10, folder)
-
-    folder = made_once(tmp_path_factory, "brax-devices", make)
-    return {devices: folder / f"devices-{devices}" for devices in (1, 2)}
 
 
 @slow_fixture(scope="session")

@@ -96,6 +96,17 @@ def runs_on_one_and_two_devices(simulator: str, descriptor: str, episode_steps: 
     return run_dirs
 
 
+def assert_exact_replay(summary) -> None:
+    """A re-evaluation's summary (aurora_core.runs.reevaluation) in which every member gave
+    back its fitness, task descriptors and features bit for bit."""
+    members = summary["members"]
+    for task, parts in summary["tasks"].items():
+        for part, agreement in parts.items():
+            assert agreement["identical"] == members, (task, part, agreement)
+    assert summary["features"]["identical"] == members
+    assert summary["exact"]
+
+
 # A plugin's CI often runs with warnings as errors: the examples' tests run aurora so.
 WARNINGS_AS_ERRORS = ("-W", "error")
 

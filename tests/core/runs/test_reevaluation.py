@@ -13,19 +13,10 @@ from aurora_cli.app import app
 from aurora_core.algorithm.reevaluation import exact_agreement, grid_summary
 from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
-from aurora_core.runs import rundir
-from aurora_core.runs.reevaluation import reevaluate_run, reevaluation, run_setup
+from aurora_core.runs.reevaluation import reevaluate_run
+from tests.helpers import assert_exact_replay
 
 runner = CliRunner()
-
-
-def assert_exact(summary):
-    members = summary["members"]
-    for task, parts in summary["tasks"].items():
-        for part, agreement in parts.items():
-            assert agreement["identical"] == members, (task, part, agreement)
-    assert summary["features"]["identical"] == members
-    assert summary["exact"]
 
 
 def test_every_member_of_a_mujoco_run_replays_exactly_at_three_batch_sizes(tiny_ae_run, registry):
@@ -33,21 +24,8 @@ def test_every_member_of_a_mujoco_run_replays_exactly_at_three_batch_sizes(tiny_
     for batch in (8, 3, 100):  # the run's, smaller and larger
         summary = reevaluate_run(run_dir, registry, batch_size=batch)
         assert summary["members"] == len(tiny_ae_run.arrays()["fitness"]) > 8
-        assert_exact(summary)
+        assert_exact_replay(summary)
         assert json.loads((run_dir / "reevaluations" / f"exact-b{batch}.json").read_text()) == summary
-
-
-def test_every_member_of_a_brax_run_replays_exactly_at_three_batch_sizes(brax_runs_on_one_and_two_devices, registry):
-    """The members evaluated inside the run's chunks included: they are what a fused
-    chunk used to evaluate another way. One setup serves the three batches (assembling
-    a brax run traces its physics for seconds)."""
-    run_dir = brax_runs_on_one_and_two_devices[1]
-    assert rundir.read_metrics(run_dir)[-1]["evaluations"] > 2 * 8  # offspring, not only the initial population
-    setup = run_setup(run_dir, registry)
-    for batch in (8, 5, 100):
-        summary, _ = reevaluation(setup.engine, setup.state, setup.archive, batch_size=batch)
-        assert summary["members"] == len(setup.archive["fitness"]) > 8
-        assert_exact(summary)
 
 
 def test_aurora_reevaluate_loads_the_runs_programs_from_the_compilation_cache(tiny_ae_run, tmp_path, monkeypatch):
