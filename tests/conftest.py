@@ -16,15 +16,7 @@ from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
-from tests.helpers import (
-    SLOW_FIXTURES,
-    THREE_SEED_SWEEP,
-    TINY_RUN,
-    TINY_SWEEP,
-    aurora,
-    slow_fixture,
-    tiny_run,
-)
+from tests.helpers import SLOW_FIXTURES, THREE_SEED_SWEEP, TINY_RUN, TINY_SWEEP, aurora, slow_fixture, tiny_run
 
 
 def pytest_collection_modifyitems(items):

@@ -1,5 +1,6 @@
 """What several test modules share: the tiny run configuration, the console script in a
-subprocess, the browser check and the mark of fixtures that make a test slow. Test
+subprocess, a tiny run on one and two devices, the check of an exact replay, the
+browser check and the mark of fixtures that make a test slow. Test
 modules import these from here; conftest.py holds only fixtures and hooks."""
 
 import os

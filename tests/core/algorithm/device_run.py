@@ -1,4 +1,5 @@
-"""A tiny run, for tests/core/algorithm/test_devices.py: python device_run.py SIM DESCRIPTOR STEPS OUT.
+"""A tiny run, for the two-device tests (tests.helpers.runs_on_one_and_two_devices):
+python device_run.py SIM DESCRIPTOR STEPS OUT.
 
 Run in a subprocess, because the device count (XLA_FLAGS) is fixed when jax starts.
 """
