@@ -13,6 +13,7 @@ programs (about 0.08 s each) were compiled again by every run.
 
 from __future__ import annotations
 
+import logging
 import os
 from collections.abc import Mapping
 from pathlib import Path
@@ -44,7 +45,14 @@ def enable(directory: Path | None) -> None:
 
 def enable_configured(environ: Mapping[str, str] = os.environ) -> Path | None:
     """``enable`` the directory ``environ`` names (``cache_directory``); returns it, or
-    None when the cache is off."""
+    None when the cache is off or its directory cannot be made (a warning names it: the
+    command then compiles everything, as without a cache)."""
     directory = cache_directory(environ)
-    enable(directory)
+    try:
+        enable(directory)
+    except OSError as error:
+        logging.getLogger(__name__).warning(
+            "no compilation cache: %s; set %s to a writable directory, or to off", error, ENVIRONMENT_VARIABLE
+        )
+        return None
     return directory

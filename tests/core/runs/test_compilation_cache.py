@@ -1,6 +1,6 @@
 from pathlib import Path
 
-from aurora_core.runs.compilation_cache import cache_directory
+from aurora_core.runs.compilation_cache import cache_directory, enable_configured
 
 
 def test_the_cache_defaults_to_the_user_cache_directory():
@@ -25,3 +25,10 @@ def test_the_cache_keeps_programs_however_quickly_they_compiled(tmp_path):
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr[-2000:]
     assert any((tmp_path / "cache").iterdir()), "a program of a few milliseconds is cached too"
+
+
+def test_a_cache_directory_that_cannot_be_made_is_a_warning_not_a_failure(tmp_path, caplog):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    assert enable_configured({"AURORA_COMPILATION_CACHE": str(blocker / "cache")}) is None
+    assert "no compilation cache" in caplog.text and "AURORA_COMPILATION_CACHE" in caplog.text
