@@ -16,7 +16,16 @@ from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
-from tests.helpers import SLOW_FIXTURES, THREE_SEED_SWEEP, TINY_RUN, TINY_SWEEP, aurora, slow_fixture, tiny_run
+from tests.helpers import (
+    SLOW_FIXTURES,
+    THREE_SEED_SWEEP,
+    TINY_RUN,
+    TINY_SWEEP,
+    aurora,
+    slow_fixture,
+    tiny_run,
+    tiny_run_for,
+)
 
 
 def pytest_collection_modifyitems(items):
@@ -115,12 +124,6 @@ def three_seed_sweep(tmp_path_factory):
     """18 very short runs (roll and nav; AURORA, MeS and HC; seeds 0-2): a study small
     enough for CI, with every claim's cells and three seeds to test them on."""
     out = tmp_path_factory.mktemp("sweep") / "three-seeds"
-    short = [
-        *TINY_RUN[: TINY_RUN.index("--iterations")],
-        "--iterations",
-        "3",
-        *TINY_RUN[TINY_RUN.index("--iterations") + 2 :],
-    ]
-    result = aurora("sweep", "--out", str(out), *THREE_SEED_SWEEP, "--jobs", "2", *short)
+    result = aurora("sweep", "--out", str(out), *THREE_SEED_SWEEP, "--jobs", "2", *tiny_run_for(3))
     assert result.returncode == 0, result.stderr[-3000:]
     return out

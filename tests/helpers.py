@@ -66,6 +66,14 @@ TINY_RUN = [
     "-o",
     "encoder.max_epochs=2",
 ]
+
+
+def tiny_run_for(iterations: int) -> list[str]:
+    """TINY_RUN's flags with ``iterations`` instead of its 12."""
+    at = TINY_RUN.index("--iterations")
+    return [*TINY_RUN[: at + 1], str(iterations), *TINY_RUN[at + 2 :]]
+
+
 TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
 THREE_SEED_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,mes,hc", "--seeds", "3"]
 

@@ -30,4 +30,4 @@ def result_of(run_dir: Path, stored: rundir.StoredConfig, registry: Registry) ->
     """``load_run`` for a run whose config.json is already read (``stored``)."""
     archive = rundir.read_archive(run_dir)
     grids = {name: task_grid(registry, name, stored.task_options(name)) for name in archive.tasks}
-    return Result(archive, rundir.read_metrics(run_dir), grids, str(stored.task), run_dir=Path(run_dir))
+    return Result(archive, rundir.read_metrics(run_dir), grids, str(stored.task), run_dir=run_dir)

@@ -11,7 +11,7 @@ import pytest
 from aurora_tasks.forw import ForwardTask
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
-from tests.helpers import TINY_RUN, aurora, reported, slow_fixture
+from tests.helpers import TINY_RUN, aurora, reported, slow_fixture, tiny_run_for
 
 GRIDS = {task.name: task for task in (NavigationTask(), ForwardTask(), HalfRollTask())}
 
@@ -104,14 +104,9 @@ def test_one_run_is_reported_in_every_task(tiny_sweep, tmp_path):
 # The grid takes no target size, so the tiny runs' is qualified by the container it is for.
 # 4 iterations, not 12: what the tests read is each run's name, container and report
 # rows, not the encoder's update at iteration 10 (tiny_sweep's runs have that).
-_AT = TINY_RUN.index("--target-size")
-TWO_CONTAINERS_RUN = [
-    *TINY_RUN[:_AT],
-    "-o",
-    f"container.unstructured.target_size={TINY_RUN[_AT + 1]}",
-    *TINY_RUN[_AT + 2 :],
-]
-TWO_CONTAINERS_RUN[TWO_CONTAINERS_RUN.index("--iterations") + 1] = "4"
+_FOUR = tiny_run_for(4)
+_AT = _FOUR.index("--target-size")
+TWO_CONTAINERS_RUN = [*_FOUR[:_AT], "-o", f"container.unstructured.target_size={_FOUR[_AT + 1]}", *_FOUR[_AT + 2 :]]
 GRID_OVER_LATENT_CODES = ["-o", "container.grid.low=-2", "-o", "container.grid.high=2", "-o", "container.grid.cells=2"]
 
 

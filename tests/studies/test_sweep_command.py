@@ -17,7 +17,7 @@ import pytest
 
 from aurora_core.runs import rundir
 from aurora_studies import sweep
-from tests.helpers import TINY_RUN, TINY_SWEEP, aurora
+from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, tiny_run_for
 
 RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
 
@@ -57,9 +57,7 @@ def test_rerunning_a_finished_sweep_runs_nothing_again(tiny_sweep, tmp_path):
 def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
     """That the resumed run ends as if never stopped is tests/cli/test_resume.py's."""
     out = tmp_path / "stopped"
-    longer = [
-        ("40" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)
-    ]
+    longer = tiny_run_for(40)
     command = ["sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc", "--seeds", "1", *longer]
     process = subprocess.Popen(
         [sys.executable, "-m", "aurora_cli.app", *command], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
@@ -192,9 +190,7 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
 ):
     address, environment = ray_cluster
     out = tmp_path / "lost"
-    longer = [
-        ("60" if previous == "--iterations" else a) for previous, a in zip([None, *TINY_RUN], TINY_RUN, strict=False)
-    ]
+    longer = tiny_run_for(60)
     command = [
         sys.executable,
         "-m",
