@@ -131,6 +131,12 @@ def check_components(components: Components, batch_size: int) -> None:
     iteration traced with every shape checked, and the encoder's training rehearsed on
     a small batch. Raises a ContractError (or a ConfigError) that names the component."""
     require_positive_integers_of("check_components", {"batch_size": batch_size})
+    _check_components(components, batch_size)
+
+
+def _check_components(components: Components, batch_size: int, log_every: int = 1, sampling: Any = None) -> None:
+    """``check_components``, tracing the programs of a run that logs every ``log_every``
+    iterations with ``sampling``: that run then calls the programs traced here."""
     check_slots(components)
     owners = {BY_NAME[kind].key: _owner(kind, getattr(components, field)) for field, kind in COMPONENT_KINDS.items()}
     for field, kind in COMPONENT_KINDS.items():
@@ -144,7 +150,9 @@ def check_components(components: Components, batch_size: int) -> None:
     contracts.check_action_scale(components.simulator, owners["sim"])
     contracts.check_controller_fits(components.controller, components.simulator, owners)
     task_owners = {task.name: _owner("task", task) for task in components.tasks}
-    failures = contracts.trace_iteration(components, owners, batch_size, task_owners)
+    failures = contracts.trace_iteration(
+        components, owners, batch_size, task_owners, chunk_length=chunk_length(log_every), sampling=sampling
+    )
     if failures:
         raise next(iter(failures.values()))
     if components.encoder is not None:
@@ -248,7 +256,7 @@ def iterate(
         require_more_iterations(init, iterations)
     sampling = search_sampling(dict(noise or {}), samples, components.simulator)
     if check:
-        check_components(components, batch_size)
+        _check_components(components, batch_size, log_every, sampling)
     engine = Engine(components, batch_size, chunk_length(log_every), sampling=sampling)
     state = None if init is None else continued_state(engine, init)
     history = list(init.records) if init is not None else []

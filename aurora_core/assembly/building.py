@@ -234,10 +234,18 @@ def assemble(config: RunConfig, registry: Registry) -> Assembly:
         selector=create("selector"),
         variation=create("variation"),
     )
+    from aurora_core.algorithm.engine import chunk_length
     from aurora_core.algorithm.reevaluation import search_sampling
 
     sampling = search_sampling(config.noise, config.samples, simulator)
-    failures = contracts.trace_iteration(components, owners, config.batch_size, task_owners)
+    failures = contracts.trace_iteration(
+        components,
+        owners,
+        config.batch_size,
+        task_owners,
+        chunk_length=chunk_length(config.log_every),
+        sampling=sampling,
+    )
     provenance = {
         kind.key: [_provenance(e) for e in entries[kind.key]] if kind.multiple else _provenance(entries[kind.key])
         for kind in KINDS

@@ -196,41 +196,90 @@ def check_extras(rollout: Any, declared: Mapping[str, tuple[int, ...]], batch: i
         expect_shape(rollout.extras[name], (batch, *shape), owner, f"the extra {name!r}")
 
 
-def trace_iteration(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):
+def trace_iteration(
+    components: Any,
+    owners: Mapping[str, str],
+    batch: int,
+    task_owners: Mapping[str, str],
+    *,
+    chunk_length: int = 1,
+    sampling: Any = None,
+) -> dict[str, ContractError]:
     """Trace a run's first state and one iteration of ``components`` with
     ``jax.eval_shape``, through the engine's own steps (``Engine.evaluate``, ``start``,
     ``ask`` and ``tell``), and check every shape; ``owners`` names each component (by
     config key) in the errors.
 
     Each plugin call inside those steps runs under its blame (``checked_components``),
-    so the trace cannot drift from the step it checks. Returns the error of each task
-    other than the run's whose traced output does not fit, by task name; the caller
-    skips those. Any other misfit raises.
+    so the trace cannot drift from the step it checks. The checked components equal
+    the components, so with the run's ``chunk_length`` and ``sampling`` the checked
+    engine equals the run's, and the evaluation program traced here is the one the run
+    calls: the run does not trace it again (a brax rollout traces for 7 s or more).
+    Returns the error of each task other than the run's whose traced output does not
+    fit, by task name; the caller skips those. Any other misfit raises.
     """
+    from aurora_core.algorithm.engine import Engine
+
+    def engine_of(checked: Any) -> Engine:
+        return Engine(checked, batch_size=batch, chunk_length=chunk_length, sampling=sampling)
+
+    log = TraceLog()
+    engine = engine_of(checked_components(components, owners, batch, task_owners, log))
+    try:
+        hash(engine)
+    except TypeError as error:
+        raise ContractError(
+            "every component must be hashable, as a frozen dataclass is: the engine's compiled steps "
+            f"take them as a static argument ({error})"
+        ) from None
+    if not trace_steps(engine, components.task.name, log):
+        # An equal engine's evaluation was traced before in this process and served this
+        # one, so its plugin calls were not checked now: trace again with unequal copies.
+        log = TraceLog()
+        unequal = engine_of(checked_components(components, owners, batch, task_owners, log, equal=False))
+        trace_steps(unequal, components.task.name, log)
+    elif log.failures:
+        # That evaluation program holds zeros for the failing tasks: no engine of these
+        # components may reuse it (the run skips those tasks, so its engine differs).
+        Engine._exact_jit.clear_cache()
+    return log.failures
+
+
+@dataclasses.dataclass
+class TraceLog:
+    """What the checks saw during one trace: how many plugin calls they checked, and
+    the error of each task other than the run's whose output did not fit."""
+
+    calls: int = 0
+    failures: dict[str, ContractError] = dataclasses.field(default_factory=dict)
+
+
+def trace_steps(engine: Any, task_name: str, log: TraceLog) -> bool:
+    """Trace ``engine``'s evaluation, first state, ask and tell; whether the evaluation
+    was traced now (its plugin calls checked), not served by a program traced before."""
     import jax
     import jax.numpy as jnp
 
-    from aurora_core.algorithm.engine import Engine
-
-    failures: dict[str, ContractError] = {}
-    checked = checked_components(components, owners, batch, task_owners, failures)
-    engine = Engine(checked, batch_size=batch, chunk_length=1)
+    checked = engine.components
     key = jax.ShapeDtypeStruct((2,), jnp.uint32)
-    genotypes = jax.ShapeDtypeStruct((batch, checked.controller.genotype_size), jnp.float32)
+    genotypes = jax.ShapeDtypeStruct((engine.batch_size, checked.controller.genotype_size), jnp.float32)
     encoder_state = None
     if checked.encoder is not None:
         encoder = checked.encoder
         encoder_state = jax.eval_shape(lambda k: encoder.init(k, checked.simulator.observation_shape), key)
+    before = log.calls
     evaluation, fitness = jax.eval_shape(engine.evaluate, genotypes, encoder_state)
-    if components.task.name in failures:
-        raise failures[components.task.name]
+    if log.calls == before:
+        return False
+    if task_name in log.failures:
+        raise log.failures[task_name]
     initial = (genotypes, evaluation, fitness)
     state, _ = jax.eval_shape(engine.start, encoder_state, key, (initial, initial))
     state, offspring = jax.eval_shape(engine.ask, state)
     state, _ = jax.eval_shape(engine.tell, state, offspring, evaluation, fitness)
     if isinstance(checked.container, protocols.SizeControlled):
         jax.eval_shape(checked.container.threshold, state.archive)
-    return failures
+    return True
 
 
 def checked_components(
@@ -238,15 +287,19 @@ def checked_components(
     owners: Mapping[str, str],
     batch: int,
     task_owners: Mapping[str, str],
-    failures: dict[str, ContractError],
+    log: TraceLog,
+    equal: bool = True,
 ) -> Any:
     """``components`` with each plugin call the engine makes wrapped: it runs under its
-    plugin's blame and its output's shapes are checked. A task other than the run's
-    whose output does not fit is recorded in ``failures`` and gives zeros of its
-    declared shapes instead, so that tracing goes on without it."""
+    plugin's blame, its output's shapes are checked, and ``log`` counts it. A task other
+    than the run's whose output does not fit is recorded in ``log.failures`` and gives
+    zeros of its declared shapes instead, so that tracing goes on without it. Each
+    wrapped component equals (and hashes as) its original, or, with ``equal`` off,
+    equals nothing else (``with_methods``)."""
     from aurora_core.records import Evaluation
 
     a = components
+    failures = log.failures
     genotype_size, dimension = a.controller.genotype_size, a.descriptor.dimension
 
     # The engine evaluates at least EVALUATED_ROWS rows at once (a smaller batch is
@@ -273,6 +326,7 @@ def checked_components(
         owner = task_owners[task.name]
 
         def evaluate(rollout: Any) -> Any:
+            log.calls += 1
             try:
                 with blamed_on(owner, "to evaluate a rollout"):
                     fitness, descriptor = task.evaluate(rollout)
@@ -285,27 +339,30 @@ def checked_components(
                 return jnp_zeros((rows,)), jnp_zeros((rows, len(task.descriptor_low)))
             return fitness, descriptor
 
-        return with_methods(task, {"evaluate": evaluate})
+        return with_methods(task, {"evaluate": evaluate}, equal=equal)
 
     def genotypes_fit(owner: str, what: str) -> Any:
         return lambda genotypes, *_: expect_shape(genotypes, (batch, genotype_size), owner, what)
 
+    def wrap(component: Any, owner: str, methods: Mapping[str, tuple[str, Any]]) -> Any:
+        return checked(component, owner, methods, log, equal)
+
     container, selector, variation = owners["container"], owners["selector"], owners["variation"]
     tasks = tuple(task_checked(task) for task in a.tasks)
-    descriptor = checked(a.descriptor, owners["descriptor"], {"describe": ("to describe an evaluation", features_fit)})
+    descriptor = wrap(a.descriptor, owners["descriptor"], {"describe": ("to describe an evaluation", features_fit)})
     if a.encoder is not None:
-        encoder = checked(a.encoder, owners["encoder"], {"init": ("to initialise", None)})
-        descriptor = with_methods(descriptor, {"encoder": encoder}, attribute=True)
+        encoder = wrap(a.encoder, owners["encoder"], {"init": ("to initialise", None)})
+        descriptor = with_methods(descriptor, {"encoder": encoder}, attribute=True, equal=equal)
     return dataclasses.replace(
         a,
-        simulator=checked(a.simulator, owners["sim"], {"rollout": ("to roll out a batch", rollout_fits)}),
-        controller=checked(
+        simulator=wrap(a.simulator, owners["sim"], {"rollout": ("to roll out a batch", rollout_fits)}),
+        controller=wrap(
             a.controller, owners["controller"], {"decode": ("to decode genotypes [B, genotype_size]", None)}
         ),
         task=next(t for t in tasks if t.name == a.task.name),
         tasks=tasks,
         descriptor=descriptor,
-        container=checked(
+        container=wrap(
             a.container,
             container,
             {
@@ -321,8 +378,8 @@ def checked_components(
                 ),
             },
         ),
-        selector=checked(a.selector, selector, {"select": ("to select parents", genotypes_fit(selector, "parents"))}),
-        variation=checked(a.variation, variation, {"vary": ("to vary parents", genotypes_fit(variation, "offspring"))}),
+        selector=wrap(a.selector, selector, {"select": ("to select parents", genotypes_fit(selector, "parents"))}),
+        variation=wrap(a.variation, variation, {"vary": ("to vary parents", genotypes_fit(variation, "offspring"))}),
     )
 
 
@@ -339,15 +396,19 @@ def jnp_zeros(shape: tuple[int, ...]) -> Any:
     return jnp.zeros(shape, jnp.float32)
 
 
-def checked(component: Any, owner: str, methods: Mapping[str, tuple[str, Any]]) -> Any:
+def checked(
+    component: Any, owner: str, methods: Mapping[str, tuple[str, Any]], log: TraceLog, equal: bool = True
+) -> Any:
     """``component`` with each of ``methods`` (name: what it is doing, and a check of
-    its output given its arguments, or None) run under ``owner``'s blame. Methods the
-    component does not have are left out: the protocols' checks have named them."""
+    its output given its arguments, or None) run under ``owner``'s blame and counted in
+    ``log``. Methods the component does not have are left out: the protocols' checks
+    have named them. ``equal``: as ``with_methods``."""
 
     def wrapped(name: str, doing: str, check: Any) -> Any:
         original = getattr(component, name)
 
         def method(*args: Any, **kwargs: Any) -> Any:
+            log.calls += 1
             with blamed_on(owner, doing):
                 result = original(*args, **kwargs)
             if check is not None:
@@ -357,24 +418,36 @@ def checked(component: Any, owner: str, methods: Mapping[str, tuple[str, Any]]) 
         return method
 
     present = {name: spec for name, spec in methods.items() if callable(getattr(component, name, None))}
-    return with_methods(component, {name: wrapped(name, *spec) for name, spec in present.items()})
+    return with_methods(component, {name: wrapped(name, *spec) for name, spec in present.items()}, equal=equal)
 
 
-def with_methods(component: Any, replacements: Mapping[str, Any], attribute: bool = False) -> Any:
+def with_methods(component: Any, replacements: Mapping[str, Any], attribute: bool = False, equal: bool = True) -> Any:
     """A shallow copy of ``component`` whose class is a subclass of its own with
     ``replacements`` as its methods (or, with ``attribute``, its attributes): it still
-    passes every isinstance check, and is never equal to the original, so no compiled
-    program of the original is reused for it."""
+    passes every isinstance check. With ``equal`` it equals and hashes as the original,
+    so that an engine of such copies is the engine of the originals under ``jit`` and
+    shares its traced programs; without, it equals nothing else, so that no program
+    traced for the original is reused for it."""
     cls = type(component)
-    members = (
+    members: dict[str, Any] = (
         {name: property(lambda _self, value=value: value) for name, value in replacements.items()}
         if attribute
         else {name: staticmethod(function) for name, function in replacements.items()}
     )
+    if equal:
+        members["__eq__"] = lambda _self, other: component == original_of(other)
+        members["__hash__"] = lambda _self: hash(component)
+        members["_checked_original"] = component
     subclass = type(f"Checked{cls.__name__}", (cls,), {"__slots__": (), "__module__": cls.__module__, **members})
     clone = copy.copy(component)
     object.__setattr__(clone, "__class__", subclass)
     return clone
+
+
+def original_of(component: Any) -> Any:
+    """The component an equal checked copy (``with_methods``) was made from; any other
+    object as it is."""
+    return vars(type(component)).get("_checked_original", component)
 
 
 def trace_evaluation(components: Any, owners: Mapping[str, str], batch: int, task_owners: Mapping[str, str]):

@@ -44,7 +44,7 @@ def one_line(error: BaseException) -> str:
 def test_a_bad_run_argument_is_named_before_anything_compiles(mes_components, arguments, message, monkeypatch):
     from aurora_core.assembly import contracts
 
-    monkeypatch.setattr(contracts, "trace_iteration", lambda *a: pytest.fail("traced before the check"))
+    monkeypatch.setattr(contracts, "trace_iteration", lambda *a, **k: pytest.fail("traced before the check"))
     with pytest.raises(ConfigError) as raised:
         aurora.evolve(mes_components, **{"iterations": 2, "batch_size": 8, **arguments})
     assert one_line(raised.value) == message
