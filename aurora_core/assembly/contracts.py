@@ -232,6 +232,8 @@ def trace_iteration(
             "every component must be hashable, as a frozen dataclass is: the engine's compiled steps "
             f"take them as a static argument ({error})"
         ) from None
+    if engine in PASSED:  # equal components passed in this process: the same checks, the same outcome
+        return dict(PASSED[engine])
     if not trace_steps(engine, components.task.name, log):
         # An equal engine's evaluation was traced before in this process and served this
         # one, so its plugin calls were not checked now: trace again with unequal copies.
@@ -242,7 +244,14 @@ def trace_iteration(
         # That evaluation program holds zeros for the failing tasks: no engine of these
         # components may reuse it (the run skips those tasks, so its engine differs).
         Engine._exact_jit.clear_cache()
+    PASSED[engine] = dict(log.failures)
     return log.failures
+
+
+# The checked engines that passed in this process, with the errors of the other tasks
+# that did not fit: a later check of equal components (a re-evaluation after its run,
+# in one process) returns those without tracing.
+PASSED: dict[Any, dict[str, ContractError]] = {}
 
 
 @dataclasses.dataclass

@@ -29,6 +29,13 @@ def components():
     )
 
 
+@pytest.fixture(autouse=True)
+def checks_not_passed_before():
+    """Each test changes the engine's or a plugin's code, as a new release would, and a
+    new release runs in a new process: none of its checks passed before."""
+    contracts.PASSED.clear()
+
+
 @pytest.mark.parametrize("step", ["evaluate", "start", "ask", "tell"])
 def test_the_trace_calls_the_engines_own_step(components, monkeypatch, step):
     original, calls = getattr(Engine, step), []
@@ -149,3 +156,15 @@ def test_a_failing_other_tasks_zeros_are_never_what_an_engine_with_that_task_eva
     evaluation, _ = Engine(with_wrong, BATCH, 1).evaluate(genotypes, None)
     assert evaluation.task_fitness["wrong"].shape == (BATCH, 2)
     assert (evaluation.task_fitness["wrong"] == 1).all()
+
+
+def test_a_second_check_of_equal_components_traces_nothing(monkeypatch):
+    options = {"sim": {"episode_steps": 15}}
+    first = build_components(task="roll", descriptor="mes", sim="mujoco", batch_size=BATCH, options=options)
+    again = build_components(task="roll", descriptor="mes", sim="mujoco", batch_size=BATCH, options=options)
+    assert again == first
+    calls = counting_rollouts(monkeypatch, MujocoHexapod)
+    check_components(first, batch_size=BATCH)
+    assert len(calls) == 1
+    check_components(again, batch_size=BATCH)
+    assert len(calls) == 1
