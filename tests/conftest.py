@@ -18,11 +18,11 @@ from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 from tests.helpers import (
     SLOW_FIXTURES,
-    THREE_SEED_SWEEP,
     TINY_RUN,
     TINY_SWEEP,
     aurora,
     slow_fixture,
+    sweep_in_this_process,
     tiny_run,
     tiny_run_for,
 )
@@ -119,11 +119,9 @@ def tiny_sweep(tmp_path_factory):
     return made_once(tmp_path_factory, "tiny-sweep", make)
 
 
-@pytest.fixture(scope="session")
+@slow_fixture(scope="session")
 def three_seed_sweep(tmp_path_factory):
     """18 very short runs (roll and nav; AURORA, MeS and HC; seeds 0-2): a study small
     enough for CI, with every claim's cells and three seeds to test them on."""
     out = tmp_path_factory.mktemp("sweep") / "three-seeds"
-    result = aurora("sweep", "--out", str(out), *THREE_SEED_SWEEP, "--jobs", "2", *tiny_run_for(3))
-    assert result.returncode == 0, result.stderr[-3000:]
-    return out
+    return sweep_in_this_process(out, "roll,nav", "aurora,mes,hc", 3, tiny_run_for(3))

@@ -75,7 +75,29 @@ def tiny_run_for(iterations: int) -> list[str]:
 
 
 TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
-THREE_SEED_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,mes,hc", "--seeds", "3"]
+
+
+def sweep_in_this_process(out: Path, tasks: str, variants: str, seeds: int, run_options: list[str]) -> Path:
+    """The sweep directory ``aurora sweep --out OUT --tasks TASKS --variants VARIANTS
+    --seeds SEEDS RUN_OPTIONS`` makes, its runs made one after another in this process
+    through `aurora run` with the arguments the sweep gives each
+    (aurora_cli.sweeping.fresh_arguments). The seeds of one task and variant then share
+    their compiled programs: the three-seed study's 18 tiny runs and its report took
+    62.5 s so, against 145.6 s as the sweep's processes (2026-12-23). The sweep's own
+    processes are tested with ``tiny_sweep`` and in tests/studies/test_sweep_command.py."""
+    from typer.testing import CliRunner
+
+    from aurora_cli.app import app
+    from aurora_cli.sweeping import fresh_arguments
+    from aurora_studies import sweep
+
+    spec = sweep.SweepSpec(tuple(tasks.split(",")), tuple(variants.split(",")), tuple(range(seeds)), tuple(run_options))
+    sweep.open_sweep(out, spec)
+    for run in spec.runs:
+        arguments = ["run", *fresh_arguments(run, spec.run_options), "--out", str(sweep.run_directory(out, run))]
+        result = CliRunner().invoke(app, arguments)
+        assert result.exit_code == 0, f"aurora {' '.join(arguments)}: {result.output[-3000:]}"
+    return out
 
 
 DEVICE_RUN = Path(__file__).parent / "core" / "algorithm" / "device_run.py"
