@@ -85,8 +85,20 @@ def random_genotypes():
 
 @slow_fixture(scope="session")
 def random_policy_rollout(batched_mlp_rollout, random_genotypes):
-    """Real hexapod rollouts of 128 random MLP policies."""
+    """Real hexapod rollouts of 128 random MLP policies on brax."""
     return jax.block_until_ready(batched_mlp_rollout(random_genotypes))
+
+
+@slow_fixture(scope="session")
+def random_policy_episodes(random_genotypes):
+    """The same 128 random policies' full episodes on MuJoCo's C library, one thread: the
+    tests of a task or an encoder on real hexapod episodes need no brax, whose
+    batch-128 rollout takes 25 to 45 s to trace and compile here."""
+    simulator = MujocoHexapod(threads=1)
+    controller = MLPController.sized_for(simulator)
+    return jax.block_until_ready(
+        jax.jit(lambda g: simulator.rollout(controller, controller.decode(g)))(random_genotypes)
+    )
 
 
 @pytest.fixture(scope="session")

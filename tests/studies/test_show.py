@@ -210,20 +210,6 @@ def test_a_show_source_it_cannot_play_is_one_line_and_writes_nothing(sources, ar
     assert not out.exists()
 
 
-@pytest.mark.slow
-def test_show_png_draws_a_filmstrip_of_the_episode(tmp_path):
-    from matplotlib.image import imread
-
-    film = tmp_path / "film.png"
-    result = runner.invoke(
-        app, ["show", str(mujoco_run(tmp_path)), "--index", "1", "--sim", "brax", "--png", str(film)]
-    )
-    assert result.exit_code == 0, result.output
-    pixels = imread(film)[..., :3]
-    coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
-    assert coloured.mean() > 0.01, "the robot is not drawn"
-
-
 def test_show_paths_draws_several_policies_from_the_run_s_own_simulator(tmp_path):
     from matplotlib.image import imread
 
@@ -261,9 +247,13 @@ def test_show_names_a_source_that_does_not_exist_before_asking_for_an_output(tmp
 
 
 def test_a_mujoco_runs_filmstrip_is_drawn_by_mujoco_with_the_archives_fitness(tiny_ae_run, tmp_path):
+    from matplotlib.image import imread
+
     png = tmp_path / "film.png"
     result = runner.invoke(app, ["show", str(tiny_ae_run.run_dir), "--index", "3", "--png", str(png)])
     assert result.exit_code == 0, result.output
     archived = float(np.load(tiny_ae_run.run_dir / "archive.npz")["task_fitness/roll"][3])
     assert f"roll fitness of the episode drawn: {archived!r}, the archive's, bit for bit" in result.output
-    assert png.stat().st_size > 10_000
+    pixels = imread(png)[..., :3]
+    coloured = (pixels.max(axis=2) - pixels.min(axis=2)) > 0.1
+    assert coloured.mean() > 0.01, "the robot is not drawn"

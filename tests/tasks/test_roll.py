@@ -148,8 +148,8 @@ def test_random_rotations_match_an_independent_formulation():
     np.testing.assert_allclose(wrapped(ours[clear] - expected[clear]), 0, atol=2e-3)
 
 
-def test_real_rollouts_score_the_formulas_of_their_final_orientation(random_policy_rollout):
-    rollout = random_policy_rollout
+def test_real_rollouts_score_the_formulas_of_their_final_orientation(random_policy_episodes):
+    rollout = random_policy_episodes
     final = np.asarray(rollout.extras["torso_quaternion"][:, -1], np.float64)
     expected, _ = reference_half_roll_angles(final / np.linalg.norm(final, axis=1, keepdims=True))
     yaw, pitch, roll = expected.T

@@ -37,9 +37,9 @@ def test_architecture_is_the_papers():
     assert encoder.encode(state, jnp.zeros((4, 30, 18))).shape == (4, 10)
 
 
-def test_training_lowers_the_reconstruction_loss_on_hexapod_observations(random_policy_rollout):
-    observations = random_policy_rollout.observation
-    valid = random_policy_rollout.valid
+def test_training_lowers_the_reconstruction_loss_on_hexapod_observations(random_policy_episodes):
+    observations = random_policy_episodes.observation
+    valid = random_policy_episodes.valid
     encoder = ConvAutoEncoder(latent_dim=10, max_epochs=30)
     state = encoder.init(jax.random.PRNGKey(0), observations.shape[1:])
     trained, validation_loss = encoder.train(state, observations, valid, jax.random.PRNGKey(1))
@@ -49,8 +49,8 @@ def test_training_lowers_the_reconstruction_loss_on_hexapod_observations(random_
     assert validation_loss == pytest.approx(after, rel=1e-4)  # below 500 samples, no split
 
 
-def test_standardisation_uses_only_the_stored_rows(random_policy_rollout):
-    observations = random_policy_rollout.observation.at[-1].set(1e6)
+def test_standardisation_uses_only_the_stored_rows(random_policy_episodes):
+    observations = random_policy_episodes.observation.at[-1].set(1e6)
     valid = jnp.ones(128, bool).at[-1].set(False)
     encoder = ConvAutoEncoder(max_epochs=1)
     trained, _ = encoder.train(
@@ -91,9 +91,9 @@ def stored(observations, slots, rows):
     return container, jnp.zeros(slots, bool).at[rows].set(True)
 
 
-def test_a_runs_trainings_compile_once(random_policy_rollout):
+def test_a_runs_trainings_compile_once(random_policy_episodes):
     """The container's arrays keep their shape while it fills: no training recompiles."""
-    observations = random_policy_rollout.observation
+    observations = random_policy_episodes.observation
     encoder = ConvAutoEncoder(max_epochs=2, split_above=60)
     state = encoder.init(jax.random.PRNGKey(0), observations.shape[1:])
     _, loss_of, epoch = _training_functions(encoder, tuple(observations.shape[1:]))
@@ -109,9 +109,9 @@ def test_a_runs_trainings_compile_once(random_policy_rollout):
     assert sizes == [sizes[0]] * 3, sizes
 
 
-def test_training_depends_only_on_the_stored_rows(random_policy_rollout):
+def test_training_depends_only_on_the_stored_rows(random_policy_episodes):
     """The same stored set, in another container size and other slots, trains the same."""
-    observations = random_policy_rollout.observation[:100]
+    observations = random_policy_episodes.observation[:100]
     encoder = ConvAutoEncoder(max_epochs=3, split_above=50)
     state = encoder.init(jax.random.PRNGKey(0), observations.shape[1:])
     key = jax.random.PRNGKey(5)
