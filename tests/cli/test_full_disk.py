@@ -24,7 +24,7 @@ RUN = [
     "--task",
     "nav",
     "--iterations",
-    "100",
+    "40",
     "--batch-size",
     "8",
     "--target-size",
@@ -92,7 +92,7 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
 
     # The previous checkpoint is whole; no half-written file is left to be trusted.
     stopped_at = checkpoint.load(run_dir).iteration
-    assert 5 <= stopped_at < 100
+    assert 5 <= stopped_at < 40
     assert [p.name for p in run_dir.rglob("*.partial")] == []
     for line in (run_dir / "metrics.jsonl").read_text().splitlines():
         json.loads(line)

@@ -17,7 +17,7 @@ import pytest
 
 from aurora_core.runs import rundir
 from aurora_studies import sweep
-from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, tiny_run_for
+from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, sweep_in_this_process, tiny_run_for
 
 RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
 
@@ -232,21 +232,6 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     again = aurora(*command[3:], env=environment)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "1 finished already, 1 to run" in " ".join(again.stderr.split())
-    undisturbed = tmp_path / "undisturbed"
-    local = aurora(
-        "sweep",
-        "--out",
-        str(undisturbed),
-        "--tasks",
-        "roll,nav",
-        "--variants",
-        "hc",
-        "--seeds",
-        "1",
-        "--jobs",
-        "2",
-        *longer,
-    )
-    assert local.returncode == 0, local.stderr[-3000:]
+    undisturbed = sweep_in_this_process(tmp_path / "undisturbed", "roll,nav", "hc", 1, longer)
     for name in ("roll-hc-0", "nav-hc-0"):
         assert_same_archive(out / "runs" / name, undisturbed / "runs" / name)
