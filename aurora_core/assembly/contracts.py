@@ -243,7 +243,7 @@ def trace_iteration(
     elif log.failures:
         # That evaluation program holds zeros for the failing tasks: no engine of these
         # components may reuse it (the run skips those tasks, so its engine differs).
-        Engine._exact_jit.clear_cache()
+        Engine._exact_jit.clear_cache()  # pyright: ignore[reportAttributeAccessIssue]: jax's jit declares no clear_cache
     PASSED[engine] = dict(log.failures)
     return log.failures
 

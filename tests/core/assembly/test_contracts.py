@@ -97,6 +97,7 @@ def test_checked_copies_equal_and_hash_as_their_originals_unless_asked_not_to(co
     assert unequal != components and unequal.simulator != components.simulator
 
 
+@pytest.mark.slow
 def test_a_run_calls_the_evaluation_its_contract_check_traced_and_traces_it_no_more(registry, monkeypatch, tmp_path):
     # 35 steps: an episode length no other test uses, so that no program of an
     # equal engine is in this process already. Unequal checked copies made it 2.
@@ -123,8 +124,8 @@ def test_an_evaluation_traced_without_the_checks_does_not_excuse_its_components_
     # components then finds its traced program and must trace again, with the checks.
     @dataclasses.dataclass(frozen=True)
     class RecordsAnUndeclaredExtra(MujocoHexapod):
-        def rollout(self, controller, params):
-            rollout = super().rollout(controller, params)
+        def rollout(self, controller, params, joint_noise=None):
+            rollout = super().rollout(controller, params, joint_noise)
             return rollout.replace(extras={**rollout.extras, "stray": rollout.valid})
 
     stray = dataclasses.replace(components, simulator=RecordsAnUndeclaredExtra(episode_steps=5))
