@@ -257,12 +257,30 @@ def leads_sentence(source: Path) -> str:
 
 
 def _study_budget(study: Path) -> tuple[int, int]:
-    """(evaluations at the last record, seeds) of a study's records.csv."""
+    """(evaluations at the last record, most seeds of any container) of a study's
+    records.csv."""
+    evaluations, seeds = _study_size(study)
+    return evaluations, max(seeds.values())
+
+
+def _study_size(study: Path) -> tuple[int, dict[str, int]]:
+    """(evaluations at the last record, seeds of each container) of a study's records.csv."""
     with open(study / "records.csv") as handle:
         rows = list(csv.DictReader(handle))
-    seeds = {(row["container"], row["seed"]) for row in rows}
-    per_container = max(sum(1 for c, _ in seeds if c == container) for container, _ in seeds)
-    return max(int(row["evaluations"]) for row in rows), per_container
+    runs = {(row["container"], row["seed"]) for row in rows}
+    seeds = {container: sum(1 for c, _ in runs if c == container) for container, _ in runs}
+    return max(int(row["evaluations"]) for row in rows), seeds
+
+
+def study_heading(study: Path) -> str:
+    """A study's budget and size as a verdict column names them: "64,256 evaluations, 27
+    runs, 3 seeds", or "..., 11 runs, 1 to 2 seeds" while some containers have fewer."""
+    evaluations, seeds = _study_size(study)
+    fewest, most = min(seeds.values()), max(seeds.values())
+    spread = f"{fewest} to {most}" if fewest != most else str(most)
+    spread += " seed" if most == 1 else " seeds"
+    runs = sum(seeds.values())
+    return f"{number(evaluations)} evaluations, {runs} run{'s' if runs != 1 else ''}, {spread}"
 
 
 def verdict_cell(rows: list[dict[str, str]]) -> str:
@@ -342,11 +360,7 @@ def verdicts_table(folder: Path) -> str:
     untested = [study for study in studies if not tested[study]]
     columns = [study for study in studies if tested[study]]
     claims = list(dict.fromkeys(row["claim"] for study in columns for row in tested[study]))
-    header = [
-        f"[{study.name}]({folder.name}/{study.name}/summary.md): {number(_study_budget(study)[0])} evaluations, "
-        f"{_study_budget(study)[1]} seeds"
-        for study in columns
-    ]
+    header = [f"[{study.name}]({folder.name}/{study.name}/summary.md): {study_heading(study)}" for study in columns]
     lines = ["| claim | " + " | ".join(header) + " |", "|---" * (len(columns) + 1) + "|"]
     for claim in claims:
         cells = [[row for row in tested[study] if row["claim"] == claim] for study in columns]

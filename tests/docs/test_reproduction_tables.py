@@ -190,3 +190,21 @@ def test_a_verdict_counts_the_cells_that_hold_and_how_strongly():
     assert tables.verdict_cell(cells("fails significantly (above the margin)", "undecided")) == (
         "**fails** (0/2; 1 failing significantly, 1 undecided)"
     )
+
+
+def test_a_verdict_column_names_its_runs_and_the_seeds_of_its_fullest_and_emptiest_containers(tmp_path):
+    def study(name, runs):
+        folder = tmp_path / name
+        folder.mkdir()
+        rows = ["container,seed,run_dir,iteration,evaluations"]
+        for container, seed in runs:
+            rows += [f"{container},{seed},r-{container}-{seed},{i},{256 * (i + 1)}" for i in (0, 1)]
+        (folder / "records.csv").write_text("\n".join(rows) + "\n")
+        return folder
+
+    complete = study("complete", [(c, s) for c in ("aurora-nav", "hc-nav") for s in (0, 1, 2)])
+    growing = study("growing", [("aurora-nav", 0), ("aurora-nav", 1), ("hc-nav", 0)])
+    single = study("single", [("aurora-nav", 0)])
+    assert tables.study_heading(complete) == "512 evaluations, 6 runs, 3 seeds"
+    assert tables.study_heading(growing) == "512 evaluations, 3 runs, 1 to 2 seeds"
+    assert tables.study_heading(single) == "512 evaluations, 1 run, 1 seed"
