@@ -23,6 +23,11 @@ relative to the page. Kinds:
 - ``readings``: from a study folder, the cells of the readings its report predates
   (claim 2 over the curve, claim 4 as equivalence), computed from its coverage.csv and
   claims.csv (aurora_studies.claims.readings_from_files), in the ``tests`` layout;
+- ``budgets``: from ``PAPER_FOLDER#STUDY,STUDY``, the roll grid at each budget for the
+  registered paper runs (``PAPER_CONTAINERS``): each study's median [IQR] over seeds
+  at its last record beside each paper run's records, and a sentence per paper run
+  saying whether its records equal those of a study's run of the same seed and
+  evaluations;
 - ``leads``: a sentence, not a table, from ``coverage.csv#GRID:FIRST:SECOND``: which of
   two containers leads on its median coverage at each minimum performance of a grid,
   run by run of the same lead, so that no lead is written by hand.
@@ -385,6 +390,122 @@ def verdicts_table(folder: Path) -> str:
     return "\n".join(lines) + "\n" + "".join(f"\n- {note}" for note in notes) + ("\n" if notes else "")
 
 
+# The paper-budget runs in the registration's order (docs/preregistrations.md), the
+# grid that decides claims 3 and 4 between the first two, and the records read along them.
+PAPER_CONTAINERS = ("aurora-roll", "hc-nav", "mes-roll", "hc-roll")
+BUDGET_GRID = "roll"
+TREND_ITERATIONS = (50, 500, 1_000, 2_000, 3_000, 5_000, 7_500, 10_000, 12_500, 15_000)
+_RECORD_FIELDS = ("archive_size", "coverage", "qd_score", "best_fitness", "mean_fitness")
+
+
+def _summaries(text: str) -> dict[str, float]:
+    """records.csv's ``summaries`` cell, ``half_rolls=3;half_roll_cells=3``, as a dict."""
+    return {key: float(value) for key, _, value in (part.partition("=") for part in text.split(";") if part)}
+
+
+def _paper_runs(folder: Path) -> dict[str, tuple[Path, list[dict]]]:
+    """Each paper run of a folder by its container: (run folder, its records)."""
+    runs = {}
+    for metrics in sorted(folder.glob("*/metrics.jsonl")):
+        components = json.loads((metrics.parent / "config.json").read_text())["components"]
+        container = f"{variant_of(components['descriptor']['name'])}-{components['task']['name']}"
+        runs[container] = (metrics.parent, [json.loads(line) for line in metrics.read_text().splitlines()])
+    return runs
+
+
+def _replay_sentence(container: str, run: Path, records: list[dict], study: Path) -> str:
+    """Whether a paper run's records equal, up to the study's end, those of the study's
+    run of the same container and seed, where that run made the same evaluations at each
+    iteration (the long preset is the paper's, shortened); "" where there is none."""
+    seed = str(json.loads((run / "config.json").read_text())["seed"])
+    with open(study / "records.csv") as handle:
+        rows = [row for row in csv.DictReader(handle) if row["container"] == container and row["seed"] == seed]
+    by_iteration = {record["iteration"]: record for record in records}
+    if not rows or any(
+        int(row["evaluations"]) != by_iteration.get(int(row["iteration"]), {}).get("evaluations") for row in rows
+    ):
+        return ""  # another batch or initial population: the runs are not the same search
+    compared, differences = set(), []
+    for row in rows:
+        record = by_iteration.get(int(row["iteration"]))
+        if record is None:
+            continue
+        compared.add(int(row["iteration"]))
+        grid = row["grid"]
+        mine = {f"{field}/{grid}": float(row[field]) for field in _RECORD_FIELDS[1:]}
+        mine["archive_size"] = float(row["archive_size"])
+        mine |= {f"summary/{grid}/{key}": value for key, value in _summaries(row["summaries"]).items()}
+        differences += [(int(row["iteration"]), key) for key, value in mine.items() if float(record[key]) != value]
+    label = f"{run.parent.name}/{run.name} ({container_label(container)} seed {seed})"
+    if not differences:
+        return (
+            f"{label} equals {study.name}'s run of the same seed in every one of their {len(compared)} common "
+            f"records (iterations {number(min(compared))} to {number(max(compared))}: the archive size, and each "
+            "grid's coverage, QD score, best and mean fitness and half-roll counts).\n"
+        )
+    iteration, key = min(differences)
+    return (
+        f"{label} differs from {study.name}'s run of the same seed in {len(differences)} "
+        f"value{'s' if len(differences) != 1 else ''} of their "
+        f"{len(compared)} common records, first at iteration {number(iteration)} ({key}).\n"
+    )
+
+
+def _median_and_quartiles(values: list[float]) -> str:
+    """median [IQR] over seeds; one seed's value alone."""
+    return number(values[0]) if len(values) == 1 else _quartiles(values)
+
+
+def budgets_table(source: Path) -> str:
+    """``PAPER_FOLDER#STUDY,STUDY``: the roll grid at each budget, each paper run's
+    records beside the studies' medians [IQR] over seeds at their last record."""
+    folder, _, names = str(source).partition("#")
+    studies = [Path(folder).parent / name for name in names.split(",")]
+    paper = _paper_runs(Path(folder))
+    lines = [
+        "| container | where | iteration | evaluations | seeds | roll coverage | half-rolls (0.5 rad) | their cells |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for container in PAPER_CONTAINERS:
+        for study in studies:
+            with open(study / "records.csv") as handle:
+                rows = [r for r in csv.DictReader(handle) if r["container"] == container and r["grid"] == BUDGET_GRID]
+            if not rows:
+                continue
+            last = max(int(row["evaluations"]) for row in rows)
+            rows = [row for row in rows if int(row["evaluations"]) == last]
+            summaries = [_summaries(row["summaries"]) for row in rows]
+            cells = [
+                _median_and_quartiles([float(row["coverage"]) for row in rows]),
+                _median_and_quartiles([s["half_rolls"] for s in summaries]),
+                _median_and_quartiles([s["half_roll_cells"] for s in summaries]),
+            ]
+            lines.append(
+                f"| {container_label(container)} | {study.name} | {number(int(rows[0]['iteration']))} "
+                f"| {number(last)} | {len(rows)} | " + " | ".join(cells) + " |"
+            )
+        if container not in paper:
+            lines.append(f"| {container_label(container)} | {Path(folder).name} | not started | | | | | |")
+            continue
+        run, records = paper[container]
+        shown = [r for r in records if r["iteration"] in TREND_ITERATIONS]
+        if records[-1] not in shown:
+            shown.append(records[-1])
+        for record in shown:
+            lines.append(
+                f"| {container_label(container)} | {Path(folder).name}/{run.name} | {number(record['iteration'])} "
+                f"| {number(record['evaluations'])} | 1 | {number(record[f'coverage/{BUDGET_GRID}'])} "
+                f"| {number(record[f'summary/{BUDGET_GRID}/half_rolls'])} "
+                f"| {number(record[f'summary/{BUDGET_GRID}/half_roll_cells'])} |"
+            )
+    sentences = [
+        _replay_sentence(container, run, records, study)
+        for container, (run, records) in paper.items()
+        for study in studies
+    ]
+    return "\n".join(lines) + "\n" + "".join(f"\n{sentence}" for sentence in sentences if sentence)
+
+
 KINDS = {
     "coverage": coverage_table,
     "tests": tests_table,
@@ -393,6 +514,7 @@ KINDS = {
     "leads": leads_sentence,
     "verdicts": verdicts_table,
     "readings": readings_table,
+    "budgets": budgets_table,
 }
 
 
