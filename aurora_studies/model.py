@@ -39,6 +39,17 @@ HAND_CODED = "hc"
 CLAIMS_RAW, CLAIMS_CORRECTED = "claims-raw-", "claims-corrected-"
 
 
+def summaries_cell(values: dict[str, Any]) -> str:
+    """A task's declared summaries as one CSV cell: ``half_rolls=3;half_roll_cells=2``
+    (records.csv and reevaluation.csv)."""
+    return ";".join(f"{name}={value}" for name, value in values.items())
+
+
+def summaries_of(cell: str) -> dict[str, float]:
+    """The summaries of a cell that ``summaries_cell`` wrote."""
+    return {name: float(value) for name, _, value in (part.partition("=") for part in cell.split(";") if part)}
+
+
 @dataclass(frozen=True, eq=False)
 class RunResult(Result):
     """One finished run as the studies read it: the core's Result of its directory (its

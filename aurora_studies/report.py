@@ -18,7 +18,16 @@ from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.grids import Grid
 from aurora_core.runs import rundir
 from aurora_studies import claims, figures, tables
-from aurora_studies.model import CLAIMS_CORRECTED, CLAIMS_RAW, LeftOut, RunResult, survey, task_grids, thresholds
+from aurora_studies.model import (
+    CLAIMS_CORRECTED,
+    CLAIMS_RAW,
+    LeftOut,
+    RunResult,
+    summaries_cell,
+    survey,
+    task_grids,
+    thresholds,
+)
 
 CSV_COLUMNS = ("task", "variant", "seed", "run_dir", "f_min", "coverage")
 
@@ -133,7 +142,7 @@ def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
             grids = [key.split("/", 1)[1] for key in record if key.startswith("coverage/")]
             for grid in grids:
                 prefix = f"summary/{grid}/"
-                summaries = ";".join(f"{key[len(prefix) :]}={record[key]}" for key in record if key.startswith(prefix))
+                declared = {key[len(prefix) :]: value for key, value in record.items() if key.startswith(prefix)}
                 rows.append(
                     {
                         "container": run.container,
@@ -147,7 +156,7 @@ def record_rows(runs: list[RunResult]) -> list[dict[str, Any]]:
                         "qd_score": record.get(f"qd_score/{grid}", ""),
                         "best_fitness": record.get(f"best_fitness/{grid}", ""),
                         "mean_fitness": record.get(f"mean_fitness/{grid}", ""),
-                        "summaries": summaries,
+                        "summaries": summaries_cell(declared),
                     }
                 )
     return rows
@@ -199,10 +208,6 @@ def noisy_reevaluations(runs: list[RunResult]) -> Reevaluations:
     }
 
 
-def _pairs(values: dict[str, Any]) -> str:
-    return ";".join(f"{name}={value}" for name, value in values.items())
-
-
 def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[str, Any]]:
     """The rows of reevaluation.csv: per run, re-evaluation and grid, the raw, corrected
     and reproducible total coverage, the mean stay, and the declared summaries raw and
@@ -224,8 +229,8 @@ def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[
                         "corrected_coverage": part["corrected_total"],
                         "reproducible_coverage": part["reproducible_total"],
                         "mean_stay": part["mean_stay"],
-                        "summaries": _pairs(part.get("summaries", {})),
-                        "corrected_summaries": _pairs(part.get("corrected_summaries", {})),
+                        "summaries": summaries_cell(part.get("summaries", {})),
+                        "corrected_summaries": summaries_cell(part.get("corrected_summaries", {})),
                     }
                 )
     return rows

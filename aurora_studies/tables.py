@@ -48,7 +48,7 @@ import numpy as np
 
 from aurora_core.runs import rundir
 from aurora_studies.claims import readings_from_files
-from aurora_studies.model import CLAIMS_CORRECTED, CLAIMS_RAW
+from aurora_studies.model import CLAIMS_CORRECTED, CLAIMS_RAW, summaries_of
 from aurora_studies.sweep import variant_of
 
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
@@ -398,11 +398,6 @@ TREND_ITERATIONS = (50, 500, 1_000, 2_000, 3_000, 5_000, 7_500, 10_000, 12_500, 
 _RECORD_FIELDS = ("archive_size", "coverage", "qd_score", "best_fitness", "mean_fitness")
 
 
-def _summaries(text: str) -> dict[str, float]:
-    """records.csv's ``summaries`` cell, ``half_rolls=3;half_roll_cells=3``, as a dict."""
-    return {key: float(value) for key, _, value in (part.partition("=") for part in text.split(";") if part)}
-
-
 def _paper_runs(folder: Path) -> dict[str, tuple[Path, list[dict]]]:
     """Each paper run of a folder by its container: (run folder, its records)."""
     runs = {}
@@ -434,7 +429,7 @@ def _replay_sentence(container: str, run: Path, records: list[dict], study: Path
         grid = row["grid"]
         mine = {f"{field}/{grid}": float(row[field]) for field in _RECORD_FIELDS[1:]}
         mine["archive_size"] = float(row["archive_size"])
-        mine |= {f"summary/{grid}/{key}": value for key, value in _summaries(row["summaries"]).items()}
+        mine |= {f"summary/{grid}/{key}": value for key, value in summaries_of(row["summaries"]).items()}
         differences += [(int(row["iteration"]), key) for key, value in mine.items() if float(record[key]) != value]
     label = f"{run.parent.name}/{run.name} ({container_label(container)} seed {seed})"
     if not differences:
@@ -474,7 +469,7 @@ def budgets_table(source: Path) -> str:
                 continue
             last = max(int(row["evaluations"]) for row in rows)
             rows = [row for row in rows if int(row["evaluations"]) == last]
-            summaries = [_summaries(row["summaries"]) for row in rows]
+            summaries = [summaries_of(row["summaries"]) for row in rows]
             cells = [
                 _median_and_quartiles([float(row["coverage"]) for row in rows]),
                 _median_and_quartiles([s["half_rolls"] for s in summaries]),
