@@ -34,6 +34,7 @@ nav:
   - Architecture: architecture.md
   - Re-evaluation: reevaluation.md
   - Reproduction: reproduction.md
+  - "Reproduction: the first quick studies": reproduction-history.md
   - Pre-registrations: preregistrations.md
   - Experiments: experiments.md
   - Explorer: explore.md

@@ -1,5 +1,5 @@
-"""The tables of docs/reproduction.md and docs/reevaluation.md, regenerated from the
-studies' committed data.
+"""The tables of docs/reproduction.md, docs/reproduction-history.md and
+docs/reevaluation.md, regenerated from the studies' committed data.
 
 A table sits between ``<!-- table: KIND FILE -->`` and ``<!-- /table -->``, FILE
 relative to the page. Kinds:
@@ -32,8 +32,8 @@ relative to the page. Kinds:
   two containers leads on its median coverage at each minimum performance of a grid,
   run by run of the same lead, so that no lead is written by hand.
 
-``python -m aurora_studies.tables docs/reproduction.md docs/reevaluation.md`` rewrites
-them; tests/docs/test_reproduction_tables.py fails on any table that differs.
+``python -m aurora_studies.tables`` rewrites them on those three pages;
+tests/docs/test_reproduction_tables.py fails on any table that differs.
 """
 
 from __future__ import annotations
@@ -527,7 +527,7 @@ def regenerated(page: Path) -> str:
 
 
 def main(argv: list[str]) -> int:
-    for name in argv or ["docs/reproduction.md", "docs/reevaluation.md"]:
+    for name in argv or ["docs/reproduction.md", "docs/reproduction-history.md", "docs/reevaluation.md"]:
         page = Path(name)
         page.write_text(regenerated(page))
         print(f"rewrote the tables of {page}")

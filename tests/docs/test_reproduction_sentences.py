@@ -153,7 +153,7 @@ def test_hc_navs_lead_over_aurora_nav_grows_with_the_budget_as_written():
         aurora = np.median([v for (task, variant, _), v in found.items() if task == "nav" and variant == "aurora-nav"])
         return hc / aurora
 
-    text = page("reproduction.md")
+    text = page("reproduction-history.md")
     quick, ten, long = lead("quick-original"), lead("quick-original-10"), lead("long-original")
     assert f"from {quick:.1f}x at the quick budget ({ten:.1f}x at 10 seeds) to {long:.1f}x at the long one" in text
 

@@ -1,6 +1,6 @@
-"""docs/reproduction.md's and docs/reevaluation.md's tables are regenerated from the
-committed per-study data, and any table that differs fails, as the protocol docs' test
-does."""
+"""docs/reproduction.md's, docs/reproduction-history.md's and docs/reevaluation.md's
+tables are regenerated from the committed per-study data, and any table that differs
+fails, as the protocol docs' test does."""
 
 import csv
 import difflib
@@ -15,7 +15,9 @@ from aurora_studies import tables
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
-@pytest.mark.parametrize(("page", "at_least"), [("reproduction.md", 3), ("reevaluation.md", 1)])
+@pytest.mark.parametrize(
+    ("page", "at_least"), [("reproduction.md", 3), ("reproduction-history.md", 2), ("reevaluation.md", 1)]
+)
 def test_every_marked_table_regenerates_from_its_data(page, at_least):
     text = (DOCS / page).read_text()
     assert len(tables.MARKER.findall(text)) >= at_least
