@@ -16,6 +16,7 @@ from the archive alone, without simulating again.
 
 from __future__ import annotations
 
+import csv
 import json
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -48,6 +49,32 @@ def summaries_cell(values: dict[str, Any]) -> str:
 def summaries_of(cell: str) -> dict[str, float]:
     """The summaries of a cell that ``summaries_cell`` wrote."""
     return {name: float(value) for name, _, value in (part.partition("=") for part in cell.split(";") if part)}
+
+
+# The paper-budget runs in the registration's order (docs/preregistrations.md), and the
+# grid that decides claims 3 and 4 between the first two.
+PAPER_CONTAINERS = ("aurora-roll", "hc-nav", "mes-roll", "hc-roll")
+BUDGET_GRID = "roll"
+
+
+def paper_runs(folder: Path) -> dict[str, tuple[Path, list[dict[str, Any]]]]:
+    """Each committed paper-budget run of a folder (config.json and metrics.jsonl) by its
+    container: (run folder, its records)."""
+    runs = {}
+    for metrics_file in sorted(folder.glob("*/metrics.jsonl")):
+        components = json.loads((metrics_file.parent / "config.json").read_text())["components"]
+        container = f"{variant_of(components['descriptor']['name'])}-{components['task']['name']}"
+        runs[container] = (metrics_file.parent, [json.loads(line) for line in metrics_file.read_text().splitlines()])
+    return runs
+
+
+def final_records(study: Path, container: str, grid: str) -> list[dict[str, str]]:
+    """A committed study's records.csv rows of one container in one grid at the last
+    evaluation count it reached, one per seed."""
+    with open(study / "records.csv") as handle:
+        rows = [row for row in csv.DictReader(handle) if row["container"] == container and row["grid"] == grid]
+    last = max((int(row["evaluations"]) for row in rows), default=0)
+    return [row for row in rows if int(row["evaluations"]) == last]
 
 
 @dataclass(frozen=True, eq=False)

@@ -20,6 +20,9 @@ relative to the page. Kinds:
   included) and one column per study, ordered by budget: how many of the claim's cells
   hold, and how many of them significantly; a study with no tested cell yet, and a run
   with records but no study, are listed under it;
+- ``coprimary``: from the same folder, each study with corrected claims, one row per
+  claim reading: its verdict on raw coverage, on each perturbation's corrected
+  coverage, and whether it holds on all of them;
 - ``readings``: from a study folder, the cells of the readings its report predates
   (claim 2 over the curve, claim 4 as equivalence), computed from its coverage.csv and
   claims.csv (aurora_studies.claims.readings_from_files), in the ``tests`` layout;
@@ -48,7 +51,15 @@ import numpy as np
 
 from aurora_core.runs import rundir
 from aurora_studies.claims import readings_from_files
-from aurora_studies.model import CLAIMS_CORRECTED, CLAIMS_RAW, summaries_of
+from aurora_studies.model import (
+    BUDGET_GRID,
+    CLAIMS_CORRECTED,
+    CLAIMS_RAW,
+    PAPER_CONTAINERS,
+    final_records,
+    paper_runs,
+    summaries_of,
+)
 from aurora_studies.sweep import variant_of
 
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
@@ -390,22 +401,57 @@ def verdicts_table(folder: Path) -> str:
     return "\n".join(lines) + "\n" + "".join(f"\n- {note}" for note in notes) + ("\n" if notes else "")
 
 
-# The paper-budget runs in the registration's order (docs/preregistrations.md), the
-# grid that decides claims 3 and 4 between the first two, and the records read along them.
-PAPER_CONTAINERS = ("aurora-roll", "hc-nav", "mes-roll", "hc-roll")
-BUDGET_GRID = "roll"
+def coprimary_table(folder: Path) -> str:
+    """Each study with corrected claims (``claims-corrected-LABEL.csv``): every claim's
+    verdict on raw coverage and on the corrected coverage of each perturbation, and
+    whether it holds on all of them, the registration's rule for a claim to hold."""
+    studies = sorted(
+        (
+            study
+            for study in folder.iterdir()
+            if (study / "claims.csv").is_file() and any(study.glob(f"{CLAIMS_CORRECTED}*.csv"))
+        ),
+        key=lambda study: (_study_budget(study), study.name),
+    )
+    labels = sorted(
+        {
+            path.stem.removeprefix(CLAIMS_CORRECTED)
+            for study in studies
+            for path in study.glob(f"{CLAIMS_CORRECTED}*.csv")
+        }
+    )
+    lines = [
+        "| study | claim | raw | " + " | ".join(f"corrected, {label}" for label in labels) + " | on every coverage |",
+        "|---" * (len(labels) + 4) + "|",
+    ]
+    for study in studies:
+        readings = [_study_rows(study)] + [
+            _claim_rows(path) if (path := study / f"{CLAIMS_CORRECTED}{label}.csv").is_file() else []
+            for label in labels
+        ]
+        claims = dict.fromkeys(row["claim"] for rows in readings for row in rows)
+        name = f"[{study.name}]({folder.name}/{study.name}/summary.md): {study_heading(study)}"
+        for claim in claims:
+            cells = [
+                verdict_cell(picked) if (picked := [r for r in rows if r["claim"] == claim]) else "not read"
+                for rows in readings
+            ]
+            read = [cell for cell in cells if cell != "not read"]
+            everywhere = (
+                "**does not hold**"
+                if not all(cell.startswith("holds") for cell in read)
+                else "holds"
+                if len(read) == len(cells)
+                else "not read on every coverage"
+            )
+            lines.append(f"| {name} | {claim} | " + " | ".join(cells) + f" | {everywhere} |")
+            name = ""
+    return "\n".join(lines) + "\n"
+
+
+# The records of a paper run that its table shows, beside its last.
 TREND_ITERATIONS = (50, 500, 1_000, 2_000, 3_000, 5_000, 7_500, 10_000, 12_500, 15_000)
 _RECORD_FIELDS = ("archive_size", "coverage", "qd_score", "best_fitness", "mean_fitness")
-
-
-def _paper_runs(folder: Path) -> dict[str, tuple[Path, list[dict]]]:
-    """Each paper run of a folder by its container: (run folder, its records)."""
-    runs = {}
-    for metrics in sorted(folder.glob("*/metrics.jsonl")):
-        components = json.loads((metrics.parent / "config.json").read_text())["components"]
-        container = f"{variant_of(components['descriptor']['name'])}-{components['task']['name']}"
-        runs[container] = (metrics.parent, [json.loads(line) for line in metrics.read_text().splitlines()])
-    return runs
 
 
 def _replay_sentence(container: str, run: Path, records: list[dict], study: Path) -> str:
@@ -456,19 +502,17 @@ def budgets_table(source: Path) -> str:
     records beside the studies' medians [IQR] over seeds at their last record."""
     folder, _, names = str(source).partition("#")
     studies = [Path(folder).parent / name for name in names.split(",")]
-    paper = _paper_runs(Path(folder))
+    paper = paper_runs(Path(folder))
     lines = [
         "| container | where | iteration | evaluations | seeds | roll coverage | half-rolls (0.5 rad) | their cells |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for container in PAPER_CONTAINERS:
         for study in studies:
-            with open(study / "records.csv") as handle:
-                rows = [r for r in csv.DictReader(handle) if r["container"] == container and r["grid"] == BUDGET_GRID]
+            rows = final_records(study, container, BUDGET_GRID)
             if not rows:
                 continue
-            last = max(int(row["evaluations"]) for row in rows)
-            rows = [row for row in rows if int(row["evaluations"]) == last]
+            last = int(rows[0]["evaluations"])
             summaries = [summaries_of(row["summaries"]) for row in rows]
             cells = [
                 _median_and_quartiles([float(row["coverage"]) for row in rows]),
@@ -508,6 +552,7 @@ KINDS = {
     "reevaluations": reevaluations_table,
     "leads": leads_sentence,
     "verdicts": verdicts_table,
+    "coprimary": coprimary_table,
     "readings": readings_table,
     "budgets": budgets_table,
 }

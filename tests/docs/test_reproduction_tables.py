@@ -50,7 +50,7 @@ def test_an_unknown_kind_is_named(tmp_path):
     with pytest.raises(
         ValueError,
         match="unknown table kind 'verdict'; kinds: coverage, tests, survival, reevaluations, leads, verdicts, "
-        "readings",
+        "coprimary, readings, budgets",
     ):
         tables.regenerated(page)
 
@@ -264,3 +264,29 @@ def test_the_budgets_table_says_where_a_paper_run_leaves_the_long_run_of_its_see
         "differs from long's run of the same seed in 1 value of their 2 common records, "
         "first at iteration 1 (coverage/roll)" in table
     )
+
+
+def test_long_original_10s_reported_readings_equal_those_its_files_give():
+    # The verdict table recomputes the readings of studies reported before them from
+    # their files; on long-original-10, reported with them, both must agree.
+    from aurora_studies.claims import CURVE_READINGS, EQUIVALENCE, readings_from_files
+
+    study = DOCS / "reproduction" / "long-original-10"
+    with open(study / "coverage.csv") as handle:
+        coverage = list(csv.DictReader(handle))
+    with open(study / "claims.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    readings = (*CURVE_READINGS, EQUIVALENCE)
+    reported = [row for row in rows if row["claim"] in readings]
+    from_files = readings_from_files(coverage, [row for row in rows if row["claim"] not in readings])
+    assert len(from_files) == len(reported) == 12
+    for test, row in zip(from_files, reported, strict=True):
+        assert (str(test.claim), test.quantity, test.first, test.second) == (
+            row["claim"],
+            row["quantity"],
+            row["first"],
+            row["second"],
+        )
+        assert ";".join(repr(v) for v in test.first_values) == row["first_values"]
+        assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
+        assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])
