@@ -6,11 +6,15 @@ Figure 2: coverage given minimum performance per task, median and interquartile
 range over seeds; a dashed line where the total coverage is read.
 Figure 3: each claim's quantity against evaluations (aurora_studies.claims), median and
 interquartile band over seeds, the crossings of AURORA's line marked.
+The paper-budget figure: from committed files alone, each paper run's roll-grid coverage
+and half-rolls at every record, beside the quick and long studies' medians and
+interquartile ranges at their budgets (``python -m aurora_studies.figures``).
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import textwrap
 from collections import defaultdict
 from pathlib import Path
@@ -22,7 +26,16 @@ from aurora_core.algorithm.evolution import SUMMARY_PREFIX
 from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.grids import Grid
 from aurora_studies import claims
-from aurora_studies.model import HAND_CODED, RunResult
+from aurora_studies.model import (
+    BUDGET_GRID,
+    HAND_CODED,
+    PAPER_CONTAINERS,
+    RunResult,
+    container_label,
+    final_records,
+    paper_runs,
+    summaries_of,
+)
 
 GREY = "0.6"
 
@@ -282,3 +295,90 @@ def budget_figure(runs: list[RunResult], path: Path) -> None:
     figure.suptitle("median and interquartile range over seeds; x: a crossing of the first line", fontsize=9)
     figure.savefig(path, dpi=120)
     plt.close(figure)
+
+
+def paper_budget_figure(
+    paper_folder: Path, studies: list[Path], path: Path
+) -> dict[str, dict[str, tuple[list[float], list[float]]]]:
+    """The roll grid across budgets: one panel per quantity (coverage, half-rolls and
+    their cells), each registered paper run's value at every record as a line, and each
+    study's median over seeds at its last record as a point with its interquartile range,
+    in the colour of its container, on a log scale of evaluations.
+
+    Returns what it drew: per quantity, per legend label, (evaluations, values); a
+    study's point is its median."""
+    drawn: dict[str, dict[str, tuple[list[float], list[float]]]] = {}
+    plt = _pyplot()
+    quantities = {
+        "coverage": lambda record: record[f"coverage/{BUDGET_GRID}"],
+        "half_rolls": lambda record: record[f"summary/{BUDGET_GRID}/half_rolls"],
+        "half_roll_cells": lambda record: record[f"summary/{BUDGET_GRID}/half_roll_cells"],
+    }
+    finals = {
+        (study, container): final_records(study, container, BUDGET_GRID)
+        for study in studies
+        for container in PAPER_CONTAINERS
+    }
+    runs = paper_runs(paper_folder)
+    figure, axes = plt.subplots(1, len(quantities), figsize=(4.4 * len(quantities), 3.6), constrained_layout=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    markers = "os^Dv"
+    for ax, (quantity, value) in zip(axes, quantities.items(), strict=True):
+        for index, container in enumerate(PAPER_CONTAINERS):
+            colour = colours[index % len(colours)]
+            if container in runs:
+                records = [r for r in runs[container][1] if r["evaluations"] > 0]
+                line = ([r["evaluations"] for r in records], [value(r) for r in records])
+                name = f"{container_label(container)}, paper run"
+                ax.plot(*line, color=colour, linewidth=1.5, label=name)
+                drawn.setdefault(quantity, {})[name] = line
+            for number, study in enumerate(studies):
+                rows = finals[(study, container)]
+                if not rows:
+                    continue
+                values = [
+                    float(row["coverage"]) if quantity == "coverage" else summaries_of(row["summaries"])[quantity]
+                    for row in rows
+                ]
+                low, median, high = np.percentile(values, [25, 50, 75])
+                name = f"{container_label(container)}, {study.name} ({len(rows)})"
+                ax.errorbar(
+                    [int(rows[0]["evaluations"])],
+                    [median],
+                    yerr=[[median - low], [high - median]],
+                    color=colour,
+                    marker=markers[number % len(markers)],
+                    linestyle="none",
+                    capsize=3,
+                    label=name,
+                )
+                drawn.setdefault(quantity, {})[name] = ([float(rows[0]["evaluations"])], [float(median)])
+        ax.set_xscale("log")
+        ax.set_xlabel("evaluations")
+        ax.set_title(f"{BUDGET_GRID} grid: {quantity.replace('_', ' ')}", fontsize=9)
+    axes[0].set_ylabel("cells or members")
+    axes[-1].legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    figure.suptitle(
+        f"{paper_folder.name}: one seed at every record (lines); the studies' median and "
+        "interquartile range over seeds at their budgets (points, seeds in brackets)",
+        fontsize=9,
+    )
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+    return drawn
+
+
+def main(argv: list[str]) -> int:
+    """``python -m aurora_studies.figures PAPER_FOLDER STUDY[,STUDY] OUT.png``: the
+    paper-budget figure, the studies named as siblings of PAPER_FOLDER."""
+    if len(argv) != 3:
+        print("usage: python -m aurora_studies.figures PAPER_FOLDER STUDY[,STUDY] OUT.png", file=sys.stderr)
+        return 2
+    paper_folder = Path(argv[0])
+    paper_budget_figure(paper_folder, [paper_folder.parent / name for name in argv[1].split(",")], Path(argv[2]))
+    print(f"wrote {argv[2]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

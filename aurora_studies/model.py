@@ -40,6 +40,15 @@ HAND_CODED = "hc"
 CLAIMS_RAW, CLAIMS_CORRECTED = "claims-raw-", "claims-corrected-"
 
 
+LABELS = {"aurora": "AURORA", "mes": "MeS", "hc": "HC"}
+
+
+def container_label(container: str) -> str:
+    """``aurora-<task>`` -> ``AURORA-<task>``; likewise MeS and HC."""
+    variant, _, rest = container.partition("-")
+    return f"{LABELS.get(variant, variant)}-{rest}"
+
+
 def summaries_cell(values: dict[str, Any]) -> str:
     """A task's declared summaries as one CSV cell: ``half_rolls=3;half_roll_cells=2``
     (records.csv and reevaluation.csv)."""

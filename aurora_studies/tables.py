@@ -56,6 +56,7 @@ from aurora_studies.model import (
     CLAIMS_CORRECTED,
     CLAIMS_RAW,
     PAPER_CONTAINERS,
+    container_label,
     final_records,
     paper_runs,
     summaries_of,
@@ -63,18 +64,11 @@ from aurora_studies.model import (
 from aurora_studies.sweep import variant_of
 
 MARKER = re.compile(r"(<!-- table: (\w+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
-LABELS = {"aurora": "AURORA", "mes": "MeS", "hc": "HC"}
 
 
 def number(value: float) -> str:
     """A count as the docs write it: thousands separated, no trailing zeros."""
     return f"{value:,.2f}".rstrip("0").rstrip(".")
-
-
-def container_label(container: str) -> str:
-    """``aurora-<task>`` -> ``AURORA-<task>``; likewise MeS and HC."""
-    variant, _, rest = container.partition("-")
-    return f"{LABELS.get(variant, variant)}-{rest}"
 
 
 def _quartiles(values: list[float]) -> str:

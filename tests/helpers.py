@@ -3,6 +3,7 @@ subprocess, a tiny run on one and two devices, the check of an exact replay, the
 browser check and the mark of fixtures that make a test slow. Test
 modules import these from here; conftest.py holds only fixtures and hooks."""
 
+import json
 import os
 import re
 import shutil
@@ -209,3 +210,34 @@ def reported(sweep, out, table):
     assert result.returncode == 0, result.stderr[-3000:]
     with open(out / table) as handle:
         return out, list(csv.DictReader(handle))
+
+
+def planted_paper_run_and_long_study(tmp_path, long_coverage):
+    """A paper-budget AURORA-roll run of 3 records, and a long study whose seed-0 run
+    shares its first two, with the roll coverages given; HC-nav has study seeds only.
+    Returns ``PAPER_FOLDER#STUDY``, as the docs' ``budgets`` table names them."""
+    run = tmp_path / "paper" / "roll-aurora-0"
+    run.mkdir(parents=True)
+    components = {"task": {"name": "roll"}, "descriptor": {"name": "ae"}}
+    (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": 3}))
+    records = []
+    for iteration, coverage in ((0, 10), (1, 20), (2, 30)):
+        record = {"iteration": iteration, "evaluations": 256 + 128 * iteration, "archive_size": 100 + iteration}
+        record |= {"coverage/roll": coverage, "qd_score/roll": 1.5, "best_fitness/roll": 0.0}
+        record |= {"mean_fitness/roll": -1.0, "summary/roll/half_rolls": 3, "summary/roll/half_roll_cells": 2}
+        records.append(json.dumps(record))
+    (run / "metrics.jsonl").write_text("\n".join(records) + "\n")
+    study = tmp_path / "long"
+    study.mkdir()
+    rows = [
+        "container,seed,run_dir,iteration,evaluations,archive_size,grid,coverage,qd_score,best_fitness,mean_fitness,summaries"
+    ]
+    for iteration, coverage in enumerate(long_coverage):
+        rows.append(
+            f"aurora-roll,0,r,{iteration},{256 + 128 * iteration},{100 + iteration},roll,{coverage},1.5,0.0,-1.0,"
+            "half_rolls=3;half_roll_cells=2"
+        )
+    for seed, (coverage, half_rolls) in enumerate(((40, 1), (50, 2), (90, 9))):
+        rows.append(f"hc-nav,{seed},h{seed},1,384,50,roll,{coverage},1,0,-1,half_rolls={half_rolls};half_roll_cells=1")
+    (study / "records.csv").write_text("\n".join(rows) + "\n")
+    return tmp_path / "paper#long"

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from aurora_studies import tables
+from tests.helpers import planted_paper_run_and_long_study
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -213,38 +214,8 @@ def test_a_verdict_column_names_its_runs_and_the_seeds_of_its_fullest_and_emptie
     assert tables.study_heading(single) == "512 evaluations, 1 run, 1 seed"
 
 
-def paper_and_long_study(tmp_path, long_coverage):
-    """A paper-budget AURORA-roll run of 3 records, and a long study whose seed-0 run
-    shares its first two, with the roll coverages given; HC-nav has study seeds only."""
-    run = tmp_path / "paper" / "roll-aurora-0"
-    run.mkdir(parents=True)
-    components = {"task": {"name": "roll"}, "descriptor": {"name": "ae"}}
-    (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": 3}))
-    records = []
-    for iteration, coverage in ((0, 10), (1, 20), (2, 30)):
-        record = {"iteration": iteration, "evaluations": 256 + 128 * iteration, "archive_size": 100 + iteration}
-        record |= {"coverage/roll": coverage, "qd_score/roll": 1.5, "best_fitness/roll": 0.0}
-        record |= {"mean_fitness/roll": -1.0, "summary/roll/half_rolls": 3, "summary/roll/half_roll_cells": 2}
-        records.append(json.dumps(record))
-    (run / "metrics.jsonl").write_text("\n".join(records) + "\n")
-    study = tmp_path / "long"
-    study.mkdir()
-    rows = [
-        "container,seed,run_dir,iteration,evaluations,archive_size,grid,coverage,qd_score,best_fitness,mean_fitness,summaries"
-    ]
-    for iteration, coverage in enumerate(long_coverage):
-        rows.append(
-            f"aurora-roll,0,r,{iteration},{256 + 128 * iteration},{100 + iteration},roll,{coverage},1.5,0.0,-1.0,"
-            "half_rolls=3;half_roll_cells=2"
-        )
-    for seed, (coverage, half_rolls) in enumerate(((40, 1), (50, 2), (90, 9))):
-        rows.append(f"hc-nav,{seed},h{seed},1,384,50,roll,{coverage},1,0,-1,half_rolls={half_rolls};half_roll_cells=1")
-    (study / "records.csv").write_text("\n".join(rows) + "\n")
-    return tmp_path / "paper#long"
-
-
 def test_the_budgets_table_puts_each_paper_record_beside_the_studies_medians(tmp_path):
-    table = tables.budgets_table(paper_and_long_study(tmp_path, [10, 20]))
+    table = tables.budgets_table(planted_paper_run_and_long_study(tmp_path, [10, 20]))
     lines = table.splitlines()
     assert "| AURORA-roll | long | 1 | 384 | 1 | 20 | 3 | 2 |" in lines
     assert "| AURORA-roll | paper/roll-aurora-0 | 2 | 512 | 1 | 30 | 3 | 2 |" in lines  # the last record
@@ -259,7 +230,7 @@ def test_the_budgets_table_puts_each_paper_record_beside_the_studies_medians(tmp
 
 
 def test_the_budgets_table_says_where_a_paper_run_leaves_the_long_run_of_its_seed(tmp_path):
-    table = tables.budgets_table(paper_and_long_study(tmp_path, [10, 21]))
+    table = tables.budgets_table(planted_paper_run_and_long_study(tmp_path, [10, 21]))
     assert (
         "differs from long's run of the same seed in 1 value of their 2 common records, "
         "first at iteration 1 (coverage/roll)" in table
