@@ -241,3 +241,18 @@ def planted_paper_run_and_long_study(tmp_path, long_coverage):
         rows.append(f"hc-nav,{seed},h{seed},1,384,50,roll,{coverage},1,0,-1,half_rolls={half_rolls};half_roll_cells=1")
     (study / "records.csv").write_text("\n".join(rows) + "\n")
     return tmp_path / "paper#long"
+
+
+def assert_same_cells(tests, rows) -> None:
+    """Claim cells computed (aurora_studies.claims.CellTest) equal claims.csv rows, in
+    order: names, per-seed values, p, Holm p and reading."""
+    for test, row in zip(tests, rows, strict=True):
+        assert (str(test.claim), test.quantity, test.first, test.second) == (
+            row["claim"],
+            row["quantity"],
+            row["first"],
+            row["second"],
+        )
+        assert ";".join(repr(v) for v in test.first_values) == row["first_values"]
+        assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
+        assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])

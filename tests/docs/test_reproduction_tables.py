@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from aurora_studies import tables
-from tests.helpers import planted_paper_run_and_long_study
+from tests.helpers import assert_same_cells, planted_paper_run_and_long_study
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -251,13 +251,4 @@ def test_long_original_10s_reported_readings_equal_those_its_files_give():
     reported = [row for row in rows if row["claim"] in readings]
     from_files = readings_from_files(coverage, [row for row in rows if row["claim"] not in readings])
     assert len(from_files) == len(reported) == 12
-    for test, row in zip(from_files, reported, strict=True):
-        assert (str(test.claim), test.quantity, test.first, test.second) == (
-            row["claim"],
-            row["quantity"],
-            row["first"],
-            row["second"],
-        )
-        assert ";".join(repr(v) for v in test.first_values) == row["first_values"]
-        assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
-        assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])
+    assert_same_cells(from_files, reported)

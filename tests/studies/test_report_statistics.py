@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
-from tests.helpers import aurora, reported
+from tests.helpers import assert_same_cells, aurora, reported
 
 
 @pytest.fixture(scope="module")
@@ -285,13 +285,4 @@ def test_the_readings_from_the_committed_files_equal_the_reports_own(statistics_
     from_files = readings_from_files(coverage, older)
     reported_rows = [row for row in rows if row["claim"] in readings]
     assert len(from_files) == len(reported_rows) >= 6
-    for test, row in zip(from_files, reported_rows, strict=True):
-        assert (str(test.claim), test.quantity, test.first, test.second) == (
-            row["claim"],
-            row["quantity"],
-            row["first"],
-            row["second"],
-        )
-        assert ";".join(repr(v) for v in test.first_values) == row["first_values"]
-        assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
-        assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])
+    assert_same_cells(from_files, reported_rows)
