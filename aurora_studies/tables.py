@@ -361,11 +361,21 @@ def readings_table(study: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def verdicts_table(folder: Path) -> str:
-    studies = sorted(
-        (study for study in folder.iterdir() if (study / "claims.csv").is_file()),
+def _studies_by_budget(folder: Path, corrected_only: bool = False) -> list[Path]:
+    """A folder's studies with claims.csv (and, with ``corrected_only``, corrected claims
+    too), by budget: evaluations, then the most seeds of any container, then name."""
+    return sorted(
+        (
+            study
+            for study in folder.iterdir()
+            if (study / "claims.csv").is_file() and (not corrected_only or any(study.glob(f"{CLAIMS_CORRECTED}*.csv")))
+        ),
         key=lambda study: (_study_budget(study), study.name),
     )
+
+
+def verdicts_table(folder: Path) -> str:
+    studies = _studies_by_budget(folder)
     tested = {study: _study_rows(study) for study in studies}
     untested = [study for study in studies if not tested[study]]
     columns = [study for study in studies if tested[study]]
@@ -399,14 +409,7 @@ def coprimary_table(folder: Path) -> str:
     """Each study with corrected claims (``claims-corrected-LABEL.csv``): every claim's
     verdict on raw coverage and on the corrected coverage of each perturbation, and
     whether it holds on all of them, the registration's rule for a claim to hold."""
-    studies = sorted(
-        (
-            study
-            for study in folder.iterdir()
-            if (study / "claims.csv").is_file() and any(study.glob(f"{CLAIMS_CORRECTED}*.csv"))
-        ),
-        key=lambda study: (_study_budget(study), study.name),
-    )
+    studies = _studies_by_budget(folder, corrected_only=True)
     labels = sorted(
         {
             path.stem.removeprefix(CLAIMS_CORRECTED)
@@ -445,7 +448,7 @@ def coprimary_table(folder: Path) -> str:
 
 # The records of a paper run that its table shows, beside its last.
 TREND_ITERATIONS = (50, 500, 1_000, 2_000, 3_000, 5_000, 7_500, 10_000, 12_500, 15_000)
-_RECORD_FIELDS = ("archive_size", "coverage", "qd_score", "best_fitness", "mean_fitness")
+_GRID_FIELDS = ("coverage", "qd_score", "best_fitness", "mean_fitness")
 
 
 def _replay_sentence(container: str, run: Path, records: list[dict], study: Path) -> str:
@@ -461,13 +464,11 @@ def _replay_sentence(container: str, run: Path, records: list[dict], study: Path
     ):
         return ""  # another batch or initial population: the runs are not the same search
     compared, differences = set(), []
-    for row in rows:
-        record = by_iteration.get(int(row["iteration"]))
-        if record is None:
-            continue
+    for row in rows:  # each has its record: the check above
+        record = by_iteration[int(row["iteration"])]
         compared.add(int(row["iteration"]))
         grid = row["grid"]
-        mine = {f"{field}/{grid}": float(row[field]) for field in _RECORD_FIELDS[1:]}
+        mine = {f"{field}/{grid}": float(row[field]) for field in _GRID_FIELDS}
         mine["archive_size"] = float(row["archive_size"])
         mine |= {f"summary/{grid}/{key}": value for key, value in summaries_of(row["summaries"]).items()}
         differences += [(int(row["iteration"]), key) for key, value in mine.items() if float(record[key]) != value]

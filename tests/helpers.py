@@ -243,10 +243,17 @@ def planted_paper_run_and_long_study(tmp_path, long_coverage):
     return tmp_path / "paper#long"
 
 
-def assert_same_cells(tests, rows) -> None:
-    """Claim cells computed (aurora_studies.claims.CellTest) equal claims.csv rows, in
-    order: names, per-seed values, p, Holm p and reading."""
-    for test, row in zip(tests, rows, strict=True):
+def assert_readings_from_files_are_the_reported(coverage, rows) -> int:
+    """The readings ``readings_from_files`` computes from coverage.csv and the other
+    claim cells of claims.csv ``rows`` equal the report's own reading rows, in order:
+    names, per-seed values, p, Holm p and reading. Returns how many were compared."""
+    # Here, not at the top: every test module imports this one, few need the studies.
+    from aurora_studies.claims import CURVE_READINGS, EQUIVALENCE, readings_from_files
+
+    readings = (*CURVE_READINGS, EQUIVALENCE)
+    reported = [row for row in rows if row["claim"] in readings]
+    from_files = readings_from_files(coverage, [row for row in rows if row["claim"] not in readings])
+    for test, row in zip(from_files, reported, strict=True):
         assert (str(test.claim), test.quantity, test.first, test.second) == (
             row["claim"],
             row["quantity"],
@@ -256,3 +263,4 @@ def assert_same_cells(tests, rows) -> None:
         assert ";".join(repr(v) for v in test.first_values) == row["first_values"]
         assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
         assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])
+    return len(reported)

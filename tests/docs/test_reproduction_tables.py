@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from aurora_studies import tables
-from tests.helpers import assert_same_cells, planted_paper_run_and_long_study
+from tests.helpers import assert_readings_from_files_are_the_reported, planted_paper_run_and_long_study
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -240,15 +240,9 @@ def test_the_budgets_table_says_where_a_paper_run_leaves_the_long_run_of_its_see
 def test_long_original_10s_reported_readings_equal_those_its_files_give():
     # The verdict table recomputes the readings of studies reported before them from
     # their files; on long-original-10, reported with them, both must agree.
-    from aurora_studies.claims import CURVE_READINGS, EQUIVALENCE, readings_from_files
-
     study = DOCS / "reproduction" / "long-original-10"
     with open(study / "coverage.csv") as handle:
         coverage = list(csv.DictReader(handle))
     with open(study / "claims.csv") as handle:
         rows = list(csv.DictReader(handle))
-    readings = (*CURVE_READINGS, EQUIVALENCE)
-    reported = [row for row in rows if row["claim"] in readings]
-    from_files = readings_from_files(coverage, [row for row in rows if row["claim"] not in readings])
-    assert len(from_files) == len(reported) == 12
-    assert_same_cells(from_files, reported)
+    assert assert_readings_from_files_are_the_reported(coverage, rows) == 12

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
 
-from tests.helpers import assert_same_cells, aurora, reported
+from tests.helpers import assert_readings_from_files_are_the_reported, aurora, reported
 
 
 @pytest.fixture(scope="module")
@@ -275,14 +275,7 @@ def test_the_readings_from_the_committed_files_equal_the_reports_own(statistics_
     # docs/reproduction.md reads claim 2's curve and claim 4's equivalence for studies
     # reported before those readings existed, from their coverage.csv and claims.csv
     # alone; on a study reported with them, the two must agree number for number.
-    from aurora_studies.claims import CURVE_READINGS, EQUIVALENCE, readings_from_files
-
     out, rows = statistics_report
     with open(out / "coverage.csv") as handle:
         coverage = list(csv.DictReader(handle))
-    readings = (*CURVE_READINGS, EQUIVALENCE)
-    older = [row for row in rows if row["claim"] not in readings]
-    from_files = readings_from_files(coverage, older)
-    reported_rows = [row for row in rows if row["claim"] in readings]
-    assert len(from_files) == len(reported_rows) >= 6
-    assert_same_cells(from_files, reported_rows)
+    assert assert_readings_from_files_are_the_reported(coverage, rows) >= 6
