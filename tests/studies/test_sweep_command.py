@@ -212,22 +212,25 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     ]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment)
     victim = out / "runs" / "roll-hc-0"
-    deadline = time.monotonic() + 300
-    while sweep.latest_iteration(victim) < 10 if victim.exists() else True:
-        assert process.poll() is None, process.stderr.read()[-3000:] if process.stderr else ""
-        assert time.monotonic() < deadline
-        time.sleep(0.05)
-    log = (out / "logs" / "roll-hc-0.log").read_text()
-    node, worker_pid = log.split(sweep.NODE_LINE)[-1].split(", worker pid ")
-    os.kill(int(worker_pid), signal.SIGKILL)
+    # The victim run is paused while its worker is killed: a run that got on to its end
+    # while this process waited for a busy core would leave nothing to lose. It starts
+    # again with its worker gone and must stop at its first chunk's end, not go on to 60.
+    node, worker_pid, run_pid = started_on_ray(out / "logs" / "roll-hc-0.log", process)
+    os.kill(run_pid, signal.SIGSTOP)
+    os.kill(worker_pid, signal.SIGKILL)
+    os.kill(run_pid, signal.SIGCONT)
     stderr = process.communicate(timeout=300)[1]
     said = " ".join(stderr.split())
     assert process.returncode == 1, stderr[-3000:]
     assert f"lost: run roll-hc-0 on node {node.split()[0]}" in said, said[-2000:]
     assert "run the same command again to continue them" in said and "Traceback" not in stderr
     assert sweep.completed_iterations(out / "runs" / "nav-hc-0") == 60  # the other run went on
+    wait_until_gone(run_pid)
     stopped_at = sweep.completed_iterations(victim)
     assert stopped_at is not None and stopped_at < 60  # it stopped with its worker, with a checkpoint
+    assert f"the sweep process {worker_pid} that started this run is gone" in " ".join(
+        (out / "logs" / "roll-hc-0.log").read_text().split()
+    )
 
     again = aurora(*command[3:], env=environment)
     assert again.returncode == 0, again.stderr[-3000:]
@@ -235,3 +238,42 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     undisturbed = sweep_in_this_process(tmp_path / "undisturbed", "roll,nav", "hc", 1, longer)
     for name in ("roll-hc-0", "nav-hc-0"):
         assert_same_archive(out / "runs" / name, undisturbed / "runs" / name)
+
+
+def started_on_ray(log: Path, sweep_process: subprocess.Popen) -> tuple[str, int, int]:
+    """The node, the Ray worker's pid and the run's pid, once the run's log names the
+    worker (sweep.run_on_ray_node) and the worker has started the run."""
+    deadline = time.monotonic() + 300
+    while True:
+        assert sweep_process.poll() is None, sweep_process.stderr.read()[-3000:] if sweep_process.stderr else ""
+        assert time.monotonic() < deadline, f"no run started on Ray: {log}"
+        if log.exists() and sweep.NODE_LINE in (text := log.read_text()):
+            node, worker_pid = text.split(sweep.NODE_LINE)[-1].splitlines()[0].split(", worker pid ")
+            if children := children_of(int(worker_pid)):
+                return node, int(worker_pid), children[0]
+        time.sleep(0.01)
+
+
+def children_of(pid: int) -> list[int]:
+    """The live processes whose parent is ``pid``, from /proc."""
+    children = []
+    for entry in Path("/proc").iterdir():
+        with contextlib.suppress(OSError, ValueError, IndexError):
+            # After the command's parentheses: the state, then the parent's pid.
+            state, parent = (entry / "stat").read_text().rpartition(")")[2].split()[:2]
+            if int(parent) == pid and state != "Z":
+                children.append(int(entry.name))
+    return children
+
+
+def wait_until_gone(pid: int, timeout_s: float = 300) -> None:
+    """Until ``pid`` has exited (a zombie counts as gone), which is not this process's child."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            if Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0] == "Z":
+                return
+        except OSError:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"process {pid} still runs after {timeout_s} s")
