@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
+import sys
 import traceback
 from pathlib import Path
 
@@ -21,10 +22,10 @@ class StopOnSignal:
     """The first SIGTERM or Ctrl-C asks the run to stop at the end of its current chunk
     of iterations, where the state is consistent and a checkpoint is written. A signal
     raised as an exception could land inside a JAX callback and be swallowed there.
-    A second one stops at once."""
+    A second one stops at once: the iterations in flight are dropped (``at_once``)."""
 
     def __init__(self, console):
-        self.console, self.requested = console, False
+        self.console, self.requested, self.at_once = console, False, False
         for number in (signal.SIGTERM, signal.SIGINT):
             signal.signal(number, self._handle)
         # A run a sweep started also stops so when that process dies (aurora_studies.sweep).
@@ -33,6 +34,7 @@ class StopOnSignal:
 
     def _handle(self, signum, frame):
         if self.requested:
+            self.at_once = True
             raise KeyboardInterrupt
         self.requested = True
         self.console.print("stopping after the current iterations (again to stop at once)")
@@ -88,6 +90,8 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: Checkpo
             highlight=False,
             soft_wrap=True,
         )
+        if stop.at_once:
+            leave_at_once(130)
         raise SystemExit(130) from None
     except ComponentFailure as failure:
         log = run_dir / "error.log"
@@ -103,3 +107,13 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: Checkpo
         )
         console.print(f"[red]error:[/red] {failure} ({where}{then})", soft_wrap=True, highlight=False)
         raise SystemExit(1) from None
+
+
+def leave_at_once(code: int) -> None:
+    """End the process now, its run saved and its reporters finished. The chunk that a
+    second signal stopped waiting for still runs in XLA's threads: an interpreter that
+    exits normally waits for it, and on the mujoco simulators its next physics call met
+    a pool already closed at exit (a traceback) or a half-finalized interpreter (a hang)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

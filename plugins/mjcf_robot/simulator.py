@@ -21,10 +21,8 @@ and joint mapping stay its own:
 
 from __future__ import annotations
 
-import atexit
 import functools
 import os
-import threading
 from dataclasses import dataclass
 
 import jax
@@ -35,27 +33,19 @@ from aurora_core.plugin_api import ConfigError, Controller, EpisodeShapes, PyTre
 from aurora_plugins.hexapod.model import full_state_record
 from aurora_plugins.hexapod.shapes import posed_shapes
 from aurora_plugins.mjcf_robot.model import RobotModel, contact_addresses, load_robot
+from aurora_plugins.mjcf_robot.rollout_pool import RolloutPool
 
 # An episode whose root moves faster than this, or ends farther than ARENA_RADIUS from
 # its start, has been flung by the solver, not walked: it is invalid, as on the hexapod.
 EXPLOSION_SPEED = 50.0  # m/s
 ARENA_RADIUS = 100.0  # m
 
-# One physics call at a time per model: the pool's MjData are shared (see the hexapod's).
-PHYSICS_LOCK = threading.Lock()
-
 
 @functools.cache
-def thread_pool(path: str, root: str | None, feet: tuple[str, ...] | None, threads: int):
-    """A persistent mujoco.rollout pool and one MjData per thread for one robot (closed at exit)."""
-    import mujoco
-    from mujoco import rollout
-
-    pool = rollout.Rollout(nthread=threads)
-    atexit.register(pool.close)
-    model = load_robot(path, root, feet).model
-    # One more MjData than threads: the host's own, for the root pose's forward kinematics.
-    return pool, [mujoco.MjData(model) for _ in range(max(threads, 1) + 1)]
+def thread_pool(path: str, root: str | None, feet: tuple[str, ...] | None, threads: int) -> RolloutPool:
+    """The persistent rollout pool of ``threads`` threads for one robot: one MjData per
+    thread, and one more, the host's own, for the root pose's forward kinematics."""
+    return RolloutPool(load_robot(path, root, feet).model, threads, max(threads, 1) + 1)
 
 
 @dataclass(frozen=True)
@@ -261,7 +251,7 @@ class MjcfRobot(RobotEpisode):
         call. Leading axes beyond the batch (replications of a run) are one larger batch."""
         robot = self.robot
         model = robot.model
-        pool, datas = thread_pool(self.model, self.root, self.feet, self.thread_count)
+        pool = thread_pool(self.model, self.root, self.feet, self.thread_count)
         leading = state_bits.shape[:-1]
         bits = np.ascontiguousarray(state_bits)
         state = bits.view(np.float64).reshape(-1, bits.shape[-1] // 2).copy()
@@ -274,23 +264,24 @@ class MjcfRobot(RobotEpisode):
         )
         next_state = np.zeros((batch, self.substeps, state.shape[1]))
         sensors = np.zeros((batch, self.substeps, model.nsensordata))
-        with PHYSICS_LOCK:
-            pool.rollout(
+        with pool.lock:
+            pool.runner.rollout(
                 [model] * batch,
-                datas[:-1],
+                pool.datas[:-1],
                 state,
                 np.repeat(control[:, None], self.substeps, axis=1),
                 nstep=self.substeps,
                 skip_checks=True,
-                # Every call starts the solver from zero, so that a result never depends on
-                # which thread's MjData simulated which episode before.
+                # Every call starts the solver from zero, so that a result never depends
+                # on which thread's MjData simulated which episode before.
                 initial_warmstart=np.zeros((batch, model.nv)),
                 state=next_state,
                 sensordata=sensors,
                 chunk_size=max(1, batch // (4 * self.thread_count)),
             )
-        final = next_state[:, -1]
-        position, quaternion = self._root_pose(final[:, 1 : 1 + model.nq], datas[-1])
+            final = next_state[:, -1]
+            # The host's MjData is shared too: the pose is taken while the pool is held.
+            position, quaternion = self._root_pose(final[:, 1 : 1 + model.nq], pool.datas[-1])
         records = (
             final.view(np.uint32),
             final[:, 1 + np.asarray(robot.joint_qpos)].astype(np.float32),

@@ -23,10 +23,8 @@ behind the computation that holds the callback, and the run deadlocks (docs/hang
 
 from __future__ import annotations
 
-import atexit
 import functools
 import os
-import threading
 from dataclasses import dataclass
 
 import jax
@@ -46,18 +44,13 @@ from aurora_plugins.hexapod.model import (
     servo_velocity,
 )
 from aurora_plugins.hexapod.shapes import posed_shapes
+from aurora_plugins.mjcf_robot.rollout_pool import RolloutPool
 
 # mjSTATE_FULLPHYSICS is time, qpos (torso position 3, quaternion 4, joints 18), qvel
 # (torso 6, joints 18): the state that mujoco.rollout takes and returns.
 TIME = 0
 JOINT_ANGLES, JOINT_VELOCITIES = slice(8, 26), slice(32, 50)
 TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY = slice(1, 4), slice(4, 8), slice(26, 32)
-
-
-# Devices evaluating their shards of a batch call the physics at the same time, from
-# their own threads; they share one thread pool and its MjData, which already use
-# every core, so one physics step runs at a time (two at once corrupted the heap).
-PHYSICS_LOCK = threading.Lock()
 
 
 @functools.cache
@@ -74,15 +67,9 @@ def load_model():
 
 
 @functools.cache
-def thread_pool(threads: int):
-    """A persistent mujoco.rollout pool and one MjData per thread (closed at exit)."""
-    import mujoco
-    from mujoco import rollout
-
-    pool = rollout.Rollout(nthread=threads)
-    atexit.register(pool.close)
-    model = load_model()
-    return pool, [mujoco.MjData(model) for _ in range(max(threads, 1))]
+def thread_pool(threads: int) -> RolloutPool:
+    """The persistent rollout pool of ``threads`` threads, one MjData per thread."""
+    return RolloutPool(load_model(), threads, max(threads, 1))
 
 
 @dataclass(frozen=True)
@@ -208,7 +195,7 @@ class MujocoHexapod(HexapodEpisode):
         Leading axes beyond the batch (a vmapped rollout: replications of a run) are
         simulated as one larger batch."""
         model = load_model()
-        pool, datas = thread_pool(self.thread_count)
+        pool = thread_pool(self.thread_count)
         leading = state_bits.shape[:-1]
         bits = np.ascontiguousarray(state_bits)
         state = bits.view(np.float64).reshape(-1, bits.shape[-1] // 2).copy()
@@ -217,8 +204,8 @@ class MujocoHexapod(HexapodEpisode):
             np.nan_to_num(np.asarray(action, np.float64).reshape(batch, -1)), self.joint_amplitudes, xp=np
         )
         contacts = np.zeros((batch, self.substeps, len(LEGS)), bool)
-        with PHYSICS_LOCK:
-            state = self._step_physics(model, pool, datas, state, targets, contacts)
+        with pool.lock:
+            state = self._step_physics(model, pool, state, targets, contacts)
         parts = (JOINT_ANGLES, JOINT_VELOCITIES, TORSO_POSITION, TORSO_QUATERNION, TORSO_VELOCITY)
         records = (
             state.view(np.uint32),
@@ -228,7 +215,7 @@ class MujocoHexapod(HexapodEpisode):
         )
         return tuple(record.reshape(*leading, *record.shape[1:]) for record in records)
 
-    def _step_physics(self, model, pool, datas, state, targets, contacts) -> np.ndarray:
+    def _step_physics(self, model, pool: RolloutPool, state, targets, contacts) -> np.ndarray:
         """``substeps`` physics steps of the batch; fills ``contacts`` and returns the state."""
         batch = state.shape[0]
         next_state = np.zeros((batch, 1, state.shape[1]))
@@ -242,9 +229,9 @@ class MujocoHexapod(HexapodEpisode):
         for substep in range(self.substeps):
             # The actuators follow the joints in order: hip, knee, ankle per leg.
             control[:, 0] = servo_velocity(targets, state[:, JOINT_ANGLES], xp=np)
-            pool.rollout(
+            pool.runner.rollout(
                 [model] * batch,
-                datas,
+                pool.datas,
                 state,
                 control,
                 nstep=1,

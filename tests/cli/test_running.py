@@ -5,11 +5,15 @@ import io
 import os
 import signal
 import time
+from types import SimpleNamespace
 
 import pytest
 from rich.console import Console
 
+from aurora_cli import running
 from aurora_cli.running import StopOnSignal
+from aurora_core.assembly.config import resolve_config
+from aurora_core.host.registry import Registry
 from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
 
@@ -34,9 +38,11 @@ def test_the_first_signal_asks_for_a_stop_and_a_second_stops_at_once(handlers, m
     os.kill(os.getpid(), signal.SIGTERM)
     wait_for_the_handler()
     assert stop() and "stopping after the current iterations" in said.getvalue()
+    assert not stop.at_once
     with pytest.raises(KeyboardInterrupt):
         os.kill(os.getpid(), signal.SIGINT)
         wait_for_the_handler()
+    assert stop.at_once
 
 
 def test_a_run_whose_sweep_process_is_gone_asks_for_a_stop(handlers, monkeypatch):
@@ -46,3 +52,30 @@ def test_a_run_whose_sweep_process_is_gone_asks_for_a_stop(handlers, monkeypatch
     monkeypatch.setenv(PARENT_PID_VARIABLE, str(os.getppid() + 100_000))  # not this process's parent
     assert StopOnSignal(Console(file=said))()
     assert "that started this run is gone" in " ".join(said.getvalue().split())
+
+
+@pytest.mark.parametrize("signals, left_at_once", [(1, []), (2, [130])])
+def test_a_run_stopped_at_once_leaves_without_waiting_for_its_chunk(
+    handlers, monkeypatch, tmp_path, signals, left_at_once
+):
+    """A run stopped by a second signal ends its process at once (its run saved), since
+    the interpreter's own exit would wait for the chunk still in flight; one stopped
+    between chunks exits as usual."""
+    monkeypatch.delenv(PARENT_PID_VARIABLE, raising=False)
+    monkeypatch.setattr(running, "assemble", lambda config, registry: SimpleNamespace(skipped=[]))
+    monkeypatch.setattr(running, "build_reporters", lambda config, registry: [])
+    monkeypatch.setattr(running, "reporter_owners", lambda config, registry: [])
+    left = []
+    monkeypatch.setattr(running, "leave_at_once", left.append)
+
+    def signalled_run(*args, **kwargs):
+        for _ in range(signals):
+            os.kill(os.getpid(), signal.SIGTERM)  # the second raises KeyboardInterrupt here
+            wait_for_the_handler()
+        raise KeyboardInterrupt  # what the driver raises where a first signal's stop is due
+
+    monkeypatch.setattr(running, "run", signalled_run)
+    with pytest.raises(SystemExit) as exit:
+        running.run_from_terminal(resolve_config(None, {"out": str(tmp_path / "run")}), registry=Registry())
+    assert exit.value.code == 130
+    assert left == left_at_once
