@@ -185,3 +185,108 @@ def test_the_departure_to_the_xeon_says_what_its_records_say():
     assert mes == totals_of("long-original", "mes-nav") and hc == totals_of("long-original", "hc-nav")
     assert f"MeS-nav nav {mes[0]}, forw {mes[1]:,} and roll {mes[2]}" in text
     assert f"HC-nav nav {hc[0]:,}, forw {hc[1]:,} and roll {hc[2]}" in text
+
+
+# The hand-written table "Each claim at each budget and amplitude": each column's
+# numbers are looked up in the files of its study. The 5-seed quick sweep's half-roll
+# medians survive only in the history page's table, read from its runs before they
+# were lost; the older studies' half-roll medians in their trends files.
+HAND_TABLE = "## Each claim at each budget and amplitude"
+HAND_COLUMN_SOURCES = {
+    "quick, `full` (+-pi/2), 5 seeds": (("",), "", "| container | half-rolls | their cells |"),
+    "quick, `full`, 10 seeds, tested": (("quick-full-10",), "", ""),
+    "quick, `original` (pi/8, pi/4), 3 seeds": (("quick-original",), "trends-quick-original", ""),
+    "quick, `original`, 10 seeds, tested": (("quick-original-10",), "", ""),
+    "long, `original`, 3 seeds": (("long-original",), "trends-long-original", ""),
+    "long, `full`, 3 seeds": (("long-full", "long-full-xeon"), "trends-long-full", ""),
+}
+NUMBER = re.compile(r"-?\d[\d,]*(?:\.\d+)?")
+# Numbers that name, not measure: a claim's cell count, an amplitude, a seed count.
+NAMING = re.compile(r"\(\d+/\d+\)|pi/\d|\d+ seeds|seed \d+")
+# "by 13 cells (351 against 338": a difference, checked as one.
+DIFFERENCE = re.compile(r"by ([\d,]+) cells \(([\d,.]+) against ([\d,.]+)")
+# "holding at 6 of the 9 records from 13,056 evaluations on": checked on the budget table.
+HOLDING = re.compile(r"holding at (\d+) of the (\d+) records from ([\d,]+) evaluations on")
+
+
+def hand_table() -> tuple[list[str], list[list[str]]]:
+    text = (DOCS / "reproduction.md").read_text()
+    lines = [line for line in text[text.index(HAND_TABLE) :].splitlines() if line.startswith("|")]
+    header, _, *rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines[:7]]
+    return header, rows
+
+
+def number(token: str) -> float:
+    return float(token.rstrip(",").replace(",", ""))
+
+
+def source_numbers(studies: tuple[str, ...], trends: str, history_table: str) -> set[float]:
+    """Every number a column may quote: its studies' summaries (the medians and IQR of
+    every grid), the medians, per-seed values, p and A12 of their claim files, the medians of its
+    trends file, and for the first sweep its history table."""
+    found: set[float] = set()
+    for study in studies:
+        folder = STUDIES / study
+        found |= {number(token) for token in NUMBER.findall((folder / "summary.md").read_text())}
+        for path in folder.glob("claims*.csv"):
+            for row in csv.DictReader(path.open()):
+                found |= {
+                    float(row[key]) for key in ("first_median", "second_median", "p", "p_holm", "a12") if row[key]
+                }
+                found |= set(values(row, "first")) | set(values(row, "second"))
+    if trends:
+        found |= {
+            float(row["value"]) for row in json.loads((ROOT / f"benchmarks/results/{trends}.json").read_text())["rows"]
+        }
+    if history_table:
+        text = (DOCS / "reproduction-history.md").read_text()
+        table = text[text.index(history_table) :].split("\n\n")[0]
+        found |= {number(token) for token in NUMBER.findall(table)}
+    return found
+
+
+def quoted(token: str, found: set[float]) -> bool:
+    """Whether ``token`` is one of ``found`` as written, at its own decimals."""
+    decimals = len(token.split(".")[1]) if "." in token else 0
+    return any(round(value, decimals) == number(token) for value in found)
+
+
+def budget_rows(study: str, claim: str) -> list[tuple[int, str]]:
+    """The summary's "claims against the budget" table: each record's evaluations and
+    the verdict of ``claim`` ("2", "3 strict", ...)."""
+    text = (STUDIES / study / "summary.md").read_text()
+    table = text[text.index("## The claims against the budget") :].split("\n\n")[2]
+    lines = table.splitlines()
+    header = [cell.strip() for cell in lines[0].strip("|").split("|")]
+    column = next(i for i, name in enumerate(header) if name.startswith(f"{claim}:"))
+    rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines[2:]]
+    return [(int(number(row[0])), row[column]) for row in rows]
+
+
+def test_every_number_of_the_hand_table_is_in_its_studys_files():
+    header, rows = hand_table()
+    assert header[1:-1] == list(HAND_COLUMN_SOURCES) and header[-1] == "paper"
+    missing = []
+    for column, sources in enumerate(HAND_COLUMN_SOURCES.values(), start=1):
+        found = source_numbers(*sources)
+        for row in rows:
+            cell = NAMING.sub("", row[column])
+            for difference, first, second in DIFFERENCE.findall(cell):
+                assert number(difference) == number(first) - number(second), row[column]
+            for held, records, since in HOLDING.findall(cell):
+                claim = row[0].split(".")[0]
+                later = [
+                    verdict
+                    for evaluations, verdict in budget_rows(sources[0][0], claim)
+                    if evaluations >= number(since)
+                ]
+                assert (int(held), int(records)) == (sum(v.startswith("holds") for v in later), len(later)), row[column]
+            cell = HOLDING.sub("", DIFFERENCE.sub(r"(\2 against \3", cell))
+            missing += [(header[column], row[0], token) for token in NUMBER.findall(cell) if not quoted(token, found)]
+    assert not missing, missing
+
+
+def test_a_number_of_the_hand_table_that_no_file_holds_is_caught():
+    found = source_numbers(*HAND_COLUMN_SOURCES["long, `full`, 3 seeds"])
+    assert quoted("2,412", found) and quoted("0.89", found)
+    assert not quoted("2,413", found) and not quoted("0.88", found)
