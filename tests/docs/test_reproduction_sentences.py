@@ -290,3 +290,37 @@ def test_a_number_of_the_hand_table_that_no_file_holds_is_caught():
     found = source_numbers(*HAND_COLUMN_SOURCES["long, `full`, 3 seeds"])
     assert quoted("2,412", found) and quoted("0.89", found)
     assert not quoted("2,413", found) and not quoted("0.88", found)
+
+
+def test_the_ten_seed_full_studys_aurora_totals_differ_from_the_three_seed_studys_as_written():
+    three, ten = totals("quick-full"), totals("quick-full-10")
+    change = {key: (ten[key] - three[key]) / three[key] * 100 for key in three if key[1].startswith("aurora-")}
+    assert len(change) == 27 and all(change.values())
+    (task, variant, seed), top = max(change.items(), key=lambda item: item[1])
+    low = min(change.values())
+    assert (
+        f"None of the 27 AURORA totals is: they differ by {low:.1f} % to +{top:.1f} % "
+        f"({task}-{variant.split('-')[0]}-{seed}: {ten[task, variant, seed]} {task} cells against "
+        f"{three[task, variant, seed]})"
+    ) in page("reproduction.md")
+
+
+def test_the_long_study_beat_the_quick_studys_forecasts_by_the_factors_written():
+    measured = totals("long-original")
+    trends = json.loads((ROOT / "benchmarks/results/trends-quick-original.json").read_text())["rows"]
+    factors = {}
+    for row in trends:
+        grid = row["quantity"].removeprefix("coverage/")
+        if row["quantity"].startswith("coverage/") and row["container"].endswith(f"-{grid}"):
+            median = np.median(
+                [v for (task, variant, _), v in measured.items() if (task, variant) == (grid, row["container"])]
+            )
+            factors[row["container"]] = (median / row["trend_long"], row["trend_long"], median)
+    assert len(factors) == 9
+    ratios = [ratio for ratio, _, _ in factors.values()]
+    top, forecast, median = factors["hc-forw"]
+    assert top == max(ratios)
+    assert (
+        f"by {min(ratios):.1f} to {top:.1f} times (HC-forw: forecast {forecast:,.0f}, measured {median:,.0f})"
+        in page("reproduction.md")
+    )
