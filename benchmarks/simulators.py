@@ -39,13 +39,13 @@ def raw_stepping(name: str, batch: int, repeats: int) -> float:
     simulator = SIMULATORS[name]()
     steps = simulator.episode_steps * simulator.substeps
     if name == "mujoco":
-        pool, datas = thread_pool(simulator.thread_count)
+        pool = thread_pool(simulator.thread_count)
         model = load_model()
         state = np.tile(simulator.initial_state(), (batch, 1))
         control = np.zeros((batch, steps, model.nu))
 
         def run(_):
-            return pool.rollout([model] * batch, datas, state, control, nstep=steps)[0]
+            return pool.runner.rollout([model] * batch, pool.datas, state, control, nstep=steps)[0]
 
         return timed(run, None, repeats=repeats)[1]
     import importlib
