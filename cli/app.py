@@ -579,14 +579,28 @@ def reevaluate(
     their cell and the corrected coverage (docs/reevaluation.md). Both are written into
     RUN_DIR/reevaluations/."""
     quiet_xla()
+    from rich.console import Console
+
+    from aurora_cli.running import StopOnSignal, leave_at_once
     from aurora_core.runs.reevaluation import reevaluate_run
 
     compilation_cache.enable_configured()  # the run's own evaluation program, compiled by the run
+    console = Console(stderr=True)
+    interrupted = "interrupted: nothing of this re-evaluation is written; the same command starts it again"
 
+    def leave() -> None:
+        # Nothing is saved: the process may end inside the simulator's callback.
+        console.print(interrupted, soft_wrap=True, highlight=False)
+        leave_at_once(130)
+
+    stop = StopOnSignal(console, after="the current batch", leave=leave)
     try:
         summary = reevaluate_run(
-            run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples, batch_size, limit, seed
+            run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples, batch_size, limit, seed, stop
         )
+    except KeyboardInterrupt:
+        console.print(interrupted, soft_wrap=True, highlight=False)
+        raise SystemExit(130) from None
     except AuroraError as error:
         fail(str(error))
     members, batch = summary["members"], summary["batch_size"]

@@ -9,6 +9,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -264,3 +265,10 @@ def assert_readings_from_files_are_the_reported(coverage, rows) -> int:
         assert ";".join(repr(v) for v in test.second_values) == row["second_values"]
         assert (repr(test.p), repr(test.p_holm), test.reading) == (row["p"], row["p_holm"], row["reading"])
     return len(reported)
+
+
+def signal_self(number: int) -> None:
+    """Send this process ``number`` and give its handler the time to run: Python runs a
+    signal's handler between two bytecodes of the main thread."""
+    os.kill(os.getpid(), number)
+    time.sleep(0.05)

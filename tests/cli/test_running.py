@@ -4,7 +4,6 @@ once, and a run a sweep started also when that sweep process is gone."""
 import io
 import os
 import signal
-import time
 from types import SimpleNamespace
 
 import pytest
@@ -15,37 +14,23 @@ from aurora_cli.running import StopOnSignal
 from aurora_core.assembly.config import resolve_config
 from aurora_core.host.registry import Registry
 from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
+from tests.helpers import signal_self
 
 
-@pytest.fixture
-def handlers():
-    """Put back the signal handlers that StopOnSignal replaces."""
-    saved = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
-    yield
-    for number, handler in saved.items():
-        signal.signal(number, handler)
-
-
-def wait_for_the_handler():
-    time.sleep(0.05)  # Python runs a signal's handler between two bytecodes of the main thread
-
-
-def test_the_first_signal_asks_for_a_stop_and_a_second_stops_at_once(handlers, monkeypatch):
+def test_the_first_signal_asks_for_a_stop_and_a_second_stops_at_once(signal_handlers, monkeypatch):
     monkeypatch.delenv(PARENT_PID_VARIABLE, raising=False)
     said = io.StringIO()
     stop = StopOnSignal(Console(file=said))
     assert not stop()
-    os.kill(os.getpid(), signal.SIGTERM)
-    wait_for_the_handler()
+    signal_self(signal.SIGTERM)
     assert stop() and "stopping after the current iterations" in said.getvalue()
     assert not stop.at_once
     with pytest.raises(KeyboardInterrupt):
-        os.kill(os.getpid(), signal.SIGINT)
-        wait_for_the_handler()
+        signal_self(signal.SIGINT)
     assert stop.at_once
 
 
-def test_a_run_whose_sweep_process_is_gone_asks_for_a_stop(handlers, monkeypatch):
+def test_a_run_whose_sweep_process_is_gone_asks_for_a_stop(signal_handlers, monkeypatch):
     monkeypatch.setenv(PARENT_PID_VARIABLE, str(os.getppid()))
     assert not StopOnSignal(Console(file=io.StringIO()))()
     said = io.StringIO()
@@ -56,7 +41,7 @@ def test_a_run_whose_sweep_process_is_gone_asks_for_a_stop(handlers, monkeypatch
 
 @pytest.mark.parametrize("signals, left_at_once", [(1, []), (2, [130])])
 def test_a_run_stopped_at_once_leaves_without_waiting_for_its_chunk(
-    handlers, monkeypatch, tmp_path, signals, left_at_once
+    signal_handlers, monkeypatch, tmp_path, signals, left_at_once
 ):
     """A run stopped by a second signal ends its process at once (its run saved), since
     the interpreter's own exit would wait for the chunk still in flight; one stopped
@@ -70,8 +55,7 @@ def test_a_run_stopped_at_once_leaves_without_waiting_for_its_chunk(
 
     def signalled_run(*args, **kwargs):
         for _ in range(signals):
-            os.kill(os.getpid(), signal.SIGTERM)  # the second raises KeyboardInterrupt here
-            wait_for_the_handler()
+            signal_self(signal.SIGTERM)  # the second raises KeyboardInterrupt here
         raise KeyboardInterrupt  # what the driver raises where a first signal's stop is due
 
     monkeypatch.setattr(running, "run", signalled_run)
@@ -79,3 +63,21 @@ def test_a_run_stopped_at_once_leaves_without_waiting_for_its_chunk(
         running.run_from_terminal(resolve_config(None, {"out": str(tmp_path / "run")}), registry=Registry())
     assert exit.value.code == 130
     assert left == left_at_once
+
+
+def test_a_second_signal_calls_leave_where_one_is_given(signal_handlers, monkeypatch):
+    """`aurora reevaluate` leaves at once on a second signal: it has nothing to save."""
+    monkeypatch.delenv(PARENT_PID_VARIABLE, raising=False)
+    said, left = io.StringIO(), []
+
+    def leave():
+        left.append(True)
+        raise SystemExit(130)  # as leave_at_once ends the process
+
+    stop = StopOnSignal(Console(file=said), after="the current batch", leave=leave)
+    signal_self(signal.SIGINT)
+    assert stop() and "stopping after the current batch (again to stop at once)" in said.getvalue()
+    assert not left
+    with pytest.raises(SystemExit):
+        signal_self(signal.SIGINT)
+    assert left == [True] and stop.at_once

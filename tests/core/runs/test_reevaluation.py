@@ -4,6 +4,7 @@ are those of an independent count."""
 
 import json
 import shutil
+import signal
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ from aurora_core.algorithm.reevaluation import exact_agreement, grid_summary
 from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
 from aurora_core.runs.reevaluation import reevaluate_run
-from tests.helpers import assert_exact_replay
+from tests.helpers import assert_exact_replay, signal_self
 
 runner = CliRunner()
 
@@ -156,3 +157,30 @@ def test_a_result_made_in_memory_and_one_read_from_disk_reevaluate_exactly(tiny_
     result = aurora.evolve(components, iterations=5, batch_size=8, log_every=5)
     summary = aurora.reevaluate(result, noise={"actions": 0.05}, samples=2)
     assert summary["members"] == result.size and set(summary["tasks"]) == set(result.tasks)
+
+
+def test_a_signal_stops_reevaluate_after_its_batch_and_writes_nothing(
+    tiny_ae_run, tmp_path, signal_handlers, monkeypatch
+):
+    from aurora_core.runs import reevaluation
+
+    run_dir = tmp_path / "stopped"
+    shutil.copytree(tiny_ae_run.run_dir, run_dir)
+    shutil.rmtree(run_dir / "reevaluations", ignore_errors=True)
+    real, batches = reevaluation.reevaluated, []
+
+    def signalled_before(engine, genotypes, encoder_state, perturbation, batch_size, seed, stop_requested):
+        def asked():  # after each batch
+            batches.append(stop_requested())
+            return batches[-1]
+
+        signal_self(signal.SIGTERM)
+        return real(engine, genotypes, encoder_state, perturbation, batch_size, seed, asked)
+
+    monkeypatch.setattr(reevaluation, "reevaluated", signalled_before)
+    result = runner.invoke(app, ["reevaluate", str(run_dir), "--batch-size", "3", "--limit", "9"])
+    assert result.exit_code == 130, result.output
+    assert "stopping after the current batch" in result.output
+    assert "interrupted: nothing of this re-evaluation is written" in result.output
+    assert batches == [True]  # three batches were due: it stopped after the first
+    assert not (run_dir / "reevaluations").exists() or not any((run_dir / "reevaluations").iterdir())
