@@ -464,6 +464,7 @@ def show(
     """Show one policy's episode: an interactive HTML viewer (--out), a filmstrip (--png),
     or the torso paths of several policies (--paths, with --index repeated)."""
     quiet_xla()
+    from aurora_cli.running import leaving_on_signal
     from aurora_studies import show as showing
 
     compilation_cache.enable_configured()  # a second picture of a run compiles nothing again
@@ -483,10 +484,11 @@ def show(
             raise AuroraError("--out and --png show one policy: give one --index (several are for --paths)")
         genotypes, chosen, stored = showing.choose_genotypes(source, indices, best, task)
         registry = _load_registry()
-        page = showing.render_policy(genotypes[0], stored, registry, sim) if out else None
-        components = showing.episode_components(stored, registry, sim) if (png or paths) else None
-        shapes = showing.episode_shapes(components, genotypes[0]) if png and components else None
-        drawn = showing.episode_paths(components, genotypes) if paths and components else None
+        with leaving_on_signal("interrupted: nothing is written"):
+            page = showing.render_policy(genotypes[0], stored, registry, sim) if out else None
+            components = showing.episode_components(stored, registry, sim) if (png or paths) else None
+            shapes = showing.episode_shapes(components, genotypes[0]) if png and components else None
+            drawn = showing.episode_paths(components, genotypes) if paths and components else None
     except AuroraError as error:
         fail(str(error))
     from aurora_studies import pictures
@@ -525,13 +527,15 @@ def explore(
     play its best policy in a 3-D view, with its numbers and the command that shows it
     again (docs/explore.md)."""
     quiet_xla()
+    from aurora_cli.running import leaving_on_signal
     from aurora_studies.explore import write_explorer
 
     compilation_cache.enable_configured()  # a second page of a run compiles nothing again
 
     try:
         _check_new_file(out, "--out")
-        data = write_explorer(source, out, _load_registry(), sim, limit)
+        with leaving_on_signal(f"interrupted: {out} is not written"):
+            data = write_explorer(source, out, _load_registry(), sim, limit)
     except AuroraError as error:
         fail(str(error))
     kept = sum(len(c["episodes"]) for c in data["containers"])
@@ -579,28 +583,16 @@ def reevaluate(
     their cell and the corrected coverage (docs/reevaluation.md). Both are written into
     RUN_DIR/reevaluations/."""
     quiet_xla()
-    from rich.console import Console
-
-    from aurora_cli.running import StopOnSignal, leave_at_once
+    from aurora_cli.running import leaving_on_signal
     from aurora_core.runs.reevaluation import reevaluate_run
 
     compilation_cache.enable_configured()  # the run's own evaluation program, compiled by the run
-    console = Console(stderr=True)
-    interrupted = "interrupted: nothing of this re-evaluation is written; the same command starts it again"
 
-    def leave() -> None:
-        # Nothing is saved: the process may end inside the simulator's callback.
-        console.print(interrupted, soft_wrap=True, highlight=False)
-        leave_at_once(130)
-
-    stop = StopOnSignal(console, after="the current batch", leave=leave)
     try:
-        summary = reevaluate_run(
-            run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples, batch_size, limit, seed, stop
-        )
-    except KeyboardInterrupt:
-        console.print(interrupted, soft_wrap=True, highlight=False)
-        raise SystemExit(130) from None
+        with leaving_on_signal("interrupted: nothing of this re-evaluation is written"):
+            summary = reevaluate_run(
+                run_dir, _load_registry(), _noise_assignments(list(noise or [])), samples, batch_size, limit, seed
+            )
     except AuroraError as error:
         fail(str(error))
     members, batch = summary["members"], summary["batch_size"]

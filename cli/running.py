@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sys
 import traceback
-from collections.abc import Callable
+from collections.abc import Iterator
 from pathlib import Path
 
 from aurora_core.assembly.building import assemble, build_reporters, reporter_owners
@@ -20,15 +21,13 @@ from aurora_core.runs.watchdog import PARENT_PID_VARIABLE
 
 
 class StopOnSignal:
-    """The first SIGTERM or Ctrl-C asks the command to stop ``after`` its current step
-    (a run's chunk of iterations, where the state is consistent and a checkpoint is
-    written). A signal raised as an exception could land inside a JAX callback and be
-    swallowed there. A second one stops at once (``at_once``): ``leave`` is called if
-    given, else a KeyboardInterrupt is raised, and what is in flight is dropped."""
+    """The first SIGTERM or Ctrl-C asks the run to stop at the end of its current chunk
+    of iterations, where the state is consistent and a checkpoint is written. A signal
+    raised as an exception could land inside a JAX callback and be swallowed there.
+    A second one stops at once: the iterations in flight are dropped (``at_once``)."""
 
-    def __init__(self, console, after: str = "the current iterations", leave: Callable[[], None] | None = None):
-        self.console, self.after, self.leave = console, after, leave
-        self.requested = self.at_once = False
+    def __init__(self, console):
+        self.console, self.requested, self.at_once = console, False, False
         for number in (signal.SIGTERM, signal.SIGINT):
             signal.signal(number, self._handle)
         # A run a sweep started also stops so when that process dies (aurora_studies.sweep).
@@ -38,17 +37,15 @@ class StopOnSignal:
     def _handle(self, signum, frame):
         if self.requested:
             self.at_once = True
-            if self.leave is not None:
-                self.leave()
             raise KeyboardInterrupt
         self.requested = True
-        self.console.print(f"stopping after {self.after} (again to stop at once)")
+        self.console.print("stopping after the current iterations (again to stop at once)")
 
     def __call__(self) -> bool:
         if not self.requested and self.parent is not None and os.getppid() != self.parent:
             self.requested = True
             self.console.print(
-                f"stopping after {self.after}: the sweep process {self.parent} that started this run is gone",
+                f"stopping after the current iterations: the sweep process {self.parent} that started this run is gone",
                 soft_wrap=True,
                 highlight=False,
             )
@@ -122,3 +119,22 @@ def leave_at_once(code: int) -> None:
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(code)
+
+
+@contextlib.contextmanager
+def leaving_on_signal(said: str) -> Iterator[None]:
+    """Inside, Ctrl-C or SIGTERM ends the process at once, saying ``said`` (exit 130).
+    For a command that writes its output whole at its end, so that a stop loses only
+    the work in flight: a KeyboardInterrupt would land inside a simulator's JAX
+    callback, and come out as its traceback."""
+
+    def leave(signum, frame):
+        print(said, file=sys.stderr)
+        leave_at_once(130)
+
+    saved = {number: signal.signal(number, leave) for number in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for number, handler in saved.items():
+            signal.signal(number, handler)

@@ -11,7 +11,7 @@ its samples that land in its archived cell. docs/reevaluation.md has the formula
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import jax
@@ -88,19 +88,12 @@ class Sampled:
 
 
 def reevaluated(
-    engine: Engine,
-    genotypes: np.ndarray,
-    encoder_state,
-    perturbation: Perturbation,
-    batch_size: int,
-    seed: int = 0,
-    stop_requested: Callable[[], bool] = lambda: False,
+    engine: Engine, genotypes: np.ndarray, encoder_state, perturbation: Perturbation, batch_size: int, seed: int = 0
 ) -> Sampled:
     """Every genotype [N, G] run ``perturbation.samples`` times, ``batch_size`` at a
     time (the last batch padded with copies of its first row, so that one compiled
     program serves every batch of a re-evaluation; the engine pads further to
-    EVALUATED_ROWS, and the exact replay of any batch up to 64 is the run's own program).
-    ``stop_requested`` is asked after every batch; True stops there as an interrupt."""
+    EVALUATED_ROWS, and the exact replay of any batch up to 64 is the run's own program)."""
     genotypes = np.asarray(genotypes, np.float32)
     count = len(genotypes)
     samples: list[tuple[dict, dict, np.ndarray]] = []
@@ -120,8 +113,6 @@ def reevaluated(
                 fitness.setdefault(name, []).append(np.asarray(evaluation.task_fitness[name])[: len(rows)])
                 descriptors.setdefault(name, []).append(np.asarray(evaluation.task_descriptor[name])[: len(rows)])
             features.append(np.asarray(evaluation.cached_features)[: len(rows)])
-            if stop_requested():
-                raise KeyboardInterrupt
         samples.append(
             (
                 {k: np.concatenate(v) for k, v in fitness.items()},

@@ -5,7 +5,7 @@ what they gave written beside the run, in ``reevaluations/``."""
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -68,13 +68,11 @@ def reevaluation(
     batch_size: int | None = None,
     limit: int | None = None,
     seed: int = 0,
-    stop_requested: Callable[[], bool] = lambda: False,
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Re-evaluate the first ``limit`` members of ``archive`` (all by default; the
     archive.npz arrays of ``state``'s container), ``batch_size`` at a time (the run's
     own by default): the summary, and under perturbation each member's stay and
-    fitness quartiles per task. ``stop_requested`` is asked after every batch; True
-    stops there, as a KeyboardInterrupt."""
+    fitness quartiles per task."""
     perturbation = checked_perturbation(scales or {}, samples, engine.components.simulator)
     if perturbation.exact and samples != 1:
         raise ConfigError(
@@ -95,7 +93,7 @@ def reevaluation(
         count = min(count, limit)
     if count == 0:
         raise ConfigError("the container holds no members to re-evaluate")
-    sampled = reevaluated(engine, archive["genotype"][:count], state.encoder, perturbation, batch, seed, stop_requested)
+    sampled = reevaluated(engine, archive["genotype"][:count], state.encoder, perturbation, batch, seed)
     summary: dict[str, Any] = {
         "perturbation": dict(perturbation.scales),
         "samples": perturbation.samples,
@@ -154,14 +152,13 @@ def reevaluate_run(
     batch_size: int | None = None,
     limit: int | None = None,
     seed: int = 0,
-    stop_requested: Callable[[], bool] = lambda: False,
 ) -> dict[str, Any]:
     """``reevaluation`` of a run directory's members with the run's own components;
     writes ``reevaluations/<label>-b<batch>.json`` (the summary, returned) and, under
-    perturbation, ``.npz`` (per member). A stop (``stop_requested``) writes nothing."""
+    perturbation, ``.npz`` (per member)."""
     setup = run_setup(run_dir, registry)
     summary, per_member = reevaluation(
-        setup.engine, setup.state, setup.archive, scales, samples, batch_size, limit, seed, stop_requested
+        setup.engine, setup.state, setup.archive, scales, samples, batch_size, limit, seed
     )
     summary = {"run": str(run_dir), **summary}
     out = Path(run_dir) / FOLDER

@@ -65,19 +65,17 @@ def test_a_run_stopped_at_once_leaves_without_waiting_for_its_chunk(
     assert left == left_at_once
 
 
-def test_a_second_signal_calls_leave_where_one_is_given(signal_handlers, monkeypatch):
-    """`aurora reevaluate` leaves at once on a second signal: it has nothing to save."""
-    monkeypatch.delenv(PARENT_PID_VARIABLE, raising=False)
-    said, left = io.StringIO(), []
+def test_leaving_on_signal_says_why_leaves_at_once_and_puts_the_handlers_back(signal_handlers, monkeypatch, capsys):
+    before = signal.getsignal(signal.SIGINT)
+    left = []
 
-    def leave():
-        left.append(True)
-        raise SystemExit(130)  # as leave_at_once ends the process
+    def leave_at_once(code):
+        left.append(code)
+        raise SystemExit(code)  # as the process would end
 
-    stop = StopOnSignal(Console(file=said), after="the current batch", leave=leave)
-    signal_self(signal.SIGINT)
-    assert stop() and "stopping after the current batch (again to stop at once)" in said.getvalue()
-    assert not left
-    with pytest.raises(SystemExit):
+    monkeypatch.setattr(running, "leave_at_once", leave_at_once)
+    with pytest.raises(SystemExit), running.leaving_on_signal("interrupted: nothing is written"):
         signal_self(signal.SIGINT)
-    assert left == [True] and stop.at_once
+    assert left == [130]
+    assert capsys.readouterr().err == "interrupted: nothing is written\n"
+    assert signal.getsignal(signal.SIGINT) is before

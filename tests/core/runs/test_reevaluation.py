@@ -159,28 +159,25 @@ def test_a_result_made_in_memory_and_one_read_from_disk_reevaluate_exactly(tiny_
     assert summary["members"] == result.size and set(summary["tasks"]) == set(result.tasks)
 
 
-def test_a_signal_stops_reevaluate_after_its_batch_and_writes_nothing(
-    tiny_ae_run, tmp_path, signal_handlers, monkeypatch
-):
+def test_a_signal_ends_reevaluate_at_once_writing_nothing(tiny_ae_run, tmp_path, signal_handlers, monkeypatch):
+    from aurora_cli import running
     from aurora_core.runs import reevaluation
 
     run_dir = tmp_path / "stopped"
     shutil.copytree(tiny_ae_run.run_dir, run_dir)
     shutil.rmtree(run_dir / "reevaluations", ignore_errors=True)
-    real, batches = reevaluation.reevaluated, []
 
-    def signalled_before(engine, genotypes, encoder_state, perturbation, batch_size, seed, stop_requested):
-        def asked():  # after each batch
-            batches.append(stop_requested())
-            return batches[-1]
+    def leave_at_once(code):
+        raise SystemExit(code)  # os._exit would end pytest too
 
+    def signalled(*args):
         signal_self(signal.SIGTERM)
-        return real(engine, genotypes, encoder_state, perturbation, batch_size, seed, asked)
+        raise AssertionError("the signal did not end the command")
 
-    monkeypatch.setattr(reevaluation, "reevaluated", signalled_before)
-    result = runner.invoke(app, ["reevaluate", str(run_dir), "--batch-size", "3", "--limit", "9"])
+    monkeypatch.setattr(running, "leave_at_once", leave_at_once)
+    monkeypatch.setattr(reevaluation, "reevaluated", signalled)
+    result = runner.invoke(app, ["reevaluate", str(run_dir), "--batch-size", "3"])
     assert result.exit_code == 130, result.output
-    assert "stopping after the current batch" in result.output
     assert "interrupted: nothing of this re-evaluation is written" in result.output
-    assert batches == [True]  # three batches were due: it stopped after the first
-    assert not (run_dir / "reevaluations").exists() or not any((run_dir / "reevaluations").iterdir())
+    assert "Traceback" not in result.output
+    assert not (run_dir / "reevaluations").exists()
