@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import io
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -282,8 +283,24 @@ def survival_markdown(corrected_claims: Path, label: str, runs: int) -> str:
 def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
     """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
     cells, tested), the three figures and summary.md for the finished runs at
-    ``source``, in ``out``; and the runs left out (running or stopped)."""
+    ``source``, in ``out``; and the runs left out (running or stopped).
 
+    The report is written whole or not at all: into a hidden sibling of ``out`` first,
+    renamed to ``out`` (absent, or an empty directory) once every file is in it. A
+    report stopped halfway leaves nothing that looks like a report, or that would make
+    the same command refuse its ``--out``."""
+    staging = out.with_name(f".{out.name}.partial")
+    shutil.rmtree(staging, ignore_errors=True)  # a report stopped before this one
+    try:
+        written, left_out = _write_report_files(source, staging, registry)
+        staging.replace(out)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return [out / path.name for path in written], left_out
+
+
+def _write_report_files(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
     runs, left_out = survey(source, registry)
     grids = task_grids(runs)
     rows = coverage_rows(runs, grids)

@@ -415,6 +415,9 @@ def report(
                 "so that no earlier report is overwritten"
             )
         written, left_out = write_report(source, out, _load_registry())
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: {out} is not written", err=True)
+        raise SystemExit(130) from None
     except AuroraError as error:
         fail(str(error))
     for entry in left_out:

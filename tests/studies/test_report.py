@@ -271,3 +271,27 @@ def test_figure_1_labels_each_task_s_axes_with_their_units():
     assert across == "duty factor, leg 1, 3, 5 (nested, outermost first)"
     assert down == "duty factor, leg 2, 4, 6 (nested, outermost first)"
     assert axis_labels(Grid((0.0, 0.0), (1.0, 1.0), (2, 2))) == ("axis 1", "axis 2")  # a task that names none
+
+
+@pytest.mark.slow
+def test_a_report_stopped_halfway_leaves_nothing_and_the_same_command_then_writes_it(tiny_sweep, tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from aurora_cli.app import app
+    from aurora_studies import figures
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt  # a Ctrl-C with some files written and the summary not
+
+    out = tmp_path / "report"
+    command = ["report", str(tiny_sweep), "--out", str(out)]
+    with monkeypatch.context() as patched:
+        patched.setattr(figures, "coverage_figure", interrupted)
+        stopped = CliRunner().invoke(app, command)
+    assert stopped.exit_code == 130, stopped.output
+    assert f"interrupted: {out} is not written" in " ".join(stopped.output.split())
+    assert list(tmp_path.iterdir()) == []  # neither the report nor its hidden staging folder
+    again = CliRunner().invoke(app, command)
+    assert again.exit_code == 0, again.output
+    assert (out / "summary.md").is_file() and (out / "claims.csv").is_file()
+    assert list(tmp_path.iterdir()) == [out]
