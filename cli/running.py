@@ -66,7 +66,9 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: Checkpo
     )
     if checkpoint is None:
         rundir.refuse_taken_run_directory(out)
-    assembly = assemble(config, registry)
+    # Assembly traces the evaluation (seconds on brax): a stop there has nothing to save.
+    with leaving_on_signal("interrupted before the run started: nothing is written"):
+        assembly = assemble(config, registry)
     reporters = build_reporters(config, registry)
     owners = reporter_owners(config, registry)
     console = Console(stderr=True)

@@ -79,3 +79,23 @@ def test_leaving_on_signal_says_why_leaves_at_once_and_puts_the_handlers_back(si
     assert left == [130]
     assert capsys.readouterr().err == "interrupted: nothing is written\n"
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_a_signal_while_the_run_is_assembled_leaves_at_once_writing_nothing(
+    signal_handlers, monkeypatch, tmp_path, capsys
+):
+    def signalled_assembly(config, registry):
+        signal_self(signal.SIGINT)
+        raise AssertionError("the signal did not end the command")
+
+    def leave_at_once(code):
+        raise SystemExit(code)  # as the process would end
+
+    monkeypatch.setattr(running, "assemble", signalled_assembly)
+    monkeypatch.setattr(running, "leave_at_once", leave_at_once)
+    out = tmp_path / "run"
+    with pytest.raises(SystemExit) as exit:
+        running.run_from_terminal(resolve_config(None, {"out": str(out)}), registry=Registry())
+    assert exit.value.code == 130
+    assert "interrupted before the run started: nothing is written" in capsys.readouterr().err
+    assert not out.exists()
