@@ -114,10 +114,11 @@ def run_from_terminal(config: RunConfig, registry: Registry, checkpoint: Checkpo
 
 
 def leave_at_once(code: int) -> None:
-    """End the process now, its run saved and its reporters finished. The chunk that a
-    second signal stopped waiting for still runs in XLA's threads: an interpreter that
-    exits normally waits for it, and on the mujoco simulators its next physics call met
-    a pool already closed at exit (a traceback) or a half-finalized interpreter (a hang)."""
+    """End the process now with ``code``, once what the command saves is saved. Work it
+    stopped waiting for (a run's chunk after a second signal) still runs in XLA's
+    threads: an interpreter that exits normally waits for it, and on the mujoco
+    simulators its next physics call met a pool already closed at exit (a traceback) or
+    a half-finalized interpreter (a hang)."""
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(code)
