@@ -3,6 +3,7 @@ recomputed from the committed files: each sentence must say what the data says."
 
 import csv
 import glob
+import itertools
 import json
 import re
 from pathlib import Path
@@ -209,11 +210,14 @@ DIFFERENCE = re.compile(r"by ([\d,]+) cells \(([\d,.]+) against ([\d,.]+)")
 HOLDING = re.compile(r"holding at (\d+) of the (\d+) records from ([\d,]+) evaluations on")
 
 
-def hand_table() -> tuple[list[str], list[list[str]]]:
-    text = (DOCS / "reproduction.md").read_text()
-    lines = [line for line in text[text.index(HAND_TABLE) :].splitlines() if line.startswith("|")]
-    header, _, *rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines[:7]]
-    return header, rows
+def table_after(text: str, marker: str) -> list[list[str]]:
+    """The cells of the first markdown table at or after ``marker`` in ``text``: its
+    header row, then its rows (the separator row left out)."""
+    lines = text[text.index(marker) :].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    block = list(itertools.takewhile(lambda line: line.startswith("|"), lines[start:]))
+    header, _, *rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in block]
+    return [header, *rows]
 
 
 def number(token: str) -> float:
@@ -229,7 +233,9 @@ def source_numbers(studies: tuple[str, ...], trends: str, history_table: str) ->
         folder = STUDIES / study
         found |= {number(token) for token in NUMBER.findall((folder / "summary.md").read_text())}
         for path in folder.glob("claims*.csv"):
-            for row in csv.DictReader(path.open()):
+            with open(path) as handle:
+                claim_rows = list(csv.DictReader(handle))
+            for row in claim_rows:
                 found |= {
                     float(row[key]) for key in ("first_median", "second_median", "p", "p_holm", "a12") if row[key]
                 }
@@ -239,9 +245,8 @@ def source_numbers(studies: tuple[str, ...], trends: str, history_table: str) ->
             float(row["value"]) for row in json.loads((ROOT / f"benchmarks/results/{trends}.json").read_text())["rows"]
         }
     if history_table:
-        text = (DOCS / "reproduction-history.md").read_text()
-        table = text[text.index(history_table) :].split("\n\n")[0]
-        found |= {number(token) for token in NUMBER.findall(table)}
+        cells = table_after((DOCS / "reproduction-history.md").read_text(), history_table)
+        found |= {number(token) for row in cells for cell in row for token in NUMBER.findall(cell)}
     return found
 
 
@@ -254,17 +259,13 @@ def quoted(token: str, found: set[float]) -> bool:
 def budget_rows(study: str, claim: str) -> list[tuple[int, str]]:
     """The summary's "claims against the budget" table: each record's evaluations and
     the verdict of ``claim`` ("2", "3 strict", ...)."""
-    text = (STUDIES / study / "summary.md").read_text()
-    table = text[text.index("## The claims against the budget") :].split("\n\n")[2]
-    lines = table.splitlines()
-    header = [cell.strip() for cell in lines[0].strip("|").split("|")]
+    header, *rows = table_after((STUDIES / study / "summary.md").read_text(), "## The claims against the budget")
     column = next(i for i, name in enumerate(header) if name.startswith(f"{claim}:"))
-    rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines[2:]]
     return [(int(number(row[0])), row[column]) for row in rows]
 
 
 def test_every_number_of_the_hand_table_is_in_its_studys_files():
-    header, rows = hand_table()
+    header, *rows = table_after((DOCS / "reproduction.md").read_text(), HAND_TABLE)
     assert header[1:-1] == list(HAND_COLUMN_SOURCES) and header[-1] == "paper"
     missing = []
     for column, sources in enumerate(HAND_COLUMN_SOURCES.values(), start=1):
