@@ -3,6 +3,7 @@ subprocess, a tiny run on one and two devices, the check of an exact replay, the
 browser check and the mark of fixtures that make a test slow. Test
 modules import these from here; conftest.py holds only fixtures and hooks."""
 
+import contextlib
 import json
 import os
 import re
@@ -272,3 +273,15 @@ def signal_self(number: int) -> None:
     signal's handler between two bytecodes of the main thread."""
     os.kill(os.getpid(), number)
     time.sleep(0.05)
+
+
+def children_of(pid: int) -> list[int]:
+    """The live processes whose parent is ``pid``, from /proc."""
+    children = []
+    for entry in Path("/proc").iterdir():
+        with contextlib.suppress(OSError, ValueError, IndexError):
+            # After the command's parentheses: the state, then the parent's pid.
+            state, parent = (entry / "stat").read_text().rpartition(")")[2].split()[:2]
+            if int(parent) == pid and state != "Z":
+                children.append(int(entry.name))
+    return children

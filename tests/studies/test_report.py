@@ -11,7 +11,7 @@ import pytest
 from aurora_tasks.forw import ForwardTask
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
-from tests.helpers import TINY_RUN, aurora, reported, slow_fixture, tiny_run_for
+from tests.helpers import TINY_RUN, aurora, children_of, reported, slow_fixture, tiny_run_for
 
 GRIDS = {task.name: task for task in (NavigationTask(), ForwardTask(), HalfRollTask())}
 
@@ -235,14 +235,14 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
         time.sleep(0.02)
     # The run is held still (its process stopped) while the report reads the sweep, so
     # that it is still running then, however fast it would end.
-    run_pids = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True).stdout.split()
+    run_pids = children_of(process.pid)
     for pid in run_pids:
-        os.kill(int(pid), signal.SIGSTOP)
+        os.kill(pid, signal.SIGSTOP)
     try:
         result = aurora("report", str(out), "--out", str(tmp_path / "report"))
     finally:
         for pid in run_pids:
-            os.kill(int(pid), signal.SIGCONT)
+            os.kill(pid, signal.SIGCONT)
     assert process.wait(timeout=300) == 0, process.stderr.read()[-3000:] if process.stderr else ""
     assert result.returncode == 0, result.stderr[-3000:]
     assert "Traceback" not in result.stderr

@@ -17,7 +17,7 @@ import pytest
 
 from aurora_core.runs import rundir
 from aurora_studies import sweep
-from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, sweep_in_this_process, tiny_run_for
+from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, children_of, sweep_in_this_process, tiny_run_for
 
 RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
 
@@ -252,18 +252,6 @@ def started_on_ray(log: Path, sweep_process: subprocess.Popen) -> tuple[str, int
             if children := children_of(int(worker_pid)):
                 return node, int(worker_pid), children[0]
         time.sleep(0.01)
-
-
-def children_of(pid: int) -> list[int]:
-    """The live processes whose parent is ``pid``, from /proc."""
-    children = []
-    for entry in Path("/proc").iterdir():
-        with contextlib.suppress(OSError, ValueError, IndexError):
-            # After the command's parentheses: the state, then the parent's pid.
-            state, parent = (entry / "stat").read_text().rpartition(")")[2].split()[:2]
-            if int(parent) == pid and state != "Z":
-                children.append(int(entry.name))
-    return children
 
 
 def wait_until_gone(pid: int, timeout_s: float = 300) -> None:
