@@ -16,8 +16,9 @@ STUDIES = DOCS / "reproduction"
 
 
 def page(name: str) -> str:
-    """The page with its line breaks folded, so that a sentence can be matched whole."""
-    return re.sub(r"\s+", " ", (DOCS / name).read_text())
+    """The page with its line breaks folded, and a block quote's line marks, so that a
+    sentence can be matched whole."""
+    return re.sub(r"\s+", " ", re.sub(r"(?m)^> ?", "", (DOCS / name).read_text()))
 
 
 def totals(study: str) -> dict[tuple[str, str, str], int]:
@@ -118,14 +119,20 @@ def test_the_seven_seed_reversals_under_genotype_noise_are_counted_from_the_clai
 
 
 def test_the_smallest_p_of_the_three_seed_studies_is_what_the_correction_says():
-    three_seed = [
-        row
-        for path in glob.glob(str(STUDIES / "*" / "claims*.csv"))
-        for row in csv.DictReader(open(path))  # noqa: SIM115 - read whole, closed with the generator
-        if row["seeds_first"] == "3"
-    ]
+    """The studies of 3 seeds in every cell; not a study under way that has 3 seeds in
+    some of its cells for now (long-original-10)."""
+    by_study: dict[str, list[dict[str, str]]] = {}
+    for path in glob.glob(str(STUDIES / "*" / "claims*.csv")):
+        with open(path) as handle:
+            by_study.setdefault(Path(path).parent.name, []).extend(csv.DictReader(handle))
+    three_seed_studies = {
+        study for study, rows in by_study.items() if all(r["seeds_first"] == r["seeds_second"] == "3" for r in rows)
+    }
+    assert three_seed_studies == {"quick-original-rerun", "long-full"}  # as the sentence names them
+    three_seed = [row for study in three_seed_studies for row in by_study[study]]
     smallest, smallest_holm = min(float(r["p"]) for r in three_seed), min(float(r["p_holm"]) for r in three_seed)
     text = page("reproduction.md")
+    assert "3-seed studies (quick-original-rerun and long-full, 3 seeds in every cell)" in text
     assert f"the smallest p is {smallest:.3g}" in text
     assert f"the smallest Holm-corrected p is {smallest_holm:.1g}" in text and smallest_holm >= 0.05
 
