@@ -18,6 +18,11 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 
+def aurora_command(*args: str) -> list[str]:
+    """The command line of ``aurora ARGS``, as this environment's python runs it."""
+    return [sys.executable, "-m", "aurora_cli.app", *args]
+
+
 def header() -> dict:
     """The machine, date and versions each results file opens with."""
     import jax

@@ -19,30 +19,17 @@ import json
 import os
 import statistics
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-from common import RESULTS, header, write
+from common import RESULTS, aurora_command, header, write
 
 
 def timed_run(simulator: str, run_dir: Path, cache: Path, extra: list[str]) -> dict:
-    command = [
-        sys.executable,
-        "-m",
-        "aurora_cli.app",
-        "run",
-        "--sim",
-        simulator,
-        "--descriptor",
-        "ae",
-        "--task",
-        "roll",
-        "--out",
-        str(run_dir),
-        *extra,
-    ]
+    command = aurora_command(
+        *("run", "--sim", simulator, "--descriptor", "ae", "--task", "roll", "--out", str(run_dir), *extra)
+    )
     start = time.perf_counter()
     child = subprocess.Popen(
         command,

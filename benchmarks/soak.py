@@ -14,12 +14,11 @@ from __future__ import annotations
 
 import argparse
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-from common import RESULTS, header, write
+from common import RESULTS, aurora_command, header, write
 
 from aurora_core.runs import checkpoint, rundir
 
@@ -42,30 +41,11 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="the run directory (default: a temporary one)")
     args = parser.parse_args()
     run_dir = args.out or Path(tempfile.mkdtemp(prefix="aurora-soak-")) / "run"
-    command = [
-        sys.executable,
-        "-m",
-        "aurora_cli.app",
-        "run",
-        "--sim",
-        "mujoco",
-        "--task",
-        "roll",
-        "--descriptor",
-        "ae",
-        "--preset",
-        "paper",
-        "--iterations",
-        str(args.iterations),
-        "--target-size",
-        "5000",
-        "--checkpoint-every",
-        "50",
-        "-o",
-        "sim.threads=1",
-        "--out",
-        str(run_dir),
-    ]
+    command = aurora_command(
+        *("run", "--sim", "mujoco", "--task", "roll", "--descriptor", "ae", "--preset", "paper"),
+        *("--iterations", str(args.iterations), "--target-size", "5000", "--checkpoint-every", "50"),
+        *("-o", "sim.threads=1", "--out", str(run_dir)),
+    )
     started = time.monotonic()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     samples = []

@@ -146,17 +146,37 @@ def assert_exact_replay(summary) -> None:
 WARNINGS_AS_ERRORS = ("-W", "error")
 
 
+def aurora_command(*args: str, warnings_as_errors: bool = False) -> list[str]:
+    """The command line of the console script, ``aurora ARGS``, as this environment's
+    python runs it (under ``python -W error`` with ``warnings_as_errors``): for the tests
+    that start it with ``subprocess.Popen``."""
+    strict = WARNINGS_AS_ERRORS if warnings_as_errors else ()
+    return [sys.executable, *strict, "-m", "aurora_cli.app", *args]
+
+
 def aurora(*args, timeout=600, warnings_as_errors=False, **kwargs):
     """The console script, ``aurora ARGS``, in a subprocess (under ``python -W error``
     with ``warnings_as_errors``); its CompletedProcess."""
-    strict = WARNINGS_AS_ERRORS if warnings_as_errors else ()
     return subprocess.run(
-        [sys.executable, *strict, "-m", "aurora_cli.app", *args],
+        aurora_command(*args, warnings_as_errors=warnings_as_errors),
         capture_output=True,
         text=True,
         timeout=timeout,
         **kwargs,
     )
+
+
+# Chromium's flags for a WebGL page in a headless test: software rendering (SwiftShader),
+# and nothing fetched or synced in the background.
+CHROMIUM_WEBGL_FLAGS = (
+    "--no-sandbox",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+)
 
 
 def chromium():

@@ -7,6 +7,7 @@ import sys
 from typer.testing import CliRunner
 
 from aurora_cli.app import app
+from tests.helpers import aurora
 
 runner = CliRunner()
 
@@ -81,12 +82,7 @@ def test_run_with_missing_config_file_exits_2(tmp_path):
 
 
 def test_console_script_reports_unknown_name_without_traceback():
-    result = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "run", "--sim", "bullet"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = aurora("run", "--sim", "bullet", timeout=120)
     assert result.returncode == 2
     assert "unknown simulator 'bullet'; installed simulators: brax" in result.stderr
     assert "Traceback" not in result.stderr
@@ -200,11 +196,5 @@ def test_help_texts_are_reflowed_paragraphs_not_the_docstrings_line_breaks():
         for command in typer_app.registered_commands:
             for paragraph in (command.help or "").split("\n\n"):
                 assert "\n" not in paragraph, (command.name, paragraph)
-    shown = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "--help"],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        env={**os.environ, "COLUMNS": "120"},
-    )
+    shown = aurora("--help", timeout=60, env={**os.environ, "COLUMNS": "120"})
     assert "(PLUGIN:NAME picks one of two providers)" in shown.stdout, shown.stdout

@@ -7,14 +7,13 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 
 import numpy as np
 import pytest
 
 from aurora_core.runs import checkpoint, rundir
-from tests.helpers import aurora
+from tests.helpers import aurora, aurora_command
 
 RUN = [
     "--sim",
@@ -66,7 +65,7 @@ def fill(directory):
 def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as_if_never_stopped(small_disk, tmp_path):
     run_dir = small_disk / "run"
     process = subprocess.Popen(
-        [sys.executable, "-m", "aurora_cli.app", "run", *RUN, "--out", str(run_dir)],
+        aurora_command("run", *RUN, "--out", str(run_dir)),
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

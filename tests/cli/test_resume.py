@@ -4,7 +4,6 @@ as an uninterrupted run; and a resume that would contradict the run is refused."
 import hashlib
 import signal
 import subprocess
-import sys
 import time
 
 import numpy as np
@@ -12,33 +11,14 @@ import pytest
 
 from aurora_core.algorithm.evolution import WALL_CLOCK_KEYS
 from aurora_core.runs import rundir
-from tests.helpers import aurora, slow_fixture
+from tests.helpers import aurora, aurora_command, slow_fixture, tiny_run_for
 
-TINY = [
-    "--sim",
-    "mujoco",
-    "--descriptor",
-    "ae",
-    "--iterations",
-    "24",
-    "--batch-size",
-    "8",
-    "--target-size",
-    "20",
-    "--checkpoint-every",
-    "2",
-    "-o",
-    "sim.episode_steps=10",
-    "-o",
-    "encoder.max_epochs=2",
-]
+TINY = [*tiny_run_for(24), "--descriptor", "ae"]
 LOG_EVERY_2 = "log_every = 2\n"
 
 
 def start(*args):
-    return subprocess.Popen(
-        [sys.executable, "-m", "aurora_cli.app", *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
-    )
+    return subprocess.Popen(aurora_command(*args), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
 def logged_iterations(run_dir):

@@ -2,13 +2,13 @@
 
 import struct
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 from tensorboardX.proto import event_pb2
 
 from aurora_core.runs import rundir
+from tests.helpers import aurora, aurora_command
 
 # protobuf builds its message classes at import time, so no stub declares them.
 EVENT = event_pb2.Event  # pyright: ignore[reportAttributeAccessIssue]
@@ -56,22 +56,10 @@ def started_runs(tmp_path_factory):
         # Open while the run goes; the test closes them once it has read them.
         streams = [open(folder / f"{out.name}.{stream}", "w+") for stream in ("stdout", "stderr")]  # noqa: SIM115
         process = subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "aurora_cli.app",
-                "run",
-                "--config",
-                str(config),
-                "--sim",
-                sim,
-                "--descriptor",
-                descriptor,
-                "--task",
-                task,
-                "--out",
-                str(out),
-            ],
+            aurora_command(
+                *("run", "--config", str(config), "--sim", sim, "--descriptor", descriptor, "--task", task),
+                *("--out", str(out)),
+            ),
             stdout=streams[0],
             stderr=streams[1],
             text=True,
@@ -137,12 +125,7 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(
         assert rundir.read_config(out)["components"]["encoder"] is None
         page = tmp_path / "best.html"
         render = ["--sim", "brax"] if sim == "mujoco" else []  # mujoco has no renderer
-        shown = subprocess.run(
-            [sys.executable, "-m", "aurora_cli.app", "show", str(out), "--best", *render, "--out", str(page)],
-            capture_output=True,
-            text=True,
-            timeout=600,
-        )
+        shown = aurora("show", str(out), "--best", *render, "--out", str(page))
         assert shown.returncode == 0, shown.stderr[-3000:]
         assert page.stat().st_size > 1000
 
@@ -151,12 +134,7 @@ def test_run_refuses_an_existing_run_directory(tmp_path):
     out = tmp_path / "taken"
     out.mkdir()
     (out / "archive.npz").write_text("precious")
-    result = subprocess.run(
-        [sys.executable, "-m", "aurora_cli.app", "run", "--out", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = aurora("run", "--out", str(out), timeout=120)
     assert result.returncode == 2
     assert "already exists" in result.stderr and "Traceback" not in result.stderr
     assert (out / "archive.npz").read_text() == "precious"
@@ -190,20 +168,7 @@ def test_a_terminated_run_keeps_its_archive_and_metrics(tmp_path):
     config.write_text(long_run)
     out = tmp_path / "run"
     process = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "aurora_cli.app",
-            "run",
-            "--config",
-            str(config),
-            "--sim",
-            "mujoco",
-            "--descriptor",
-            "mes",
-            "--out",
-            str(out),
-        ],
+        aurora_command("run", "--config", str(config), "--sim", "mujoco", "--descriptor", "mes", "--out", str(out)),
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

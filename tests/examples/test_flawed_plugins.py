@@ -3,8 +3,6 @@ the flawed component exits 2 with one line naming it, its plugin and its
 distribution, and no traceback; runs that do not use it keep working."""
 
 import json
-import subprocess
-import sys
 
 import pytest
 
@@ -153,29 +151,9 @@ def test_a_component_failing_mid_run_is_one_line_with_its_traceback_in_error_log
 @pytest.mark.slow
 def test_a_sweep_reports_a_run_failing_in_its_own_code_at_once_and_does_not_retry_it(flawed_plugins, tmp_path):
     out = tmp_path / "sweep"
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "aurora_cli.app",
-            "sweep",
-            "--out",
-            str(out),
-            "--tasks",
-            "nav",
-            "--variants",
-            "aurora",
-            "--seeds",
-            "2",
-            *TINY,
-            "--iterations",
-            "12",
-            "--encoder",
-            "crashing",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
+    result = aurora(
+        *("sweep", "--out", str(out), "--tasks", "nav", "--variants", "aurora", "--seeds", "2"),
+        *(*TINY, "--iterations", "12", "--encoder", "crashing"),
     )
     said = " ".join(result.stderr.split())
     assert result.returncode == 1, result.stderr[-3000:]

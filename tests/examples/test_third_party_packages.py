@@ -1,8 +1,6 @@
 """Entry-point loading, tested with real installed packages."""
 
 import json
-import subprocess
-import sys
 
 import jax
 import pytest
@@ -10,18 +8,13 @@ import pytest
 from aurora_core.host.registry import load_registry
 from aurora_core.runs import rundir
 from aurora_core.testing import check_encoder
-from tests.helpers import WARNINGS_AS_ERRORS
+from tests.helpers import aurora
 
 from .conftest import ROOT
 
 
 def plugins_list_json():
-    result = subprocess.run(
-        [sys.executable, *WARNINGS_AS_ERRORS, "-m", "aurora_cli.app", "plugins", "list", "--json"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = aurora("plugins", "list", "--json", timeout=120, warnings_as_errors=True)
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout)
 
@@ -53,27 +46,10 @@ def run_with_pca(tmp_path):
         "[options.sim]\nepisode_steps = 10\n"
     )
     out = tmp_path / "pca-run"
-    result = subprocess.run(
-        [
-            sys.executable,
-            *WARNINGS_AS_ERRORS,
-            "-m",
-            "aurora_cli.app",
-            "run",
-            "--config",
-            str(config),
-            "--sim",
-            "mujoco",
-            "--descriptor",
-            "ae",
-            "--encoder",
-            "pca",
-            "--out",
-            str(out),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
+    result = aurora(
+        *("run", "--config", str(config), "--sim", "mujoco", "--descriptor", "ae", "--encoder", "pca"),
+        *("--out", str(out)),
+        warnings_as_errors=True,
     )
     assert result.returncode == 0, result.stderr[-3000:]
     assert rundir.read_archive(out)["descriptor"].shape[1] == 4
@@ -88,11 +64,6 @@ def test_plugin_whose_import_raises_is_listed_as_broken(install_package):
     assert "this plugin is broken on purpose" in broken["broken"]["error"]
     assert broken["broken"]["distribution"] == "aurora-broken-plugin"
     assert ("unstructured", "aurora-qd") in {(c["name"], c["distribution"]) for c in listing["components"]}
-    table = subprocess.run(
-        [sys.executable, *WARNINGS_AS_ERRORS, "-m", "aurora_cli.app", "plugins", "list"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    table = aurora("plugins", "list", timeout=120, warnings_as_errors=True)
     assert table.returncode == 0
     assert "broken" in table.stdout and "ImportError" in table.stdout

@@ -15,7 +15,7 @@ from aurora_cli.app import app
 from aurora_core.algorithm import metrics
 from aurora_core.runs import rundir
 from aurora_studies import model
-from tests.helpers import chromium, found, require_browser, slow_fixture
+from tests.helpers import CHROMIUM_WEBGL_FLAGS, chromium, found, require_browser, slow_fixture
 
 runner = CliRunner()
 
@@ -112,15 +112,7 @@ def test_a_click_plays_the_cell_s_policy_and_the_slider_hides_cells(explorer_pag
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(
             executable_path=chromium(),
-            args=[
-                "--no-sandbox",
-                "--use-angle=swiftshader",
-                "--enable-unsafe-swiftshader",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-            ],
+            args=list(CHROMIUM_WEBGL_FLAGS),
         )
         context = browser.new_context(offline=True, viewport={"width": 1400, "height": 1100})
         requests = []

@@ -11,7 +11,7 @@ import pytest
 from aurora_tasks.forw import ForwardTask
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
-from tests.helpers import TINY_RUN, aurora, children_of, reported, slow_fixture, tiny_run_for
+from tests.helpers import TINY_RUN, aurora, aurora_command, children_of, reported, slow_fixture, tiny_run_for
 
 GRIDS = {task.name: task for task in (NavigationTask(), ForwardTask(), HalfRollTask())}
 
@@ -212,7 +212,6 @@ def test_a_target_size_for_a_container_without_size_control_stops_the_sweep_befo
 def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_running_one(tmp_path):
     import signal
     import subprocess
-    import sys
     import time
 
     from aurora_core.runs import rundir
@@ -222,7 +221,7 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
     first = aurora(*sweep, "--seeds", "1")
     assert first.returncode == 0, first.stderr[-3000:]
     process = subprocess.Popen(
-        [sys.executable, "-m", "aurora_cli.app", *sweep, "--seeds", "2"],
+        aurora_command(*sweep, "--seeds", "2"),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,

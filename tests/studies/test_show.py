@@ -14,7 +14,7 @@ import pytest
 from typer.testing import CliRunner
 
 from aurora_cli.app import app
-from tests.helpers import chromium, found, require_browser, slow_fixture
+from tests.helpers import CHROMIUM_WEBGL_FLAGS, chromium, found, require_browser, slow_fixture
 
 runner = CliRunner()
 
@@ -113,14 +113,8 @@ def test_the_page_shows_the_robot_in_a_browser_with_the_network_off(page, tmp_pa
         [
             chromium(),
             "--headless",
-            "--no-sandbox",
             "--disable-gpu",
-            "--use-angle=swiftshader",
-            "--enable-unsafe-swiftshader",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
+            *CHROMIUM_WEBGL_FLAGS,
             f"--user-data-dir={tmp_path / 'profile'}",
             "--window-size=800,600",
             "--virtual-time-budget=8000",

@@ -17,7 +17,7 @@ import pytest
 
 from aurora_core.runs import rundir
 from aurora_studies import sweep
-from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, children_of, sweep_in_this_process, tiny_run_for
+from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, aurora_command, children_of, sweep_in_this_process, tiny_run_for
 
 RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
 
@@ -59,9 +59,7 @@ def test_a_stopped_sweep_continues_with_the_same_command(tmp_path):
     out = tmp_path / "stopped"
     longer = tiny_run_for(40)
     command = ["sweep", "--out", str(out), "--tasks", "roll", "--variants", "hc", "--seeds", "1", *longer]
-    process = subprocess.Popen(
-        [sys.executable, "-m", "aurora_cli.app", *command], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
-    )
+    process = subprocess.Popen(aurora_command(*command), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     run_dir = out / "runs" / "roll-hc-0"
     deadline = time.monotonic() + 300
     while sweep.latest_iteration(run_dir) < 4 if run_dir.exists() else True:
@@ -192,25 +190,12 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     out = tmp_path / "lost"
     longer = tiny_run_for(60)
     command = [
-        sys.executable,
-        "-m",
-        "aurora_cli.app",
-        "sweep",
-        "--out",
-        str(out),
-        "--tasks",
-        "roll,nav",
-        "--variants",
-        "hc",
-        "--seeds",
-        "1",
-        "--executor",
-        "ray",
-        "--address",
-        address,
-        *longer,
+        *("sweep", "--out", str(out), "--tasks", "roll,nav", "--variants", "hc", "--seeds", "1"),
+        *("--executor", "ray", "--address", address, *longer),
     ]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment)
+    process = subprocess.Popen(
+        aurora_command(*command), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment
+    )
     victim = out / "runs" / "roll-hc-0"
     # The victim run is paused while its worker is killed: a run that got on to its end
     # while this process waited for a busy core would leave nothing to lose. It starts
@@ -232,7 +217,7 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
         (out / "logs" / "roll-hc-0.log").read_text().split()
     )
 
-    again = aurora(*command[3:], env=environment)
+    again = aurora(*command, env=environment)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "1 finished already, 1 to run" in " ".join(again.stderr.split())
     undisturbed = sweep_in_this_process(tmp_path / "undisturbed", "roll,nav", "hc", 1, longer)
