@@ -106,24 +106,35 @@ def sweep_in_this_process(out: Path, tasks: str, variants: str, seeds: int, run_
 DEVICE_RUN = Path(__file__).parent / "core" / "algorithm" / "device_run.py"
 
 
-def runs_on_one_and_two_devices(simulator: str, descriptor: str, episode_steps: int, folder: Path) -> dict[int, Path]:
+def runs_on_one_and_two_devices(
+    simulator: str, descriptor: str, episode_steps: int, folder: Path, model: str | None = None
+) -> dict[int, Path]:
     """The same tiny run (tests/core/algorithm/device_run.py) on 1 and on 2 forced CPU
-    devices, in ``folder``: each run's directory by its device count. The two go at the
-    same time (each compiles for most of its life, and the machine has 2 cores): the
-    two-device run in a subprocess, the one-device run in this process, whose later
-    replays of it then reuse its programs."""
+    devices, in ``folder`` (of the robot in the MJCF file ``model``, when one is given):
+    each run's directory by its device count. The two go at the same time (each
+    compiles for most of its life, and the machine has 2 cores): the two-device run in a
+    subprocess, the one-device run in this process, whose later replays of it then reuse
+    its programs."""
     from tests.core.algorithm.device_run import device_run
 
     run_dirs = {devices: folder / f"devices-{devices}" for devices in (1, 2)}
     two = subprocess.Popen(
-        [sys.executable, str(DEVICE_RUN), simulator, descriptor, str(episode_steps), str(run_dirs[2])],
+        [
+            sys.executable,
+            str(DEVICE_RUN),
+            simulator,
+            descriptor,
+            str(episode_steps),
+            str(run_dirs[2]),
+            *([model] if model else []),
+        ],
         env={**os.environ, "XLA_FLAGS": "--xla_force_host_platform_device_count=2"},
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
     try:
-        assert device_run(simulator, descriptor, episode_steps, run_dirs[1]) == 1
+        assert device_run(simulator, descriptor, episode_steps, run_dirs[1], model) == 1
     finally:
         stdout, stderr = two.communicate(timeout=600)
     assert two.returncode == 0, stderr[-3000:]

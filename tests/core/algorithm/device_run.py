@@ -1,5 +1,5 @@
 """A tiny run, for the two-device tests (tests.helpers.runs_on_one_and_two_devices):
-python device_run.py SIM DESCRIPTOR STEPS OUT.
+python device_run.py SIM DESCRIPTOR STEPS OUT [MODEL].
 
 The two-device run goes in a subprocess, because the device count (XLA_FLAGS) is fixed
 when jax starts; the one-device run calls ``device_run`` in the test's own process.
@@ -17,8 +17,12 @@ from aurora_core.runs import compilation_cache, rundir
 from aurora_core.runs.runner import run
 
 
-def device_run(simulator: str, descriptor: str, episode_steps: int, out: Path) -> int:
-    """The tiny run into ``out``, on every local device; how many there are."""
+def device_run(simulator: str, descriptor: str, episode_steps: int, out: Path, model: str | None = None) -> int:
+    """The tiny run into ``out``, on every local device (of the robot in the MJCF file
+    ``model``, when one is given); how many there are."""
+    sim_options: dict[str, object] = {"episode_steps": episode_steps}
+    if model is not None:
+        sim_options["model"] = model
     config = resolve_config(
         None,
         {
@@ -27,7 +31,7 @@ def device_run(simulator: str, descriptor: str, episode_steps: int, out: Path) -
             "log_every": 2,
             "target_size": 20,
             "components": {"sim": simulator, "descriptor": descriptor},
-            "options": {"sim": {"episode_steps": episode_steps}},
+            "options": {"sim": sim_options},
         },
     )
     compilation_cache.enable_configured()
@@ -38,4 +42,5 @@ def device_run(simulator: str, descriptor: str, episode_steps: int, out: Path) -
 
 if __name__ == "__main__":
     simulator, descriptor, episode_steps, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), Path(sys.argv[4])
-    print(f"devices {device_run(simulator, descriptor, episode_steps, out)}")
+    model = sys.argv[5] if len(sys.argv) > 5 else None
+    print(f"devices {device_run(simulator, descriptor, episode_steps, out, model)}")

@@ -12,9 +12,11 @@ from typer.testing import CliRunner
 
 import aurora_core as aurora
 from aurora_cli.app import app
+from aurora_core.runs import rundir
 from aurora_core.runs.results import load_run
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.factory import mujoco as mujoco_simulator
+from tests.helpers import runs_on_one_and_two_devices
 
 STEPS = 10
 runner = CliRunner()
@@ -116,6 +118,20 @@ def test_a_planar_robot_never_leaves_its_plane(walker_xml):
     rollout = rolled_out(mujoco_simulator(model=walker_xml, episode_steps=STEPS, threads=1))
     assert bool(rollout.valid.all())
     np.testing.assert_allclose(rollout.extras["torso_position"][..., 1], 0.0, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_two_devices_give_the_same_archive_for_a_robot_from_its_own_file(walker_xml, tmp_path):
+    """docs/resume.md: the mujoco simulator's archives are bit-identical on 1 and 2
+    devices. The walker's root is not a free joint, so its pose is read from the shared
+    MjData of each device's physics callback (plugins/mjcf_robot/rollout_pool.py)."""
+    runs = runs_on_one_and_two_devices("mujoco", "mes", 150, tmp_path, model=walker_xml)
+    one, two = rundir.read_archive(runs[1]), rundir.read_archive(runs[2])
+    assert one.keys() == two.keys()
+    assert {"genotype", "fitness", "descriptor", "observation", "task_bd/nav"} <= one.keys()
+    assert len(one["fitness"]) > 8  # both iterations' members, not the first batch alone
+    for name in one:
+        np.testing.assert_array_equal(one[name], two[name], err_msg=name)
 
 
 @pytest.mark.slow
