@@ -34,6 +34,12 @@ nav:
   - Architecture: architecture.md
   - Re-evaluation: reevaluation.md
   - Reproduction: reproduction.md
+  - "Reproduction: the studies":
+      - "quick, original, the rerun": studies/quick-original-rerun.md
+      - "quick, original, 10 seeds": studies/quick-original-10.md
+      - "quick, full, 10 seeds": studies/quick-full-10.md
+      - "long, original, 3 seeds": studies/long-original.md
+      - "long, full, 3 seeds": studies/long-full.md
   - "Reproduction: the first quick studies": reproduction-history.md
   - Pre-registrations: preregistrations.md
   - Experiments: experiments.md

@@ -4,7 +4,7 @@ Each claim compares containers (``<variant>-<task>``, docs/experiments.md) throu
 quantity that every record logs: total coverage in a task's grid (``coverage/<task>``)
 or a task's declared summary (``summary/<task>/<name>``). A comparison is read on the
 medians over seeds, at every evaluation count that all its runs recorded. The rules
-are the ones pre-registered in docs/reproduction.md:
+are the ones pre-registered in docs/preregistrations.md (issue 19's):
 
 1. the hand-coded container of a task covers more of that task's grid than AURORA's;
 2. AURORA's container covers at least as much of its task's grid as MeS's;

@@ -1,5 +1,6 @@
-"""The tables of docs/reproduction.md, docs/reproduction-history.md and
-docs/reevaluation.md, regenerated from the studies' committed data.
+"""The tables of docs/reproduction.md, its study pages (docs/studies/),
+docs/reproduction-history.md and docs/reevaluation.md, regenerated from the studies'
+committed data.
 
 A table sits between ``<!-- table: KIND FILE -->`` and ``<!-- /table -->``, FILE
 relative to the page. Kinds:
@@ -566,8 +567,12 @@ def regenerated(page: Path) -> str:
     return MARKER.sub(rebuild, text)
 
 
+PAGES = ("docs/reproduction.md", "docs/studies/*.md", "docs/reproduction-history.md", "docs/reevaluation.md")
+
+
 def main(argv: list[str]) -> int:
-    for name in argv or ["docs/reproduction.md", "docs/reproduction-history.md", "docs/reevaluation.md"]:
+    """Rewrite the tables of the pages named, or of every page of PAGES."""
+    for name in argv or [str(page) for pattern in PAGES for page in sorted(Path().glob(pattern))]:
         page = Path(name)
         page.write_text(regenerated(page))
         print(f"rewrote the tables of {page}")

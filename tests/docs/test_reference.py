@@ -33,7 +33,8 @@ def test_the_reference_documents_the_plugin_api_modules_whole():
 
 def test_every_page_of_the_site_is_in_its_nav():
     nav = (ROOT / "mkdocs.yml").read_text()
-    for page in sorted((ROOT / "docs").glob("*.md")) + sorted(REFERENCE.glob("*.md")):
+    pages = [*(ROOT / "docs").glob("*.md"), *(ROOT / "docs" / "studies").glob("*.md"), *REFERENCE.glob("*.md")]
+    for page in sorted(pages):
         assert str(page.relative_to(ROOT / "docs")) in nav, page
 
 

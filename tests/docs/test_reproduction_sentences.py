@@ -37,7 +37,7 @@ def test_the_reruns_aurora_totals_that_differ_are_counted_as_the_files_count_the
     aurora = [key for key in rerun if key[1].startswith("aurora-")]
     equal = [key for key in aurora if committed[key] == rerun[key]]
     failed_runs = {key[1:] for key in aurora if committed[key] != rerun[key]}
-    text = page("reproduction.md")
+    text = page("studies/quick-original-rerun.md")
     assert f"{len(aurora) - len(equal)} of their {len(aurora)} totals differ" in text
     [(task, variant, seed)] = equal
     assert f"only AURORA-{task} seed {seed}'s {task}-grid total ({rerun[equal[0]]}) is equal" in text
@@ -114,7 +114,7 @@ def test_the_seven_seed_reversals_under_genotype_noise_are_counted_from_the_clai
     } <= others
     assert (
         "three other cells had reversed: claim 2 on roll, and AURORA-roll against HC-roll "
-        "in half-rolls and in half-roll cells" in page("reproduction.md")
+        "in half-rolls and in half-roll cells" in page("studies/quick-original-10.md")
     )
 
 
@@ -131,7 +131,7 @@ def test_the_smallest_p_of_the_three_seed_studies_is_what_the_correction_says():
     assert three_seed_studies == {"quick-original-rerun", "long-full"}  # as the sentence names them
     three_seed = [row for study in three_seed_studies for row in by_study[study]]
     smallest, smallest_holm = min(float(r["p"]) for r in three_seed), min(float(r["p_holm"]) for r in three_seed)
-    text = page("reproduction.md")
+    text = page("preregistrations.md")
     assert "3-seed studies (quick-original-rerun and long-full, 3 seeds in every cell)" in text
     assert f"the smallest p is {smallest:.3g}" in text
     assert f"the smallest Holm-corrected p is {smallest_holm:.1g}" in text and smallest_holm >= 0.05
@@ -310,7 +310,7 @@ def test_the_ten_seed_full_studys_aurora_totals_differ_from_the_three_seed_study
         f"None of the 27 AURORA totals is: they differ by {low:.1f} % to +{top:.1f} % "
         f"({task}-{variant.split('-')[0]}-{seed}: {ten[task, variant, seed]} {task} cells against "
         f"{three[task, variant, seed]})"
-    ) in page("reproduction.md")
+    ) in page("studies/quick-full-10.md")
 
 
 def test_the_long_study_beat_the_quick_studys_forecasts_by_the_factors_written():
@@ -330,5 +330,5 @@ def test_the_long_study_beat_the_quick_studys_forecasts_by_the_factors_written()
     assert top == max(ratios)
     assert (
         f"by {min(ratios):.1f} to {top:.1f} times (HC-forw: forecast {forecast:,.0f}, measured {median:,.0f})"
-        in page("reproduction.md")
+        in page("studies/long-original.md")
     )

@@ -1,6 +1,6 @@
-"""docs/reproduction.md's, docs/reproduction-history.md's and docs/reevaluation.md's
-tables are regenerated from the committed per-study data, and any table that differs
-fails, as the protocol docs' test does."""
+"""docs/reproduction.md's, its study pages', docs/reproduction-history.md's and
+docs/reevaluation.md's tables are regenerated from the committed per-study data, and
+any table that differs fails, as the protocol docs' test does."""
 
 import csv
 import difflib
@@ -16,9 +16,25 @@ from tests.helpers import assert_readings_from_files_are_the_reported, planted_p
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
-@pytest.mark.parametrize(
-    ("page", "at_least"), [("reproduction.md", 3), ("reproduction-history.md", 2), ("reevaluation.md", 1)]
-)
+# Each page with tables, and how many it has at least.
+PAGES_WITH_TABLES = [
+    ("reproduction.md", 3),
+    ("studies/quick-original-rerun.md", 2),
+    ("studies/quick-original-10.md", 4),
+    ("studies/quick-full-10.md", 2),
+    ("studies/long-original.md", 3),
+    ("studies/long-full.md", 2),
+    ("reproduction-history.md", 2),
+    ("reevaluation.md", 1),
+]
+
+
+def test_every_study_page_is_regenerated():
+    studies = {f"studies/{page.name}" for page in (DOCS / "studies").glob("*.md")}
+    assert studies and studies <= {page for page, _ in PAGES_WITH_TABLES}
+
+
+@pytest.mark.parametrize(("page", "at_least"), PAGES_WITH_TABLES)
 def test_every_marked_table_regenerates_from_its_data(page, at_least):
     text = (DOCS / page).read_text()
     assert len(tables.MARKER.findall(text)) >= at_least
@@ -145,7 +161,7 @@ def totals(study: str) -> dict[tuple[str, str, str], str]:
 
 
 def test_the_10_seed_study_s_seeds_0_to_2_are_the_rerun_s_runs():
-    # docs/reproduction.md says the 10-seed study's first 3 seeds replay the rerun's
+    # docs/studies/quick-original-10.md says the 10-seed study's first 3 seeds replay the rerun's
     # runs exactly, AURORA's included (the same CPU, one core each).
     ten, rerun = totals("quick-original-10"), totals("quick-original-rerun")
     shared = [key for key in ten if int(key[2]) < 3]
@@ -154,7 +170,7 @@ def test_the_10_seed_study_s_seeds_0_to_2_are_the_rerun_s_runs():
 
 
 def test_the_10_seed_full_study_s_hc_and_mes_seeds_0_to_2_are_the_3_seed_study_s_runs():
-    # docs/reproduction.md says HC and MeS replay across CPUs (the 3-seed study ran on
+    # docs/studies/quick-full-10.md says HC and MeS replay across CPUs (the 3-seed study ran on
     # an Intel Xeon, the 10-seed one on an AMD EPYC); AURORA's encoder does not.
     ten, three = totals("quick-full-10"), totals("quick-full")
     shared = [key for key in three if not key[1].startswith("aurora")]
@@ -163,7 +179,7 @@ def test_the_10_seed_full_study_s_hc_and_mes_seeds_0_to_2_are_the_3_seed_study_s
 
 
 def test_the_long_full_study_s_seed_0_replays_the_xeon_s_hc_and_mes_nav_and_forw():
-    # docs/reproduction.md says long-full's seed 0, run again on the AMD EPYC, gives the
+    # docs/studies/long-full.md says long-full's seed 0, run again on the AMD EPYC, gives the
     # Intel Xeon's HC totals and MeS-nav's and MeS-forw's exactly, and that MeS-roll's
     # and AURORA's all differ (9 runs x 3 grids; seeds 1 and 2 come on top).
     epyc, xeon = totals("long-full"), totals("long-full-xeon")
