@@ -40,6 +40,7 @@ nav:
       - "quick, full, 10 seeds": studies/quick-full-10.md
       - "long, original, 3 seeds": studies/long-original.md
       - "long, full, 3 seeds": studies/long-full.md
+      - "long, original, 10 seeds (under way)": studies/long-original-10.md
   - "Reproduction: the first quick studies": reproduction-history.md
   - Pre-registrations: preregistrations.md
   - Experiments: experiments.md

@@ -541,6 +541,82 @@ def budgets_table(source: Path) -> str:
     return "\n".join(lines) + "\n" + "".join(f"\n{sentence}" for sentence in sentences if sentence)
 
 
+def _final_totals(path: Path) -> dict[tuple[str, str, str], int]:
+    """(container, seed, grid) -> total coverage, from a study's coverage.csv."""
+    with open(path) as handle:
+        return {
+            (r["variant"], r["seed"], r["task"]): int(r["coverage"]) for r in csv.DictReader(handle) if r["f_min"] == ""
+        }
+
+
+def _seeds_text(seeds: list[int]) -> str:
+    """ "seed 0", "seeds 0 and 1", "seeds 0 to 2"."""
+    if len(seeds) > 2 and seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"seeds {seeds[0]} to {seeds[-1]}"
+    if len(seeds) == 1:
+        return f"seed {seeds[0]}"
+    return "seeds " + ", ".join(map(str, seeds[:-1])) + f" and {seeds[-1]}"
+
+
+def conditions_table(source: Path) -> str:
+    """A study's registered conditions, each read from its files:
+    ``STUDY#REFERENCE#FAMILY:MODEL``. The CPU model of every reported run (cpu.csv)
+    against the registered one, and the replay check per container: how many of the
+    REFERENCE study's totals (its coverage.csv, each seed both studies have, each grid)
+    the study gives back. HC and MeS are expected to give back every one; AURORA, whose
+    encoder's sums XLA compiles for the CPU it runs on, is not."""
+    path, reference, registered = str(source).split("#")
+    study = Path(path)
+    family, model = registered.split(":")
+    with open(study / "cpu.csv") as handle:
+        cpus = [(r["model_name"], r["cpu_family"], r["model"]) for r in csv.DictReader(handle)]
+    found = ", ".join(
+        f"{count} on the {name} of family {f}, model {m}"
+        for (name, f, m), count in sorted(
+            ((cpu, cpus.count(cpu)) for cpu in set(cpus)), key=lambda item: (-item[1], item[0])
+        )
+    )
+    on_registered = all((f, m) == (family, model) for _, f, m in cpus)
+    lines = [
+        "| condition | registered | found | reading |",
+        "|---|---|---|---|",
+        f"| every run on one CPU model | family {family}, model {model} | {len(cpus)} runs: {found} | "
+        + ("holds" if on_registered else "**fails**")
+        + " |",
+    ]
+    failing = [] if on_registered else ["the CPU model"]
+    required = 1
+    mine, theirs = _final_totals(study / "coverage.csv"), _final_totals(study.parent / reference / "coverage.csv")
+    shared = [key for key in mine if key in theirs]
+    for container in sorted({key[0] for key in shared}, key=lambda c: (c.partition("-")[2], c)):
+        keys = sorted((key for key in shared if key[0] == container), key=lambda k: (int(k[1]), k[2]))
+        seeds, grids = sorted({int(key[1]) for key in keys}), len({key[2] for key in keys})
+        compared = f"{_seeds_text(seeds)}; {grids} grid{'s' if grids != 1 else ''} each"
+        differing = [key for key in keys if mine[key] != theirs[key]]
+        expected = not container.startswith("aurora-")
+        required += expected
+        if not expected:
+            reading = "not required"
+        elif not differing:
+            reading = "holds"
+        else:
+            reading = "**fails**: " + "; ".join(
+                f"seed {seed} {grid} {number(mine[c, seed, grid])} against {number(theirs[c, seed, grid])}"
+                for c, seed, grid in differing
+            )
+            failing.append(
+                f"{container_label(container)}'s replay ({_seeds_text(sorted({int(k[1]) for k in differing}))})"
+            )
+        lines.append(
+            f"| {container_label(container)} gives back {reference}'s totals | "
+            + ("every one" if expected else "not expected")
+            + f" | {len(keys) - len(differing)} of {len(keys)} ({compared}) | {reading} |"
+        )
+    listed = " and ".join(failing) if len(failing) < 3 else ", ".join(failing[:-1]) + f", and {failing[-1]}"
+    verdict = f"{len(failing)} of the {required} required conditions fail" + (f": {listed}." if failing else ".")
+    return "\n".join(lines) + "\n\n" + verdict + "\n"
+
+
 KINDS = {
     "coverage": coverage_table,
     "tests": tests_table,
@@ -551,6 +627,7 @@ KINDS = {
     "coprimary": coprimary_table,
     "readings": readings_table,
     "budgets": budgets_table,
+    "conditions": conditions_table,
 }
 
 
@@ -567,7 +644,13 @@ def regenerated(page: Path) -> str:
     return MARKER.sub(rebuild, text)
 
 
-PAGES = ("docs/reproduction.md", "docs/studies/*.md", "docs/reproduction-history.md", "docs/reevaluation.md")
+PAGES = (
+    "docs/reproduction.md",
+    "docs/studies/*.md",
+    "docs/preregistrations.md",
+    "docs/reproduction-history.md",
+    "docs/reevaluation.md",
+)
 
 
 def main(argv: list[str]) -> int:

@@ -332,3 +332,15 @@ def test_the_long_study_beat_the_quick_studys_forecasts_by_the_factors_written()
         f"by {min(ratios):.1f} to {top:.1f} times (HC-forw: forecast {forecast:,.0f}, measured {median:,.0f})"
         in page("studies/long-original.md")
     )
+
+
+def test_the_replay_departure_names_the_hc_container_and_seed_that_fail_it():
+    xeon, epyc = totals("long-original"), totals("long-original-10")
+    failing = {
+        (variant, seed)
+        for (task, variant, seed), total in epyc.items()
+        if not variant.startswith("aurora-") and (task, variant, seed) in xeon and xeon[task, variant, seed] != total
+    }
+    assert failing == {("hc-forw", "1")}
+    assert all(epyc[key] == xeon[key] for key in epyc if key[1:] == ("hc-forw", "0"))
+    assert "it fails for HC-forw, whose seed 1 does not give back the Xeon's totals" in page("preregistrations.md")

@@ -24,6 +24,8 @@ PAGES_WITH_TABLES = [
     ("studies/quick-full-10.md", 2),
     ("studies/long-original.md", 3),
     ("studies/long-full.md", 2),
+    ("studies/long-original-10.md", 1),
+    ("preregistrations.md", 1),
     ("reproduction-history.md", 2),
     ("reevaluation.md", 1),
 ]
@@ -61,13 +63,51 @@ def test_a_changed_number_is_caught(tmp_path):
     assert tables.regenerated(page) != page.read_text()
 
 
+def test_the_conditions_table_reads_the_cpu_and_the_replay_check_from_the_files(tmp_path):
+    def study(name, totals, cpus=()):
+        folder = tmp_path / name
+        folder.mkdir()
+        rows = ["task,variant,seed,run_dir,f_min,coverage"]
+        rows += [f"{grid},{container},{seed},r,,{total}" for (container, seed, grid), total in totals.items()]
+        rows += [f"{grid},{container},{seed},r,-1.0,1" for container, seed, grid in totals]  # curve points: not totals
+        (folder / "coverage.csv").write_text("\n".join(rows) + "\n")
+        (folder / "cpu.csv").write_text(
+            "run_dir,cpu_family,model,model_name\n"
+            + "".join(f"r{i},{f},{m},AMD EPYC\n" for i, (f, m) in enumerate(cpus))
+        )
+
+    reference = {("hc-nav", "0", "nav"): 10, ("hc-nav", "1", "nav"): 12, ("aurora-nav", "0", "nav"): 5}
+    reference[("mes-nav", "0", "nav")] = 7
+    study("xeon", reference)
+    replayed = {**reference, ("hc-nav", "1", "nav"): 13, ("aurora-nav", "0", "nav"): 6}
+    replayed[("hc-nav", "2", "nav")] = 99  # a seed the reference lacks is not compared
+    study("epyc", replayed, cpus=[("25", "1"), ("25", "1"), ("23", "1")])
+    lines = tables.conditions_table(tmp_path / "epyc#xeon#23:1").splitlines()
+    assert lines[2] == (
+        "| every run on one CPU model | family 23, model 1 | 3 runs: 2 on the AMD EPYC of family 25, model 1, "
+        "1 on the AMD EPYC of family 23, model 1 | **fails** |"
+    )
+    assert lines[3:] == [
+        "| AURORA-nav gives back xeon's totals | not expected | 0 of 1 (seed 0; 1 grid each) | not required |",
+        "| HC-nav gives back xeon's totals | every one | 1 of 2 (seeds 0 and 1; 1 grid each) | "
+        "**fails**: seed 1 nav 13 against 12 |",
+        "| MeS-nav gives back xeon's totals | every one | 1 of 1 (seed 0; 1 grid each) | holds |",
+        "",
+        "2 of the 3 required conditions fail: the CPU model and HC-nav's replay (seed 1).",
+    ]
+    study("same", reference, cpus=[("23", "1")])
+    same = tables.conditions_table(tmp_path / "same#xeon#23:1").splitlines()
+    assert same[2].endswith("| holds |") and "**fails**" not in "".join(same)
+    assert same[-1] == "0 of the 3 required conditions fail."
+
+
 def test_an_unknown_kind_is_named(tmp_path):
     page = tmp_path / "page.md"
     page.write_text("<!-- table: verdict x.csv -->\n<!-- /table -->\n")
     with pytest.raises(
         ValueError,
         match="unknown table kind 'verdict'; kinds: coverage, tests, survival, reevaluations, leads, verdicts, "
-        "coprimary, readings, budgets",
+        "coprimary, readings, budgets, conditions",
     ):
         tables.regenerated(page)
 
