@@ -294,3 +294,35 @@ def test_a_report_stopped_halfway_leaves_nothing_and_the_same_command_then_write
     assert again.exit_code == 0, again.output
     assert (out / "summary.md").is_file() and (out / "claims.csv").is_file()
     assert list(tmp_path.iterdir()) == [out]
+
+
+@pytest.mark.slow
+def test_a_report_on_the_paper_budget_pair_reads_claims_3_and_4_and_leaves_1_and_2_unread(
+    tiny_sweep, sweep_report, tmp_path
+):
+    """The paper-budget study's layout: AURORA-roll and HC-nav, seed 0, each run a
+    folder of its own (no sweep's runs/). Its report and its verdict-table column."""
+    import shutil
+
+    from aurora_studies import tables
+
+    paper = tmp_path / "paper-original"
+    for name in ("roll-aurora-0", "nav-hc-0"):
+        shutil.copytree(tiny_sweep / "runs" / name, paper / name)
+    docs = tmp_path / "docs" / "reproduction"
+    docs.mkdir(parents=True)
+    _, rows = reported(paper, docs / "paper-original", "claims.csv")
+    assert rows and {(r["first"], r["second"]) for r in rows} <= {("aurora-roll", "hc-nav"), ("hc-nav", "aurora-roll")}
+    claims = {r["claim"] for r in rows}
+    assert {"3 strict", "3 weak", "4", "4 equivalence"} <= claims and not claims & {"1", "2", "2 area"}
+    assert {r["quantity"] for r in rows if r["claim"] == "4"} == {"coverage/roll"}
+    assert all(r["seeds_first"] == r["seeds_second"] == "1" for r in rows)
+    # Beside a study that reads claim 1 (AURORA and HC on roll and nav: no MeS, so no claim 2).
+    shutil.copytree(sweep_report[0], docs / "all-four-runs")
+    header, _, *lines = [
+        [cell.strip() for cell in line.split("|")[1:-1]] for line in tables.verdicts_table(docs).splitlines()
+    ]
+    column = next(i for i, heading in enumerate(header) if heading.startswith("[paper-original]"))
+    paper_column = {cells[0]: cells[column] for cells in lines if cells}
+    assert paper_column["1"] == "not read"
+    assert paper_column["3 weak"] != "not read" and paper_column["4"] != "not read", paper_column
