@@ -18,7 +18,6 @@ from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 from tests.helpers import (
-    SLOW_FIXTURES,
     TINY_RUN,
     TINY_SWEEP,
     aurora,
@@ -26,12 +25,13 @@ from tests.helpers import (
     sweep_in_this_process,
     tiny_run,
     tiny_run_for,
+    uses_a_slow_fixture,
 )
 
 
 def pytest_collection_modifyitems(items):
     for item in items:
-        if SLOW_FIXTURES & set(getattr(item, "fixturenames", ())):
+        if uses_a_slow_fixture(item):
             item.add_marker(pytest.mark.slow)
 
 

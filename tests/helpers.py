@@ -11,6 +11,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -28,7 +29,9 @@ TINY = {
 # The names of the fixtures made with ``slow_fixture``: conftest.py marks every test that
 # uses one (directly or through another) with pyproject.toml's `slow` marker, so that
 # `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
-SLOW_FIXTURES: set[str] = set()
+# The functions of the slow fixtures themselves, not their names: a test's own argument
+# or fixture that happens to share a slow fixture's name (``page``) is not slow.
+SLOW_FIXTURES: set[Callable] = set()
 
 
 def slow_fixture(*args, **kwargs):
@@ -36,10 +39,19 @@ def slow_fixture(*args, **kwargs):
     engine end to end: every test that uses it is marked slow."""
 
     def decorate(function):
-        SLOW_FIXTURES.add(function.__name__)
+        SLOW_FIXTURES.add(function)
         return pytest.fixture(*args, **kwargs)(function)
 
     return decorate
+
+
+def uses_a_slow_fixture(item: pytest.Item) -> bool:
+    """Whether the test ``item`` uses a slow fixture, directly or through another
+    fixture: the fixture definitions it resolved, matched by function."""
+    definitions = getattr(item, "_fixtureinfo", None)
+    if definitions is None:
+        return False
+    return any(defs and defs[-1].func in SLOW_FIXTURES for defs in definitions.name2fixturedefs.values())
 
 
 def tiny_run(registry, out, **overrides):

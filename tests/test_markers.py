@@ -1,5 +1,6 @@
 """The `slow` marker means what pyproject.toml says: every test that uses a fixture which
-compiles a full-size rollout or runs the engine is marked, so `-m "not slow"` skips it."""
+compiles a full-size rollout or runs the engine is marked, so `-m "not slow"` skips it,
+and no other test."""
 
 import subprocess
 import sys
@@ -25,3 +26,6 @@ def test_not_slow_leaves_out_every_test_of_a_slow_fixture():
         "test_rollout.py::test_batch_128_rollout_in_scan",
     ):
         assert not any(known in line for line in kept), known
+    # Its own parameter `page` shares the name of tests/studies/test_show.py's slow
+    # fixture, and it is not slow: fixtures are matched by definition, not by name.
+    assert any("test_every_marked_table_regenerates_from_its_data[reproduction.md-3]" in line for line in kept)
