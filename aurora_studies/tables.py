@@ -34,9 +34,14 @@ relative to the page. Kinds:
   evaluations;
 - ``leads``: a sentence, not a table, from ``coverage.csv#GRID:FIRST:SECOND``: which of
   two containers leads on its median coverage at each minimum performance of a grid,
-  run by run of the same lead, so that no lead is written by hand.
+  run by run of the same lead, so that no lead is written by hand;
+- ``conditions``: from ``STUDY#REFERENCE#FAMILY:MODEL``, a study's registered
+  conditions read from its files: the CPU model of every run, and per container how
+  many of the reference study's totals it gives back, with a sentence counting those
+  that fail.
 
-``python -m aurora_studies.tables`` rewrites them on those three pages;
+``python -m aurora_studies.tables`` rewrites them on every page of ``PAGES``, or on the
+pages it is given;
 tests/docs/test_reproduction_tables.py fails on any table that differs.
 """
 
@@ -550,7 +555,7 @@ def _final_totals(path: Path) -> dict[tuple[str, str, str], int]:
 
 
 def _seeds_text(seeds: list[int]) -> str:
-    """ "seed 0", "seeds 0 and 1", "seeds 0 to 2"."""
+    """Seeds as a sentence names them: seed 0, seeds 0 and 1, seeds 0 to 2."""
     if len(seeds) > 2 and seeds == list(range(seeds[0], seeds[-1] + 1)):
         return f"seeds {seeds[0]} to {seeds[-1]}"
     if len(seeds) == 1:
@@ -585,16 +590,16 @@ def conditions_table(source: Path) -> str:
         + " |",
     ]
     failing = [] if on_registered else ["the CPU model"]
-    required = 1
     mine, theirs = _final_totals(study / "coverage.csv"), _final_totals(study.parent / reference / "coverage.csv")
     shared = [key for key in mine if key in theirs]
-    for container in sorted({key[0] for key in shared}, key=lambda c: (c.partition("-")[2], c)):
+    containers = sorted({key[0] for key in shared}, key=lambda c: (c.partition("-")[2], c))
+    required = 1 + sum(not container.startswith("aurora-") for container in containers)  # the CPU, each replay
+    for container in containers:
         keys = sorted((key for key in shared if key[0] == container), key=lambda k: (int(k[1]), k[2]))
         seeds, grids = sorted({int(key[1]) for key in keys}), len({key[2] for key in keys})
         compared = f"{_seeds_text(seeds)}; {grids} grid{'s' if grids != 1 else ''} each"
         differing = [key for key in keys if mine[key] != theirs[key]]
         expected = not container.startswith("aurora-")
-        required += expected
         if not expected:
             reading = "not required"
         elif not differing:

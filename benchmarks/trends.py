@@ -6,8 +6,9 @@ For every container that a claim compares (aurora_studies.claims), the median
 curve of its quantity over the second half of the study's budget is fitted with
 value = a + b ln(evaluations), and read at the long study's budget (64,256 evaluations
 a run) and at the paper's (1,920,256). It is an extrapolation, and
-docs/studies/long-original.md says so: coverage saturates at the target size and half-roll counts are bounded by the
-container, so a log trend is a guess to be checked against the longer study, not a result.
+docs/studies/long-original.md says so: coverage saturates at the target size and
+half-roll counts are bounded by the container, so a log trend is a guess to be checked
+against the longer study, not a result.
 """
 
 from __future__ import annotations

@@ -26,11 +26,11 @@ TINY = {
     "options": {"sim": {"episode_steps": 10}, "encoder": {"max_epochs": 3}},
 }
 
-# The names of the fixtures made with ``slow_fixture``: conftest.py marks every test that
-# uses one (directly or through another) with pyproject.toml's `slow` marker, so that
-# `-m "not slow"` skips them all. Tests that run the engine themselves carry the mark.
-# The functions of the slow fixtures themselves, not their names: a test's own argument
-# or fixture that happens to share a slow fixture's name (``page``) is not slow.
+# The functions of the fixtures made with ``slow_fixture``: conftest.py marks every test
+# that uses one (directly or through another) with pyproject.toml's `slow` marker, so
+# that `-m "not slow"` skips them all. Functions, not names: a test's own argument or
+# fixture that shares a slow fixture's name (``page``) is not slow. Tests that run the
+# engine themselves carry the mark.
 SLOW_FIXTURES: set[Callable] = set()
 
 
