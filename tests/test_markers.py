@@ -11,7 +11,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_not_slow_leaves_out_every_test_of_a_slow_fixture():
     listed = subprocess.run(
-        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", "not slow", "-p", "no:cacheprovider"],
+        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-n", "0", "-m", "not slow", "-p", "no:cacheprovider"],
         capture_output=True,
         text=True,
         timeout=300,

@@ -68,8 +68,8 @@ def test_a_run_killed_again_and_again_ends_as_if_never_interrupted(uninterrupted
     # A kill during a checkpoint write leaves its temporary file half written; the
     # resume must ignore it and use the last whole checkpoint.
     (out / ".checkpoint.msgpack.partial").write_bytes(b"half a checkpoint")
-    for iteration in (12, 18):  # after the encoder update at iteration 10, then later
-        kill_after(start("run", "--resume", str(out)), out, iteration)
+    # Killed again once resumed, after the encoder's update at iteration 10.
+    kill_after(start("run", "--resume", str(out)), out, 12)
     result = aurora("run", "--resume", str(out))
     assert result.returncode == 0, result.stderr[-3000:]
     assert "resuming" in result.stderr

@@ -123,11 +123,12 @@ def test_run_writes_a_complete_run_directory_tensorboard_can_read(
     assert any(compilation_cache.iterdir()), "aurora run keeps compiled programs in the cache"
     if descriptor == "hc":  # a run without an encoder: config.json records encoder null
         assert rundir.read_config(out)["components"]["encoder"] is None
-        page = tmp_path / "best.html"
-        render = ["--sim", "brax"] if sim == "mujoco" else []  # mujoco has no renderer
-        shown = aurora("show", str(out), "--best", *render, "--out", str(page))
+        # Its best policy drawn by its own simulator (a filmstrip: brax's HTML page of a
+        # mujoco run compiles brax, and is tested in tests/studies/test_show.py).
+        film = tmp_path / "best.png"
+        shown = aurora("show", str(out), "--best", "--png", str(film))
         assert shown.returncode == 0, shown.stderr[-3000:]
-        assert page.stat().st_size > 1000
+        assert film.stat().st_size > 1000
 
 
 def test_run_refuses_an_existing_run_directory(tmp_path):

@@ -156,36 +156,12 @@ def ray_cluster(tmp_path_factory):
 
 
 @pytest.mark.slow
-def test_the_ray_executor_gives_the_same_archives_as_the_local_one(tiny_sweep, ray_cluster, tmp_path):
-    address, environment = ray_cluster
-    out = tmp_path / "on-ray"
-    result = aurora(
-        "sweep",
-        "--out",
-        str(out),
-        "--tasks",
-        "roll",
-        "--variants",
-        "hc,aurora",
-        "--seeds",
-        "1",
-        "--executor",
-        "ray",
-        "--address",
-        address,
-        *TINY_RUN,
-        env=environment,
-    )
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert "2 to run (ray)" in result.stderr
-    for name in ("roll-aurora-0", "roll-hc-0"):
-        assert_same_archive(tiny_sweep / "runs" / name, out / "runs" / name)
-
-
-@pytest.mark.slow
 def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_command_ends_it(
     tiny_sweep, ray_cluster, tmp_path
 ):
+    """Both runs end with the archives of the same runs made without Ray: nav-hc-0 ran on
+    Ray undisturbed, so the executor changes no archive, and roll-hc-0 lost its worker
+    and was continued by the same command, so a lost run loses nothing either."""
     address, environment = ray_cluster
     out = tmp_path / "lost"
     longer = tiny_run_for(60)
@@ -207,6 +183,7 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     stderr = process.communicate(timeout=300)[1]
     said = " ".join(stderr.split())
     assert process.returncode == 1, stderr[-3000:]
+    assert "2 to run (ray)" in said
     assert f"lost: run roll-hc-0 on node {node.split()[0]}" in said, said[-2000:]
     assert "run the same command again to continue them" in said and "Traceback" not in stderr
     assert sweep.completed_iterations(out / "runs" / "nav-hc-0") == 60  # the other run went on

@@ -1,5 +1,5 @@
 """The evaluation batch is spread over every local device: 2 forced CPU devices here
-(brax's two-device run: tests/plugins/brax_hexapod/test_runs.py)."""
+(brax on several devices: docs/scale.md)."""
 
 import numpy as np
 import pytest

@@ -1,5 +1,7 @@
 """The brax rollout: validity, determinism, options, and the jaxlib 0.10 deadlock guard."""
 
+import math
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -8,7 +10,7 @@ import pytest
 from aurora_core.errors import ConfigError
 from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
-from aurora_plugins.hexapod.model import HexapodEpisode, is_valid
+from aurora_plugins.hexapod.model import is_valid
 from aurora_plugins.mlp.controller import MLPController
 
 
@@ -53,6 +55,13 @@ def test_bad_options_are_named(options, fragment):
 
 
 @pytest.mark.slow
-def test_passes_the_conformance_kit():
-    genotypes = jax.random.uniform(jax.random.PRNGKey(3), (4, MLPController.sized_for(HexapodEpisode()).genotype_size))
-    check_simulator(BraxHexapod(episode_steps=10), MLPController.sized_for(HexapodEpisode()), genotypes)
+def test_passes_the_conformance_kit_and_its_joints_stay_within_the_original_amplitudes():
+    # One compilation for both (brax traces and compiles a rollout for half a minute
+    # here): the mujoco hexapod's amplitude tests are in tests/plugins/hexapod.
+    simulator = BraxHexapod(amplitudes="original", episode_steps=25)
+    controller = MLPController.sized_for(simulator)
+    genotypes = jax.random.uniform(jax.random.PRNGKey(4), (8, controller.genotype_size))
+    angles = np.abs(np.asarray(check_simulator(simulator, controller, genotypes).extras["joint_angles"]))
+    # The servo tracks its target with a small lag and overshoot, never past it by much.
+    assert angles[..., 0::3].max() < math.pi / 8 + 0.05  # hips
+    assert angles[..., 1::3].max() < math.pi / 4 + 0.05  # knees

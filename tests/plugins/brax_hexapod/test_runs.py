@@ -1,41 +1,35 @@
 """The brax hexapod through the engine, end to end: one tiny MeS run (10 steps, 2
-iterations of 8) on 1 and on 2 forced CPU devices, made once for the module, since brax
-compiles for about a minute on 2 cores. The two runs agree to float32 rounding, and
-every member of the first replays bit for bit at any batch size."""
+iterations of 8), made once for the module, since brax compiles for about a minute on
+2 cores. Every member replays bit for bit at a smaller and a larger batch.
 
-import numpy as np
+The suite's two-device runs are on mujoco (tests/core/algorithm/test_devices.py and
+tests/plugins/mjcf_robot/test_simulator.py): the engine splits the batch the same way
+for every simulator, and brax on several devices agrees with one device only to
+float32 rounding, or statistically once a rounding flips a decision (docs/scale.md)."""
 
 from aurora_core.runs import rundir
 from aurora_core.runs.reevaluation import reevaluation, run_setup
-from tests.helpers import assert_exact_replay, runs_on_one_and_two_devices, slow_fixture
+from tests.helpers import assert_exact_replay, slow_fixture
 
 
 @slow_fixture(scope="module")
-def brax_runs(tmp_path_factory):
-    """The run directories of the tiny brax run, by device count (1 and 2)."""
-    return runs_on_one_and_two_devices("brax", "mes", 10, tmp_path_factory.mktemp("brax-devices"))
+def brax_run(tmp_path_factory):
+    """The run directory of the tiny brax run."""
+    from tests.core.algorithm.device_run import device_run
+
+    out = tmp_path_factory.mktemp("brax-run") / "run"
+    assert device_run("brax", "mes", 10, out) == 1
+    return out
 
 
-def test_two_devices_make_the_same_decisions_on_brax(brax_runs):
-    # Each device evaluates half the padded batch (32 rows against 64 on one device), and
-    # XLA's CPU kernels may round another batch size differently (measured before the
-    # padding: about 1e-6 m after 10 steps at 4 against 8), so brax agrees to float32
-    # rounding, not bit for bit (docs/scale.md).
-    one, two = rundir.read_archive(brax_runs[1]), rundir.read_archive(brax_runs[2])
-    assert one.keys() == two.keys()
-    np.testing.assert_array_equal(one["genotype"], two["genotype"])
-    for name in one:
-        np.testing.assert_allclose(one[name], two[name], atol=1e-3, rtol=1e-3, err_msg=name)
-
-
-def test_every_member_of_a_brax_run_replays_exactly_at_three_batch_sizes(brax_runs, registry):
+def test_every_member_of_a_brax_run_replays_exactly_at_a_smaller_and_a_larger_batch(brax_run, registry):
     """The members evaluated inside the run's chunks included: they are what a fused
-    chunk used to evaluate another way. One setup serves the three batches (assembling
-    a brax run traces its physics for seconds)."""
-    run_dir = brax_runs[1]
-    assert rundir.read_metrics(run_dir)[-1]["evaluations"] > 2 * 8  # offspring, not only the initial population
-    setup = run_setup(run_dir, registry)
-    for batch in (8, 5, 100):  # the run's, smaller and larger
+    chunk used to evaluate another way. One setup serves both batches (assembling a brax
+    run traces its physics for seconds); the mujoco run's replay at its own batch too is
+    in tests/core/runs/test_reevaluation.py."""
+    assert rundir.read_metrics(brax_run)[-1]["evaluations"] > 2 * 8  # offspring, not only the initial population
+    setup = run_setup(brax_run, registry)
+    for batch in (5, 100):  # the run's is 8
         summary, _ = reevaluation(setup.engine, setup.state, setup.archive, batch_size=batch)
         assert summary["members"] == len(setup.archive["fitness"]) > 8
         assert_exact_replay(summary)

@@ -83,19 +83,19 @@ def test_bad_action_scale_declarations_are_contract_errors(scale):
         check_action_scale(simulator, "simulator bad (plugin x)")
 
 
-@pytest.mark.parametrize(("simulator", "ranges"), [(MujocoHexapod, ("full", "original")), (BraxHexapod, ("original",))])
-def test_joints_stay_within_the_original_amplitudes(simulator, ranges):
+def test_joints_stay_within_the_original_amplitudes_and_go_past_them_at_full():
+    """On mujoco; brax's rollout is checked so with its conformance kit
+    (tests/plugins/brax_hexapod/test_rollout.py), to compile it once."""
     genotypes = jax.random.uniform(jax.random.PRNGKey(4), (8, 308))
     angles = {}
-    for text in ranges:
-        sim = simulator(amplitudes=text, episode_steps=25)
+    for text in ("full", "original"):
+        sim = MujocoHexapod(amplitudes=text, episode_steps=25)
         rollout = check_simulator(sim, MLPController.sized_for(sim), genotypes)
         angles[text] = np.abs(np.asarray(rollout.extras["joint_angles"]))
     # The servo tracks its target with a small lag and overshoot, never past it by much.
     assert angles["original"][..., HIPS].max() < math.pi / 8 + 0.05
     assert angles["original"][..., KNEES].max() < math.pi / 4 + 0.05
-    if "full" in angles:
-        assert angles["full"][..., KNEES].max() > math.pi / 4 + 0.2
+    assert angles["full"][..., KNEES].max() > math.pi / 4 + 0.2
 
 
 def test_the_conformance_kit_rejects_a_controller_wider_than_the_simulator():
