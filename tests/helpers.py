@@ -154,6 +154,28 @@ def runs_on_one_and_two_devices(
     return run_dirs
 
 
+# Both hexapod simulators record float32 (mujoco's float64 physics is cast) and a bool
+# valid flag, so that their archives and tasks are interchangeable.
+HEXAPOD_RECORD_DTYPES = {
+    "observation": "float32",
+    "valid": "bool",
+    **{
+        f"extras/{name}": "float32"
+        for name in ("joint_angles", "joint_velocities", "torso_position", "torso_quaternion", "torso_euler")
+    },
+    "extras/foot_contact": "bool",
+}
+
+
+def record_dtypes(rollout) -> dict[str, str]:
+    """A rollout's dtypes by field (``extras/NAME`` for each extra)."""
+    return {
+        "observation": str(rollout.observation.dtype),
+        "valid": str(rollout.valid.dtype),
+        **{f"extras/{name}": str(leaf.dtype) for name, leaf in rollout.extras.items()},
+    }
+
+
 def assert_exact_replay(summary) -> None:
     """A re-evaluation's summary (aurora_core.runs.reevaluation) in which every member gave
     back its fitness, task descriptors and features bit for bit."""

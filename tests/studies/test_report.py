@@ -11,7 +11,16 @@ import pytest
 from aurora_tasks.forw import ForwardTask
 from aurora_tasks.nav import NavigationTask
 from aurora_tasks.roll import HalfRollTask
-from tests.helpers import TINY_RUN, aurora, aurora_command, children_of, reported, slow_fixture, tiny_run_for
+from tests.helpers import (
+    TINY_RUN,
+    aurora,
+    aurora_command,
+    children_of,
+    reported,
+    slow_fixture,
+    sweep_in_this_process,
+    tiny_run_for,
+)
 
 GRIDS = {task.name: task for task in (NavigationTask(), ForwardTask(), HalfRollTask())}
 
@@ -218,8 +227,7 @@ def test_a_report_on_a_running_sweep_reads_its_finished_runs_and_names_the_runni
 
     out = tmp_path / "sweep"
     sweep = ["sweep", "--out", str(out), "--tasks", "nav", "--variants", "hc", *TINY_RUN]
-    first = aurora(*sweep, "--seeds", "1")
-    assert first.returncode == 0, first.stderr[-3000:]
+    sweep_in_this_process(out, "nav", "hc", 1, TINY_RUN)  # its first seed, finished
     process = subprocess.Popen(
         aurora_command(*sweep, "--seeds", "2"),
         stdout=subprocess.DEVNULL,

@@ -108,11 +108,13 @@ def cluster_processes(mark):
 def stop_cluster(mark):
     """Stop this test's Ray processes only: ``ray stop`` would stop every Ray process on
     the machine, a lab's own cluster included."""
-    for number in (signal.SIGTERM, signal.SIGKILL):
+    # Some of Ray's processes linger for seconds after SIGTERM (10 s, measured): the
+    # test's cluster holds nothing to save, so SIGKILL follows after 2.
+    for number, grace in ((signal.SIGTERM, 2), (signal.SIGKILL, 10)):
         for pid in cluster_processes(mark):
             with contextlib.suppress(ProcessLookupError):
                 os.kill(pid, number)
-        deadline = time.monotonic() + 10
+        deadline = time.monotonic() + grace
         while cluster_processes(mark) and time.monotonic() < deadline:
             time.sleep(0.2)
     assert cluster_processes(mark) == [], "the test's Ray processes outlived SIGKILL"

@@ -11,6 +11,7 @@ from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import HexapodEpisode
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
+from tests.helpers import HEXAPOD_RECORD_DTYPES, record_dtypes
 
 SHORT: dict[str, Any] = {"episode_steps": 20}
 
@@ -35,12 +36,14 @@ def test_same_genotypes_give_the_same_record_on_any_threads_and_in_any_order(gen
 
 
 def test_the_record_has_the_brax_simulators_structure_and_dtypes(genotypes):
-    ours = short_rollout(genotypes[:2])
-    controller, brax = MLPController.sized_for(HexapodEpisode()), BraxHexapod(**SHORT)
-    theirs = jax.eval_shape(lambda g: brax.rollout(controller, controller.decode(g)), genotypes[:2])
-    assert jax.tree.structure(ours) == jax.tree.structure(theirs)
-    for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(theirs), strict=False):
-        assert (a.shape, a.dtype) == (b.shape, b.dtype)
+    """Brax's declarations, and the dtypes its real rollout is checked to have in
+    tests/plugins/brax_hexapod/test_rollout.py (tracing brax here would take 15 s)."""
+    ours, brax = short_rollout(genotypes[:2]), BraxHexapod(**SHORT)
+    assert {name: leaf.shape for name, leaf in ours.extras.items()} == {
+        name: (2, *shape) for name, shape in brax.extras.items()
+    }
+    assert ours.observation.shape == (2, *brax.observation_shape) and ours.valid.shape == (2,)
+    assert record_dtypes(ours) == HEXAPOD_RECORD_DTYPES
     assert MujocoHexapod().observation_shape == BraxHexapod().observation_shape == (30, 18)
     assert MujocoHexapod().control_dt == pytest.approx(BraxHexapod().control_dt)
 
