@@ -125,8 +125,11 @@ def test_the_smallest_p_of_the_three_seed_studies_is_what_the_correction_says():
     for path in glob.glob(str(STUDIES / "*" / "claims*.csv")):
         with open(path) as handle:
             by_study.setdefault(Path(path).parent.name, []).extend(csv.DictReader(handle))
+    under_way = {"long-original-10"}  # registered for 10 seeds: 3 in every cell only between seeds 2 and 3
     three_seed_studies = {
-        study for study, rows in by_study.items() if all(r["seeds_first"] == r["seeds_second"] == "3" for r in rows)
+        study
+        for study, rows in by_study.items()
+        if study not in under_way and all(r["seeds_first"] == r["seeds_second"] == "3" for r in rows)
     }
     assert three_seed_studies == {"quick-original-rerun", "long-full"}  # as the sentence names them
     three_seed = [row for study in three_seed_studies for row in by_study[study]]
