@@ -5,6 +5,7 @@ modules import these from here; conftest.py holds only fixtures and hooks."""
 
 import contextlib
 import json
+import math
 import os
 import re
 import shutil
@@ -165,6 +166,21 @@ HEXAPOD_RECORD_DTYPES = {
     },
     "extras/foot_contact": "bool",
 }
+
+
+# The hexapod's 18 joints by kind: hip, knee and ankle of each leg in turn.
+HIPS, KNEES, ANKLES = slice(0, None, 3), slice(1, None, 3), slice(2, None, 3)
+
+
+def assert_within_the_original_amplitudes(joint_angles) -> None:
+    """Joint angles [..., 18] of a hexapod run at ``amplitudes="original"`` (pi/8 at the
+    hips, pi/4 at the knees): the servo tracks its target with a small lag and
+    overshoot, never past it by much."""
+    import numpy as np
+
+    angles = np.abs(np.asarray(joint_angles))
+    assert angles[..., HIPS].max() < math.pi / 8 + 0.05
+    assert angles[..., KNEES].max() < math.pi / 4 + 0.05
 
 
 def record_dtypes(rollout) -> dict[str, str]:

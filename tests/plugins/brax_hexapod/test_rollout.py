@@ -1,7 +1,5 @@
 """The brax rollout: validity, determinism, options, and the jaxlib 0.10 deadlock guard."""
 
-import math
-
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -12,7 +10,7 @@ from aurora_core.testing import check_simulator
 from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import is_valid
 from aurora_plugins.mlp.controller import MLPController
-from tests.helpers import HEXAPOD_RECORD_DTYPES, record_dtypes
+from tests.helpers import HEXAPOD_RECORD_DTYPES, assert_within_the_original_amplitudes, record_dtypes
 
 
 def test_full_episode_observation_is_30_by_18():
@@ -64,7 +62,4 @@ def test_passes_the_conformance_kit_and_its_joints_stay_within_the_original_ampl
     genotypes = jax.random.uniform(jax.random.PRNGKey(4), (8, controller.genotype_size))
     rollout = check_simulator(simulator, controller, genotypes)
     assert record_dtypes(rollout) == HEXAPOD_RECORD_DTYPES  # the mujoco hexapod's too
-    angles = np.abs(np.asarray(rollout.extras["joint_angles"]))
-    # The servo tracks its target with a small lag and overshoot, never past it by much.
-    assert angles[..., 0::3].max() < math.pi / 8 + 0.05  # hips
-    assert angles[..., 1::3].max() < math.pi / 4 + 0.05  # knees
+    assert_within_the_original_amplitudes(rollout.extras["joint_angles"])

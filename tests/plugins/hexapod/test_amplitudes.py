@@ -15,8 +15,7 @@ from aurora_plugins.brax_hexapod.simulator import BraxHexapod
 from aurora_plugins.hexapod.model import JOINT_LIMIT, joint_targets, parse_amplitudes
 from aurora_plugins.mlp.controller import MLPController
 from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
-
-HIPS, KNEES, ANKLES = slice(0, None, 3), slice(1, None, 3), slice(2, None, 3)
+from tests.helpers import ANKLES, HIPS, KNEES, assert_within_the_original_amplitudes
 
 
 @pytest.mark.parametrize(
@@ -92,9 +91,7 @@ def test_joints_stay_within_the_original_amplitudes_and_go_past_them_at_full():
         sim = MujocoHexapod(amplitudes=text, episode_steps=25)
         rollout = check_simulator(sim, MLPController.sized_for(sim), genotypes)
         angles[text] = np.abs(np.asarray(rollout.extras["joint_angles"]))
-    # The servo tracks its target with a small lag and overshoot, never past it by much.
-    assert angles["original"][..., HIPS].max() < math.pi / 8 + 0.05
-    assert angles["original"][..., KNEES].max() < math.pi / 4 + 0.05
+    assert_within_the_original_amplitudes(angles["original"])
     assert angles["full"][..., KNEES].max() > math.pi / 4 + 0.2
 
 
