@@ -5,7 +5,8 @@ the names the readers share.
 report, claims, figures, tables and explore import this module; none of them imports
 another's orchestration, so no import hides a cycle.
 
-A run is found by its config.json and archive.npz. Its container is named
+A run is found by its config.json and archive.npz, or compact.npz for a compact run
+(aurora_studies.compact: what a report reads of a run, small enough to commit). Its container is named
 ``<variant>-<task>`` after the descriptor it used and the task it optimised:
 ``aurora-<task>``, ``mes-<task>``, ``hc-<task>`` (HC-x in the paper), and, for any
 container component but the default unstructured one, ``@<container>``
@@ -32,7 +33,8 @@ from aurora_core.errors import ConfigError
 from aurora_core.grids import Grid
 from aurora_core.host.registry import Registry
 from aurora_core.runs import rundir
-from aurora_core.runs.results import result_of
+from aurora_core.runs.results import result_of, task_grid
+from aurora_studies import compact
 from aurora_studies.sweep import ABANDONED, DEFAULT_CONTAINER, SPEC, container_suffix, variant_of
 
 HAND_CODED = "hc"
@@ -98,6 +100,15 @@ class RunResult(Result):
     # Per task it was scored in, the options that task was built with (rundir.StoredConfig.task_options).
     task_options: dict[str, dict[str, Any]] = field(default_factory=dict, kw_only=True)
     container_name: str = field(default=DEFAULT_CONTAINER, kw_only=True)  # its container's registered name
+    # A compact run's: how many members its archive had (its ``arrays`` hold one per
+    # filled cell), and per re-evaluation label the archive of its members' medians.
+    compacted_members: int | None = field(default=None, kw_only=True)
+    corrected_archives: dict[str, dict[str, np.ndarray]] = field(default_factory=dict, kw_only=True)
+
+    @property
+    def members(self) -> int:
+        """How many members the run's archive holds (a compact run's, before compacting)."""
+        return self.size if self.compacted_members is None else self.compacted_members
 
     @property
     def variant_label(self) -> str:
@@ -111,10 +122,29 @@ class RunResult(Result):
 
 
 def read_run(run_dir: Path, registry: Registry) -> RunResult:
+    """The run at ``run_dir``: a run directory, or a compact run (aurora_studies.compact)."""
     stored = rundir.read_stored_config(run_dir)
     descriptor = stored.component("descriptor")
     if descriptor is None:
         raise ConfigError(f"{str(stored.path)!r} is not a run's configuration: it names no descriptor")
+    variant, container_name = variant_of(descriptor), stored.component("container") or DEFAULT_CONTAINER
+    if not (Path(run_dir) / rundir.ARCHIVE).exists() and (Path(run_dir) / compact.COMPACT).exists():
+        members, cells = compact.read_compact(run_dir)
+        grids = {name: task_grid(registry, name, stored.task_options(name)) for name in cells[compact.RAW]}
+        archives = {label: compact.archive_of(per_task, grids) for label, per_task in cells.items()}
+        return RunResult(
+            archives.pop(compact.RAW),
+            rundir.read_metrics(run_dir),
+            grids,
+            str(stored.task),
+            task_options={name: stored.task_options(name) for name in grids},
+            run_dir=Path(run_dir),
+            variant=variant,
+            seed=stored.seed,
+            container_name=container_name,
+            compacted_members=members,
+            corrected_archives=archives,
+        )
     result = result_of(Path(run_dir), stored, registry)
     return RunResult(
         result.arrays,
@@ -122,10 +152,10 @@ def read_run(run_dir: Path, registry: Registry) -> RunResult:
         result.grids,
         result.task,
         run_dir=Path(run_dir),
-        variant=variant_of(descriptor),
+        variant=variant,
         seed=stored.seed,
         task_options={name: stored.task_options(name) for name in result.tasks},
-        container_name=stored.component("container") or DEFAULT_CONTAINER,
+        container_name=container_name,
     )
 
 
@@ -154,9 +184,12 @@ def survey(path: Path, registry: Registry) -> tuple[list[RunResult], list[LeftOu
             raise ConfigError(f"{str(path)!r} is {progress}; report it once it ends, or stop it first")
         return [read_run(path, registry)], []
     found = sorted(
-        p.parent
-        for p in path.rglob(rundir.ARCHIVE)
-        if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts
+        {
+            p.parent
+            for name in (rundir.ARCHIVE, compact.COMPACT)
+            for p in path.rglob(name)
+            if (p.parent / rundir.CONFIG).exists() and ABANDONED not in p.parent.relative_to(path).parts
+        }
     )
     left_out = [LeftOut(run_dir, progress) for run_dir in found if not (progress := rundir.progress(run_dir)).finished]
     unread = {entry.run_dir for entry in left_out}
@@ -164,7 +197,8 @@ def survey(path: Path, registry: Registry) -> tuple[list[RunResult], list[LeftOu
     if not runs:
         detail = f"; not finished: {'; '.join(map(str, left_out))}" if left_out else ""
         raise ConfigError(
-            f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and {rundir.ARCHIVE}){detail}"
+            f"{str(path)!r} holds no finished run directories (each has {rundir.CONFIG} and {rundir.ARCHIVE}, "
+            f"or {compact.COMPACT}){detail}"
         )
     order = _sweep_order(path)
     runs = sorted(runs, key=lambda r: (order.get(r.task, len(order)), r.task, r.variant, r.container_name, r.seed))
@@ -177,13 +211,16 @@ def find_runs(path: Path, registry: Registry) -> list[RunResult]:
 
 
 def _sweep_order(path: Path) -> dict[str, int]:
-    """The tasks' order of the sweep at ``path`` (its --tasks), so that figures and
-    tables follow it; empty for a directory that is not a sweep."""
-    try:
-        tasks = json.loads((path / SPEC).read_text())["tasks"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}
-    return {task: index for index, task in enumerate(tasks)}
+    """The tasks' order of the sweep at ``path`` (its --tasks), or of the report its
+    compact runs come from, so that figures and tables follow it; empty for any other
+    directory."""
+    for name in (SPEC, compact.ORDER):
+        try:
+            tasks = json.loads((path / name).read_text())["tasks"]
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+        return {task: index for index, task in enumerate(tasks)}
+    return {}
 
 
 def _task_options(runs: list[RunResult]) -> dict[str, dict[str, Any]]:

@@ -203,7 +203,7 @@ def noisy_reevaluations(runs: list[RunResult]) -> Reevaluations:
         run.run_dir: {
             file_stem(summary): summary
             for summary in read_summaries(run.run_dir)
-            if summary.get("perturbation") and summary.get("members") == len(run.arrays["fitness"])
+            if summary.get("perturbation") and summary.get("members") == run.members
         }
         for run in runs
     }
@@ -237,6 +237,21 @@ def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[
     return rows
 
 
+def corrected_archive(run: RunResult, found: Reevaluations, label: str) -> dict[str, np.ndarray]:
+    """The task descriptors and fitness of ``run``'s members re-evaluated under
+    ``label``: each member's medians over its samples (a compact run keeps them)."""
+    if run.compacted_members is not None:
+        return run.corrected_archives[label]
+    from aurora_core.runs.reevaluation import FOLDER
+
+    with np.load(run.run_dir / FOLDER / f"{label}.npz") as members:
+        archive = {}
+        for grid in found[run.run_dir][label]["tasks"]:
+            archive[task_bd_key(grid)] = members[f"descriptor_median/{grid}"]
+            archive[task_fitness_key(grid)] = members[f"fitness_median/{grid}"]
+        return archive
+
+
 def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> list[RunResult]:
     """The runs re-evaluated under ``label``, each as its corrected container: one final
     record that holds the corrected coverage and summaries in place of its own, and an
@@ -244,24 +259,38 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
     samples. That is what the claims are read on again under perturbation."""
     from dataclasses import replace
 
-    from aurora_core.runs.reevaluation import FOLDER
-
     corrected = []
     for run in runs:
         summary = found[run.run_dir].get(label)
         if summary is None or not run.records:
             continue
         record = dict(run.records[-1])
-        archive = dict(run.arrays)
-        with np.load(run.run_dir / FOLDER / f"{label}.npz") as members:
-            for grid, part in summary["tasks"].items():
-                record[f"coverage/{grid}"] = part["corrected_total"]
-                for name, value in part.get("corrected_summaries", {}).items():
-                    record[f"summary/{grid}/{name}"] = value
-                archive[task_bd_key(grid)] = members[f"descriptor_median/{grid}"]
-                archive[task_fitness_key(grid)] = members[f"fitness_median/{grid}"]
+        for grid, part in summary["tasks"].items():
+            record[f"coverage/{grid}"] = part["corrected_total"]
+            for name, value in part.get("corrected_summaries", {}).items():
+                record[f"summary/{grid}/{name}"] = value
+        archive = {**run.arrays, **corrected_archive(run, found, label)}
         corrected.append(replace(run, records=[record], arrays=archive))
     return corrected
+
+
+def compact_runs(runs: list[RunResult], found: Reevaluations, source: Path, destination: Path) -> list[Path]:
+    """Every run compacted (aurora_studies.compact) under ``destination``, at its path
+    below ``source`` (``destination`` itself for a ``source`` that is one run), with
+    its re-evaluations, and the report's order of the tasks; the compact runs' directories."""
+    from aurora_studies import compact
+
+    destination.mkdir(parents=True, exist_ok=True)
+    compact.write_order(destination, list(dict.fromkeys(run.task for run in runs)))
+    written = []
+    for run in runs:
+        relative = run.run_dir.relative_to(source)
+        out = destination / relative if relative.parts else destination
+        out.parent.mkdir(parents=True, exist_ok=True)
+        corrected = {label: corrected_archive(run, found, label) for label in found[run.run_dir]}
+        compact.write_compact(run, run.members, corrected, found[run.run_dir], out)
+        written.append(out)
+    return written
 
 
 def survival_markdown(corrected_claims: Path, label: str, runs: int) -> str:
@@ -280,27 +309,34 @@ def survival_markdown(corrected_claims: Path, label: str, runs: int) -> str:
     )
 
 
-def write_report(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
+def write_report(source: Path, out: Path, registry, compact_to: Path | None = None) -> tuple[list[Path], list[LeftOut]]:
     """coverage.csv, records.csv (every record of every run), claims.csv (each claim's
     cells, tested), the three figures and summary.md for the finished runs at
-    ``source``, in ``out``; and the runs left out (running or stopped).
+    ``source``, in ``out``; and the runs left out (running or stopped). Given
+    ``compact_to`` (absent), every reported run is also written there compacted
+    (``compact_runs``), and ``aurora report compact_to`` gives this report again.
 
     The report is written whole or not at all: into a hidden sibling of ``out`` first,
-    renamed to ``out`` (absent, or an empty directory) once every file is in it. A
-    report stopped halfway leaves nothing that looks like a report, or that would make
-    the same command refuse its ``--out``."""
-    staging = out.with_name(f".{out.name}.partial")
-    shutil.rmtree(staging, ignore_errors=True)  # a report stopped before this one
+    renamed to ``out`` (absent, or an empty directory) once every file is in it, and
+    so are the compact runs. A report stopped halfway leaves nothing that looks like a
+    report, or that would make the same command refuse its ``--out``."""
+    # Each folder is written in a hidden sibling of its own, renamed once all are written.
+    finals = [out] if compact_to is None else [out, compact_to]
+    staging = [final.with_name(f".{final.name}.partial") for final in finals]
+    for folder in staging:
+        shutil.rmtree(folder, ignore_errors=True)  # a report stopped before this one
     try:
-        written, left_out = _write_report_files(source, staging, registry)
-        staging.replace(out)
+        written, left_out = _write_report_files(source, staging[0], registry, staging[1:])
+        for folder, final in zip(staging, finals, strict=True):
+            folder.replace(final)
     except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
+        for folder in staging:
+            shutil.rmtree(folder, ignore_errors=True)
         raise
     return [out / path.name for path in written], left_out
 
 
-def _write_report_files(source: Path, out: Path, registry) -> tuple[list[Path], list[LeftOut]]:
+def _write_report_files(source: Path, out: Path, registry, compact_to: list[Path]) -> tuple[list[Path], list[LeftOut]]:
     runs, left_out = survey(source, registry)
     grids = task_grids(runs)
     rows = coverage_rows(runs, grids)
@@ -349,4 +385,6 @@ def _write_report_files(source: Path, out: Path, registry) -> tuple[list[Path], 
             )
             summary += "\n" + survival_markdown(written[-1], label, len(raw))
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
+    for destination in compact_to:
+        compact_runs(runs, found, Path(source), destination)
     return written, left_out

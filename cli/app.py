@@ -399,6 +399,13 @@ def resolve_run_arguments(registry, arguments: list[str]):
 def report(
     source: Annotated[Path, typer.Argument(help="A sweep directory, any directory of runs, or one run directory.")],
     out: Annotated[Path, typer.Option(help="Directory to write coverage.csv, the figures and summary.md in.")],
+    compact_runs: Annotated[
+        Path | None,
+        typer.Option(
+            help="New directory to write every reported run in, compacted: its records, re-evaluation summaries "
+            "and each grid's filled cells, a few hundred kB a run, from which `aurora report` gives this report again."
+        ),
+    ] = None,
 ) -> None:
     """Coverage given minimum performance for every run in every task's grid (coverage.csv),
     the paper's two figures, and a summary table."""
@@ -414,7 +421,19 @@ def report(
                 f"{str(out)!r} already exists and is not empty; choose a new --out "
                 "so that no earlier report is overwritten"
             )
-        written, left_out = write_report(source, out, _load_registry())
+        if compact_runs is not None:
+            rundir.check_writable_destination(compact_runs, "--compact-runs")
+            if compact_runs.resolve().is_relative_to(source.resolve()):
+                raise AuroraError(
+                    f"--compact-runs {str(compact_runs)!r} is inside {str(source)!r}, where the next report "
+                    "would read each run twice; choose a directory outside it"
+                )
+            if compact_runs.exists():
+                raise AuroraError(
+                    f"--compact-runs {str(compact_runs)!r} already exists; choose a new directory "
+                    "so that no compact run is overwritten"
+                )
+        written, left_out = write_report(source, out, _load_registry(), compact_runs)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: {out} is not written", err=True)
         raise SystemExit(130) from None
@@ -424,6 +443,8 @@ def report(
         typer.echo(f"not reported: {entry}", err=True)
     for path in written:
         typer.echo(f"wrote {path}")
+    if compact_runs is not None:
+        typer.echo(f"wrote the compact runs in {compact_runs}")
 
 
 def _check_new_file(path: Path, flag: str) -> None:

@@ -142,6 +142,23 @@ def tiny_sweep(tmp_path_factory):
 
 
 @slow_fixture(scope="session")
+def reevaluated_tiny_sweep(tiny_sweep, registry, tmp_path_factory):
+    """tiny_sweep with every run but roll-hc-0 re-evaluated twice under genotype noise
+    1e-3 (made once for all workers; copy it before writing in it). roll-hc-0 stays
+    raw, so that a claim it decides leaves the corrected and the raw reading alike."""
+
+    def make(out: Path) -> None:
+        from aurora_core.runs.reevaluation import reevaluate_run
+
+        shutil.copytree(tiny_sweep, out)
+        for run_dir in sorted((out / "runs").iterdir()):
+            if run_dir.name != "roll-hc-0":
+                reevaluate_run(run_dir, registry, {"genotype": 1e-3}, samples=2)
+
+    return made_once(tmp_path_factory, "reevaluated-tiny-sweep", make)
+
+
+@slow_fixture(scope="session")
 def three_seed_sweep(tmp_path_factory):
     """18 very short runs (roll and nav; AURORA, MeS and HC; seeds 0-2): a study small
     enough for CI, with every claim's cells and three seeds to test them on."""

@@ -117,20 +117,24 @@ def test_a_sweep_directory_of_another_sweep_or_of_anything_else_is_left_alone(tm
 
 
 @pytest.mark.parametrize(
-    "source, out, says",
+    "source, out, extra, says",
     [
-        ("absent", "report", "'{tmp}/absent' is not a directory"),
-        ("plain", "report", "holds no finished run directories"),
-        ("plain", "taken", "'{tmp}/taken' already exists and is not empty"),
+        ("absent", "report", [], "'{tmp}/absent' is not a directory"),
+        ("plain", "report", [], "holds no finished run directories"),
+        ("plain", "taken", [], "'{tmp}/taken' already exists and is not empty"),
+        ("plain", "report", ["--compact-runs", "taken"], "--compact-runs '{tmp}/taken' already exists"),
+        ("plain", "report", ["--compact-runs", "plain/compact"], "is inside '{tmp}/plain'"),
     ],
 )
-def test_a_bad_report_exits_2_naming_it(files, source, out, says):
+def test_a_bad_report_exits_2_naming_it(files, source, out, extra, says):
     (files / "taken").mkdir()
     (files / "taken" / "coverage.csv").write_text("precious")
-    result = runner.invoke(app, ["report", str(files / source), "--out", str(files / out)])
+    extra = [str(files / e) if e in ("taken", "plain/compact") else e for e in extra]
+    result = runner.invoke(app, ["report", str(files / source), "--out", str(files / out), *extra])
     assert result.exit_code == 2, result.output
     assert says.replace("{tmp}", str(files)) in " ".join(result.output.split()), result.output
     assert (files / "taken" / "coverage.csv").read_text() == "precious"
+    assert not (files / "report").exists() and not (files / "plain" / "compact").exists()
 
 
 @pytest.fixture

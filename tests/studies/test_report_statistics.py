@@ -110,19 +110,11 @@ def test_summary_and_records_carry_the_tests_and_every_record(statistics_report,
         assert f"half_rolls={logged[-1]['summary/roll/half_rolls']}" in roll["summaries"]
 
 
-def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_coverage(tiny_sweep, tmp_path, registry):
-    import shutil
-
+def test_the_report_reads_each_runs_reevaluation_and_the_claims_on_corrected_coverage(reevaluated_tiny_sweep, tmp_path):
     from aurora_core.algorithm import metrics
-    from aurora_core.runs.reevaluation import reevaluate_run
 
-    sweep = tmp_path / "sweep"
-    shutil.copytree(tiny_sweep, sweep)
-    # roll-hc-0 stays raw: the claims it decides leave the corrected reading and the
-    # raw reading of the same runs alike.
+    sweep = reevaluated_tiny_sweep
     runs = [run for run in sorted((sweep / "runs").iterdir()) if run.name != "roll-hc-0"]
-    for run_dir in runs:
-        reevaluate_run(run_dir, registry, {"genotype": 1e-3}, samples=2)
     out = tmp_path / "report"
     result = aurora("report", str(sweep), "--out", str(out))
     assert result.returncode == 0, result.stderr[-3000:]
