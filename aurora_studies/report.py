@@ -280,8 +280,6 @@ def compact_runs(runs: list[RunResult], found: Reevaluations, source: Path, dest
     its re-evaluations, and the report's order of the tasks; the compact runs' directories."""
     from aurora_studies import compact
 
-    destination.mkdir(parents=True, exist_ok=True)
-    compact.write_order(destination, list(dict.fromkeys(run.task for run in runs)))
     written = []
     for run in runs:
         relative = run.run_dir.relative_to(source)
@@ -290,6 +288,8 @@ def compact_runs(runs: list[RunResult], found: Reevaluations, source: Path, dest
         corrected = {label: corrected_archive(run, found, label) for label in found[run.run_dir]}
         compact.write_compact(run, run.members, corrected, found[run.run_dir], out)
         written.append(out)
+    if written != [destination]:  # a folder of runs, not one run
+        compact.write_order(destination, list(dict.fromkeys(run.task for run in runs)))
     return written
 
 

@@ -88,3 +88,21 @@ def test_a_report_of_the_compact_runs_equals_the_report_of_the_runs(reevaluated_
             ["config.json", "metrics.jsonl", compact.COMPACT] + (["reevaluations"] if run.name != "roll-hc-0" else [])
         )
         assert (small / compact.COMPACT).stat().st_size < (run / "archive.npz").stat().st_size
+
+
+def test_one_run_compacts_into_the_folder_given(reevaluated_tiny_sweep, tmp_path, registry):
+    from aurora_studies.report import write_report
+
+    run = reevaluated_tiny_sweep / "runs" / "nav-aurora-0"
+    write_report(run, tmp_path / "report", registry, tmp_path / "nav-aurora-0")
+    write_report(tmp_path / "nav-aurora-0", tmp_path / "again", registry)
+    assert sorted(p.name for p in (tmp_path / "nav-aurora-0").iterdir()) == [
+        "compact.npz",
+        "config.json",
+        "metrics.jsonl",
+        "reevaluations",
+    ]
+    for name in ("records.csv", "reevaluation.csv", "claims.csv"):
+        assert without_paths(tmp_path / "again" / name, tmp_path / "nav-aurora-0") == without_paths(
+            tmp_path / "report" / name, run
+        )
