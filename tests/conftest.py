@@ -20,7 +20,9 @@ from aurora_plugins.mujoco_hexapod.simulator import MujocoHexapod
 from tests.helpers import (
     TINY_RUN,
     TINY_SWEEP,
+    TINY_TOML,
     aurora,
+    aurora_command,
     slow_fixture,
     sweep_in_this_process,
     tiny_run,
@@ -127,6 +129,28 @@ def registry():
 @slow_fixture(scope="session")
 def tiny_ae_run(registry, tmp_path_factory):
     return tiny_run(registry, tmp_path_factory.mktemp("runs") / "ae")
+
+
+@slow_fixture(scope="session")
+def tiny_brax_run(tmp_path_factory):
+    """The README's main job on brax (AURORA on roll), tiny, through the console script,
+    with its stdout and stderr beside it (run.stdout, run.stderr): the suite's one brax
+    run, made once for all workers, since brax compiles for about a minute."""
+
+    def make(folder: Path) -> None:
+        import subprocess
+
+        folder.mkdir(parents=True)
+        (folder / "tiny.toml").write_text(TINY_TOML)
+        command = aurora_command(
+            *("run", "--config", str(folder / "tiny.toml"), "--sim", "brax", "--descriptor", "ae", "--task", "roll"),
+            *("--out", str(folder / "run")),
+        )
+        with open(folder / "run.stdout", "w") as stdout, open(folder / "run.stderr", "w") as stderr:
+            returncode = subprocess.run(command, stdout=stdout, stderr=stderr, text=True, timeout=900).returncode
+        assert returncode == 0, (folder / "run.stderr").read_text()[-3000:]
+
+    return made_once(tmp_path_factory, "tiny-brax-run", make) / "run"
 
 
 @slow_fixture(scope="session")

@@ -90,6 +90,19 @@ def tiny_run_for(iterations: int) -> list[str]:
     return [*TINY_RUN[: at + 1], str(iterations), *TINY_RUN[at + 2 :]]
 
 
+# test_run's runs, and the suite's one brax run (tests.conftest's tiny_brax_run).
+TINY_TOML = """
+iterations = 12
+batch_size = 8
+log_every = 5
+target_size = 20
+[options.sim]
+episode_steps = 10
+[options.encoder]
+max_epochs = 2
+"""
+
+
 TINY_SWEEP = ["--tasks", "roll,nav", "--variants", "aurora,hc", "--seeds", "1"]
 
 

@@ -45,6 +45,7 @@ PACKAGES = (
             "statistics",
             "sweep",
             "pictures",
+            "compact",
         )
     ),
     "aurora_cli",

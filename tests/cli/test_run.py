@@ -8,21 +8,10 @@ import pytest
 from tensorboardX.proto import event_pb2
 
 from aurora_core.runs import rundir
-from tests.helpers import aurora, aurora_command
+from tests.helpers import TINY_TOML, aurora, aurora_command
 
 # protobuf builds its message classes at import time, so no stub declares them.
 EVENT = event_pb2.Event  # pyright: ignore[reportAttributeAccessIssue]
-
-TINY_TOML = """
-iterations = 12
-batch_size = 8
-log_every = 5
-target_size = 20
-[options.sim]
-episode_steps = 10
-[options.encoder]
-max_epochs = 2
-"""
 
 
 def read_events(tb_dir):
@@ -39,19 +28,21 @@ def read_events(tb_dir):
 
 
 # brax compiles for about 90 s on 2 cores, mujoco in seconds: one brax run covers the
-# README's main path, and the other descriptors run on mujoco.
+# README's main path (tests.conftest's tiny_brax_run, which brax's replay test reads
+# too), and the other descriptors run on mujoco.
 RUNS = [("mujoco", "mes", "nav"), ("mujoco", "hc", "forw"), ("brax", "ae", "roll")]
 
 
 @pytest.fixture(scope="module")
 def started_runs(tmp_path_factory):
-    """The three runs, started at once: the brax run compiles on one core for most of its
-    life while the mujoco runs, and the page rendered from one, use the other."""
+    """The mujoco runs, started at once, in the background while the brax run is made."""
     folder = tmp_path_factory.mktemp("runs")
     config = folder / "tiny.toml"
     config.write_text(TINY_TOML)
     started = {}
     for sim, descriptor, task in RUNS:
+        if sim == "brax":
+            continue
         out = folder / f"{sim}-{descriptor}-{task}"
         # Open while the run goes; the test closes them once it has read them.
         streams = [open(folder / f"{out.name}.{stream}", "w+") for stream in ("stdout", "stderr")]  # noqa: SIM115
@@ -87,9 +78,13 @@ def finished(run):
 @pytest.mark.slow
 @pytest.mark.parametrize(("sim", "descriptor", "task"), RUNS)
 def test_run_writes_a_complete_run_directory_tensorboard_can_read(
-    tmp_path, started_runs, sim, descriptor, task, compilation_cache
+    tmp_path, started_runs, sim, descriptor, task, compilation_cache, request
 ):
-    out, stdout, stderr = finished(started_runs[sim, descriptor, task])
+    if sim == "brax":
+        out = request.getfixturevalue("tiny_brax_run")
+        stdout, stderr = (out.with_suffix(f".{stream}").read_text() for stream in ("stdout", "stderr"))
+    else:
+        out, stdout, stderr = finished(started_runs[sim, descriptor, task])
     assert "archive of" in stderr
     # Third-party noise is routed to the debug log, not the terminal.
     for noise in (

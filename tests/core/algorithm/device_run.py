@@ -1,5 +1,5 @@
-"""A tiny run, for the two-device tests (tests.helpers.runs_on_one_and_two_devices) and
-the brax replay test: python device_run.py SIM DESCRIPTOR STEPS OUT [MODEL].
+"""A tiny run, for the two-device tests (tests.helpers.runs_on_one_and_two_devices):
+python device_run.py SIM DESCRIPTOR STEPS OUT [MODEL].
 
 The two-device run goes in a subprocess, because the device count (XLA_FLAGS) is fixed
 when jax starts; the one-device run calls ``device_run`` in the test's own process.
