@@ -281,27 +281,40 @@ def test_figure_1_labels_each_task_s_axes_with_their_units():
 
 
 @pytest.mark.slow
-def test_a_report_stopped_halfway_leaves_nothing_and_the_same_command_then_writes_it(tiny_sweep, tmp_path, monkeypatch):
+@pytest.mark.parametrize("stopped_in", ["figures.coverage_figure", "compact.write_compact"])
+def test_a_report_stopped_halfway_leaves_nothing_and_the_same_command_then_writes_it(
+    tiny_sweep, tmp_path, monkeypatch, stopped_in
+):
+    """Stopped while it draws (some files written, the summary not), or while it
+    compacts its runs (one written): neither folder is left, nor its staging folder."""
     from typer.testing import CliRunner
 
     from aurora_cli.app import app
-    from aurora_studies import figures
+    from aurora_studies import compact, figures
+
+    module, name = stopped_in.split(".")
+    original = compact.write_compact
+    calls = []
 
     def interrupted(*args, **kwargs):
-        raise KeyboardInterrupt  # a Ctrl-C with some files written and the summary not
+        calls.append(1)
+        if module == "compact" and len(calls) == 1:
+            return original(*args, **kwargs)  # the first run is written, the second stops it
+        raise KeyboardInterrupt
 
-    out = tmp_path / "report"
-    command = ["report", str(tiny_sweep), "--out", str(out)]
+    out, kept = tmp_path / "report", tmp_path / "kept"
+    command = ["report", str(tiny_sweep), "--out", str(out), "--compact-runs", str(kept)]
     with monkeypatch.context() as patched:
-        patched.setattr(figures, "coverage_figure", interrupted)
+        patched.setattr({"figures": figures, "compact": compact}[module], name, interrupted)
         stopped = CliRunner().invoke(app, command)
     assert stopped.exit_code == 130, stopped.output
+    assert calls, "the report was not stopped where it was meant to be"
     assert f"interrupted: {out} is not written" in " ".join(stopped.output.split())
-    assert list(tmp_path.iterdir()) == []  # neither the report nor its hidden staging folder
+    assert list(tmp_path.iterdir()) == []  # neither folder nor a hidden staging folder
     again = CliRunner().invoke(app, command)
     assert again.exit_code == 0, again.output
     assert (out / "summary.md").is_file() and (out / "claims.csv").is_file()
-    assert list(tmp_path.iterdir()) == [out]
+    assert sorted(tmp_path.iterdir()) == [kept, out] and (kept / "runs" / "nav-hc-0" / compact.COMPACT).is_file()
 
 
 @pytest.mark.slow
