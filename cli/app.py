@@ -439,6 +439,9 @@ def report(
         raise SystemExit(130) from None
     except AuroraError as error:
         fail(str(error))
+    except OSError as error:  # a full disk, a folder gone: not the user's input, so exit 1
+        typer.secho(f"error: {out} is not written: {error}", fg=typer.colors.RED, err=True)
+        raise SystemExit(1) from None
     for entry in left_out:
         typer.echo(f"not reported: {entry}", err=True)
     for path in written:

@@ -1,6 +1,7 @@
 """A run whose disk fills up: one line naming the path (exit 1), the previous checkpoint
 intact, nothing half-written, and after space is freed a resume equal to an
-uninterrupted run. On a real small file system: a tmpfs the test mounts (as root)."""
+uninterrupted run. On a real small file system: a tmpfs the test mounts (as root). A
+report whose disk fills up: one line, and neither of its folders left."""
 
 import errno
 import json
@@ -109,3 +110,24 @@ def test_a_full_disk_stops_the_run_cleanly_and_a_resume_after_freeing_it_ends_as
     assert [r["iteration"] for r in rundir.read_metrics(run_dir)] == [
         r["iteration"] for r in rundir.read_metrics(reference)
     ]
+
+
+def test_a_full_disk_stops_a_report_in_one_line_leaving_neither_folder(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from aurora_cli.app import app
+    from aurora_studies import report
+
+    def full(source, out, registry, compact_to):
+        out.mkdir()
+        (out / "coverage.csv").write_text("half")
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(out / "records.csv"))
+
+    monkeypatch.setattr(report, "_write_report_files", full)
+    (tmp_path / "runs").mkdir()
+    out, kept = tmp_path / "report", tmp_path / "kept"
+    result = CliRunner().invoke(app, ["report", str(tmp_path / "runs"), "--out", str(out), "--compact-runs", str(kept)])
+    assert result.exit_code == 1, result.output
+    assert f"error: {out} is not written:" in result.output and "No space left on device" in result.output
+    assert "Traceback" not in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["runs"]
