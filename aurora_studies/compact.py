@@ -39,8 +39,9 @@ ORDER = "compact-runs.json"
 # The files of a run directory that a compact run keeps as they are.
 KEPT = (rundir.CONFIG, rundir.METRICS, "cpu.txt")
 MEMBERS = "members"
-# The key of a corrected archive's arrays: ``<label>/<key>``.
+# compact.npz's keys: ``<label>/<task>/<name>``, the label ``raw`` or a re-evaluation's.
 SEPARATOR = "/"
+RAW = "raw"
 
 
 def filled_cells(descriptors: np.ndarray, fitness: np.ndarray, grid: Grid) -> dict[str, np.ndarray]:
@@ -103,9 +104,6 @@ def members_of(cells: Mapping[str, np.ndarray], grid: Grid) -> tuple[np.ndarray,
         np.concatenate([descriptors, *extra_descriptors]),
         np.concatenate([fitness, *extra_fitness]).astype(fitness.dtype),
     )
-
-
-RAW = "raw"
 
 
 def archive_of(cells: Mapping[str, Mapping[str, np.ndarray]], grids: Mapping[str, Grid]) -> dict[str, np.ndarray]:

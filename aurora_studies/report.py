@@ -285,7 +285,8 @@ def compact_runs(runs: list[RunResult], found: Reevaluations, source: Path, dest
         relative = run.run_dir.relative_to(source)
         out = destination / relative if relative.parts else destination
         out.parent.mkdir(parents=True, exist_ok=True)
-        corrected = {label: corrected_archive(run, found, label) for label in found[run.run_dir]}
+        # A grid a re-evaluation did not score keeps its raw cells, as corrected_runs reads it.
+        corrected = {label: {**run.arrays, **corrected_archive(run, found, label)} for label in found[run.run_dir]}
         compact.write_compact(run, run.members, corrected, found[run.run_dir], out)
         written.append(out)
     if written != [destination]:  # a folder of runs, not one run
