@@ -21,6 +21,7 @@ their cells' centres.
 
 from __future__ import annotations
 
+import json
 import shutil
 from collections.abc import Mapping
 from pathlib import Path
@@ -126,8 +127,6 @@ def write_compact(
     (a new directory): its kept files, its cells in every grid, raw and under each
     re-evaluation of ``corrected`` (label -> its archive of median descriptors and
     fitness), and the re-evaluations' ``summaries`` (label -> summary)."""
-    import json
-
     if run.run_dir is None:
         raise ValueError("only a run read from its directory can be compacted")
     arrays: dict[str, np.ndarray] = {MEMBERS: np.asarray(members, np.int64)}
@@ -153,8 +152,6 @@ def write_compact(
 
 def write_order(destination: Path, tasks: list[str]) -> None:
     """The tasks' order of the report the compact runs at ``destination`` come from."""
-    import json
-
     (destination / ORDER).write_text(json.dumps({"tasks": tasks}) + "\n")
 
 

@@ -18,7 +18,7 @@ from aurora_core.algorithm import metrics
 from aurora_core.archive import task_bd_key, task_fitness_key
 from aurora_core.grids import Grid
 from aurora_core.runs import rundir
-from aurora_studies import claims, figures, tables
+from aurora_studies import claims, compact, figures, tables
 from aurora_studies.model import (
     CLAIMS_CORRECTED,
     CLAIMS_RAW,
@@ -238,18 +238,19 @@ def reevaluation_rows(runs: list[RunResult], found: Reevaluations) -> list[dict[
 
 
 def corrected_archive(run: RunResult, found: Reevaluations, label: str) -> dict[str, np.ndarray]:
-    """The task descriptors and fitness of ``run``'s members re-evaluated under
-    ``label``: each member's medians over its samples (a compact run keeps them)."""
+    """``run``'s archive with the task descriptors and fitness of each grid re-evaluated
+    under ``label`` replaced by its members' medians over their samples (a compact run
+    keeps them); a grid the re-evaluation did not score keeps its own."""
+    archive = dict(run.arrays)
     if run.compacted_members is not None:
-        return run.corrected_archives[label]
+        return {**archive, **run.corrected_archives[label]}
     from aurora_core.runs.reevaluation import FOLDER
 
     with np.load(run.run_dir / FOLDER / f"{label}.npz") as members:
-        archive = {}
         for grid in found[run.run_dir][label]["tasks"]:
             archive[task_bd_key(grid)] = members[f"descriptor_median/{grid}"]
             archive[task_fitness_key(grid)] = members[f"fitness_median/{grid}"]
-        return archive
+    return archive
 
 
 def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> list[RunResult]:
@@ -269,8 +270,7 @@ def corrected_runs(runs: list[RunResult], found: Reevaluations, label: str) -> l
             record[f"coverage/{grid}"] = part["corrected_total"]
             for name, value in part.get("corrected_summaries", {}).items():
                 record[f"summary/{grid}/{name}"] = value
-        archive = {**run.arrays, **corrected_archive(run, found, label)}
-        corrected.append(replace(run, records=[record], arrays=archive))
+        corrected.append(replace(run, records=[record], arrays=corrected_archive(run, found, label)))
     return corrected
 
 
@@ -278,15 +278,12 @@ def compact_runs(runs: list[RunResult], found: Reevaluations, source: Path, dest
     """Every run compacted (aurora_studies.compact) under ``destination``, at its path
     below ``source`` (``destination`` itself for a ``source`` that is one run), with
     its re-evaluations, and the report's order of the tasks; the compact runs' directories."""
-    from aurora_studies import compact
-
     written = []
     for run in runs:
         relative = run.run_dir.relative_to(source)
         out = destination / relative if relative.parts else destination
         out.parent.mkdir(parents=True, exist_ok=True)
-        # A grid a re-evaluation did not score keeps its raw cells, as corrected_runs reads it.
-        corrected = {label: {**run.arrays, **corrected_archive(run, found, label)} for label in found[run.run_dir]}
+        corrected = {label: corrected_archive(run, found, label) for label in found[run.run_dir]}
         compact.write_compact(run, run.members, corrected, found[run.run_dir], out)
         written.append(out)
     if written != [destination]:  # a folder of runs, not one run
@@ -327,7 +324,9 @@ def write_report(source: Path, out: Path, registry, compact_to: Path | None = No
     for folder in staging:
         shutil.rmtree(folder, ignore_errors=True)  # a report stopped before this one
     try:
-        written, left_out = _write_report_files(source, staging[0], registry, staging[1:])
+        written, left_out = _write_report_files(
+            source, staging[0], registry, staging[1] if compact_to is not None else None
+        )
         for folder, final in zip(staging, finals, strict=True):
             folder.replace(final)
     except BaseException:
@@ -337,7 +336,7 @@ def write_report(source: Path, out: Path, registry, compact_to: Path | None = No
     return [out / path.name for path in written], left_out
 
 
-def _write_report_files(source: Path, out: Path, registry, compact_to: list[Path]) -> tuple[list[Path], list[LeftOut]]:
+def _write_report_files(source: Path, out: Path, registry, compact_to: Path | None) -> tuple[list[Path], list[LeftOut]]:
     runs, left_out = survey(source, registry)
     grids = task_grids(runs)
     rows = coverage_rows(runs, grids)
@@ -386,6 +385,6 @@ def _write_report_files(source: Path, out: Path, registry, compact_to: list[Path
             )
             summary += "\n" + survival_markdown(written[-1], label, len(raw))
     rundir.replace_atomically(written[4], lambda h: h.write(summary.encode()))
-    for destination in compact_to:
-        compact_runs(runs, found, Path(source), destination)
+    if compact_to is not None:
+        compact_runs(runs, found, Path(source), compact_to)
     return written, left_out
