@@ -424,6 +424,20 @@ def final_tests(runs: Sequence[RunResult], grids: dict[str, Grid] | None = None)
     return budget, tests
 
 
+def untested_readings(runs: Sequence[RunResult]) -> tuple[int | None, list[tuple[CellTest, bool]]]:
+    """Every claim cell at the last evaluation count all the compared runs recorded,
+    read on medians alone, for runs too few to test (the paper-budget runs, one seed):
+    (that count, [(the cell, whether its rule holds on the medians)]). A claim 4 cell
+    read as equivalence holds where HC's median is below AURORA's plus the margin
+    (below it, or within it). None and [] when no cell can be read."""
+    budget, tests = final_tests(runs)
+    read = []
+    for test in tests:
+        first, second = statistics.median_iqr(test.first_values)[1], statistics.median_iqr(test.second_values)[1]
+        read.append((test, first < second * (1 + EQUIVALENCE_MARGIN) if test.claim == EQUIVALENCE else test.holds))
+    return budget, read
+
+
 def _median_text(values: Sequence[float]) -> str:
     low, median, high = statistics.median_iqr(values)
     return f"{median:g} [{low:g}, {high:g}]"

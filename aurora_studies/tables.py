@@ -19,8 +19,10 @@ relative to the page. Kinds:
 - ``verdicts``: from a folder of studies (each a subfolder with claims.csv,
   coverage.csv and records.csv), one row per claim reading (the ``readings``
   included) and one column per study, ordered by budget: how many of the claim's cells
-  hold, and how many of them significantly; a study with no tested cell yet, and a run
-  with records but no study, are listed under it;
+  hold, and how many of them significantly; then a column per folder of paper-budget
+  runs (config.json and metrics.jsonl each), its cells read on the runs' values at the
+  last record they share, untested (aurora_studies.claims.untested_readings); a study
+  with no tested cell yet, and paper runs that decide no cell, are listed under it;
 - ``coprimary``: from the same folder, each study with corrected claims, one row per
   claim reading: its verdict on raw coverage, on each perturbation's corrected
   coverage, and whether it holds on all of them;
@@ -56,12 +58,13 @@ from pathlib import Path
 import numpy as np
 
 from aurora_core.runs import rundir
-from aurora_studies.claims import readings_from_files
+from aurora_studies.claims import CellTest, readings_from_files, untested_readings
 from aurora_studies.model import (
     BUDGET_GRID,
     CLAIMS_CORRECTED,
     CLAIMS_RAW,
     PAPER_CONTAINERS,
+    RunResult,
     container_label,
     final_records,
     paper_runs,
@@ -380,34 +383,81 @@ def _studies_by_budget(folder: Path, corrected_only: bool = False) -> list[Path]
     )
 
 
+def paper_column(folder: Path) -> tuple[str, dict[str, str]] | None:
+    """A folder of paper-budget runs (config.json and metrics.jsonl each) as a verdict
+    column: its heading, and per claim reading its runs decide, how many of the cells
+    hold on the medians over its seeds at the last record the runs share, with those
+    medians (no test: one seed each); None when they decide none."""
+    runs, under_way = [], []
+    for container, (run, records) in paper_runs(folder).items():
+        config = json.loads((run / "config.json").read_text())
+        variant, task = container.split("-", 1)
+        runs.append(RunResult({}, records, {}, task, run_dir=run, variant=variant, seed=int(config["seed"])))
+        if records[-1]["iteration"] < config["iterations"]:
+            under_way.append(
+                f"{container_label(container)} under way, at iteration "
+                f"{number(records[-1]['iteration'])} of {number(config['iterations'])}"
+            )
+    evaluations, read = untested_readings(runs)
+    if evaluations is None:
+        return None
+    seeds = len({run.seed for run in runs})
+    seed_text = f"{seeds} seed{'s' if seeds != 1 else ''}"
+    heading = (
+        f"[{folder.name}](#the-papers-budget-record-by-record): {number(evaluations)} evaluations, "
+        f"{len(runs)} runs, {seed_text}" + "".join(f"; {text}" for text in under_way)
+    )
+    on = "at one seed" if seeds == 1 else f"on the medians of {seed_text}"
+    by_claim: dict[str, list[tuple[CellTest, bool]]] = {}
+    for test, holds in read:
+        by_claim.setdefault(str(test.claim), []).append((test, holds))
+    cells = {}
+    for claim, pairs in by_claim.items():
+        holding = sum(holds for _, holds in pairs)
+        values = "; ".join(
+            f"{test.quantity.rpartition('/')[2].replace('_', ' ')}: {container_label(test.first)} "
+            f"{number(np.median(test.first_values))} against {container_label(test.second)} "
+            f"{number(np.median(test.second_values))}"
+            for test, _ in pairs
+        )
+        verdict = "holds" if holding == len(pairs) else "**fails**"
+        cells[claim] = f"{verdict} {on} ({holding}/{len(pairs)}; no test): {values}"
+    return heading, cells
+
+
 def verdicts_table(folder: Path) -> str:
     studies = _studies_by_budget(folder)
     tested = {study: _study_rows(study) for study in studies}
-    untested = [study for study in studies if not tested[study]]
-    columns = [study for study in studies if tested[study]]
-    claims = list(dict.fromkeys(row["claim"] for study in columns for row in tested[study]))
-    header = [f"[{study.name}]({folder.name}/{study.name}/summary.md): {study_heading(study)}" for study in columns]
-    lines = ["| claim | " + " | ".join(header) + " |", "|---" * (len(columns) + 1) + "|"]
-    for claim in claims:
-        cells = [[row for row in tested[study] if row["claim"] == claim] for study in columns]
-        lines.append(f"| {claim} | " + " | ".join(verdict_cell(rows) if rows else "not read" for rows in cells) + " |")
+    columns: list[tuple[str, dict[str, str]]] = []
     notes = []
-    for study in untested:
-        evaluations, seeds = _study_budget(study)
-        with open(study / "records.csv") as handle:
-            runs = len({row["run_dir"] for row in csv.DictReader(handle)})
-        notes.append(
-            f"{study.name}: no claim cell yet ({runs} run(s) reported, {number(evaluations)} evaluations each)"
-        )
-    for metrics in sorted(folder.glob("*/*/metrics.jsonl")):
-        if (metrics.parents[1] / "claims.csv").is_file():
+    for study in studies:
+        if not tested[study]:
+            evaluations, _ = _study_budget(study)
+            with open(study / "records.csv") as handle:
+                runs = len({row["run_dir"] for row in csv.DictReader(handle)})
+            notes.append(
+                f"{study.name}: no claim cell yet ({runs} run(s) reported, {number(evaluations)} evaluations each)"
+            )
             continue
-        last = json.loads(metrics.read_text().splitlines()[-1])
-        total = json.loads((metrics.parent / "config.json").read_text())["iterations"]
-        notes.append(
-            f"{metrics.parents[1].name}/{metrics.parent.name}: one run, recorded to iteration "
-            f"{number(last['iteration'])} of {number(total)}, no claim read"
-        )
+        claims = dict.fromkeys(row["claim"] for row in tested[study])
+        cells = {claim: verdict_cell([row for row in tested[study] if row["claim"] == claim]) for claim in claims}
+        columns.append((f"[{study.name}]({folder.name}/{study.name}/summary.md): {study_heading(study)}", cells))
+    for paper in sorted({metrics.parents[1] for metrics in folder.glob("*/*/metrics.jsonl")} - set(studies)):
+        column = paper_column(paper)
+        if column is not None:
+            columns.append(column)
+            continue
+        for run, records in paper_runs(paper).values():
+            total = json.loads((run / "config.json").read_text())["iterations"]
+            notes.append(
+                f"{paper.name}/{run.name}: one run, recorded to iteration "
+                f"{number(records[-1]['iteration'])} of {number(total)}, no claim read"
+            )
+    claims = list(dict.fromkeys(claim for _, cells in columns for claim in cells))
+    lines = ["| claim | " + " | ".join(heading for heading, _ in columns) + " |", "|---" * (len(columns) + 1) + "|"]
+    lines += [
+        f"| {claim} | " + " | ".join(cells.get(claim, "not read") for _, cells in columns) + " |" for claim in claims
+    ]
     return "\n".join(lines) + "\n" + "".join(f"\n- {note}" for note in notes) + ("\n" if notes else "")
 
 

@@ -302,3 +302,89 @@ def test_long_original_10s_reported_readings_equal_those_its_files_give():
     with open(study / "claims.csv") as handle:
         rows = list(csv.DictReader(handle))
     assert assert_readings_from_files_are_the_reported(coverage, rows) == 12
+
+
+def planted_paper_pair(folder, hc_half_rolls):
+    """A paper-budget AURORA-roll run, finished at iteration 2 of 2, and an HC-nav run
+    under way at iteration 1 of 4, both seed 0; HC-nav's roll coverage is 50 at
+    iteration 1, where AURORA-roll's is 40 (half-rolls 9 there, in 4 cells)."""
+    for name, task, descriptor, iterations, rows in (
+        ("roll-aurora-0", "roll", "ae", 2, [(10, 3, 2), (40, 9, 4), (60, 12, 5)]),
+        ("nav-hc-0", "nav", "hc", 4, [(5, 0, 0), (50, hc_half_rolls, min(hc_half_rolls, 4))]),
+    ):
+        run = folder / "paper" / name
+        run.mkdir(parents=True)
+        components = {"task": {"name": task}, "descriptor": {"name": descriptor}}
+        (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": iterations}))
+        records = [
+            {
+                "iteration": iteration,
+                "evaluations": 256 + 128 * iteration,
+                "coverage/roll": coverage,
+                "summary/roll/half_rolls": half_rolls,
+                "summary/roll/half_roll_cells": cells,
+            }
+            for iteration, (coverage, half_rolls, cells) in enumerate(rows)
+        ]
+        (run / "metrics.jsonl").write_text("".join(json.dumps(record) + "\n" for record in records))
+
+
+@pytest.mark.parametrize("hc_half_rolls", [0, 2])
+def test_the_paper_runs_are_a_verdict_column_read_at_their_last_shared_record(tmp_path, hc_half_rolls):
+    planted_paper_pair(tmp_path, hc_half_rolls)
+    header, _, *rows = tables.verdicts_table(tmp_path).splitlines()
+    assert header == (
+        "| claim | [paper](#the-papers-budget-record-by-record): 384 evaluations, 2 runs, 1 seed; "
+        "HC-nav under way, at iteration 1 of 4 |"
+    )
+    # Read at iteration 1, the last HC-nav reached: strict needs HC-nav's 0, weak only fewer.
+    half_rolls = (
+        f"half rolls: AURORA-roll 9 against HC-nav {hc_half_rolls}; "
+        f"half roll cells: AURORA-roll 4 against HC-nav {min(hc_half_rolls, 4)}"
+    )
+    strict = "holds at one seed (2/2; no test)" if hc_half_rolls == 0 else "**fails** at one seed (0/2; no test)"
+    assert rows == [
+        f"| 3 strict | {strict}: {half_rolls} |",
+        f"| 3 weak | holds at one seed (2/2; no test): {half_rolls} |",
+        # 50 > 40, but within 10 % of 40 above it is 44: neither reading holds.
+        "| 4 | **fails** at one seed (0/1; no test): roll: HC-nav 50 against AURORA-roll 40 |",
+        "| 4 equivalence | **fails** at one seed (0/1; no test): roll: HC-nav 50 against AURORA-roll 40 |",
+    ]
+
+
+def test_the_committedpaper_column_is_the_two_runs_own_records_at_the_last_they_share():
+    # An independent reading of the committed records: the last iteration both runs
+    # logged, and each rule applied to the two values there.
+    folder = DOCS / "reproduction" / "paper-original"
+    records = {
+        name: {r["iteration"]: r for r in map(json.loads, (folder / name / "metrics.jsonl").read_text().splitlines())}
+        for name in ("roll-aurora-0", "nav-hc-0")
+    }
+    shared = max(set(records["roll-aurora-0"]) & set(records["nav-hc-0"]))
+    aurora, hc = records["roll-aurora-0"][shared], records["nav-hc-0"][shared]
+    column = tables.paper_column(folder)
+    assert column is not None
+    heading, cells = column
+    assert f": {aurora['evaluations']:,} evaluations, 2 runs, 1 seed" in heading
+    for suffix, claim in (("", ""), ("@0.1rad", " @0.1rad"), ("@0.25rad", " @0.25rad")):
+        keys = [f"summary/roll/half_rolls{suffix}", f"summary/roll/half_roll_cells{suffix}"]
+        strict = sum(aurora[k] > 0 and hc[k] == 0 for k in keys)
+        weak = sum(aurora[k] > hc[k] for k in keys)
+        assert cells[f"3 strict{claim}"].split(" (")[1].startswith(f"{strict}/2;")
+        assert cells[f"3 weak{claim}"].split(" (")[1].startswith(f"{weak}/2;")
+        assert f"AURORA-roll {aurora[keys[0]]:,} against HC-nav {hc[keys[0]]:,}" in cells[f"3 weak{claim}"]
+    assert cells["4"].split(" (")[1].startswith(f"{int(hc['coverage/roll'] <= aurora['coverage/roll'])}/1;")
+    within = hc["coverage/roll"] < 1.1 * aurora["coverage/roll"]
+    assert cells["4 equivalence"].split(" (")[1].startswith(f"{int(within)}/1;")
+    assert f"HC-nav {hc['coverage/roll']:,} against AURORA-roll {aurora['coverage/roll']:,}" in cells["4"]
+    # The page's sentence on what the pair decides, against the column and the full
+    # study's claim cells.
+    with open(DOCS / "reproduction" / "long-original-10" / "claims.csv") as handle:
+        full = [row["claim"] for row in csv.DictReader(handle)]
+    decided = {claim: int(cells[claim].split(" (")[1].split("/")[1].split(";")[0]) for claim in ("3 weak", "4")}
+    said = " ".join((DOCS / "reproduction.md").read_text().split())
+    assert (
+        f"The pair decides {decided['3 weak']} of claim 3's {full.count('3 weak')} cells at each threshold"
+        f" (HC-nav's, against AURORA-roll's half-rolls and their cells) and {decided['4']} of claim 4's "
+        f"{full.count('4')} (HC-nav in the roll grid)"
+    ) in said

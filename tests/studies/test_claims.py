@@ -112,3 +112,29 @@ def test_figure_three_is_drawn_for_a_whole_study_and_for_one_container(tmp_path,
 
     budget_figure(study({c: VALUES[c] for c in containers}), tmp_path / "figure3.png")
     assert (tmp_path / "figure3.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(("hc_coverage", "equivalent"), [(109, True), (111, False)])
+def test_one_seed_is_read_on_its_values_with_claim_4_within_the_margin_above_aurora(hc_coverage, equivalent):
+    # The paper-budget pair: AURORA on a, HC on b, one seed each (study() puts seed 0 one below).
+    runs = study(
+        {
+            "aurora-a": {"coverage/a": [10, 20, 101], "summary/a/flips": [0, 2, 4]},
+            "hc-b": {"coverage/a": [5, 11, hc_coverage + 1], "summary/a/flips": [1, 1, 1]},
+        },
+        seeds=1,
+    )
+    budget, read = claims.untested_readings(runs)
+    assert budget == BUDGETS[-1]
+    found = {(str(test.claim), test.quantity): (test.first_values, test.second_values, holds) for test, holds in read}
+    aurora, hc, flips = 100.0, float(hc_coverage), 3.0
+    assert found == {
+        ("3 strict", "summary/a/flips"): ((flips,), (0.0,), True),
+        ("3 weak", "summary/a/flips"): ((flips,), (0.0,), True),
+        ("4", "coverage/a"): ((hc,), (aurora,), hc <= aurora),
+        ("4 equivalence", "coverage/a"): ((hc,), (aurora,), equivalent),
+    }
+
+
+def test_runs_that_share_no_cell_read_nothing():
+    assert claims.untested_readings(study({"aurora-a": VALUES["aurora-a"]}, seeds=1)) == (None, [])
