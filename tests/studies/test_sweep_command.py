@@ -17,9 +17,10 @@ import pytest
 
 from aurora_core.runs import rundir
 from aurora_studies import sweep
-from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, aurora_command, children_of, sweep_in_this_process, tiny_run_for
+from tests.helpers import TINY_RUN, TINY_SWEEP, aurora, aurora_command, children_of, tiny_run_for
 
 RUN_NAMES = ["roll-aurora-0", "roll-hc-0", "nav-aurora-0", "nav-hc-0"]
+ITERATIONS = int(TINY_RUN[TINY_RUN.index("--iterations") + 1])
 
 
 def assert_same_archive(one, other):
@@ -161,15 +162,15 @@ def ray_cluster(tmp_path_factory):
 def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_command_ends_it(
     tiny_sweep, ray_cluster, tmp_path
 ):
-    """Both runs end with the archives of the same runs made without Ray: nav-hc-0 ran on
-    Ray undisturbed, so the executor changes no archive, and roll-hc-0 lost its worker
-    and was continued by the same command, so a lost run loses nothing either."""
+    """Both runs end with the archives of the same runs made without Ray (tiny_sweep's, of
+    the same flags): nav-hc-0 ran on Ray undisturbed, so the executor changes no
+    archive, and roll-hc-0 lost its worker and was continued by the same command, so a
+    lost run loses nothing either."""
     address, environment = ray_cluster
     out = tmp_path / "lost"
-    longer = tiny_run_for(60)
     command = [
         *("sweep", "--out", str(out), "--tasks", "roll,nav", "--variants", "hc", "--seeds", "1"),
-        *("--executor", "ray", "--address", address, *longer),
+        *("--executor", "ray", "--address", address, *TINY_RUN),
     ]
     process = subprocess.Popen(
         aurora_command(*command), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment
@@ -177,7 +178,8 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     victim = out / "runs" / "roll-hc-0"
     # The victim run is paused while its worker is killed: a run that got on to its end
     # while this process waited for a busy core would leave nothing to lose. It starts
-    # again with its worker gone and must stop at its first chunk's end, not go on to 60.
+    # again with its worker gone and must stop at its first chunk's end, not go on to its
+    # last iteration.
     node, worker_pid, run_pid = started_on_ray(out / "logs" / "roll-hc-0.log", process)
     os.kill(run_pid, signal.SIGSTOP)
     os.kill(worker_pid, signal.SIGKILL)
@@ -188,10 +190,10 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     assert "2 to run (ray)" in said
     assert f"lost: run roll-hc-0 on node {node.split()[0]}" in said, said[-2000:]
     assert "run the same command again to continue them" in said and "Traceback" not in stderr
-    assert sweep.completed_iterations(out / "runs" / "nav-hc-0") == 60  # the other run went on
+    assert sweep.completed_iterations(out / "runs" / "nav-hc-0") == ITERATIONS  # the other run went on
     wait_until_gone(run_pid)
     stopped_at = sweep.completed_iterations(victim)
-    assert stopped_at is not None and stopped_at < 60  # it stopped with its worker, with a checkpoint
+    assert stopped_at is not None and stopped_at < ITERATIONS  # it stopped with its worker, with a checkpoint
     assert f"the sweep process {worker_pid} that started this run is gone" in " ".join(
         (out / "logs" / "roll-hc-0.log").read_text().split()
     )
@@ -199,9 +201,8 @@ def test_a_run_lost_with_its_ray_worker_is_named_the_others_go_on_and_the_same_c
     again = aurora(*command, env=environment)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "1 finished already, 1 to run" in " ".join(again.stderr.split())
-    undisturbed = sweep_in_this_process(tmp_path / "undisturbed", "roll,nav", "hc", 1, longer)
     for name in ("roll-hc-0", "nav-hc-0"):
-        assert_same_archive(out / "runs" / name, undisturbed / "runs" / name)
+        assert_same_archive(out / "runs" / name, tiny_sweep / "runs" / name)
 
 
 def started_on_ray(log: Path, sweep_process: subprocess.Popen) -> tuple[str, int, int]:
