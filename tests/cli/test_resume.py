@@ -8,13 +8,16 @@ import time
 
 import numpy as np
 import pytest
+from typer.testing import CliRunner
 
+from aurora_cli.app import app
 from aurora_core.algorithm.evolution import WALL_CLOCK_KEYS
 from aurora_core.runs import rundir
 from tests.helpers import aurora, aurora_command, slow_fixture, tiny_run_for
 
 TINY = [*tiny_run_for(24), "--descriptor", "ae"]
 LOG_EVERY_2 = "log_every = 2\n"
+runner = CliRunner()
 
 
 def start(*args):
@@ -122,11 +125,14 @@ def tree_digest(directory):
         (["--container", "grid"], "--container 'grid' contradicts the resumed run's container 'unstructured'"),
     ],
 )
-def test_a_resume_that_contradicts_the_run_is_refused_and_touches_nothing(uninterrupted, flags, says):
+def test_a_resume_that_contradicts_the_run_is_refused_and_touches_nothing(uninterrupted, flags, says, signal_handlers):
+    # In this process: each refusal comes before anything compiles, and a console
+    # script's start would cost more than the refusal.
     before = tree_digest(uninterrupted)
-    result = aurora("run", "--resume", str(uninterrupted), *flags)
-    assert result.returncode == 2, result.stderr[-2000:]
-    assert says in result.stderr and "Traceback" not in result.stderr
+    result = runner.invoke(app, ["run", "--resume", str(uninterrupted), *flags])
+    assert result.exit_code == 2, result.output[-2000:]
+    said = " ".join(result.output.split())
+    assert says in said and "Traceback" not in said
     assert tree_digest(uninterrupted) == before
 
 

@@ -8,25 +8,29 @@ from aurora_core.records import Rollout
 from aurora_plugins.hexapod.rotations import quaternion_to_euler_zyx
 
 
+# numpy, not jax: the tests build thousands of poses, and jax would dispatch each
+# operation on its own.
 def quaternion_about(axis, angle):
-    axis = jnp.asarray(axis, dtype=jnp.float32)
-    axis = axis / jnp.linalg.norm(axis)
-    return jnp.concatenate([jnp.array([jnp.cos(angle / 2)]), jnp.sin(angle / 2) * axis])
+    axis = np.asarray(axis, dtype=np.float32)
+    axis = axis / np.linalg.norm(axis)
+    half = np.float32(angle) / 2
+    return np.concatenate([[np.cos(half)], np.sin(half) * axis]).astype(np.float32)
 
 
 def compose(*quaternions):
     """The Hamilton product q1 q2 ...: rotate by the last first, in the body frame of the ones before."""
-    result = jnp.array([1.0, 0.0, 0.0, 0.0])
+    result = np.array([1.0, 0.0, 0.0, 0.0], np.float32)
     for q in quaternions:
         w1, x1, y1, z1 = result
-        w2, x2, y2, z2 = jnp.asarray(q, jnp.float32)
-        result = jnp.array(
+        w2, x2, y2, z2 = np.asarray(q, np.float32)
+        result = np.array(
             [
                 w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
                 w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
                 w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
                 w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-            ]
+            ],
+            np.float32,
         )
     return result
 

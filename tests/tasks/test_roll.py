@@ -45,14 +45,17 @@ def test_upright_has_roll_zero_yaw_the_heading_and_the_worst_fitness(heading, ma
 @pytest.mark.parametrize("tilt_degrees", [1.0, 3.0, 10.0, 30.0])
 def test_a_tilt_in_any_direction_moves_roll_by_at_most_the_tilt(tilt_degrees):
     tilt = np.radians(tilt_degrees)
-    for heading in HEADINGS:
-        for direction in np.linspace(0, 2 * PI, 24, endpoint=False):
-            axis = (np.cos(direction), np.sin(direction), 0.0)  # a horizontal body axis
-            yaw, pitch, roll = angles(compose(quaternion_about(Z, heading), quaternion_about(axis, tilt)))
-            assert abs(roll) <= tilt + 1e-4, (heading, direction, roll)
-            assert abs(pitch - PI / 2) <= tilt + 1e-4
-            # The heading of a tilted forward axis moves by far less than the tilt.
-            assert abs(wrapped(yaw - heading)) <= tilt + 1e-4
+    headings, directions = np.meshgrid(HEADINGS, np.linspace(0, 2 * PI, 24, endpoint=False), indexing="ij")
+    poses = [
+        # about a horizontal body axis
+        compose(quaternion_about(Z, heading), quaternion_about((np.cos(direction), np.sin(direction), 0.0), tilt))
+        for heading, direction in zip(headings.ravel(), directions.ravel(), strict=True)
+    ]
+    yaw, pitch, roll = np.asarray(half_roll_angles(jnp.stack(poses)), np.float64).T
+    assert np.abs(roll).max() <= tilt + 1e-4, roll
+    assert np.abs(pitch - PI / 2).max() <= tilt + 1e-4
+    # The heading of a tilted forward axis moves by far less than the tilt.
+    assert np.abs(wrapped(yaw - headings.ravel())).max() <= tilt + 1e-4
 
 
 def test_near_upright_poses_fill_a_band_along_roll_zero_not_the_grid():
