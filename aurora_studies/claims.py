@@ -424,18 +424,25 @@ def final_tests(runs: Sequence[RunResult], grids: dict[str, Grid] | None = None)
     return budget, tests
 
 
-def untested_readings(runs: Sequence[RunResult]) -> tuple[int | None, list[tuple[CellTest, bool]]]:
-    """Every claim cell at the last evaluation count all the compared runs recorded,
-    read on medians alone, for runs too few to test (the paper-budget runs, one seed):
-    (that count, [(the cell, whether its rule holds on the medians)]). A claim 4 cell
-    read as equivalence holds where HC's median is below AURORA's plus the margin
-    (below it, or within it). None and [] when no cell can be read."""
-    budget, tests = final_tests(runs)
+def untested_readings(runs: Sequence[RunResult]) -> list[tuple[int, CellTest, bool]]:
+    """Every claim cell read on medians alone, for runs too few to test (the
+    paper-budget runs, one seed): [(the evaluations it is read at, the cell, whether its
+    rule holds on the medians)]. Each cell compares two containers, and is read at the
+    last evaluation count their runs share, whatever the others reached. A claim 4 cell
+    read as equivalence holds where HC's median is below AURORA's plus the margin (below
+    it, or within it). [] when no cell can be read."""
     read = []
-    for test in tests:
-        first, second = statistics.median_iqr(test.first_values)[1], statistics.median_iqr(test.second_values)[1]
-        read.append((test, first < second * (1 + EQUIVALENCE_MARGIN) if test.claim == EQUIVALENCE else test.holds))
-    return budget, read
+    containers = list(dict.fromkeys(run.container for run in runs))
+    for index, one in enumerate(containers):
+        for other in containers[index + 1 :]:
+            budget, tests = final_tests([run for run in runs if run.container in (one, other)])
+            if budget is None:
+                continue
+            for test in tests:
+                first, second = (statistics.median_iqr(v)[1] for v in (test.first_values, test.second_values))
+                holds = first < second * (1 + EQUIVALENCE_MARGIN) if test.claim == EQUIVALENCE else test.holds
+                read.append((budget, test, holds))
+    return read
 
 
 def _median_text(values: Sequence[float]) -> str:

@@ -20,8 +20,8 @@ relative to the page. Kinds:
   coverage.csv and records.csv), one row per claim reading (the ``readings``
   included) and one column per study, ordered by budget: how many of the claim's cells
   hold, and how many of them significantly; then a column per folder of paper-budget
-  runs (config.json and metrics.jsonl each), its cells read on the runs' values at the
-  last record they share, untested (aurora_studies.claims.untested_readings); a study
+  runs (config.json and metrics.jsonl each), each cell read on its two runs' values at
+  the last record they share, untested (aurora_studies.claims.untested_readings); a study
   with no tested cell yet, and paper runs that decide no cell, are listed under it;
 - ``coprimary``: from the same folder, each study with corrected claims, one row per
   claim reading: its verdict on raw coverage, on each perturbation's corrected
@@ -386,8 +386,8 @@ def _studies_by_budget(folder: Path, corrected_only: bool = False) -> list[Path]
 def paper_column(folder: Path) -> tuple[str, dict[str, str]] | None:
     """A folder of paper-budget runs (config.json and metrics.jsonl each) as a verdict
     column: its heading, and per claim reading its runs decide, how many of the cells
-    hold on the medians over its seeds at the last record the runs share, with those
-    medians (no test: one seed each); None when they decide none."""
+    hold on the medians over its seeds, each cell at the last record its two runs share,
+    with those medians (no test: one seed each); None when they decide none."""
     runs, under_way = [], []
     for container, (run, records) in paper_runs(folder).items():
         config = json.loads((run / "config.json").read_text())
@@ -398,30 +398,36 @@ def paper_column(folder: Path) -> tuple[str, dict[str, str]] | None:
                 f"{container_label(container)} under way, at iteration "
                 f"{number(records[-1]['iteration'])} of {number(config['iterations'])}"
             )
-    evaluations, read = untested_readings(runs)
-    if evaluations is None:
+    read = untested_readings(runs)
+    if not read:
         return None
+    budgets = sorted({evaluations for evaluations, _, _ in read})
     seeds = len({run.seed for run in runs})
     seed_text = f"{seeds} seed{'s' if seeds != 1 else ''}"
+    shared = (
+        f"{number(budgets[0])} evaluations"
+        if len(budgets) == 1
+        else f"{number(budgets[0])} to {number(budgets[-1])} evaluations, each pair of runs at its last shared record"
+    )
     heading = (
-        f"[{folder.name}](#the-papers-budget-record-by-record): {number(evaluations)} evaluations, "
+        f"[{folder.name}](#the-papers-budget-record-by-record): {shared}, "
         f"{len(runs)} runs, {seed_text}" + "".join(f"; {text}" for text in under_way)
     )
     on = "at one seed" if seeds == 1 else f"on the medians of {seed_text}"
-    by_claim: dict[str, list[tuple[CellTest, bool]]] = {}
-    for test, holds in read:
-        by_claim.setdefault(str(test.claim), []).append((test, holds))
+    by_claim: dict[str, list[tuple[int, CellTest, bool]]] = {}
+    for evaluations, test, holds in read:
+        by_claim.setdefault(str(test.claim), []).append((evaluations, test, holds))
     cells = {}
-    for claim, pairs in by_claim.items():
-        holding = sum(holds for _, holds in pairs)
+    for claim, found in by_claim.items():
+        holding = sum(holds for _, _, holds in found)
         values = "; ".join(
             f"{test.quantity.rpartition('/')[2].replace('_', ' ')}: {container_label(test.first)} "
             f"{number(np.median(test.first_values))} against {container_label(test.second)} "
-            f"{number(np.median(test.second_values))}"
-            for test, _ in pairs
+            f"{number(np.median(test.second_values))}" + (f" at {number(evaluations)}" if len(budgets) > 1 else "")
+            for evaluations, test, _ in found
         )
-        verdict = "holds" if holding == len(pairs) else "**fails**"
-        cells[claim] = f"{verdict} {on} ({holding}/{len(pairs)}; no test): {values}"
+        verdict = "holds" if holding == len(found) else "**fails**"
+        cells[claim] = f"{verdict} {on} ({holding}/{len(found)}; no test): {values}"
     return heading, cells
 
 

@@ -388,3 +388,22 @@ def test_the_committedpaper_column_is_the_two_runs_own_records_at_the_last_they_
         f" (HC-nav's, against AURORA-roll's half-rolls and their cells) and {decided['4']} of claim 4's "
         f"{full.count('4')} (HC-nav in the roll grid)"
     ) in said
+
+
+def test_a_paper_run_that_stopped_early_leaves_the_other_pairs_at_their_own_last_record(tmp_path):
+    planted_paper_pair(tmp_path, 2)
+    run = tmp_path / "paper" / "roll-mes-0"
+    run.mkdir()
+    components = {"task": {"name": "roll"}, "descriptor": {"name": "mes"}}
+    (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": 4}))
+    record = {"iteration": 0, "evaluations": 256, "coverage/roll": 12}
+    record |= {"summary/roll/half_rolls": 1, "summary/roll/half_roll_cells": 1}
+    (run / "metrics.jsonl").write_text(json.dumps(record) + "\n")
+    header, _, *rows = tables.verdicts_table(tmp_path).splitlines()
+    assert header.startswith(
+        "| claim | [paper](#the-papers-budget-record-by-record): 256 to 384 evaluations, each pair of runs at its "
+        "last shared record, 3 runs, 1 seed; HC-nav under way, at iteration 1 of 4; MeS-roll under way"
+    )
+    # Claim 2 at MeS-roll's one record (AURORA-roll 10 against 12); claim 4 still at HC-nav's last.
+    assert "| 2 | **fails** at one seed (0/1; no test): roll: AURORA-roll 10 against MeS-roll 12 at 256 |" in rows
+    assert "| 4 | **fails** at one seed (0/1; no test): roll: HC-nav 50 against AURORA-roll 40 at 384 |" in rows

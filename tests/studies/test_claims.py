@@ -1,5 +1,6 @@
 """The claims against the budget, on a synthetic study whose every verdict is known."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -124,9 +125,11 @@ def test_one_seed_is_read_on_its_values_with_claim_4_within_the_margin_above_aur
         },
         seeds=1,
     )
-    budget, read = claims.untested_readings(runs)
-    assert budget == BUDGETS[-1]
-    found = {(str(test.claim), test.quantity): (test.first_values, test.second_values, holds) for test, holds in read}
+    read = claims.untested_readings(runs)
+    assert {budget for budget, _, _ in read} == {BUDGETS[-1]}
+    found = {
+        (str(test.claim), test.quantity): (test.first_values, test.second_values, holds) for _, test, holds in read
+    }
     aurora, hc, flips = 100.0, float(hc_coverage), 3.0
     assert found == {
         ("3 strict", "summary/a/flips"): ((flips,), (0.0,), True),
@@ -137,4 +140,24 @@ def test_one_seed_is_read_on_its_values_with_claim_4_within_the_margin_above_aur
 
 
 def test_runs_that_share_no_cell_read_nothing():
-    assert claims.untested_readings(study({"aurora-a": VALUES["aurora-a"]}, seeds=1)) == (None, [])
+    assert claims.untested_readings(study({"aurora-a": VALUES["aurora-a"]}, seeds=1)) == []
+
+
+def test_each_cell_is_read_at_the_last_record_its_own_two_runs_share():
+    # MeS-a stopped at the first budget: AURORA-a against HC-b is still read at the last.
+    runs = study(
+        {
+            "aurora-a": {"coverage/a": [10, 20, 31], "summary/a/flips": [1, 2, 4]},
+            "hc-b": {"coverage/a": [5, 11, 21], "summary/a/flips": [1, 1, 1]},
+            "mes-a": {"coverage/a": [12]},
+        },
+        seeds=1,
+    )
+    runs = [run if run.container != "mes-a" else replace(run, records=run.records[:1]) for run in runs]
+    read = {
+        (str(test.claim), test.second): (budget, test.first_values)
+        for budget, test, _ in claims.untested_readings(runs)
+    }
+    assert read[("2", "mes-a")] == (BUDGETS[0], (9.0,))  # AURORA-a's 10 at 100, one below for seed 0
+    assert read[("4", "aurora-a")] == (BUDGETS[-1], (20.0,))  # HC-b's 21 at 300
+    assert read[("3 weak", "hc-b")] == (BUDGETS[-1], (3.0,))
