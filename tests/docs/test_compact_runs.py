@@ -1,13 +1,14 @@
 """The compact runs committed beside a study (docs/reproduction/<study>/runs/) hold that
 study's committed numbers: each one's records and re-evaluations, read back as the
-report reads them, are the study's rows of the same container and seed; and each stays
-compact."""
+report reads them, are the study's rows of the same container and seed, where the
+study's committed report has that run; and each stays compact."""
 
 import csv
 from pathlib import Path
 
 import pytest
 
+from aurora_core.runs import rundir
 from aurora_studies import compact
 
 REPRODUCTION = Path(__file__).parents[2] / "docs" / "reproduction"
@@ -49,8 +50,13 @@ def test_each_compact_run_holds_its_studys_committed_records_and_reevaluations(s
     for run in runs:
         key = (run.container, str(run.seed))
         assert run.compacted_members is not None, run.run_dir
-        assert as_csv_rows(record_rows([run]), RECORD_COLUMNS) == records[key], run.run_dir
-        assert as_csv_rows(reevaluation_rows([run], found), REEVALUATION_COLUMNS) == reevaluations[key], run.run_dir
+        # A run finished since the study was last reported (the drivers commit each as it
+        # finishes, between sessions too) has no rows to compare yet.
+        if key in records:
+            assert as_csv_rows(record_rows([run]), RECORD_COLUMNS) == records[key], run.run_dir
+            assert as_csv_rows(reevaluation_rows([run], found), REEVALUATION_COLUMNS) == reevaluations[key], run.run_dir
+        else:
+            assert (run.run_dir / rundir.METRICS).exists() and not (run.run_dir / rundir.ARCHIVE).exists()
         size = sum(p.stat().st_size for p in run.run_dir.rglob("*") if p.is_file())
         assert size < LARGEST_BYTES, (run.run_dir, size)
         assert (run.run_dir / compact.COMPACT).exists() and (run.run_dir / "cpu.txt").exists()
