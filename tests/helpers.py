@@ -308,21 +308,33 @@ def reported(sweep, out, table):
         return out, list(csv.DictReader(handle))
 
 
+def planted_paper_run(folder: Path, task: str, descriptor: str, iterations: int, records: list[dict]) -> Path:
+    """A paper-budget run of seed 0 as the docs' tables read one, ``folder``/TASK-VARIANT-0:
+    config.json (its task, descriptor and planned ``iterations``) and ``records``, each
+    given its iteration (its index) and evaluations (256, then 128 more an iteration)."""
+    variant = {"ae": "aurora"}.get(descriptor, descriptor)
+    run = folder / f"{task}-{variant}-0"
+    run.mkdir(parents=True)
+    components = {"task": {"name": task}, "descriptor": {"name": descriptor}}
+    (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": iterations}))
+    lines = [
+        json.dumps({"iteration": iteration, "evaluations": 256 + 128 * iteration, **record})
+        for iteration, record in enumerate(records)
+    ]
+    (run / "metrics.jsonl").write_text("".join(line + "\n" for line in lines))
+    return run
+
+
 def planted_paper_run_and_long_study(tmp_path, long_coverage):
     """A paper-budget AURORA-roll run of 3 records, and a long study whose seed-0 run
     shares its first two, with the roll coverages given; HC-nav has study seeds only.
     Returns ``PAPER_FOLDER#STUDY``, as the docs' ``budgets`` table names them."""
-    run = tmp_path / "paper" / "roll-aurora-0"
-    run.mkdir(parents=True)
-    components = {"task": {"name": "roll"}, "descriptor": {"name": "ae"}}
-    (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": 3}))
     records = []
     for iteration, coverage in ((0, 10), (1, 20), (2, 30)):
-        record = {"iteration": iteration, "evaluations": 256 + 128 * iteration, "archive_size": 100 + iteration}
-        record |= {"coverage/roll": coverage, "qd_score/roll": 1.5, "best_fitness/roll": 0.0}
-        record |= {"mean_fitness/roll": -1.0, "summary/roll/half_rolls": 3, "summary/roll/half_roll_cells": 2}
-        records.append(json.dumps(record))
-    (run / "metrics.jsonl").write_text("\n".join(records) + "\n")
+        record = {"archive_size": 100 + iteration, "coverage/roll": coverage, "qd_score/roll": 1.5}
+        record |= {"best_fitness/roll": 0.0, "mean_fitness/roll": -1.0}
+        records.append(record | {"summary/roll/half_rolls": 3, "summary/roll/half_roll_cells": 2})
+    planted_paper_run(tmp_path / "paper", "roll", "ae", 3, records)
     study = tmp_path / "long"
     study.mkdir()
     rows = [

@@ -11,7 +11,12 @@ import numpy as np
 import pytest
 
 from aurora_studies import tables
-from tests.helpers import assert_readings_from_files_are_the_reported, planted_paper_run_and_long_study
+from aurora_studies.model import paper_runs
+from tests.helpers import (
+    assert_readings_from_files_are_the_reported,
+    planted_paper_run,
+    planted_paper_run_and_long_study,
+)
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -304,29 +309,22 @@ def test_long_original_10s_reported_readings_equal_those_its_files_give():
     assert assert_readings_from_files_are_the_reported(coverage, rows) == 12
 
 
+def roll_records(*rows):
+    """Records of (roll coverage, half-rolls, their cells), one per iteration."""
+    return [
+        {"coverage/roll": coverage, "summary/roll/half_rolls": half_rolls, "summary/roll/half_roll_cells": cells}
+        for coverage, half_rolls, cells in rows
+    ]
+
+
 def planted_paper_pair(folder, hc_half_rolls):
     """A paper-budget AURORA-roll run, finished at iteration 2 of 2, and an HC-nav run
     under way at iteration 1 of 4, both seed 0; HC-nav's roll coverage is 50 at
     iteration 1, where AURORA-roll's is 40 (half-rolls 9 there, in 4 cells)."""
-    for name, task, descriptor, iterations, rows in (
-        ("roll-aurora-0", "roll", "ae", 2, [(10, 3, 2), (40, 9, 4), (60, 12, 5)]),
-        ("nav-hc-0", "nav", "hc", 4, [(5, 0, 0), (50, hc_half_rolls, min(hc_half_rolls, 4))]),
-    ):
-        run = folder / "paper" / name
-        run.mkdir(parents=True)
-        components = {"task": {"name": task}, "descriptor": {"name": descriptor}}
-        (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": iterations}))
-        records = [
-            {
-                "iteration": iteration,
-                "evaluations": 256 + 128 * iteration,
-                "coverage/roll": coverage,
-                "summary/roll/half_rolls": half_rolls,
-                "summary/roll/half_roll_cells": cells,
-            }
-            for iteration, (coverage, half_rolls, cells) in enumerate(rows)
-        ]
-        (run / "metrics.jsonl").write_text("".join(json.dumps(record) + "\n" for record in records))
+    planted_paper_run(folder / "paper", "roll", "ae", 2, roll_records((10, 3, 2), (40, 9, 4), (60, 12, 5)))
+    planted_paper_run(
+        folder / "paper", "nav", "hc", 4, roll_records((5, 0, 0), (50, hc_half_rolls, min(hc_half_rolls, 4)))
+    )
 
 
 @pytest.mark.parametrize("hc_half_rolls", [0, 2])
@@ -352,7 +350,7 @@ def test_the_paper_runs_are_a_verdict_column_read_at_their_last_shared_record(tm
     ]
 
 
-def test_the_committedpaper_column_is_the_two_runs_own_records_at_the_last_they_share():
+def test_the_committed_paper_column_is_the_two_runs_own_records_at_the_last_they_share():
     # An independent reading of the committed records: the last iteration both runs
     # logged, and each rule applied to the two values there.
     folder = DOCS / "reproduction" / "paper-original"
@@ -362,7 +360,7 @@ def test_the_committedpaper_column_is_the_two_runs_own_records_at_the_last_they_
     }
     shared = max(set(records["roll-aurora-0"]) & set(records["nav-hc-0"]))
     aurora, hc = records["roll-aurora-0"][shared], records["nav-hc-0"][shared]
-    column = tables.paper_column(folder)
+    column = tables.paper_column(folder, paper_runs(folder))
     assert column is not None
     heading, cells = column
     assert f": {aurora['evaluations']:,} evaluations, 2 runs, 1 seed" in heading
@@ -392,13 +390,7 @@ def test_the_committedpaper_column_is_the_two_runs_own_records_at_the_last_they_
 
 def test_a_paper_run_that_stopped_early_leaves_the_other_pairs_at_their_own_last_record(tmp_path):
     planted_paper_pair(tmp_path, 2)
-    run = tmp_path / "paper" / "roll-mes-0"
-    run.mkdir()
-    components = {"task": {"name": "roll"}, "descriptor": {"name": "mes"}}
-    (run / "config.json").write_text(json.dumps({"components": components, "seed": 0, "iterations": 4}))
-    record = {"iteration": 0, "evaluations": 256, "coverage/roll": 12}
-    record |= {"summary/roll/half_rolls": 1, "summary/roll/half_roll_cells": 1}
-    (run / "metrics.jsonl").write_text(json.dumps(record) + "\n")
+    planted_paper_run(tmp_path / "paper", "roll", "mes", 4, roll_records((12, 1, 1)))
     header, _, *rows = tables.verdicts_table(tmp_path).splitlines()
     assert header.startswith(
         "| claim | [paper](#the-papers-budget-record-by-record): 256 to 384 evaluations, each pair of runs at its "
