@@ -439,8 +439,10 @@ def untested_readings(runs: Sequence[RunResult]) -> list[tuple[int, CellTest, bo
             if budget is None:
                 continue
             for test in tests:
-                first, second = (statistics.median_iqr(v)[1] for v in (test.first_values, test.second_values))
-                holds = first < second * (1 + EQUIVALENCE_MARGIN) if test.claim == EQUIVALENCE else test.holds
+                holds = test.holds
+                if test.equivalence is not None:  # HC below AURORA's median plus the cell's own margin
+                    first, second = (statistics.median_iqr(v)[1] for v in (test.first_values, test.second_values))
+                    holds = first < second + test.equivalence.margin
                 read.append((budget, test, holds))
     return read
 

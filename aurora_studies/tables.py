@@ -383,13 +383,13 @@ def _studies_by_budget(folder: Path, corrected_only: bool = False) -> list[Path]
     )
 
 
-def paper_column(folder: Path) -> tuple[str, dict[str, str]] | None:
-    """A folder of paper-budget runs (config.json and metrics.jsonl each) as a verdict
-    column: its heading, and per claim reading its runs decide, how many of the cells
-    hold on the medians over its seeds, each cell at the last record its two runs share,
-    with those medians (no test: one seed each); None when they decide none."""
+def paper_column(folder: Path, paper: dict[str, tuple[Path, list[dict]]]) -> tuple[str, dict[str, str]] | None:
+    """A folder of paper-budget runs (``paper``: model.paper_runs of ``folder``) as a
+    verdict column: its heading, and per claim reading its runs decide, how many of the
+    cells hold on the medians over its seeds, each cell at the last record its two runs
+    share, with those medians (no test: one seed each); None when they decide none."""
     runs, under_way = [], []
-    for container, (run, records) in paper_runs(folder).items():
+    for container, (run, records) in paper.items():
         config = json.loads((run / "config.json").read_text())
         variant, task = container.split("-", 1)
         runs.append(RunResult({}, records, {}, task, run_dir=run, variant=variant, seed=int(config["seed"])))
@@ -449,11 +449,12 @@ def verdicts_table(folder: Path) -> str:
         cells = {claim: verdict_cell([row for row in tested[study] if row["claim"] == claim]) for claim in claims}
         columns.append((f"[{study.name}]({folder.name}/{study.name}/summary.md): {study_heading(study)}", cells))
     for paper in sorted({metrics.parents[1] for metrics in folder.glob("*/*/metrics.jsonl")} - set(studies)):
-        column = paper_column(paper)
+        runs = paper_runs(paper)
+        column = paper_column(paper, runs)
         if column is not None:
             columns.append(column)
             continue
-        for run, records in paper_runs(paper).values():
+        for run, records in runs.values():
             total = json.loads((run / "config.json").read_text())["iterations"]
             notes.append(
                 f"{paper.name}/{run.name}: one run, recorded to iteration "
